@@ -1,0 +1,7 @@
+# Shared pieces: small utilities (no DDS) and the DDS layer.
+add_library(flexmdo_util util/src/errors.cpp util/src/checksum.cpp)
+add_library(flexmdo::util ALIAS flexmdo_util)
+target_include_directories(flexmdo_util PUBLIC util/include)
+target_compile_options(flexmdo_util PRIVATE ${FLEXMDO_WARNINGS})
+
+add_subdirectory(dds)

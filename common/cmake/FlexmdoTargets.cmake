@@ -1,0 +1,58 @@
+# One helper per kind of target, so every component is built the same way.
+include_guard(GLOBAL)
+
+set(FLEXMDO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+
+# flexmdo_core_library(<name> SOURCES ... LINK ...): a physics core. A core
+# knows nothing of DDS: the build fails if one of its sources includes a DDS
+# or generated IDL header.
+function(flexmdo_core_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  foreach(src ${ARG_SOURCES})
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/${src} text)
+    if(text MATCHES "#include[ \t]*[<\"](fastdds|fastrtps|fastcdr)/" OR text MATCHES "PubSubTypes\\.h")
+      message(FATAL_ERROR "${CMAKE_CURRENT_SOURCE_DIR}/${src}: a core must not include DDS or generated IDL headers; move the DDS code to the node.")
+    endif()
+  endforeach()
+  add_library(${name} ${ARG_SOURCES})
+  add_library(flexmdo::${name} ALIAS ${name})
+  target_compile_options(${name} PRIVATE ${FLEXMDO_WARNINGS})
+  target_link_libraries(${name} ${ARG_LINK})
+endfunction()
+
+# flexmdo_executable(<target> <output-name> SOURCES ... LINK ...)
+function(flexmdo_executable target output)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output})
+  target_compile_options(${target} PRIVATE ${FLEXMDO_WARNINGS})
+  target_link_libraries(${target} PRIVATE ${ARG_LINK})
+endfunction()
+
+# Every test gets its own DDS domain id, so tests that run at the same time
+# (ctest -j) never see each other's participants (SHM is not isolated).
+set_property(GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN 10)
+
+# flexmdo_add_test(NAME <n> AREA <area> KIND <unit|integration> COMMAND ... [TIMEOUT s] [ENV ...])
+# AREA is one of dds loads panel section condensation orchestrator monitor.
+function(flexmdo_add_test)
+  cmake_parse_arguments(ARG "" "NAME;AREA;KIND;TIMEOUT" "COMMAND;ENV" ${ARGN})
+  set(areas dds loads panel section condensation orchestrator monitor)
+  if(NOT ARG_AREA IN_LIST areas)
+    message(FATAL_ERROR "flexmdo_add_test(${ARG_NAME}): AREA '${ARG_AREA}' is not one of ${areas}")
+  endif()
+  if(NOT ARG_KIND MATCHES "^(unit|integration)$")
+    message(FATAL_ERROR "flexmdo_add_test(${ARG_NAME}): KIND '${ARG_KIND}' must be unit or integration")
+  endif()
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  get_property(domain GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN)
+  math(EXPR next "${domain} + 1")
+  set_property(GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN ${next})
+  add_test(NAME ${ARG_NAME} COMMAND ${ARG_COMMAND})
+  set_tests_properties(${ARG_NAME} PROPERTIES
+    LABELS "${ARG_AREA};${ARG_KIND}"
+    TIMEOUT ${ARG_TIMEOUT}
+    ENVIRONMENT "FLEXMDO_DOMAIN_ID=${domain};FLEXMDO_BIN_DIR=${PROJECT_BINARY_DIR}/bin;FLEXMDO_SOURCE_DIR=${PROJECT_SOURCE_DIR};${ARG_ENV}")
+endfunction()

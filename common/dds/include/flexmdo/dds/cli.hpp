@@ -1,0 +1,23 @@
+#pragma once
+// Command-line options every service shares (CLI11), so that each names them
+// the same: --dds-profiles, --dds-profile, --domain-id, --discovery-server.
+#include "flexmdo/dds/participant.hpp"
+
+#include <CLI/CLI.hpp>
+
+namespace flexmdo::dds {
+
+inline void add_participant_options(CLI::App& app, ParticipantOptions& options) {
+  app.add_option("--dds-profiles", options.profiles_file,
+                 "XML profiles files, ':'-separated (default $FLEXMDO_DDS_PROFILES, else "
+                 "deploy/profiles/qos.xml:deploy/profiles/loopback.xml)");
+  app.add_option("--dds-profile", options.participant_profile,
+                 "participant profile (default $FLEXMDO_DDS_PROFILE, else flexmdo_loopback)");
+  app.add_option("--domain-id", options.domain_id,
+                 "DDS domain id in [0, 232] (default $FLEXMDO_DOMAIN_ID, else 0)");
+  app.add_option("--discovery-server", options.discovery_server,
+                 "IPv4:port of a Fast DDS discovery server (default $FLEXMDO_DISCOVERY_SERVER; "
+                 "empty: loopback discovery)");
+}
+
+}  // namespace flexmdo::dds

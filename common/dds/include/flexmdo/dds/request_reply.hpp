@@ -1,0 +1,479 @@
+#pragma once
+// Request/reply over DDS topics (Fast DDS 2.9 has no request/reply API).
+//
+// Protocol (docs/architecture.md, "Request/reply"):
+//  - a request carries the client's request id and names the worker that must
+//    serve it (Header::target_instance), chosen among the live workers that
+//    the status topic lists, the least loaded first; other workers ignore it,
+//    so several workers of one kind never do the same request;
+//  - the worker answers REPLY_ACCEPTED as soon as it takes the request into
+//    its queue, then the final reply when it is computed;
+//  - no acceptance within accept_timeout_s: the client sends the request
+//    again to the same worker while it is live (a repeat is never computed
+//    twice), the last attempt to another worker; the worker's status gone:
+//    to another worker at once;
+//  - accepted but no final reply within reply_poll_s: the client asks the
+//    same worker again, which re-sends the reply if it was lost;
+//  - a worker keeps its last replies and answers a repeated request from
+//    that cache instead of computing it twice;
+//  - nobody to serve within discovery_timeout_s, or no final reply within
+//    timeout_s: the call fails with ServiceUnavailable, naming the service
+//    and its topics.
+#include "flexmdo/dds/entities.hpp"
+#include "flexmdo/dds/status.hpp"
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/clock.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <random>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace flexmdo::dds {
+
+/// Raised by a call that nobody served: no worker running, or none answered.
+class ServiceUnavailable : public DdsError {
+ public:
+  using DdsError::DdsError;
+};
+
+/// Timing and retry policy of one call.
+struct CallOptions {
+  /// Whole call, all attempts included [s], > 0.
+  double timeout_s = 60.0;
+  /// No REPLY_ACCEPTED this long after a send: send again [s], > 0.
+  double accept_timeout_s = 1.0;
+  /// Sends of one request at most, in [1, 100].
+  int max_attempts = 4;
+  /// Wait this long for a live worker before failing [s], >= 0.
+  double discovery_timeout_s = 5.0;
+  /// Accepted but no final reply this long after the last send: ask the same
+  /// worker again (it re-sends a lost reply from its cache) [s], > 0.
+  double reply_poll_s = 2.0;
+};
+
+void validate(const CallOptions& options);
+
+/// Counters of one client (for tests and benchmarks).
+struct ClientStats {
+  std::uint64_t sent = 0;               ///< first sends
+  std::uint64_t resent = 0;             ///< sends after a missing acceptance or a lost worker
+  std::uint64_t accepted = 0;           ///< REPLY_ACCEPTED received
+  std::uint64_t replies = 0;            ///< final replies delivered to callers
+  std::uint64_t duplicate_replies = 0;  ///< final replies for calls already answered
+  std::uint64_t failed_calls = 0;       ///< calls that ended in ServiceUnavailable
+  std::uint64_t polls = 0;              ///< repeats to an accepting worker for a missing reply
+};
+
+/// Sends requests of type ReqPS::type and waits for RepPS::type replies.
+/// Both types have a `header()` (flexmdo::Header); the reply also a `status()`.
+/// Thread-safe: many calls may be outstanding at once.
+template <class ReqPS, class RepPS>
+class RequestClient {
+ public:
+  using Req = typename ReqPS::type;
+  using Rep = typename RepPS::type;
+
+  RequestClient(Participant& participant, ServiceTopics topics, Identity self,
+                StatusTracker& tracker)
+      : topics_(std::move(topics)),
+        self_(std::move(self)),
+        tracker_(tracker),
+        writer_(participant, topics_.request_topic, profile::kRequestWriter),
+        reader_(participant, topics_.reply_topic, profile::kRequestReader) {
+    std::random_device rd;
+    id_base_ = (static_cast<std::uint64_t>(rd()) << 32);
+    thread_ = std::thread([this] { run(); });
+  }
+  ~RequestClient() {
+    stop_ = true;
+    thread_.join();
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [id, p] : pending_) {
+      p.promise.set_exception(std::make_exception_ptr(
+          ServiceUnavailable("call to '" + topics_.service_kind + "' abandoned: client closed")));
+    }
+  }
+  RequestClient(const RequestClient&) = delete;
+  RequestClient& operator=(const RequestClient&) = delete;
+
+  /// Sends `request` and returns the future final reply (its status may be an
+  /// error answered by the service). The future throws ServiceUnavailable when
+  /// nobody served the request.
+  std::future<Rep> call_async(Req request, const CallOptions& options = {}) {
+    validate(options);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const std::uint64_t id = id_base_ + (++counter_);
+    request.header().request_id(id);
+    request.header().sender_service(self_.service_kind);
+    request.header().sender_implementation(self_.implementation);
+    request.header().sender_instance(self_.instance_id);
+    Pending& p = pending_[id];
+    p.request = std::move(request);
+    p.options = options;
+    p.started = std::chrono::steady_clock::now();
+    auto future = p.promise.get_future();
+    ++stats_.sent;
+    send_locked(p);
+    return future;
+  }
+
+  /// call_async(...).get().
+  Rep call(Req request, const CallOptions& options = {}) {
+    return call_async(std::move(request), options).get();
+  }
+
+  ClientStats stats() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return stats_;
+  }
+  const ServiceTopics& topics() const { return topics_; }
+
+ private:
+  struct Pending {
+    Req request;
+    CallOptions options;
+    std::promise<Rep> promise;
+    std::chrono::steady_clock::time_point started;
+    std::chrono::steady_clock::time_point sent_at;
+    std::string target;          // empty: waiting for a worker
+    bool accepted = false;
+    int attempts = 0;
+    std::set<std::string> tried;
+  };
+
+  // Picks the live worker with the fewest of our calls in flight, preferring
+  // one not tried yet for this request. Empty when none is live.
+  std::string pick_worker_locked(const Pending& p) {
+    const auto live = tracker_.live(topics_.service_kind);
+    std::string best;
+    std::tuple<bool, int, unsigned, std::size_t> best_key{true, 0, 0, 0};
+    for (std::size_t i = 0; i < live.size(); ++i) {
+      const auto& id = live[i].instance_id();
+      // Rotate the tie-break so equal workers take turns.
+      const std::size_t turn = (i + round_robin_) % live.size();
+      std::tuple<bool, int, unsigned, std::size_t> key{p.tried.count(id) != 0, in_flight_[id],
+                                                       live[i].queue_length(), turn};
+      if (best.empty() || key < best_key) {
+        best = id;
+        best_key = key;
+      }
+    }
+    ++round_robin_;
+    return best;
+  }
+
+  void send_locked(Pending& p, bool same_worker = false) {
+    const std::string worker = same_worker ? p.target : pick_worker_locked(p);
+    if (!p.target.empty()) in_flight_[p.target]--;
+    p.target = worker;
+    p.accepted = false;
+    if (worker.empty()) return;  // wait for one to appear
+    in_flight_[worker]++;
+    p.tried.insert(worker);
+    p.attempts++;
+    write_locked(p);
+  }
+
+  void write_locked(Pending& p) {
+    p.sent_at = std::chrono::steady_clock::now();
+    p.request.header().target_instance(p.target);
+    p.request.header().time_stamp_unix_ns(unix_time_ns());
+    try {
+      writer_.write(p.request);
+    } catch (const DdsError&) {
+      // Counted as a send that got no acceptance: retried below.
+    }
+  }
+
+  std::string describe_locked() const {
+    std::ostringstream out;
+    out << "service '" << topics_.service_kind << "' (requests on '" << topics_.request_topic
+        << "', replies on '" << topics_.reply_topic << "')";
+    return out.str();
+  }
+
+  void fail_locked(std::uint64_t id, Pending& p, const std::string& why) {
+    if (!p.target.empty()) in_flight_[p.target]--;
+    ++stats_.failed_calls;
+    p.promise.set_exception(std::make_exception_ptr(ServiceUnavailable(why)));
+    pending_.erase(id);
+  }
+
+  void check_deadlines_locked() {
+    const auto now = std::chrono::steady_clock::now();
+    std::vector<std::uint64_t> ids;
+    for (auto& [id, p] : pending_) ids.push_back(id);
+    for (auto id : ids) {
+      Pending& p = pending_.at(id);
+      const double waited = std::chrono::duration<double>(now - p.started).count();
+      if (p.target.empty()) {
+        send_locked(p);
+        if (p.target.empty() && waited > p.options.discovery_timeout_s) {
+          fail_locked(id, p,
+                      "no " + describe_locked() + " is running: none announced itself on '" +
+                          std::string(kStatusTopic) + "' within " +
+                          format_value(p.options.discovery_timeout_s) +
+                          " s. Start flexmdo-" + topics_.service_kind +
+                          " serve, or check that both sides use the same DDS domain "
+                          "(FLEXMDO_DOMAIN_ID) and profile (FLEXMDO_DDS_PROFILES)");
+        }
+        continue;
+      }
+      if (waited > p.options.timeout_s) {
+        fail_locked(id, p,
+                    "no reply from " + describe_locked() + " within " +
+                        format_value(p.options.timeout_s) + " s after " +
+                        std::to_string(p.attempts) + " attempt(s); last worker " + p.target);
+        continue;
+      }
+      const bool live = tracker_.is_live(p.target);
+      const double since_send = std::chrono::duration<double>(now - p.sent_at).count();
+      const bool lost = p.accepted && !live;
+      const bool unaccepted = !p.accepted && since_send > p.options.accept_timeout_s;
+      if (p.accepted && live && since_send > p.options.reply_poll_s) {
+        ++stats_.polls;
+        write_locked(p);  // same worker, same request id: a lost reply comes again
+        continue;
+      }
+      if (lost || unaccepted) {
+        if (p.attempts >= p.options.max_attempts) {
+          fail_locked(id, p,
+                      describe_locked() + " did not serve request " + std::to_string(id) +
+                          ": " + std::to_string(p.attempts) + " attempt(s), last worker " +
+                          p.target + (lost ? " disappeared" : " never accepted it"));
+          continue;
+        }
+        ++stats_.resent;
+        // A live but slow worker gets the repeat (never computed twice); the
+        // last attempt, or a vanished worker, goes to another one.
+        send_locked(p, live && !lost && p.attempts + 1 < p.options.max_attempts);
+      }
+    }
+  }
+
+  void run() {
+    Rep reply;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (!stop_) {
+      const bool got = reader_.take(reply, info, 0.02);
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (got && info.valid_data && reply.header().target_instance() == self_.instance_id) {
+        auto it = pending_.find(reply.header().request_id());
+        if (reply.status().code() == flexmdo::REPLY_ACCEPTED) {
+          if (it != pending_.end() && reply.header().sender_instance() == it->second.target) {
+            it->second.accepted = true;
+            ++stats_.accepted;
+          }
+        } else if (it == pending_.end()) {
+          ++stats_.duplicate_replies;
+        } else {
+          if (!it->second.target.empty()) in_flight_[it->second.target]--;
+          ++stats_.replies;
+          it->second.promise.set_value(reply);
+          pending_.erase(it);
+        }
+      }
+      check_deadlines_locked();
+    }
+  }
+
+  ServiceTopics topics_;
+  Identity self_;
+  StatusTracker& tracker_;
+  Writer<ReqPS> writer_;
+  Reader<RepPS> reader_;
+  mutable std::mutex mutex_;
+  std::map<std::uint64_t, Pending> pending_;
+  std::map<std::string, int> in_flight_;
+  std::uint64_t id_base_ = 0;
+  std::uint64_t counter_ = 0;
+  std::size_t round_robin_ = 0;
+  ClientStats stats_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+struct ServerOptions {
+  /// Final replies kept to answer repeated requests without recomputing, >= 1.
+  std::size_t reply_cache_size = 64;
+  /// How often the loops check for shutdown [s], > 0.
+  double poll_s = 0.05;
+};
+
+/// Serves requests of one service kind. An intake thread takes each request
+/// meant for this instance, answers REPLY_ACCEPTED at once and queues it; the
+/// serving thread (the caller of serve) computes replies in arrival order.
+/// Every request gets an answer, errors included, and serving goes on.
+template <class ReqPS, class RepPS>
+class ServiceServer {
+ public:
+  using Req = typename ReqPS::type;
+  using Rep = typename RepPS::type;
+  /// Fills the reply's payload from a request. Throws flexmdo::InvalidInput
+  /// for a bad request (answered REPLY_INVALID_REQUEST with its message),
+  /// flexmdo::Infeasible (REPLY_INFEASIBLE); anything else is REPLY_FAILED.
+  using Handler = std::function<void(const Req&, Rep&)>;
+
+  ServiceServer(Participant& participant, ServiceTopics topics, StatusPublisher& status,
+                ServerOptions options = {})
+      : topics_(std::move(topics)),
+        status_(status),
+        options_(options),
+        reader_(participant, topics_.request_topic, profile::kRequestReader),
+        writer_(participant, topics_.reply_topic, profile::kRequestWriter) {}
+
+  /// Serves until should_stop() returns true (checked every poll_s).
+  void serve(const Handler& handler, const std::function<bool()>& should_stop) {
+    std::atomic<bool> stop_intake{false};
+    std::thread intake([&] { intake_loop(stop_intake); });
+    status_.set_state(flexmdo::SERVICE_IDLE);
+    while (!should_stop()) {
+      Req request;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) {
+          continue;
+        }
+        request = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      status_.set_state(flexmdo::SERVICE_BUSY);
+      Rep reply = compute(handler, request);
+      write_final(reply, should_stop);
+      served_++;
+      status_.count_request(reply.status().code() != flexmdo::REPLY_OK);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const Key key{request.header().sender_instance(), request.header().request_id()};
+        in_progress_.erase(key);
+        cache_.emplace_back(key, std::move(reply));
+        while (cache_.size() > options_.reply_cache_size) cache_.pop_front();
+        status_.set_queue_length(static_cast<unsigned>(queue_.size()));
+        if (queue_.empty()) status_.set_state(flexmdo::SERVICE_IDLE);
+      }
+    }
+    stop_intake = true;
+    intake.join();
+  }
+
+  std::uint64_t served() const { return served_; }
+
+ private:
+  using Key = std::pair<std::string, std::uint64_t>;
+
+  void intake_loop(const std::atomic<bool>& stop) {
+    Req request;
+    eprosima::fastdds::dds::SampleInfo info;
+    const std::string& me = status_.identity().instance_id;
+    while (!stop) {
+      if (!reader_.take(request, info, options_.poll_s) || !info.valid_data) continue;
+      const auto& h = request.header();
+      if (!h.target_instance().empty() && h.target_instance() != me) continue;
+      const Key key{h.sender_instance(), h.request_id()};
+      std::lock_guard<std::mutex> lock(mutex_);
+      const Rep* cached = nullptr;
+      for (const auto& [k, rep] : cache_) {
+        if (k == key) cached = &rep;
+      }
+      if (cached != nullptr) {  // answered already: the reply was lost, send it again
+        write_quietly(*cached);
+        continue;
+      }
+      Rep accepted;
+      fill_header(request, accepted);
+      accepted.status().code(flexmdo::REPLY_ACCEPTED);
+      write_quietly(accepted);
+      if (in_progress_.count(key) != 0) continue;  // repeated while queued: acceptance resent
+      in_progress_.insert(key);
+      queue_.push_back(request);
+      status_.set_queue_length(static_cast<unsigned>(queue_.size() + 1));
+      queued_.notify_one();
+    }
+  }
+
+  Rep compute(const Handler& handler, const Req& request) {
+    Rep reply;
+    try {
+      handler(request, reply);
+      reply.status().code(flexmdo::REPLY_OK);
+    } catch (const InvalidInput& e) {
+      reply = Rep();
+      reply.status().code(flexmdo::REPLY_INVALID_REQUEST);
+      reply.status().message(e.what());
+    } catch (const Infeasible& e) {
+      reply = Rep();
+      reply.status().code(flexmdo::REPLY_INFEASIBLE);
+      reply.status().message(e.what());
+    } catch (const std::exception& e) {
+      reply = Rep();
+      reply.status().code(flexmdo::REPLY_FAILED);
+      reply.status().message(std::string("the service failed: ") + e.what());
+    }
+    fill_header(request, reply);
+    if (reply.status().code() != flexmdo::REPLY_OK) {
+      std::cerr << "[" << status_.identity().implementation << "] request "
+                << request.header().request_id() << " from " << request.header().sender_instance()
+                << ": " << reply.status().message() << std::endl;
+    }
+    return reply;
+  }
+
+  void fill_header(const Req& request, Rep& reply) const {
+    const auto& id = status_.identity();
+    auto& h = reply.header();
+    h.study_id(request.header().study_id());
+    h.outer_iteration(request.header().outer_iteration());
+    h.request_id(request.header().request_id());
+    h.sender_service(id.service_kind);
+    h.sender_implementation(id.implementation);
+    h.sender_instance(id.instance_id);
+    h.target_instance(request.header().sender_instance());
+    h.time_stamp_unix_ns(unix_time_ns());
+  }
+
+  void write_quietly(const Rep& reply) {
+    try {
+      writer_.write(reply);
+    } catch (const DdsError& e) {
+      std::cerr << "[" << status_.identity().implementation << "] " << e.what() << std::endl;
+    }
+  }
+
+  // A final reply is retried while the history is full (readers slow to
+  // acknowledge); a client that still misses it asks again (reply_poll_s).
+  void write_final(const Rep& reply, const std::function<bool()>& should_stop) {
+    for (int attempt = 0; attempt < 12 && !should_stop(); ++attempt) {
+      try {
+        writer_.write(reply);
+        return;
+      } catch (const DdsError& e) {
+        std::cerr << "[" << status_.identity().implementation << "] " << e.what()
+                  << "; retrying" << std::endl;
+      }
+    }
+  }
+
+  ServiceTopics topics_;
+  StatusPublisher& status_;
+  ServerOptions options_;
+  Reader<ReqPS> reader_;
+  Writer<RepPS> writer_;
+  std::mutex mutex_;
+  std::condition_variable queued_;
+  std::deque<Req> queue_;
+  std::set<Key> in_progress_;
+  std::deque<std::pair<Key, Rep>> cache_;
+  std::atomic<std::uint64_t> served_{0};
+};
+
+}  // namespace flexmdo::dds

@@ -1,0 +1,104 @@
+#pragma once
+// Service status announcements (topic flexmdo/status) and their tracking.
+// A service publishes its status every period and on each change; a tracker
+// keeps the live ones: a service that disposed its status, lost DDS
+// liveliness, or stayed silent for longer than its lease is gone.
+#include "flexmdo/dds/entities.hpp"
+
+#include "statusPubSubTypes.h"
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace flexmdo::dds {
+
+/// Who this process is, as it announces itself.
+struct Identity {
+  std::string service_kind;     ///< loads, panel-sizer, ...
+  std::string implementation;   ///< executable name, e.g. flexmdo-condensation-beam
+  std::string version = "0.1.0";
+  std::string host;             ///< filled by make_identity
+  int pid = 0;                  ///< filled by make_identity
+  std::string instance_id;      ///< host/pid/nonce, filled by make_identity
+};
+
+/// Identity with host, pid and a unique instance id filled in.
+Identity make_identity(const std::string& service_kind, const std::string& implementation);
+
+struct StatusOptions {
+  /// Time between two status samples [s], in (0, 60].
+  double period_s = 0.5;
+  /// A service silent for longer than this is gone [s]; > period_s.
+  double lease_s = 2.0;
+};
+
+/// Publishes this process's ServiceStatus until destroyed; the destructor
+/// announces SERVICE_STOPPING and disposes the instance.
+class StatusPublisher {
+ public:
+  StatusPublisher(Participant& participant, Identity identity, std::string request_topic,
+                  StatusOptions options = {});
+  ~StatusPublisher();
+  StatusPublisher(const StatusPublisher&) = delete;
+  StatusPublisher& operator=(const StatusPublisher&) = delete;
+
+  void set_state(flexmdo::ServiceState state);
+  void set_queue_length(unsigned queue_length);
+  void count_request(bool failed);
+  const Identity& identity() const { return identity_; }
+
+ private:
+  void publish_locked();
+  void run();
+
+  Identity identity_;
+  StatusOptions options_;
+  Writer<flexmdo::ServiceStatusPubSubType> writer_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  flexmdo::ServiceStatus status_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+/// Keeps the latest status of every service it hears of.
+class StatusTracker {
+ public:
+  explicit StatusTracker(Participant& participant);
+  ~StatusTracker();
+  StatusTracker(const StatusTracker&) = delete;
+  StatusTracker& operator=(const StatusTracker&) = delete;
+
+  /// Live services of a kind (all kinds when empty), most recently heard first.
+  std::vector<flexmdo::ServiceStatus> live(const std::string& service_kind = "") const;
+  /// Every service heard of, with whether it is live now.
+  std::vector<std::pair<flexmdo::ServiceStatus, bool>> all() const;
+  bool is_live(const std::string& instance_id) const;
+  /// Waits until at least `count` live services of the kind are known.
+  bool wait_for(const std::string& service_kind, std::size_t count, double timeout_s) const;
+
+ private:
+  struct Entry {
+    flexmdo::ServiceStatus status;
+    std::chrono::steady_clock::time_point last_heard;
+    bool gone = false;
+  };
+  bool live_locked(const Entry& entry, std::chrono::steady_clock::time_point now) const;
+  void run();
+
+  Reader<flexmdo::ServiceStatusPubSubType> reader_;
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  std::map<std::string, Entry> entries_;
+  std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> handles_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace flexmdo::dds

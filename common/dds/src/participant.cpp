@@ -1,0 +1,160 @@
+#include "flexmdo/dds/participant.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
+#include <fastrtps/utils/IPLocator.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace flexmdo::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+
+std::string env_or(const char* name, const std::string& fallback) {
+  const char* value = std::getenv(name);
+  return (value != nullptr && *value != '\0') ? std::string(value) : fallback;
+}
+
+std::mutex g_profiles_mutex;
+std::set<std::string> g_loaded_profiles;
+
+void load_profiles_once(const std::string& file) {
+  std::lock_guard<std::mutex> lock(g_profiles_mutex);
+  if (g_loaded_profiles.count(file) != 0) return;
+  if (!std::ifstream(file).good()) {
+    throw DdsError("DDS profiles file '" + file +
+                   "' cannot be read; set FLEXMDO_DDS_PROFILES or --dds-profiles to an XML "
+                   "profiles file such as deploy/profiles/loopback.xml");
+  }
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError("DDS profiles file '" + file +
+                   "' was rejected by Fast DDS's XML parser; see its log lines above");
+  }
+  g_loaded_profiles.insert(file);
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<std::string> split_files(const std::string& list) {
+  std::vector<std::string> files;
+  std::stringstream in(list);
+  std::string file;
+  while (std::getline(in, file, ':')) {
+    if (!file.empty()) files.push_back(file);
+  }
+  return files;
+}
+
+// FLEXMDO_DISCOVERY_SERVER=ip:port makes the participant a client of a Fast
+// DDS discovery server (server id 0, the default of fast-discovery-server).
+void apply_discovery_server(fdds::DomainParticipantQos& qos, const std::string& address,
+                            bool super_client) {
+  const auto colon = address.rfind(':');
+  const std::string ip = address.substr(0, colon);
+  const std::string port_text = colon == std::string::npos ? "11811" : address.substr(colon + 1);
+  char* end = nullptr;
+  const long port = std::strtol(port_text.c_str(), &end, 10);
+  if (!eprosima::fastrtps::rtps::IPLocator::isIPv4(ip) || end == port_text.c_str() ||
+      *end != '\0' || port < 1 || port > 65535) {
+    throw DdsError("FLEXMDO_DISCOVERY_SERVER = '" + address +
+                   "' is not IPv4:port (for example 10.0.0.5:11811)");
+  }
+  eprosima::fastrtps::rtps::Locator_t locator;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, ip);
+  locator.port = static_cast<uint32_t>(port);
+  eprosima::fastrtps::rtps::RemoteServerAttributes server;
+  server.ReadguidPrefix("44.53.00.5f.45.50.52.4f.53.49.4d.41");
+  server.metatrafficUnicastLocatorList.push_back(locator);
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.discoveryProtocol = super_client ? eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT
+                                             : eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT;
+  discovery.m_DiscoveryServers.clear();
+  discovery.m_DiscoveryServers.push_back(server);
+  qos.wire_protocol().builtin.initialPeersList.clear();
+}
+
+}  // namespace
+
+ParticipantOptions resolve(const ParticipantOptions& options) {
+  ParticipantOptions r = options;
+  if (r.profiles_file.empty()) {
+    r.profiles_file = env_or("FLEXMDO_DDS_PROFILES", FLEXMDO_DEFAULT_PROFILES_FILES);
+  }
+  if (r.participant_profile.empty()) {
+    r.participant_profile = env_or("FLEXMDO_DDS_PROFILE", "flexmdo_loopback");
+  }
+  if (r.domain_id < 0) {
+    const std::string text = env_or("FLEXMDO_DOMAIN_ID", "0");
+    char* end = nullptr;
+    const long id = std::strtol(text.c_str(), &end, 10);
+    if (end == text.c_str() || *end != '\0' || id < 0 || id > 232) {
+      throw DdsError("FLEXMDO_DOMAIN_ID = '" + text +
+                     "' is not a DDS domain id; allowed: an integer in [0, 232]");
+    }
+    r.domain_id = static_cast<int>(id);
+  }
+  if (r.domain_id > 232) {
+    throw DdsError("ParticipantOptions::domain_id = " + std::to_string(r.domain_id) +
+                   " is outside [0, 232]");
+  }
+  if (r.name.empty()) r.name = "flexmdo";
+  if (r.discovery_server.empty()) r.discovery_server = env_or("FLEXMDO_DISCOVERY_SERVER", "");
+  return r;
+}
+
+Participant::Participant(const ParticipantOptions& options) : options_(resolve(options)) {
+  for (const auto& file : split_files(options_.profiles_file)) load_profiles_once(file);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(options_.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw DdsError("participant profile '" + options_.participant_profile + "' is not in '" +
+                   options_.profiles_file + "'; set FLEXMDO_DDS_PROFILE to one of its "
+                   "<participant profile_name=...> entries");
+  }
+  qos.name(options_.name);
+  if (!options_.discovery_server.empty()) {
+    apply_discovery_server(qos, options_.discovery_server, options_.super_client);
+  }
+  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+  if (participant_ == nullptr) {
+    throw DdsError("could not create a DDS participant on domain " +
+                   std::to_string(options_.domain_id) + " with profile '" +
+                   options_.participant_profile + "' of '" + options_.profiles_file + "'");
+  }
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    throw DdsError("could not create the DDS publisher or subscriber");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+fdds::Topic* Participant::create_topic_locked(const std::string& name, fdds::TypeSupport type) {
+  if (participant_->find_type(type.get_type_name()).empty() &&
+      type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+    throw DdsError("could not register type '" + type.get_type_name() + "' for topic '" + name + "'");
+  }
+  fdds::Topic* t = participant_->create_topic(name, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+  if (t == nullptr) {
+    throw DdsError("could not create topic '" + name + "' of type '" + type.get_type_name() + "'");
+  }
+  topics_.emplace(name, t);
+  return t;
+}
+
+}  // namespace flexmdo::dds

@@ -1,0 +1,190 @@
+#include "flexmdo/dds/status.hpp"
+
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/clock.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <random>
+
+namespace flexmdo::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+Identity make_identity(const std::string& service_kind, const std::string& implementation) {
+  Identity id;
+  id.service_kind = service_kind;
+  id.implementation = implementation;
+  char host[256] = {0};
+  if (gethostname(host, sizeof(host) - 1) != 0) std::snprintf(host, sizeof(host), "unknown-host");
+  id.host = host;
+  id.pid = static_cast<int>(getpid());
+  std::random_device rd;
+  char nonce[9];
+  std::snprintf(nonce, sizeof(nonce), "%08x", static_cast<unsigned>(rd()));
+  id.instance_id = id.host + "/" + std::to_string(id.pid) + "/" + nonce;
+  return id;
+}
+
+StatusPublisher::StatusPublisher(Participant& participant, Identity identity,
+                                 std::string request_topic, StatusOptions options)
+    : identity_(std::move(identity)),
+      options_(options),
+      writer_(participant, kStatusTopic, profile::kStatusWriter) {
+  require_in_range("StatusOptions", "period_s", options_.period_s, 1e-3, 60.0);
+  if (!(options_.lease_s > options_.period_s)) {
+    throw InvalidInput("StatusOptions::lease_s = " + format_value(options_.lease_s) +
+                       " must be greater than period_s = " + format_value(options_.period_s));
+  }
+  status_.instance_id(identity_.instance_id);
+  status_.service_kind(identity_.service_kind);
+  status_.implementation(identity_.implementation);
+  status_.version(identity_.version);
+  status_.host(identity_.host);
+  status_.pid(identity_.pid);
+  status_.state(flexmdo::SERVICE_STARTING);
+  status_.lease_s(options_.lease_s);
+  status_.request_topic(std::move(request_topic));
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    publish_locked();
+  }
+  thread_ = std::thread([this] { run(); });
+}
+
+StatusPublisher::~StatusPublisher() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    status_.state(flexmdo::SERVICE_STOPPING);
+    publish_locked();
+  }
+  wake_.notify_all();
+  thread_.join();
+  writer_.wait_for_acknowledgments(0.5);
+  writer_.dispose(status_);
+  writer_.wait_for_acknowledgments(0.5);
+}
+
+void StatusPublisher::set_state(flexmdo::ServiceState state) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (status_.state() == state) return;
+  status_.state(state);
+  publish_locked();
+}
+
+void StatusPublisher::set_queue_length(unsigned queue_length) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (status_.queue_length() == queue_length) return;
+  status_.queue_length(queue_length);
+  publish_locked();
+}
+
+void StatusPublisher::count_request(bool failed) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  status_.requests_served(status_.requests_served() + 1);
+  if (failed) status_.requests_failed(status_.requests_failed() + 1);
+}
+
+void StatusPublisher::publish_locked() {
+  status_.time_stamp_unix_ns(unix_time_ns());
+  try {
+    writer_.write(status_);
+  } catch (const DdsError&) {
+    // A status sample that cannot be sent now is sent again next period.
+  }
+}
+
+void StatusPublisher::run() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_) {
+    wake_.wait_for(lock, seconds(options_.period_s));
+    if (!stop_) publish_locked();
+  }
+}
+
+StatusTracker::StatusTracker(Participant& participant)
+    : reader_(participant, kStatusTopic, profile::kStatusReader) {
+  thread_ = std::thread([this] { run(); });
+}
+
+StatusTracker::~StatusTracker() {
+  stop_ = true;
+  thread_.join();
+}
+
+bool StatusTracker::live_locked(const Entry& e, std::chrono::steady_clock::time_point now) const {
+  if (e.gone || e.status.state() == flexmdo::SERVICE_STOPPING) return false;
+  const double lease = e.status.lease_s() > 0 ? e.status.lease_s() : 2.0;
+  return now - e.last_heard <= seconds(lease);
+}
+
+void StatusTracker::run() {
+  flexmdo::ServiceStatus sample;
+  fdds::SampleInfo info;
+  while (!stop_) {
+    if (!reader_.take(sample, info, 0.05)) continue;
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (info.valid_data) {
+      auto& e = entries_[sample.instance_id()];
+      e.status = sample;
+      e.last_heard = std::chrono::steady_clock::now();
+      e.gone = info.instance_state != fdds::ALIVE_INSTANCE_STATE;
+      handles_[info.instance_handle] = sample.instance_id();
+    } else {
+      // Disposal, or DDS liveliness lost for every writer of the instance.
+      auto h = handles_.find(info.instance_handle);
+      if (h != handles_.end()) {
+        auto e = entries_.find(h->second);
+        if (e != entries_.end()) e->second.gone = true;
+      }
+    }
+    changed_.notify_all();
+  }
+}
+
+std::vector<flexmdo::ServiceStatus> StatusTracker::live(const std::string& kind) const {
+  const auto now = std::chrono::steady_clock::now();
+  std::vector<std::pair<std::chrono::steady_clock::time_point, flexmdo::ServiceStatus>> found;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, e] : entries_) {
+      if ((kind.empty() || e.status.service_kind() == kind) && live_locked(e, now)) {
+        found.emplace_back(e.last_heard, e.status);
+      }
+    }
+  }
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<flexmdo::ServiceStatus> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
+}
+
+std::vector<std::pair<flexmdo::ServiceStatus, bool>> StatusTracker::all() const {
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<flexmdo::ServiceStatus, bool>> out;
+  for (const auto& [id, e] : entries_) out.emplace_back(e.status, live_locked(e, now));
+  return out;
+}
+
+bool StatusTracker::is_live(const std::string& instance_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = entries_.find(instance_id);
+  return it != entries_.end() && live_locked(it->second, std::chrono::steady_clock::now());
+}
+
+bool StatusTracker::wait_for(const std::string& kind, std::size_t count, double timeout_s) const {
+  const auto end = std::chrono::steady_clock::now() + seconds(timeout_s);
+  while (live(kind).size() < count) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::unique_lock<std::mutex> lock(mutex_);
+    changed_.wait_for(lock, std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+}  // namespace flexmdo::dds

@@ -1,0 +1,40 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!--
+  flexmdo participant profile for several workstations: discovery through a
+  Fast DDS Discovery Server (no multicast). Set FLEXMDO_DISCOVERY_SERVER to
+  the server's IPv4:port (e.g. 10.0.0.5:11811) on every host; flexmdo makes
+  the participant a CLIENT of that server (a monitor a SUPER_CLIENT).
+  Run the server with deploy/discovery-server. Builtin transports are off:
+  UDPv4 on the host's interfaces, plus SHM between processes of one host.
+  docs/deployment.md has the walk-through.
+-->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>flexmdo_net_shm</transport_id>
+        <type>SHM</type>
+        <segment_size>33554432</segment_size>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>flexmdo_net_udp</transport_id>
+        <type>UDPv4</type>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="flexmdo_network">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>flexmdo_net_shm</transport_id>
+          <transport_id>flexmdo_net_udp</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>

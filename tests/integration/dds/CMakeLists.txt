@@ -1,0 +1,23 @@
+flexmdo_executable(dds_integration_test dds_integration_test
+  SOURCES dds_integration_test.cpp
+  LINK flexmdo::echo_node flexmdo::test_support GTest::gtest_main)
+set_target_properties(dds_integration_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+add_dependencies(dds_integration_test flexmdo_echo)
+
+foreach(case
+    RequestReply.TwoProcessesExchangeRequestAndReply
+    StateTopic.LateJoinerReceivesTransientLocalSample
+    LargeSample.EightMegabytesArriveIntactOverShm
+    LargeSample.EightMegabytesArriveIntactOverUdp
+    Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
+    Workers.WorkerKilledMidRequestIsReplacedByAnother
+    Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt
+    Malformed.BadRequestsAreAnsweredWithErrorsAndServingGoesOn)
+  string(REPLACE "." "_" name ${case})
+  flexmdo_add_test(NAME dds_${name} AREA dds KIND integration TIMEOUT 90
+    COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})
+endforeach()
+
+flexmdo_add_test(NAME dds_netns_discovery_server AREA dds KIND integration TIMEOUT 120
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_discovery_server.sh)
+set_tests_properties(dds_netns_discovery_server PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)

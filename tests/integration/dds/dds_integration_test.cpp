@@ -1,0 +1,254 @@
+// Multi-process DDS tests: real flexmdo-echo processes over the loopback
+// profile (SHM + UDP on 127.0.0.1). Each ctest entry runs one test on its own
+// DDS domain (FLEXMDO_DOMAIN_ID), so they can run in parallel.
+#include "echo_node.hpp"
+#include "process.hpp"
+
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/checksum.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <map>
+#include <regex>
+
+namespace flexmdo {
+namespace {
+
+using testing::bin;
+using testing::ChildProcess;
+using EchoClient = dds::RequestClient<EchoRequestPubSubType, EchoReplyPubSubType>;
+
+std::string instance_of(const ChildProcess& p) {
+  std::smatch m;
+  const std::string out = p.output();
+  if (std::regex_search(out, m, std::regex("serving as (\\S+)"))) return m[1];
+  return {};
+}
+
+std::uint64_t served_of(const ChildProcess& p) {
+  std::smatch m;
+  const std::string out = p.output();
+  if (std::regex_search(out, m, std::regex("served (\\d+)"))) return std::stoull(m[1]);
+  return 0;
+}
+
+double elapsed_s(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct Client {
+  dds::Participant participant;
+  dds::StatusTracker tracker{participant};
+  EchoClient echo{participant, dds::service_topics("echo"),
+                  dds::make_identity("test-client", "dds_integration_test"), tracker};
+};
+
+TEST(RequestReply, TwoProcessesExchangeRequestAndReply) {
+  ChildProcess server({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(server.wait_for_output("serving as", 10)) << server.output();
+  Client client;
+  EchoRequest req;
+  req.payload({1.5, -2.25, 1e300});
+  req.repeat_count(2);
+  req.header().study_id("study-1");
+  req.header().outer_iteration(3);
+  const EchoReply rep = client.echo.call(req);
+  EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  ASSERT_EQ(rep.payload().size(), 9u);
+  EXPECT_EQ(rep.payload()[8], 1e300);
+  EXPECT_EQ(rep.checksum(), fnv1a(req.payload(), echo::matrices_checksum({})));
+  EXPECT_EQ(rep.header().sender_instance(), instance_of(server));
+  EXPECT_EQ(rep.header().sender_service(), "echo");
+  EXPECT_EQ(rep.header().study_id(), "study-1");
+  EXPECT_EQ(rep.header().outer_iteration(), 3);
+  EXPECT_NE(rep.header().request_id(), 0u);
+  EXPECT_EQ(server.stop(), 0) << server.output();
+  EXPECT_EQ(served_of(server), 1u) << server.output();
+}
+
+TEST(StateTopic, LateJoinerReceivesTransientLocalSample) {
+  ChildProcess publisher({bin("flexmdo-echo"), "publish-matrices", "--dofs", "40", "--id",
+                          "late-joiner", "--hold-s", "30"});
+  ASSERT_TRUE(publisher.wait_for_output("published", 10)) << publisher.output();
+  std::smatch m;
+  const std::string out = publisher.output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("checksum (\\d+)")));
+  const std::uint64_t published = std::stoull(m[1]);
+  // Join well after the sample was written.
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  dds::Participant participant;
+  dds::Reader<MatrixSnapshotPubSubType> reader(participant, dds::kMatrixSnapshotTopic,
+                                               dds::profile::kStateReader);
+  auto sample = reader.take_data(10.0);
+  ASSERT_TRUE(sample.has_value()) << "the late joiner received nothing in 10 s";
+  EXPECT_EQ(sample->snapshot_id(), "late-joiner");
+  EXPECT_EQ(echo::matrices_checksum(sample->matrices()), published);
+}
+
+// 724 x 724 stiffness + mass = 8.39 MB of doubles.
+void expect_large_sample_intact(const std::string& participant_profile) {
+  const std::vector<std::string> env = {"FLEXMDO_DDS_PROFILE=" + participant_profile};
+  dds::ParticipantOptions options;
+  options.participant_profile = participant_profile;
+  dds::Participant participant(options);
+  dds::Reader<MatrixSnapshotPubSubType> reader(participant, dds::kMatrixSnapshotTopic,
+                                               dds::profile::kStateReader);
+  ChildProcess publisher({bin("flexmdo-echo"), "publish-matrices", "--dofs", "724", "--id",
+                          "big", "--hold-s", "60"},
+                         env);
+  auto sample = reader.take_data(30.0);
+  ASSERT_TRUE(sample.has_value()) << "no 8 MB sample in 30 s over " << participant_profile
+                                  << "\n" << publisher.output();
+  ASSERT_TRUE(publisher.wait_for_output("checksum", 5));
+  std::smatch m;
+  const std::string out = publisher.output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("checksum (\\d+)")));
+  EXPECT_EQ(sample->matrices().dof_count(), 724u);
+  EXPECT_EQ(sample->matrices().stiffness_si().size(), 724u * 724u);
+  EXPECT_EQ(echo::matrices_checksum(sample->matrices()), std::stoull(m[1]));
+  // And the data is what the publisher built, entry by entry.
+  EXPECT_EQ(sample->matrices().stiffness_si(), echo::make_test_matrices(724).stiffness_si());
+}
+
+TEST(LargeSample, EightMegabytesArriveIntactOverShm) { expect_large_sample_intact("flexmdo_loopback"); }
+
+TEST(LargeSample, EightMegabytesArriveIntactOverUdp) {
+  expect_large_sample_intact("flexmdo_loopback_udp");
+}
+
+TEST(Workers, FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce) {
+  ChildProcess a({bin("flexmdo-echo"), "serve"});
+  ChildProcess b({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 2, 10.0));
+  std::vector<std::future<EchoReply>> futures;
+  for (int i = 0; i < 500; ++i) {
+    EchoRequest req;
+    req.payload({static_cast<double>(i)});
+    futures.push_back(client.echo.call_async(req));
+  }
+  std::map<std::string, int> per_worker;
+  for (int i = 0; i < 500; ++i) {
+    const EchoReply rep = futures[i].get();
+    ASSERT_EQ(rep.status().code(), REPLY_OK);
+    ASSERT_EQ(rep.payload().size(), 1u);
+    EXPECT_EQ(rep.payload()[0], i) << "reply " << i << " belongs to another request";
+    per_worker[rep.header().sender_instance()]++;
+  }
+  EXPECT_EQ(per_worker.size(), 2u);
+  for (const auto& [worker, n] : per_worker) EXPECT_GE(n, 100) << worker << " took only " << n;
+  EXPECT_EQ(a.stop(), 0);
+  EXPECT_EQ(b.stop(), 0);
+  // No request computed twice, none lost: the workers' own counts add up.
+  EXPECT_EQ(served_of(a) + served_of(b), 500u) << a.output() << b.output();
+  EXPECT_EQ(per_worker[instance_of(a)], static_cast<int>(served_of(a)));
+  const auto stats = client.echo.stats();
+  EXPECT_EQ(stats.replies, 500u);
+  EXPECT_EQ(stats.failed_calls, 0u);
+}
+
+TEST(Workers, WorkerKilledMidRequestIsReplacedByAnother) {
+  ChildProcess a({bin("flexmdo-echo"), "serve", "--lease-s", "1"});
+  ChildProcess b({bin("flexmdo-echo"), "serve", "--lease-s", "1"});
+  ASSERT_TRUE(a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 2, 10.0));
+  EchoRequest req;
+  req.payload({42.0});
+  req.work_time_s(2.0);
+  dds::CallOptions call;
+  call.timeout_s = 20;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto future = client.echo.call_async(req, call);
+  // Find the busy worker and kill it.
+  std::string busy;
+  while (busy.empty() && elapsed_s(t0) < 5) {
+    for (const auto& s : client.tracker.live("echo")) {
+      if (s.state() == SERVICE_BUSY) busy = s.instance_id();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(busy.empty()) << "no worker reported itself busy";
+  ChildProcess& victim = busy == instance_of(a) ? a : b;
+  ChildProcess& survivor = busy == instance_of(a) ? b : a;
+  victim.signal(SIGKILL);
+  const EchoReply rep = future.get();
+  EXPECT_EQ(rep.status().code(), REPLY_OK);
+  EXPECT_EQ(rep.header().sender_instance(), instance_of(survivor));
+  EXPECT_EQ(rep.payload(), req.payload());
+  EXPECT_GE(client.echo.stats().resent, 1u);
+  EXPECT_LT(elapsed_s(t0), 12.0);
+}
+
+TEST(Absent, RequestToServiceNotRunningFailsWithinTimeoutNamingIt) {
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  EchoClient client(participant, dds::service_topics("panel-sizer"),
+                    dds::make_identity("test-client", "dds_integration_test"), tracker);
+  dds::CallOptions call;
+  call.discovery_timeout_s = 1.5;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    client.call(EchoRequest{}, call);
+    FAIL() << "a call with nobody serving returned";
+  } catch (const dds::ServiceUnavailable& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("service 'panel-sizer'"), std::string::npos) << what;
+    EXPECT_NE(what.find("flexmdo/panel-sizer/request"), std::string::npos) << what;
+    EXPECT_NE(what.find("flexmdo-panel-sizer serve"), std::string::npos) << what;
+  }
+  const double t = elapsed_s(t0);
+  EXPECT_GE(t, 1.5);
+  EXPECT_LT(t, 3.0);
+}
+
+TEST(Malformed, BadRequestsAreAnsweredWithErrorsAndServingGoesOn) {
+  ChildProcess server({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(server.wait_for_output("serving as", 10));
+  Client client;
+  auto expect_invalid = [&](const EchoRequest& req, const std::string& needle) {
+    const EchoReply rep = client.echo.call(req);
+    EXPECT_EQ(rep.status().code(), REPLY_INVALID_REQUEST);
+    EXPECT_NE(rep.status().message().find(needle), std::string::npos)
+        << "message: " << rep.status().message() << "\nexpected to contain: " << needle;
+  };
+  EchoRequest wrong_size;
+  wrong_size.matrices(echo::make_test_matrices(3));
+  wrong_size.matrices().stiffness_si().resize(5);
+  expect_invalid(wrong_size, "EchoRequest.matrices.stiffness_si has 5 entries; dof_count = 3 needs 9");
+
+  EchoRequest nan_matrix;
+  nan_matrix.matrices(echo::make_test_matrices(4));
+  nan_matrix.matrices().mass_si()[6] = std::nan("");
+  expect_invalid(nan_matrix, "EchoRequest.matrices.mass_si[6] (row 2, column 1) = NaN is not finite");
+
+  EchoRequest nan_payload;
+  nan_payload.payload({1.0, std::nan("")});
+  expect_invalid(nan_payload, "EchoRequest: payload[1] = NaN is not a finite number");
+
+  EchoRequest negative;
+  negative.repeat_count(-2);
+  expect_invalid(negative, "repeat_count = -2 is outside the allowed range [0, 1000]");
+
+  EchoRequest labels;
+  labels.matrices(echo::make_test_matrices(3));
+  labels.matrices().dof_labels().pop_back();
+  expect_invalid(labels, "dof_labels has 2 labels; dof_count = 3 needs one per DOF");
+
+  EchoRequest good;
+  good.payload({7.0});
+  const EchoReply rep = client.echo.call(good);
+  EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  EXPECT_EQ(rep.payload(), good.payload());
+  EXPECT_TRUE(server.running());
+  EXPECT_EQ(server.stop(), 0);
+  EXPECT_EQ(served_of(server), 6u);
+}
+
+}  // namespace
+}  // namespace flexmdo
