@@ -36,5 +36,23 @@
         </builtin>
       </rtps>
     </participant>
+
+    <!-- UDP only: what two processes on different hosts use between them.
+         The multi-workstation tests use it so that SHM (shared by network
+         namespaces of one machine) cannot stand in for the network. -->
+    <participant profile_name="flexmdo_network_udp">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>flexmdo_net_udp</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
   </profiles>
 </dds>

@@ -1,1 +1,63 @@
-exit 77
+#!/usr/bin/env bash
+# Two "workstations" on one machine: network namespaces A and B joined by a
+# veth pair (10.213.0.1 and 10.213.0.2, addresses that exist only inside the
+# two namespaces). A runs the Fast DDS discovery server and flexmdo-echo
+# serve; B runs flexmdo-echo ping. Discovery goes only through the server
+# (no multicast), data over UDP (no SHM, which namespaces share).
+# Exit 77 (skipped) only where the kernel refuses namespaces.
+set -u
+BIN=${FLEXMDO_BIN_DIR:?FLEXMDO_BIN_DIR must point at build/bin}
+SRC=${FLEXMDO_SOURCE_DIR:?FLEXMDO_SOURCE_DIR must point at the source tree}
+command -v fast-discovery-server >/dev/null ||
+  { echo "FAIL: fast-discovery-server not found (Debian package fastdds-tools; deploy/setup installs it)"; exit 1; }
+
+tag="fx$$"
+nsa="${tag}a"; nsb="${tag}b"
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
+  sleep 0.5
+  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
+  ip netns del "$nsa" 2>/dev/null
+  ip netns del "$nsb" 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+if ! ip netns add "$nsa" 2>"$work/err"; then
+  echo "SKIP: the kernel refused a network namespace: $(cat "$work/err")"; exit 77
+fi
+ip netns add "$nsb" || { echo "SKIP: second namespace refused"; exit 77; }
+ip link add "${tag}va" type veth peer name "${tag}vb" || { echo "SKIP: veth refused"; exit 77; }
+ip link set "${tag}va" netns "$nsa"
+ip link set "${tag}vb" netns "$nsb"
+ip -n "$nsa" addr add 10.213.0.1/24 dev "${tag}va"
+ip -n "$nsb" addr add 10.213.0.2/24 dev "${tag}vb"
+for ns in "$nsa" "$nsb"; do ip -n "$ns" link set lo up; done
+ip -n "$nsa" link set "${tag}va" up
+ip -n "$nsb" link set "${tag}vb" up
+
+export FLEXMDO_DDS_PROFILES="$SRC/deploy/profiles/qos.xml:$SRC/deploy/profiles/network.xml"
+export FLEXMDO_DDS_PROFILE=flexmdo_network_udp
+export FLEXMDO_DISCOVERY_SERVER=10.213.0.1:11811
+
+ip netns exec "$nsa" "$BIN/flexmdo-echo" serve >"$work/serve.log" 2>&1 &
+pids+=($!)
+# Without the server nothing may be found: proves there is no multicast fallback.
+if ip netns exec "$nsb" timeout 30 "$BIN/flexmdo-echo" ping --count 1 --timeout-s 3 >"$work/ping0.log" 2>&1; then
+  echo "FAIL: B reached A before the discovery server ran (multicast discovery leaked?)"
+  cat "$work/ping0.log"; exit 1
+fi
+grep -q "no service 'echo'" "$work/ping0.log" ||
+  { echo "FAIL: unexpected message without a server:"; cat "$work/ping0.log"; exit 1; }
+ip netns exec "$nsa" fast-discovery-server -i 0 -l 10.213.0.1 -p 11811 >"$work/ds.log" 2>&1 &
+pids+=($!)
+ip netns exec "$nsb" timeout 60 "$BIN/flexmdo-echo" ping --count 3 --timeout-s 20 >"$work/ping.log" 2>&1
+rc=$?
+echo "--- ping (namespace B, 10.213.0.2)"; cat "$work/ping.log"
+echo "--- serve (namespace A, 10.213.0.1)"; cat "$work/serve.log"
+if [ $rc -ne 0 ]; then echo "FAIL: ping exited $rc"; echo "--- discovery server"; cat "$work/ds.log"; exit 1; fi
+n=$(grep -c ': ok$' "$work/ping.log")
+[ "$n" -eq 3 ] || { echo "FAIL: $n of 3 replies ok"; exit 1; }
+echo "PASS: 3 requests from namespace B answered by the service in namespace A through the discovery server"

@@ -1,0 +1,188 @@
+// The DDS layer in one process: profiles parse into the QoS the docs
+// promise, options and samples are validated with messages that name the
+// field, checksums match published FNV-1a vectors.
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/validate.hpp"
+#include "flexmdo/util/checksum.hpp"
+
+#include "echoPubSubTypes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+namespace flexmdo {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+
+template <class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+TEST(Checksum, MatchesPublishedFnv1a64Vectors) {
+  // Reference values of the FNV-1a 64-bit test suite (Fowler, Noll, Vo).
+  EXPECT_EQ(fnv1a("", 0), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(fnv1a("a", 1), 0xaf63dc4c8601ec8cULL);
+  EXPECT_EQ(fnv1a("foobar", 6), 0x85944171f73967e8ULL);
+  // Chaining equals hashing the concatenation.
+  EXPECT_EQ(fnv1a("bar", 3, fnv1a("foo", 3)), fnv1a("foobar", 6));
+}
+
+TEST(Profiles, WritersAndReadersGetTheDocumentedQos) {
+  dds::Participant participant;
+  dds::Writer<EchoRequestPubSubType> request(participant, "unit/request", dds::profile::kRequestWriter);
+  const auto rq = request.get()->get_qos();
+  EXPECT_EQ(rq.reliability().kind, fdds::RELIABLE_RELIABILITY_QOS);
+  EXPECT_EQ(rq.durability().kind, fdds::VOLATILE_DURABILITY_QOS);
+  EXPECT_EQ(rq.history().kind, fdds::KEEP_ALL_HISTORY_QOS);
+  EXPECT_EQ(rq.resource_limits().max_samples, 1000);
+  EXPECT_EQ(rq.reliable_writer_qos().times.heartbeatPeriod.seconds, 0);
+  EXPECT_EQ(rq.reliable_writer_qos().times.heartbeatPeriod.nanosec, 50000000u);
+
+  dds::Writer<MatrixSnapshotPubSubType> state(participant, "unit/state", dds::profile::kStateWriter);
+  const auto sq = state.get()->get_qos();
+  EXPECT_EQ(sq.durability().kind, fdds::TRANSIENT_LOCAL_DURABILITY_QOS);
+  EXPECT_EQ(sq.history().kind, fdds::KEEP_LAST_HISTORY_QOS);
+  EXPECT_EQ(sq.history().depth, 1);
+  EXPECT_EQ(sq.publish_mode().kind, fdds::ASYNCHRONOUS_PUBLISH_MODE);
+
+  dds::Writer<ServiceStatusPubSubType> status(participant, "unit/status", dds::profile::kStatusWriter);
+  const auto lq = status.get()->get_qos();
+  EXPECT_EQ(lq.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
+  EXPECT_EQ(lq.liveliness().lease_duration.seconds, 2);
+}
+
+TEST(Profiles, LoopbackParticipantUsesOnlyShmAndUdpOn127) {
+  dds::Participant participant;
+  const auto qos = participant.get()->get_qos();
+  EXPECT_FALSE(qos.transport().use_builtin_transports);
+  ASSERT_EQ(qos.transport().user_transports.size(), 2u);
+  const auto& peers = qos.wire_protocol().builtin.initialPeersList;
+  ASSERT_EQ(peers.size(), 1u);
+  EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(*peers.begin()), "127.0.0.1");
+}
+
+TEST(Profiles, UnknownProfileAndBadDomainAreNamed) {
+  dds::ParticipantOptions bad_profile;
+  bad_profile.participant_profile = "no_such_profile";
+  EXPECT_NE(error_of([&] { dds::Participant p(bad_profile); })
+                .find("participant profile 'no_such_profile' is not in"),
+            std::string::npos);
+  dds::ParticipantOptions bad_file;
+  bad_file.profiles_file = "/nonexistent/profiles.xml";
+  EXPECT_NE(error_of([&] { dds::Participant p(bad_file); })
+                .find("DDS profiles file '/nonexistent/profiles.xml' cannot be read"),
+            std::string::npos);
+  dds::ParticipantOptions bad_domain;
+  bad_domain.domain_id = 300;
+  EXPECT_EQ(error_of([&] { dds::resolve(bad_domain); }),
+            "ParticipantOptions::domain_id = 300 is outside [0, 232]");
+  dds::ParticipantOptions bad_server;
+  bad_server.discovery_server = "server.example:99999";
+  EXPECT_NE(error_of([&] { dds::Participant p(bad_server); })
+                .find("FLEXMDO_DISCOVERY_SERVER = 'server.example:99999' is not IPv4:port"),
+            std::string::npos);
+}
+
+TEST(Profiles, DiscoveryServerMakesTheParticipantAClient) {
+  dds::ParticipantOptions options;
+  options.discovery_server = "127.0.0.1:11999";
+  dds::Participant participant(options);
+  const auto& d = participant.get()->get_qos().wire_protocol().builtin.discovery_config;
+  EXPECT_EQ(d.discoveryProtocol, eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT);
+  ASSERT_EQ(d.m_DiscoveryServers.size(), 1u);
+  options.super_client = true;
+  dds::Participant monitor(options);
+  EXPECT_EQ(monitor.get()->get_qos().wire_protocol().builtin.discovery_config.discoveryProtocol,
+            eprosima::fastrtps::rtps::DiscoveryProtocol_t::SUPER_CLIENT);
+}
+
+TEST(CallOptions, InvalidValuesAreNamed) {
+  dds::CallOptions o;
+  o.timeout_s = -1;
+  EXPECT_EQ(error_of([&] { dds::validate(o); }), "CallOptions: timeout_s = -1 must be greater than 0");
+  o = {};
+  o.max_attempts = 0;
+  EXPECT_EQ(error_of([&] { dds::validate(o); }),
+            "CallOptions: max_attempts = 0 is outside the allowed range [1, 100]");
+  o = {};
+  o.accept_timeout_s = std::nan("");
+  EXPECT_EQ(error_of([&] { dds::validate(o); }),
+            "CallOptions: accept_timeout_s = NaN is not a finite number; give a finite value");
+}
+
+StructuralMatrices identity_matrices(unsigned n) {
+  StructuralMatrices m;
+  m.dof_count(n);
+  m.dof_labels().resize(n);
+  m.stiffness_si().assign(n * n, 0.0);
+  m.mass_si().assign(n * n, 0.0);
+  for (unsigned i = 0; i < n; ++i) {
+    m.stiffness_si()[i + i * n] = 1e6;
+    m.mass_si()[i + i * n] = 1.0;
+  }
+  return m;
+}
+
+TEST(ValidateMatrices, AcceptsAGoodPairAndNamesEachDefect) {
+  EXPECT_NO_THROW(dds::validate_structural_matrices(identity_matrices(4), "M"));
+  auto m = identity_matrices(3);
+  m.stiffness_si()[1] = 5.0;  // (1, 0) without (0, 1)
+  EXPECT_EQ(error_of([&] { dds::validate_structural_matrices(m, "M"); }),
+            "M.stiffness_si is not symmetric: entry (1, 0) = 5 but (0, 1) = 0; allowed difference 0.01");
+  m = identity_matrices(3);
+  m.mass_si()[4] = -1.0;
+  EXPECT_EQ(error_of([&] { dds::validate_structural_matrices(m, "M"); }),
+            "M.mass_si diagonal entry 1 = -1 is negative; a mass matrix has a non-negative diagonal");
+  m = identity_matrices(3);
+  m.dof_count(0);
+  EXPECT_EQ(error_of([&] { dds::validate_structural_matrices(m, "M"); }),
+            "M.dof_count = 0 is outside [1, 5000]");
+  m = identity_matrices(2);
+  m.dof_labels()[1].station_id(-4);
+  EXPECT_EQ(error_of([&] { dds::validate_structural_matrices(m, "M"); }),
+            "M.dof_labels[1].station_id = -4 is negative; station ids count from 0 at the beam root");
+}
+
+TEST(StatusTracker, SeesAPublisherAndForgetsItWhenItStops) {
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  {
+    dds::StatusPublisher status(participant, dds::make_identity("unit", "dds_unit_test"), "t");
+    ASSERT_TRUE(tracker.wait_for("unit", 1, 5.0));
+    const auto live = tracker.live("unit");
+    ASSERT_EQ(live.size(), 1u);
+    EXPECT_EQ(live[0].implementation(), "dds_unit_test");
+    EXPECT_EQ(live[0].pid(), static_cast<int>(getpid()));
+    EXPECT_TRUE(tracker.is_live(status.identity().instance_id));
+  }
+  // The destructor announced STOPPING and disposed the instance.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!tracker.live("unit").empty() &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(3)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_TRUE(tracker.live("unit").empty());
+}
+
+TEST(StatusOptions, LeaseMustExceedPeriod) {
+  dds::Participant participant;
+  dds::StatusOptions o;
+  o.period_s = 1.0;
+  o.lease_s = 0.5;
+  EXPECT_EQ(error_of([&] {
+              dds::StatusPublisher s(participant, dds::make_identity("x", "y"), "t", o);
+            }),
+            "StatusOptions::lease_s = 0.5 must be greater than period_s = 1");
+}
+
+}  // namespace
+}  // namespace flexmdo
