@@ -24,7 +24,7 @@
           <max_blocking_time><sec>5</sec></max_blocking_time>
         </reliability>
         <durability><kind>VOLATILE</kind></durability>
-        <publishMode><kind>ASYNCHRONOUS</kind></publishMode>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
       </qos>
       <times>
         <heartbeatPeriod><sec>0</sec><nanosec>50000000</nanosec></heartbeatPeriod>

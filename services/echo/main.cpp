@@ -106,23 +106,36 @@ int publish_matrices(const dds::ParticipantOptions& popts, unsigned dofs, const 
   return 0;
 }
 
-int subscribe_matrices(const dds::ParticipantOptions& popts, double timeout_s) {
+int subscribe_matrices(const dds::ParticipantOptions& popts, double timeout_s, int count) {
+  dds::install_shutdown_handlers();
   dds::Participant participant(popts);
   dds::Reader<MatrixSnapshotPubSubType> reader(participant, dds::kMatrixSnapshotTopic,
                                                dds::profile::kStateReader);
   const auto t0 = std::chrono::steady_clock::now();
-  auto sample = reader.take_data(timeout_s);
-  if (!sample) {
+  const auto end = t0 + std::chrono::duration<double>(timeout_s);
+  int received = 0;
+  int intact = 0;
+  while (received < count && !dds::shutdown_requested() && std::chrono::steady_clock::now() < end) {
+    auto sample = reader.take_data(0.1);
+    if (!sample) continue;
+    ++received;
+    const auto sum = echo::matrices_checksum(sample->matrices());
+    const bool ok = sum == sample->checksum();
+    intact += ok ? 1 : 0;
+    if (count == 1) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::printf("received %s dofs %u checksum %llu after %.3f s: %s\n",
+                  sample->snapshot_id().c_str(), sample->matrices().dof_count(),
+                  static_cast<unsigned long long>(sum), s, ok ? "intact" : "CORRUPT");
+    }
+  }
+  if (count > 1) std::printf("received %d samples, %d intact\n", received, intact);
+  if (received == 0) {
     std::printf("no matrix snapshot on '%s' within %.1f s\n", dds::kMatrixSnapshotTopic, timeout_s);
     return 2;
   }
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto sum = echo::matrices_checksum(sample->matrices());
-  const bool ok = sum == sample->checksum();
-  std::printf("received %s dofs %u checksum %llu after %.3f s: %s\n",
-              sample->snapshot_id().c_str(), sample->matrices().dof_count(),
-              static_cast<unsigned long long>(sum), s, ok ? "intact" : "CORRUPT");
-  return ok ? 0 : 1;
+  std::fflush(stdout);
+  return intact == received ? 0 : 1;
 }
 
 int self_test() {
@@ -177,6 +190,9 @@ int main(int argc, char** argv) {
 
   auto* sub_cmd = app.add_subcommand("subscribe-matrices", "receive a matrix snapshot, check it");
   sub_cmd->add_option("--timeout-s", timeout_s, "how long to wait [s]");
+  int sub_count = 1;
+  sub_cmd->add_option("--count", sub_count, "samples to receive before exiting")
+      ->check(CLI::Range(1, 1000000));
 
   auto* self_cmd = app.add_subcommand("self-test", "run the handler in-process (no DDS)");
 
@@ -185,7 +201,7 @@ int main(int argc, char** argv) {
     if (*serve_cmd) return serve(popts, implementation, lease_s);
     if (*ping_cmd) return ping(popts, count, doubles, timeout_s);
     if (*pub_cmd) return publish_matrices(popts, dofs, id, hold_s);
-    if (*sub_cmd) return subscribe_matrices(popts, timeout_s);
+    if (*sub_cmd) return subscribe_matrices(popts, timeout_s, sub_count);
     if (*self_cmd) return self_test();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "flexmdo-echo: %s\n", e.what());

@@ -9,6 +9,7 @@ foreach(case
     StateTopic.LateJoinerReceivesTransientLocalSample
     LargeSample.EightMegabytesArriveIntactOverShm
     LargeSample.EightMegabytesArriveIntactOverUdp
+    LargeSample.EightMegabyteRequestAndReplyRoundTrip
     Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
     Workers.WorkerKilledMidRequestIsReplacedByAnother
     Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt

@@ -120,6 +120,19 @@ TEST(LargeSample, EightMegabytesArriveIntactOverUdp) {
   expect_large_sample_intact("flexmdo_loopback_udp");
 }
 
+TEST(LargeSample, EightMegabyteRequestAndReplyRoundTrip) {
+  ChildProcess server({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(server.wait_for_output("serving as", 10));
+  Client client;
+  EchoRequest req;
+  req.payload().resize(1u << 20);  // 8 MiB of doubles each way
+  for (std::size_t i = 0; i < req.payload().size(); ++i) req.payload()[i] = std::sqrt(double(i));
+  const EchoReply rep = client.echo.call(req);
+  ASSERT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  EXPECT_EQ(rep.checksum(), fnv1a(req.payload(), echo::matrices_checksum({})));
+  EXPECT_EQ(rep.payload(), req.payload());
+}
+
 TEST(Workers, FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce) {
   ChildProcess a({bin("flexmdo-echo"), "serve"});
   ChildProcess b({bin("flexmdo-echo"), "serve"});
