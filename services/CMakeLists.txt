@@ -1,1 +1,2 @@
 add_subdirectory(echo)
+add_subdirectory(loads)

@@ -1,0 +1,144 @@
+#pragma once
+// The loads analysis: natural modes, trim (zero order), first-order state
+// space about trim with a closed-loop gain, discrete-gust responses
+// integrated with CVODE, internal loads and their envelopes.
+#include "flexmdo/loads/lqr.hpp"
+#include "flexmdo/loads/structure.hpp"
+
+#include <Eigen/Dense>
+
+#include <complex>
+#include <string>
+#include <vector>
+
+namespace flexmdo::loads {
+
+struct Mode {
+  double frequency_hz = 0;
+  std::string description;   ///< e.g. "wing bending (symmetric)"
+  Eigen::VectorXd shape;     ///< over the model DOFs, mass-normalized
+};
+
+/// Elastic modes with the body frame held (the aircraft clamped at O_f).
+std::vector<Mode> clamped_modes(const LinearModel& model);
+/// Modes of the free aircraft in vacuo (rigid-body modes at ~0 Hz first).
+std::vector<Mode> free_modes(const LinearModel& model);
+
+struct TrimResult {
+  double angle_of_attack_rad = 0;   ///< body pitch attitude in level flight
+  double elevator_rad = 0;
+  double thrust_N = 0;
+  Eigen::VectorXd q;                ///< static state over the model DOFs
+  Eigen::Vector4d controls = Eigen::Vector4d::Zero();
+  double lift_N = 0;                ///< vertical aerodynamic force
+  double weight_N = 0;
+  double residual_norm = 0;         ///< max |residual| / max |applied force| over the solved equations
+  std::vector<LoadVector> loads;    ///< static internal loads per station (spring forces)
+};
+
+/// Trims for steady level flight: solves lift = weight, zero pitching moment,
+/// thrust = drag and the static elastic deformation together (the strip
+/// model is linear in them, so the zero-order equations are solved exactly).
+TrimResult trim(const LinearModel& model);
+
+/// First-order model about trim, x' = A x + B_u u + B_g w_g(t), with the
+/// closed loop A_cl = A - B_u G.
+struct StateSpace {
+  Eigen::MatrixXd a, a_closed, b_control, b_gust, gain;
+  Eigen::MatrixXd load_output;      ///< internal-load increments from x (6 per station)
+  Eigen::MatrixXd coordinates;      ///< q = coordinates * xi (xi: rigid + modal)
+  std::vector<std::string> state_labels;
+  int displacement_states = 0;      ///< x = [displacements; velocities of xi]
+  int plunge_velocity_state = -1;   ///< index in x of the plunge velocity, -1 if absent
+  std::vector<double> strip_delays_s;
+  CareResult care;
+  bool lqr = false;
+};
+
+StateSpace state_space(const LinearModel& model, const TrimResult& trim);
+
+struct Stability {
+  bool stable = false;
+  double max_real_part_per_s = 0;
+  std::vector<std::complex<double>> eigenvalues;   ///< closed loop
+  std::vector<std::complex<double>> open_loop;
+  std::string message;
+};
+
+Stability stability(const StateSpace& ss);
+
+struct GustCase {
+  double gradient_m = 0;
+  double sign = 1;                  ///< +1 up, -1 down
+  double amplitude_tas_m_per_s = 0; ///< U_ds, true airspeed
+};
+
+/// The gust cases of the definition: gradients (or the duration), both signs when asked.
+std::vector<GustCase> gust_cases(const Aircraft& aircraft);
+
+struct CvodeStats {
+  long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0,
+       nonlinear_iterations = 0;
+  double last_step_s = 0;
+};
+
+struct Response {
+  std::vector<double> time_s;
+  Eigen::MatrixXd states;           ///< states x times
+  CvodeStats stats;
+};
+
+struct IntegrationOptions {
+  double time_span_s = 10;
+  double output_rate_hz = 200;
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-9;
+  bool closed_loop = true;
+};
+
+/// Integrates the gust response with SUNDIALS CVODE (BDF, dense direct solver,
+/// exact Jacobian), from the trimmed state.
+Response integrate_gust(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s,
+                        const IntegrationOptions& options);
+
+/// The same response by a fixed-step classical Runge-Kutta 4 (the reference
+/// for CVODE's convergence test).
+Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s,
+                            const IntegrationOptions& options, double step_s);
+
+/// Strip gust velocities at time t (penetration delays applied).
+Eigen::VectorXd gust_inputs(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s, double t);
+
+struct EnvelopePoint {
+  int quantity = 0;                 ///< LoadIndex
+  bool maximum = true;
+  double value = 0;
+  LoadVector correlated = LoadVector::Zero();
+  int gust = -1;                    ///< index into the gust cases
+  double time_s = 0;
+};
+
+struct StationEnvelope {
+  std::vector<EnvelopePoint> points;  ///< max and min of each of the 6 quantities
+};
+
+struct AnalysisResult {
+  TrimResult trim;
+  std::vector<Mode> free_modes;
+  std::vector<GustCase> gusts;
+  std::vector<StationEnvelope> envelope;   ///< per station, static + dynamic
+  std::vector<CvodeStats> cvode;           ///< per gust
+  /// Dynamic increments at each beam's root station: per gust, times x 6.
+  std::vector<std::vector<Eigen::MatrixXd>> root_histories;
+  std::vector<double> time_s;
+  Stability stability;
+  double first_wing_bending_hz = 0;
+  double first_fuselage_bending_hz = 0;
+  double max_trim_equilibrium_error = 0;   ///< force summation vs spring forces, relative
+  double wall_time_s = 0;
+};
+
+/// The whole analysis of one aircraft.
+AnalysisResult analyze(const Aircraft& aircraft);
+
+}  // namespace flexmdo::loads

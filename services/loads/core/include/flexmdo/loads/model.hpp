@@ -1,0 +1,136 @@
+#pragma once
+// The aircraft as the loads discipline sees it: 7 beams of lumped-mass
+// sections joined by springs, quasi-steady aerodynamic strips, a flight
+// condition, a gust definition and analysis options. Plain data, SI units.
+//
+// Axes (docs/loads.md): aircraft body axes at O_f, the junction of the fore
+// and aft fuselage beams: x aft, y starboard, z up. Fuselage beams report in
+// body axes; lifting surfaces in their beam axes (span, chord aft, normal).
+#include <Eigen/Dense>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flexmdo::loads {
+
+enum class BeamRole {
+  ForeFuselage,
+  AftFuselage,
+  LeftWing,
+  RightWing,
+  LeftHorizontalTail,
+  RightHorizontalTail,
+  VerticalTail
+};
+
+const char* to_string(BeamRole role);
+bool is_fuselage(BeamRole role);
+/// Parses "fore_fuselage", "aft_fuselage", "left_wing", ...; nullopt if unknown.
+std::optional<BeamRole> beam_role_from_string(const std::string& text);
+
+/// One lumped-mass section. Fuselage beams use ei_y, ei_z and gj; lifting
+/// surfaces use ei_normal and gj. Offsets and inertias in beam axes.
+struct Section {
+  double station_m = 0;          ///< along the beam from its root, >= 0, increasing
+  double mass_kg = 0;            ///< > 0
+  double cg_offset_y_m = 0;      ///< c.g. from the reference axis: fuselage body y; surface chordwise (aft +)
+  double cg_offset_z_m = 0;      ///< fuselage body z; surface normal
+  double inertia_xx_kg_m2 = 0;   ///< about the reference axis (torsion), > 0
+  double inertia_yy_kg_m2 = 0;   ///< about the c.g., beam axis 2 (rigid-body inertia only)
+  double inertia_zz_kg_m2 = 0;   ///< about the c.g., beam axis 3 (rigid-body inertia only)
+  double ei_y_N_m2 = 0;          ///< fuselage: bending in the x-z plane (about y)
+  double ei_z_N_m2 = 0;          ///< fuselage: bending in the x-y plane (about z)
+  double ei_normal_N_m2 = 0;     ///< surface: bending normal to the surface
+  double gj_N_m2 = 0;            ///< torsion, > 0
+};
+
+/// Quasi-steady strip on a lifting surface.
+struct Strip {
+  double span_station_m = 0;     ///< strip centre along the beam
+  double span_width_m = 0;       ///< > 0
+  double chord_m = 0;            ///< > 0
+  double lift_slope_per_rad = 0; ///< > 0
+  double cl0 = 0;
+  double cm0 = 0;                ///< about the quarter chord
+  double cd0 = 0;                ///< >= 0
+  double ref_axis_chord_fraction = 0.4;  ///< reference axis from the leading edge, [0, 1]
+  double control_effectiveness = 0;      ///< d(alpha)/d(control) of the strip's control surface
+};
+
+struct Beam {
+  std::string name;
+  BeamRole role = BeamRole::AftFuselage;
+  Eigen::Vector3d attach_m = Eigen::Vector3d::Zero();  ///< root point, body axes
+  double sweep_rad = 0;          ///< surfaces: reference-axis sweep, aft positive
+  double dihedral_rad = 0;       ///< surfaces: dihedral, up positive
+  double incidence_rad = 0;      ///< surfaces: root incidence to the body x axis
+  double downwash_gradient = 0;  ///< horizontal tails: d(epsilon)/d(alpha) of the wing, [0, 1)
+  std::vector<Section> sections; ///< >= 2, the first at the root (station 0)
+  std::vector<Strip> strips;     ///< lifting surfaces only
+};
+
+struct FlightCondition {
+  double true_airspeed_m_per_s = 0;  ///< > 0
+  double altitude_m = 0;             ///< [-500, 20000]
+  double air_density_kg_per_m3 = 0;  ///< 0: ISA at altitude
+  double thrust_line_z_m = 0;        ///< thrust line height above O_f
+};
+
+struct GustDefinition {
+  std::vector<double> gradients_m = {9, 30, 60, 107};  ///< gust gradients H, CS-25: [9, 107]
+  bool up_and_down = true;
+  double design_velocity_eas_m_per_s = 0;  ///< > 0: this U_ds for every H; 0: CS-25 U_ref(h) Fg (H/107)^(1/6)
+  double max_landing_mass_kg = 0;          ///< for Fg (CS-25 only)
+  double max_takeoff_mass_kg = 0;
+  double max_zero_fuel_mass_kg = 0;
+  double max_operating_altitude_m = 0;
+  double duration_s = 0;                   ///< > 0: one gust of this duration (H = V t / 2), as in the paper
+};
+
+/// Rigid-body degrees of freedom the model carries (constant forward speed).
+struct RigidDofs {
+  bool lateral = true;  ///< side velocity
+  bool plunge = true;   ///< vertical velocity
+  bool roll = true;
+  bool pitch = true;
+  bool yaw = true;
+};
+
+enum class ControlLaw { None, Lqr };
+
+struct LoadsOptions {
+  double time_span_s = 10.0;             ///< (0, 600]
+  double output_rate_hz = 200.0;         ///< (0, 1e5]
+  double structural_damping_ratio = 0.02;  ///< [0, 1)
+  double cvode_relative_tolerance = 1e-6;  ///< (0, 1e-2]
+  double cvode_absolute_tolerance = 1e-9;  ///< > 0
+  ControlLaw control_law = ControlLaw::Lqr;
+  double lqr_state_weight = 1.0;         ///< > 0, on rigid-body states
+  double lqr_control_weight = 1.0;       ///< > 0, on control inputs [1/rad^2]
+  bool include_elastic = true;           ///< false: rigid aircraft
+  RigidDofs rigid_dofs;
+  bool force_summation_check = false;    ///< also recover loads by force summation
+  bool penetration_delay = true;         ///< each strip meets the gust at (x - x_first) / V
+  int elastic_mode_count = 0;            ///< elastic modes in the dynamic model; 0: all
+};
+
+struct Aircraft {
+  std::string name;
+  std::vector<Beam> beams;
+  FlightCondition flight;
+  GustDefinition gust;
+  LoadsOptions options;
+};
+
+/// Checks every field; throws flexmdo::InvalidInput naming the beam, section
+/// or strip, the field, its value and the allowed range.
+void validate(const Aircraft& aircraft);
+
+/// Standard atmosphere density [kg/m^3] at geopotential altitude h in [-500, 20000] m.
+double isa_density_kg_per_m3(double altitude_m);
+
+/// The density the flight condition uses (given, or ISA).
+double air_density(const FlightCondition& flight);
+
+}  // namespace flexmdo::loads

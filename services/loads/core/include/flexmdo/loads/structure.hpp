@@ -1,0 +1,139 @@
+#pragma once
+// The linear aircraft model: lumped-mass / spring beams in body axes with
+// rigid-body DOFs, quasi-steady strip aerodynamics, gravity and thrust, and
+// the recovery of internal loads. Built once per aircraft (immutable).
+//
+// Generalized coordinates q: 5 rigid-body DOFs of the body frame at O_f
+// (lateral and vertical translation, roll, pitch, yaw; small, inertial) and
+// the elastic DOFs of the beams relative to that frame: fuselage nodes
+// u_y, u_z, torsion; lifting-surface nodes bending normal to the surface and
+// torsion. Bending slopes are statically condensed wherever they carry no
+// mass and no load (exact); they stay where a surface is attached.
+//
+// Equations: M q'' + (C - C_a) q' + (K - K_a) q = Q0 + B_c u + B_g w_g(t).
+#include "flexmdo/loads/model.hpp"
+
+#include <Eigen/Dense>
+
+#include <string>
+#include <vector>
+
+namespace flexmdo::loads {
+
+enum class DofType { RigidLateral, RigidPlunge, RigidRoll, RigidPitch, RigidYaw, Translation, Slope, Torsion };
+
+struct DofInfo {
+  DofType type = DofType::Translation;
+  int beam = -1;               ///< -1 for rigid DOFs
+  int node = -1;               ///< node index within the beam
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();  ///< translation direction or rotation axis, body axes
+  std::string label;           ///< e.g. "aft_fuselage/3/u_z"
+};
+
+/// Where internal loads are reported: a cut just outboard of a node.
+struct LoadStation {
+  int beam = 0;
+  int node = 0;
+  double station_m = 0;
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  /// Reporting axes (columns x, y, z): body axes for fuselage beams, beam axes
+  /// (span, chord aft, normal) for lifting surfaces.
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+/// Components of one internal load, in the station's reporting axes:
+/// shear x, y, z [N], moment about x (torsion), y, z [N m].
+using LoadVector = Eigen::Matrix<double, 6, 1>;
+enum LoadIndex { kShearX = 0, kShearY = 1, kShearZ = 2, kTorsion = 3, kMomentY = 4, kMomentZ = 5 };
+
+/// Controls u: elevator, aileron (right trailing edge down +), rudder [rad], thrust change [N].
+inline constexpr int kControlCount = 4;
+enum ControlIndex { kElevator = 0, kAileron = 1, kRudder = 2, kThrust = 3 };
+
+struct StripData {
+  int beam = 0;
+  double dynamic_pressure_Pa = 0;
+  double area_m2 = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d ac_point_m = Eigen::Vector3d::Zero();
+  double penetration_delay_s = 0;
+  double alpha0_rad = 0;          ///< angle of attack at q = 0, u = 0
+  Eigen::RowVectorXd alpha_q;     ///< d(alpha)/dq
+  Eigen::RowVectorXd alpha_qdot;  ///< d(alpha)/dq' [s]
+  Eigen::Matrix<double, 1, kControlCount> alpha_u;
+  double alpha_gust_per_m_per_s = 0;  ///< d(alpha)/d(w_gust)
+  double lift_slope = 0, cl0 = 0;
+  Eigen::MatrixXd force_map;      ///< 3 x n: dQ/dF for a force at the a.c. point (J^T)
+};
+
+class LinearModel {
+ public:
+  /// Builds the model. Throws InvalidInput for an inconsistent aircraft
+  /// (a surface with no fuselage to attach to, a singular mass matrix...).
+  explicit LinearModel(const Aircraft& aircraft);
+
+  int size() const { return static_cast<int>(dofs_.size()); }
+  const std::vector<DofInfo>& dofs() const { return dofs_; }
+  /// Indices of the rigid-body DOFs (0..4) and of the elastic ones.
+  static constexpr int kRigidCount = 5;
+
+  const Eigen::MatrixXd& mass() const { return m_; }
+  const Eigen::MatrixXd& stiffness() const { return k_; }
+  const Eigen::MatrixXd& aero_stiffness() const { return ka_; }
+  const Eigen::MatrixXd& aero_damping() const { return ca_; }
+  const Eigen::VectorXd& constant_force() const { return q0_; }   ///< aero at q = 0, gravity
+  const Eigen::MatrixXd& control_force() const { return bu_; }    ///< n x 4
+  const Eigen::MatrixXd& gust_force() const { return bg_; }       ///< n x strips, per m/s of gust
+  const std::vector<StripData>& strips() const { return strips_; }
+  double total_drag_N() const { return drag_N_; }
+  double total_mass_kg() const { return mass_kg_; }
+  double weight_N() const { return weight_N_; }
+
+  /// Follower terms of the trim forces (lift rotating with roll, thrust with
+  /// pitch and yaw), to add to the aero stiffness once trim forces are known.
+  Eigen::MatrixXd follower_stiffness(const Eigen::VectorXd& q_trim, const Eigen::Vector4d& u_trim,
+                                     double thrust_N) const;
+  /// Generalized force of the trim thrust (along -x at the thrust line).
+  Eigen::VectorXd thrust_force(double thrust_N) const;
+
+  const std::vector<LoadStation>& stations() const { return stations_; }
+  /// Internal loads of every station from q (6 rows per station, spring
+  /// forces: stiffness x relative deformation). Rows of components that the
+  /// beams carry no stiffness for (axial, in-plane) are zero.
+  const Eigen::MatrixXd& load_recovery() const { return lr_; }
+  /// Internal loads at every station by force summation of the external
+  /// forces (aero, gravity) on everything outboard, for a static state q, u.
+  std::vector<LoadVector> force_summation(const Eigen::VectorXd& q, const Eigen::Vector4d& u) const;
+  /// Which load components the spring forces carry (1) or not (0).
+  static LoadVector stiff_components(bool fuselage);
+
+  const Aircraft& aircraft() const { return aircraft_; }
+  double airspeed_m_per_s() const { return v_; }
+  double density_kg_per_m3() const { return rho_; }
+
+ private:
+  Aircraft aircraft_;
+  double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
+  std::vector<DofInfo> dofs_;
+  Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_;
+  Eigen::VectorXd q0_;
+  std::vector<StripData> strips_;
+  std::vector<LoadStation> stations_;
+  Eigen::MatrixXd thrust_map_;       // 3 x n
+  Eigen::MatrixXd rigid_rotation_;   // 3 x n: rigid rotation vector
+  // Force summation: per external load application, the force (3) and
+  // moment (3) at each node, affine in (q, u).
+  struct NodalApplication {
+    int node = 0;           // global node id
+    Eigen::Vector3d force0 = Eigen::Vector3d::Zero();
+    Eigen::MatrixXd dforce_dq;            // 3 x n (may be empty)
+    Eigen::Matrix<double, 3, kControlCount> dforce_du = Eigen::Matrix<double, 3, kControlCount>::Zero();
+    Eigen::Vector3d moment0 = Eigen::Vector3d::Zero();
+    Eigen::Vector3d lever = Eigen::Vector3d::Zero();  // moment += lever x force
+  };
+  std::vector<NodalApplication> applications_;
+  std::vector<std::vector<char>> outboard_;  // per station: global node ids outboard
+  std::vector<Eigen::Vector3d> node_position_;
+};
+
+}  // namespace flexmdo::loads

@@ -1,0 +1,532 @@
+#include "flexmdo/loads/analysis.hpp"
+
+#include "flexmdo/loads/gust.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+
+namespace flexmdo::loads {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+bool is_rigid(DofType t) {
+  return t == DofType::RigidLateral || t == DofType::RigidPlunge || t == DofType::RigidRoll ||
+         t == DofType::RigidPitch || t == DofType::RigidYaw;
+}
+
+std::vector<int> elastic_indices(const LinearModel& m) {
+  std::vector<int> e;
+  for (int k = 0; k < m.size(); ++k) if (!is_rigid(m.dofs()[k].type)) e.push_back(k);
+  return e;
+}
+
+MatrixXd pick(const MatrixXd& a, const std::vector<int>& rows, const std::vector<int>& cols) {
+  MatrixXd out(rows.size(), cols.size());
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    for (std::size_t j = 0; j < cols.size(); ++j) out(i, j) = a(rows[i], cols[j]);
+  return out;
+}
+
+std::string group_of(BeamRole r) {
+  switch (r) {
+    case BeamRole::ForeFuselage:
+    case BeamRole::AftFuselage: return "fuselage";
+    case BeamRole::LeftWing:
+    case BeamRole::RightWing: return "wing";
+    case BeamRole::LeftHorizontalTail:
+    case BeamRole::RightHorizontalTail: return "horizontal tail";
+    case BeamRole::VerticalTail: return "vertical tail";
+  }
+  return "?";
+}
+
+std::string describe(const LinearModel& model, const VectorXd& shape) {
+  const VectorXd energy = shape.cwiseProduct(model.mass() * shape);
+  std::map<std::string, double> by_group;
+  double rigid = 0, torsion = 0, bending = 0, lateral = 0, vertical = 0;
+  double right_tip = 0, left_tip = 0;
+  const auto& beams = model.aircraft().beams;
+  for (int k = 0; k < model.size(); ++k) {
+    const auto& d = model.dofs()[k];
+    const double e = std::abs(energy(k));
+    if (is_rigid(d.type)) {
+      rigid += e;
+      continue;
+    }
+    by_group[group_of(beams[d.beam].role)] += e;
+    if (d.type == DofType::Torsion) torsion += e;
+    else bending += e;
+    if (d.type == DofType::Translation && is_fuselage(beams[d.beam].role)) {
+      (std::abs(d.axis.y()) > 0.5 ? lateral : vertical) += e;
+    }
+    if (d.type == DofType::Translation && beams[d.beam].role == BeamRole::RightWing) right_tip = shape(k);
+    if (d.type == DofType::Translation && beams[d.beam].role == BeamRole::LeftWing) left_tip = shape(k);
+  }
+  std::string best = "rigid body";
+  double best_e = rigid;
+  for (const auto& [g, e] : by_group) {
+    if (e > best_e) {
+      best = g;
+      best_e = e;
+    }
+  }
+  if (best == "rigid body") return best;
+  std::string kind = torsion > bending ? "torsion" : "bending";
+  if (best == "fuselage" && kind == "bending") kind = lateral > vertical ? "lateral bending" : "vertical bending";
+  std::string sym;
+  if (best == "wing" || best == "horizontal tail") {
+    sym = right_tip * left_tip >= 0 ? " (symmetric)" : " (antisymmetric)";
+  }
+  return best + " " + kind + sym;
+}
+
+std::vector<Mode> modes_of(const LinearModel& model, const std::vector<int>& dofs) {
+  const MatrixXd k = pick(model.stiffness(), dofs, dofs);
+  const MatrixXd m = pick(model.mass(), dofs, dofs);
+  Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> es(k, m);
+  if (es.info() != Eigen::Success) throw InvalidInput("the mass matrix is not positive definite");
+  std::vector<Mode> out;
+  for (int i = 0; i < es.eigenvalues().size(); ++i) {
+    Mode mode;
+    const double lambda = std::max(0.0, es.eigenvalues()(i));
+    mode.frequency_hz = std::sqrt(lambda) / (2 * M_PI);
+    mode.shape = VectorXd::Zero(model.size());
+    for (std::size_t j = 0; j < dofs.size(); ++j) mode.shape(dofs[j]) = es.eigenvectors()(j, i);
+    mode.description = describe(model, mode.shape);
+    out.push_back(std::move(mode));
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Mode> clamped_modes(const LinearModel& model) {
+  const auto e = elastic_indices(model);
+  if (e.empty()) return {};
+  return modes_of(model, e);
+}
+
+std::vector<Mode> free_modes(const LinearModel& model) {
+  std::vector<int> all(model.size());
+  for (int k = 0; k < model.size(); ++k) all[k] = k;
+  return modes_of(model, all);
+}
+
+TrimResult trim(const LinearModel& model) {
+  TrimResult t;
+  const int n = model.size();
+  const auto& rd = model.aircraft().options.rigid_dofs;
+  t.thrust_N = model.total_drag_N();
+  t.weight_N = model.weight_N();
+  const VectorXd q0 = model.constant_force() + model.thrust_force(t.thrust_N);
+  const MatrixXd keff = model.stiffness() - model.aero_stiffness() -
+                        model.follower_stiffness(VectorXd::Zero(n), Eigen::Vector4d::Zero(), t.thrust_N);
+  const auto elastic = elastic_indices(model);
+  std::vector<int> rows = elastic, cols = elastic;
+  const bool solve_alpha = rd.plunge;
+  const bool solve_elevator = rd.pitch && model.control_force().col(kElevator).norm() > 0 && solve_alpha;
+  if (solve_alpha) {
+    rows.push_back(1);
+    cols.push_back(3);  // the pitch attitude is the trim angle of attack
+  }
+  if (solve_elevator) rows.push_back(3);
+  const int nu = static_cast<int>(cols.size()) + (solve_elevator ? 1 : 0);
+  MatrixXd a(rows.size(), nu);
+  VectorXd rhs(rows.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    for (std::size_t j = 0; j < cols.size(); ++j) a(i, j) = keff(rows[i], cols[j]);
+    if (solve_elevator) a(i, nu - 1) = -model.control_force()(rows[i], kElevator);
+    rhs(i) = q0(rows[i]);
+  }
+  t.q = VectorXd::Zero(n);
+  if (!rows.empty()) {
+    const VectorXd x = a.fullPivLu().solve(rhs);
+    for (std::size_t j = 0; j < cols.size(); ++j) t.q(cols[j]) = x(j);
+    if (solve_elevator) t.controls(kElevator) = x(nu - 1);
+  }
+  t.angle_of_attack_rad = t.q(3);
+  t.elevator_rad = t.controls(kElevator);
+  const VectorXd residual = keff * t.q - q0 - model.control_force() * t.controls;
+  double scale = 0, worst = 0;
+  for (int r : rows) {
+    scale = std::max(scale, std::abs(q0(r)));
+    worst = std::max(worst, std::abs(residual(r)));
+  }
+  t.residual_norm = scale > 0 ? worst / scale : worst;
+  for (const auto& s : model.strips()) {
+    const double alpha = s.alpha0_rad + s.alpha_q.dot(t.q) + s.alpha_u.dot(t.controls);
+    t.lift_N += s.dynamic_pressure_Pa * s.area_m2 * (s.cl0 + s.lift_slope * alpha) * s.normal.z();
+  }
+  // Static loads: spring forces where the beams have stiffness, force
+  // summation for the rest (axial, in-plane).
+  const VectorXd spring = model.load_recovery() * t.q;
+  const auto summed = model.force_summation(t.q, t.controls);
+  t.loads.resize(model.stations().size());
+  for (std::size_t s = 0; s < t.loads.size(); ++s) {
+    const bool fus = is_fuselage(model.aircraft().beams[model.stations()[s].beam].role);
+    const LoadVector stiff = LinearModel::stiff_components(fus);
+    for (int c = 0; c < 6; ++c) {
+      t.loads[s](c) = stiff(c) > 0 ? spring(6 * static_cast<int>(s) + c) : summed[s](c);
+    }
+  }
+  return t;
+}
+
+StateSpace state_space(const LinearModel& model, const TrimResult& trim) {
+  StateSpace ss;
+  const auto& opt = model.aircraft().options;
+  const int n = model.size();
+  const bool active[5] = {opt.rigid_dofs.lateral, opt.rigid_dofs.plunge, opt.rigid_dofs.roll,
+                          opt.rigid_dofs.pitch, opt.rigid_dofs.yaw};
+  std::vector<int> rigid;
+  for (int k = 0; k < 5; ++k) if (active[k]) rigid.push_back(k);
+  std::vector<Mode> modes = clamped_modes(model);
+  if (opt.elastic_mode_count > 0 && static_cast<int>(modes.size()) > opt.elastic_mode_count) {
+    modes.resize(opt.elastic_mode_count);
+  }
+  const int nr = static_cast<int>(rigid.size()), nm = static_cast<int>(modes.size());
+  const int nxi = nr + nm;
+  MatrixXd t = MatrixXd::Zero(n, nxi);
+  std::vector<std::string> labels;
+  for (int i = 0; i < nr; ++i) {
+    t(rigid[i], i) = 1;
+    labels.push_back(model.dofs()[rigid[i]].label);
+  }
+  for (int j = 0; j < nm; ++j) {
+    t.col(nr + j) = modes[j].shape;
+    labels.push_back("mode " + std::to_string(j + 1) + " (" + modes[j].description + ")");
+  }
+  ss.coordinates = t;
+  const MatrixXd keff = model.stiffness() - model.aero_stiffness() -
+                        model.follower_stiffness(trim.q, trim.controls, trim.thrust_N);
+  const MatrixXd mx = t.transpose() * model.mass() * t;
+  const MatrixXd kx = t.transpose() * keff * t;
+  MatrixXd cx = -(t.transpose() * model.aero_damping() * t);
+  for (int j = 0; j < nm; ++j) {
+    cx(nr + j, nr + j) += 2 * opt.structural_damping_ratio * 2 * M_PI * modes[j].frequency_hz;
+  }
+  const MatrixXd bx = t.transpose() * model.control_force();
+  const MatrixXd gx = t.transpose() * model.gust_force();
+  // Displacement states: all coordinates but the lateral and vertical translations.
+  std::vector<int> disp;
+  for (int i = 0; i < nxi; ++i) {
+    if (i < nr && (rigid[i] == 0 || rigid[i] == 1)) continue;
+    disp.push_back(i);
+  }
+  const int nd = static_cast<int>(disp.size());
+  const int nx = nd + nxi;
+  MatrixXd s = MatrixXd::Zero(nd, nxi);
+  for (int i = 0; i < nd; ++i) s(i, disp[i]) = 1;
+  Eigen::LLT<MatrixXd> llt(mx);
+  if (llt.info() != Eigen::Success) {
+    throw InvalidInput("the generalized mass matrix is not positive definite: a DOF without inertia");
+  }
+  ss.a = MatrixXd::Zero(nx, nx);
+  ss.a.topRightCorner(nd, nxi) = s;
+  ss.a.bottomLeftCorner(nxi, nd) = -llt.solve(kx * s.transpose());
+  ss.a.bottomRightCorner(nxi, nxi) = -llt.solve(cx);
+  ss.b_control = MatrixXd::Zero(nx, kControlCount);
+  ss.b_control.bottomRows(nxi) = llt.solve(bx);
+  ss.b_gust = MatrixXd::Zero(nx, gx.cols());
+  ss.b_gust.bottomRows(nxi) = llt.solve(gx);
+  ss.displacement_states = nd;
+  for (int i = 0; i < nd; ++i) ss.state_labels.push_back(labels[disp[i]]);
+  for (int i = 0; i < nxi; ++i) ss.state_labels.push_back("d/dt " + labels[i]);
+  for (int i = 0; i < nr; ++i) if (rigid[i] == 1) ss.plunge_velocity_state = nd + i;
+  ss.load_output = MatrixXd::Zero(model.load_recovery().rows(), nx);
+  ss.load_output.leftCols(nd) = model.load_recovery() * t * s.transpose();
+  for (const auto& strip : model.strips()) ss.strip_delays_s.push_back(strip.penetration_delay_s);
+
+  // Closed-loop gain: LQR on the rigid aircraft (elastic coordinates held),
+  // applied to the flexible one; its stability is checked on the full model.
+  ss.gain = MatrixXd::Zero(kControlCount, nx);
+  if (opt.control_law == ControlLaw::Lqr && nr > 0) {
+    std::vector<int> rdisp;
+    for (int i = 0; i < nd; ++i) if (disp[i] < nr) rdisp.push_back(i);
+    const int nrd = static_cast<int>(rdisp.size());
+    std::vector<int> rig(nr);
+    for (int i = 0; i < nr; ++i) rig[i] = i;
+    const MatrixXd mr = pick(mx, rig, rig), kr = pick(kx, rig, rig), cr = pick(cx, rig, rig);
+    MatrixXd sr = MatrixXd::Zero(nrd, nr);
+    for (int i = 0; i < nrd; ++i) sr(i, disp[rdisp[i]]) = 1;
+    const std::vector<int> controls = {kElevator, kAileron, kRudder};
+    MatrixXd br(nr, controls.size());
+    for (std::size_t c = 0; c < controls.size(); ++c) br.col(c) = bx.block(0, controls[c], nr, 1);
+    const int nxr = nrd + nr;
+    MatrixXd ar = MatrixXd::Zero(nxr, nxr);
+    Eigen::LLT<MatrixXd> lr(mr);
+    ar.topRightCorner(nrd, nr) = sr;
+    ar.bottomLeftCorner(nr, nrd) = -lr.solve(kr * sr.transpose());
+    ar.bottomRightCorner(nr, nr) = -lr.solve(cr);
+    MatrixXd brx = MatrixXd::Zero(nxr, controls.size());
+    brx.bottomRows(nr) = lr.solve(br);
+    const MatrixXd q = opt.lqr_state_weight * MatrixXd::Identity(nxr, nxr);
+    MatrixXd r = opt.lqr_control_weight * MatrixXd::Identity(controls.size(), controls.size());
+    for (std::size_t c = 0; c < controls.size(); ++c) {
+      if (brx.col(c).norm() == 0) r(c, c) = 1.0;  // no such control surface: weight irrelevant
+    }
+    const MatrixXd gr = lqr_gain(ar, brx, q, r, &ss.care);
+    for (std::size_t c = 0; c < controls.size(); ++c) {
+      for (int i = 0; i < nrd; ++i) ss.gain(controls[c], rdisp[i]) = gr(c, i);
+      for (int i = 0; i < nr; ++i) ss.gain(controls[c], nd + i) = gr(c, nrd + i);
+    }
+    ss.lqr = true;
+  }
+  ss.a_closed = ss.a - ss.b_control * ss.gain;
+  return ss;
+}
+
+Stability stability(const StateSpace& ss) {
+  Stability out;
+  Eigen::EigenSolver<MatrixXd> cl(ss.a_closed, false), ol(ss.a, false);
+  out.max_real_part_per_s = -std::numeric_limits<double>::infinity();
+  for (int i = 0; i < cl.eigenvalues().size(); ++i) {
+    out.eigenvalues.push_back(cl.eigenvalues()(i));
+    out.max_real_part_per_s = std::max(out.max_real_part_per_s, cl.eigenvalues()(i).real());
+  }
+  for (int i = 0; i < ol.eigenvalues().size(); ++i) out.open_loop.push_back(ol.eigenvalues()(i));
+  out.stable = out.max_real_part_per_s < -1e-9;
+  out.message = out.stable ? "every closed-loop eigenvalue has a negative real part"
+                           : "UNSTABLE: a closed-loop eigenvalue has real part " +
+                                 format_value(out.max_real_part_per_s) + " 1/s >= 0";
+  return out;
+}
+
+std::vector<GustCase> gust_cases(const Aircraft& a) {
+  const double rho = air_density(a.flight);
+  const double v = a.flight.true_airspeed_m_per_s;
+  std::vector<double> gradients = a.gust.gradients_m;
+  if (a.gust.duration_s > 0) gradients = {0.5 * v * a.gust.duration_s};
+  std::vector<GustCase> out;
+  for (double h : gradients) {
+    double u_eas = a.gust.design_velocity_eas_m_per_s;
+    if (u_eas == 0) {
+      const double fg = cs25_alleviation_factor(a.gust.max_landing_mass_kg, a.gust.max_takeoff_mass_kg,
+                                                a.gust.max_zero_fuel_mass_kg,
+                                                a.gust.max_operating_altitude_m, a.flight.altitude_m);
+      u_eas = cs25_design_gust_velocity_eas_m_per_s(
+          cs25_reference_gust_velocity_eas_m_per_s(a.flight.altitude_m), fg, h);
+    }
+    const double u = eas_to_tas(u_eas, rho);
+    out.push_back({h, 1.0, u});
+    if (a.gust.up_and_down) out.push_back({h, -1.0, u});
+  }
+  return out;
+}
+
+VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t) {
+  VectorXd w(ss.strip_delays_s.size());
+  for (std::size_t s = 0; s < ss.strip_delays_s.size(); ++s) {
+    w(s) = g.sign * one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v * (t - ss.strip_delays_s[s]));
+  }
+  return w;
+}
+
+namespace {
+
+struct CvodeData {
+  const MatrixXd* a;
+  const StateSpace* ss;
+  GustCase gust;
+  double v;
+};
+
+int cvode_rhs(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* d = static_cast<CvodeData*>(user);
+  const int n = static_cast<int>(d->a->rows());
+  Eigen::Map<const VectorXd> x(N_VGetArrayPointer(y), n);
+  Eigen::Map<VectorXd> dx(N_VGetArrayPointer(ydot), n);
+  dx.noalias() = (*d->a) * x;
+  dx.noalias() += d->ss->b_gust * gust_inputs(*d->ss, d->gust, d->v, t);
+  return 0;
+}
+
+int cvode_jac(sunrealtype, N_Vector, N_Vector, SUNMatrix j, void* user, N_Vector, N_Vector, N_Vector) {
+  auto* d = static_cast<CvodeData*>(user);
+  const auto n = static_cast<std::size_t>(d->a->rows());
+  std::memcpy(SUNDenseMatrix_Data(j), d->a->data(), n * n * sizeof(double));  // both column-major
+  return 0;
+}
+
+std::vector<double> output_times(const IntegrationOptions& o) {
+  const int count = static_cast<int>(std::floor(o.time_span_s * o.output_rate_hz + 1e-9));
+  std::vector<double> t(count + 1);
+  for (int i = 0; i <= count; ++i) t[i] = i / o.output_rate_hz;
+  return t;
+}
+
+void check(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed with flag " + std::to_string(flag));
+}
+
+}  // namespace
+
+Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, const IntegrationOptions& o) {
+  Response r;
+  r.time_s = output_times(o);
+  const MatrixXd& a = o.closed_loop ? ss.a_closed : ss.a;
+  const int n = static_cast<int>(a.rows());
+  r.states = MatrixXd::Zero(n, r.time_s.size());
+  CvodeData data{&a, &ss, gust, v};
+  SUNContext ctx = nullptr;
+  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+  N_Vector y = N_VNew_Serial(n, ctx);
+  N_VConst(0.0, y);
+  void* mem = CVodeCreate(CV_BDF, ctx);
+  SUNMatrix jm = SUNDenseMatrix(n, n, ctx);
+  SUNLinearSolver ls = SUNLinSol_Dense(y, jm, ctx);
+  try {
+    check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
+    check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+    check(CVodeSetUserData(mem, &data), "CVodeSetUserData");
+    check(CVodeSetLinearSolver(mem, ls, jm), "CVodeSetLinearSolver");
+    check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
+    check(CVodeSetMaxNumSteps(mem, 1000000), "CVodeSetMaxNumSteps");
+    // Steps never jump over the gust: at most a tenth of its shortest rise.
+    check(CVodeSetMaxStep(mem, std::max(1e-4, 0.1 * gust.gradient_m / v)), "CVodeSetMaxStep");
+    sunrealtype t = 0;
+    for (std::size_t k = 1; k < r.time_s.size(); ++k) {
+      check(CVode(mem, r.time_s[k], y, &t, CV_NORMAL), "CVode");
+      r.states.col(k) = Eigen::Map<VectorXd>(N_VGetArrayPointer(y), n);
+    }
+    long v1 = 0;
+    CVodeGetNumSteps(mem, &v1); r.stats.steps = v1;
+    CVodeGetNumRhsEvals(mem, &v1); r.stats.rhs_evaluations = v1;
+    CVodeGetNumJacEvals(mem, &v1); r.stats.jacobian_evaluations = v1;
+    CVodeGetNumErrTestFails(mem, &v1); r.stats.error_test_failures = v1;
+    CVodeGetNumNonlinSolvIters(mem, &v1); r.stats.nonlinear_iterations = v1;
+    sunrealtype h = 0;
+    CVodeGetLastStep(mem, &h);
+    r.stats.last_step_s = h;
+  } catch (...) {
+    SUNLinSolFree(ls); SUNMatDestroy(jm); N_VDestroy(y); CVodeFree(&mem); SUNContext_Free(&ctx);
+    throw;
+  }
+  SUNLinSolFree(ls);
+  SUNMatDestroy(jm);
+  N_VDestroy(y);
+  CVodeFree(&mem);
+  SUNContext_Free(&ctx);
+  return r;
+}
+
+Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double v,
+                            const IntegrationOptions& o, double h) {
+  Response r;
+  r.time_s = output_times(o);
+  const MatrixXd& a = o.closed_loop ? ss.a_closed : ss.a;
+  const int n = static_cast<int>(a.rows());
+  r.states = MatrixXd::Zero(n, r.time_s.size());
+  auto f = [&](double t, const VectorXd& x) -> VectorXd { return a * x + ss.b_gust * gust_inputs(ss, gust, v, t); };
+  VectorXd x = VectorXd::Zero(n);
+  double t = 0;
+  for (std::size_t k = 1; k < r.time_s.size(); ++k) {
+    const int steps = static_cast<int>(std::round((r.time_s[k] - t) / h));
+    for (int s = 0; s < steps; ++s) {
+      const VectorXd k1 = f(t, x), k2 = f(t + h / 2, x + h / 2 * k1), k3 = f(t + h / 2, x + h / 2 * k2),
+                     k4 = f(t + h, x + h * k3);
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      t += h;
+      r.stats.steps++;
+    }
+    t = r.time_s[k];
+    r.states.col(k) = x;
+  }
+  return r;
+}
+
+AnalysisResult analyze(const Aircraft& aircraft) {
+  const auto t0 = std::chrono::steady_clock::now();
+  AnalysisResult out;
+  const LinearModel model(aircraft);
+  out.trim = trim(model);
+  out.free_modes = free_modes(model);
+  for (const auto& m : out.free_modes) {
+    if (out.first_wing_bending_hz == 0 && m.frequency_hz > 0.05 && m.description == "wing bending (symmetric)") {
+      out.first_wing_bending_hz = m.frequency_hz;
+    }
+    if (out.first_fuselage_bending_hz == 0 && m.frequency_hz > 0.05 &&
+        m.description.rfind("fuselage", 0) == 0 && m.description.find("bending") != std::string::npos) {
+      out.first_fuselage_bending_hz = m.frequency_hz;
+    }
+  }
+  // Equilibrium: spring forces at every beam root against force summation.
+  const auto summed = model.force_summation(out.trim.q, out.trim.controls);
+  const VectorXd spring = model.load_recovery() * out.trim.q;
+  for (std::size_t s = 0; s < model.stations().size(); ++s) {
+    if (model.stations()[s].node != 0) continue;
+    const bool fus = is_fuselage(aircraft.beams[model.stations()[s].beam].role);
+    const LoadVector stiff = LinearModel::stiff_components(fus);
+    const double scale = std::max(1.0, summed[s].cwiseAbs().maxCoeff());
+    for (int c = 0; c < 6; ++c) {
+      if (stiff(c) == 0) continue;
+      out.max_trim_equilibrium_error =
+          std::max(out.max_trim_equilibrium_error, std::abs(spring(6 * s + c) - summed[s](c)) / scale);
+    }
+  }
+  const StateSpace ss = state_space(model, out.trim);
+  out.stability = stability(ss);
+  out.gusts = gust_cases(aircraft);
+  IntegrationOptions io;
+  io.time_span_s = aircraft.options.time_span_s;
+  io.output_rate_hz = aircraft.options.output_rate_hz;
+  io.relative_tolerance = aircraft.options.cvode_relative_tolerance;
+  io.absolute_tolerance = aircraft.options.cvode_absolute_tolerance;
+  const std::size_t nst = model.stations().size();
+  out.envelope.assign(nst, {});
+  for (auto& e : out.envelope) {
+    for (int c = 0; c < 6; ++c) {
+      EnvelopePoint mx, mn;
+      mx.quantity = mn.quantity = c;
+      mx.maximum = true;
+      mn.maximum = false;
+      mx.value = -std::numeric_limits<double>::infinity();
+      mn.value = std::numeric_limits<double>::infinity();
+      e.points.push_back(mx);
+      e.points.push_back(mn);
+    }
+  }
+  std::vector<int> roots;
+  for (std::size_t s = 0; s < nst; ++s) if (model.stations()[s].node == 0) roots.push_back(static_cast<int>(s));
+  for (std::size_t g = 0; g < out.gusts.size(); ++g) {
+    const Response r = integrate_gust(ss, out.gusts[g], model.airspeed_m_per_s(), io);
+    out.cvode.push_back(r.stats);
+    if (out.time_s.empty()) out.time_s = r.time_s;
+    const MatrixXd dyn = ss.load_output * r.states;  // 6 nst x times
+    for (std::size_t s = 0; s < nst; ++s) {
+      for (int k = 0; k < dyn.cols(); ++k) {
+        const LoadVector total = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
+        for (auto& p : out.envelope[s].points) {
+          const double v = total(p.quantity);
+          if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
+            p.value = v;
+            p.correlated = total;
+            p.gust = static_cast<int>(g);
+            p.time_s = r.time_s[k];
+          }
+        }
+      }
+    }
+    std::vector<MatrixXd> hist;
+    for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
+    out.root_histories.push_back(std::move(hist));
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace flexmdo::loads

@@ -1,0 +1,160 @@
+#include "flexmdo/loads/model.hpp"
+
+#include "flexmdo/util/errors.hpp"
+
+#include <cmath>
+#include <map>
+
+namespace flexmdo::loads {
+
+namespace {
+const std::map<std::string, BeamRole>& roles() {
+  static const std::map<std::string, BeamRole> r = {
+      {"fore_fuselage", BeamRole::ForeFuselage},
+      {"aft_fuselage", BeamRole::AftFuselage},
+      {"left_wing", BeamRole::LeftWing},
+      {"right_wing", BeamRole::RightWing},
+      {"left_horizontal_tail", BeamRole::LeftHorizontalTail},
+      {"right_horizontal_tail", BeamRole::RightHorizontalTail},
+      {"vertical_tail", BeamRole::VerticalTail}};
+  return r;
+}
+}  // namespace
+
+const char* to_string(BeamRole role) {
+  for (const auto& [name, r] : roles()) {
+    if (r == role) return name.c_str();
+  }
+  return "unknown";
+}
+
+bool is_fuselage(BeamRole role) {
+  return role == BeamRole::ForeFuselage || role == BeamRole::AftFuselage;
+}
+
+std::optional<BeamRole> beam_role_from_string(const std::string& text) {
+  auto it = roles().find(text);
+  if (it == roles().end()) return std::nullopt;
+  return it->second;
+}
+
+double isa_density_kg_per_m3(double h) {
+  require_in_range("ISA", "altitude_m", h, -500.0, 20000.0);
+  const double r = 287.05287, g = 9.80665;
+  double t, p;
+  if (h <= 11000.0) {
+    t = 288.15 - 0.0065 * h;
+    p = 101325.0 * std::pow(t / 288.15, g / (0.0065 * r));
+  } else {
+    t = 216.65;
+    p = 22632.06 * std::exp(-g * (h - 11000.0) / (r * t));
+  }
+  return p / (r * t);
+}
+
+double air_density(const FlightCondition& f) {
+  return f.air_density_kg_per_m3 > 0 ? f.air_density_kg_per_m3 : isa_density_kg_per_m3(f.altitude_m);
+}
+
+void validate(const Aircraft& a) {
+  if (a.beams.empty()) throw InvalidInput("aircraft '" + a.name + "': beams is empty; give at least one beam");
+  std::map<BeamRole, std::string> seen;
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    const Beam& beam = a.beams[b];
+    const std::string where = "beams[" + std::to_string(b) + "] '" + beam.name + "'";
+    if (seen.count(beam.role) != 0) {
+      throw InvalidInput(where + ": role " + to_string(beam.role) + " is already taken by beam '" +
+                         seen[beam.role] + "'; each of the 7 roles appears once");
+    }
+    seen[beam.role] = beam.name;
+    for (int k = 0; k < 3; ++k) require_finite(where, "attach_m", beam.attach_m[k]);
+    require_in_range(where, "sweep_rad", beam.sweep_rad, -1.2, 1.2);
+    require_in_range(where, "dihedral_rad", beam.dihedral_rad, -0.8, 0.8);
+    require_in_range(where, "incidence_rad", beam.incidence_rad, -0.3, 0.3);
+    require_in_range(where, "downwash_gradient", beam.downwash_gradient, 0.0, 0.99);
+    if (beam.sections.size() < 2) {
+      throw InvalidInput(where + ": has " + std::to_string(beam.sections.size()) +
+                         " section(s); a beam needs at least 2 (root and tip)");
+    }
+    const bool fus = is_fuselage(beam.role);
+    for (std::size_t s = 0; s < beam.sections.size(); ++s) {
+      const Section& sec = beam.sections[s];
+      const std::string at = where + " sections[" + std::to_string(s) + "]";
+      if (s == 0) {
+        require_in_range(at, "station_m", sec.station_m, 0.0, 0.0);
+      } else if (!(sec.station_m > beam.sections[s - 1].station_m)) {
+        throw InvalidInput(at + ": station_m = " + format_value(sec.station_m) +
+                           " must be greater than the previous station " +
+                           format_value(beam.sections[s - 1].station_m));
+      }
+      require_finite(at, "station_m", sec.station_m);
+      require_positive(at, "mass_kg", sec.mass_kg);
+      require_finite(at, "cg_offset_y_m", sec.cg_offset_y_m);
+      require_finite(at, "cg_offset_z_m", sec.cg_offset_z_m);
+      require_positive(at, "inertia_xx_kg_m2", sec.inertia_xx_kg_m2);
+      require_in_range(at, "inertia_yy_kg_m2", sec.inertia_yy_kg_m2, 0.0, 1e9);
+      require_in_range(at, "inertia_zz_kg_m2", sec.inertia_zz_kg_m2, 0.0, 1e9);
+      const double offset2 = sec.cg_offset_y_m * sec.cg_offset_y_m + sec.cg_offset_z_m * sec.cg_offset_z_m;
+      if (sec.inertia_xx_kg_m2 < sec.mass_kg * offset2) {
+        throw InvalidInput(at + ": inertia_xx_kg_m2 = " + format_value(sec.inertia_xx_kg_m2) +
+                           " is below mass * offset^2 = " + format_value(sec.mass_kg * offset2) +
+                           "; it is about the reference axis, so it includes the c.g. offset");
+      }
+      require_positive(at, "gj_N_m2", sec.gj_N_m2);
+      if (fus) {
+        require_positive(at, "ei_y_N_m2", sec.ei_y_N_m2);
+        require_positive(at, "ei_z_N_m2", sec.ei_z_N_m2);
+      } else {
+        require_positive(at, "ei_normal_N_m2", sec.ei_normal_N_m2);
+      }
+    }
+    if (fus && !beam.strips.empty()) {
+      throw InvalidInput(where + ": a fuselage beam carries no aerodynamic strips (has " +
+                         std::to_string(beam.strips.size()) + ")");
+    }
+    const double length = beam.sections.back().station_m;
+    for (std::size_t s = 0; s < beam.strips.size(); ++s) {
+      const Strip& st = beam.strips[s];
+      const std::string at = where + " strips[" + std::to_string(s) + "]";
+      require_in_range(at, "span_station_m", st.span_station_m, 0.0, length);
+      require_positive(at, "span_width_m", st.span_width_m);
+      require_positive(at, "chord_m", st.chord_m);
+      require_in_range(at, "lift_slope_per_rad", st.lift_slope_per_rad, 1e-6, 20.0);
+      require_in_range(at, "cl0", st.cl0, -3.0, 3.0);
+      require_in_range(at, "cm0", st.cm0, -1.0, 1.0);
+      require_in_range(at, "cd0", st.cd0, 0.0, 1.0);
+      require_in_range(at, "ref_axis_chord_fraction", st.ref_axis_chord_fraction, 0.0, 1.0);
+      require_in_range(at, "control_effectiveness", st.control_effectiveness, -2.0, 2.0);
+    }
+  }
+  const auto& f = a.flight;
+  require_in_range("flight", "true_airspeed_m_per_s", f.true_airspeed_m_per_s, 1.0, 400.0);
+  require_in_range("flight", "altitude_m", f.altitude_m, -500.0, 20000.0);
+  require_in_range("flight", "air_density_kg_per_m3", f.air_density_kg_per_m3, 0.0, 2.0);
+  require_finite("flight", "thrust_line_z_m", f.thrust_line_z_m);
+  const auto& g = a.gust;
+  if (g.gradients_m.empty() && !(g.duration_s > 0)) {
+    throw InvalidInput("gust: gradients_m is empty and duration_s = 0; give gradients or a duration");
+  }
+  for (std::size_t k = 0; k < g.gradients_m.size(); ++k) {
+    require_in_range("gust", "gradients_m[" + std::to_string(k) + "]", g.gradients_m[k], 1.0, 500.0);
+  }
+  require_in_range("gust", "design_velocity_eas_m_per_s", g.design_velocity_eas_m_per_s, 0.0, 50.0);
+  require_in_range("gust", "duration_s", g.duration_s, 0.0, 60.0);
+  if (g.design_velocity_eas_m_per_s == 0) {
+    require_positive("gust (CS-25 U_ref needs Fg)", "max_takeoff_mass_kg", g.max_takeoff_mass_kg);
+    require_in_range("gust", "max_landing_mass_kg", g.max_landing_mass_kg, 1e-9, g.max_takeoff_mass_kg);
+    require_in_range("gust", "max_zero_fuel_mass_kg", g.max_zero_fuel_mass_kg, 1e-9, g.max_takeoff_mass_kg);
+    require_in_range("gust", "max_operating_altitude_m", g.max_operating_altitude_m, 0.0, 20000.0);
+  }
+  const auto& o = a.options;
+  require_in_range("options", "time_span_s", o.time_span_s, 1e-3, 600.0);
+  require_in_range("options", "output_rate_hz", o.output_rate_hz, 1e-3, 1e5);
+  require_in_range("options", "structural_damping_ratio", o.structural_damping_ratio, 0.0, 0.99);
+  require_in_range("options", "cvode_relative_tolerance", o.cvode_relative_tolerance, 1e-14, 1e-2);
+  require_positive("options", "cvode_absolute_tolerance", o.cvode_absolute_tolerance);
+  require_positive("options", "lqr_state_weight", o.lqr_state_weight);
+  require_positive("options", "lqr_control_weight", o.lqr_control_weight);
+}
+
+}  // namespace flexmdo::loads

@@ -1,0 +1,514 @@
+#include "flexmdo/loads/structure.hpp"
+
+#include "flexmdo/loads/gust.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace flexmdo::loads {
+
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::Vector3d;
+
+Eigen::Matrix3d skew(const Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
+struct Frame {
+  Vector3d d, e2, e3, t;
+};
+
+Frame beam_frame(const Beam& b) {
+  Frame f;
+  if (is_fuselage(b.role)) {
+    f.d = Vector3d::UnitX() * (b.role == BeamRole::ForeFuselage ? -1.0 : 1.0);
+    f.e2 = Vector3d::UnitY();
+    f.e3 = Vector3d::UnitZ();
+    f.t = f.d;
+    return f;
+  }
+  const double sl = std::sin(b.sweep_rad), cl = std::cos(b.sweep_rad);
+  const double sd = std::sin(b.dihedral_rad), cd = std::cos(b.dihedral_rad);
+  if (b.role == BeamRole::VerticalTail) {
+    f.d = Vector3d(sl, 0, cl);
+  } else {
+    const double side = (b.role == BeamRole::LeftWing || b.role == BeamRole::LeftHorizontalTail) ? -1 : 1;
+    f.d = Vector3d(sl * cd, side * cl * cd, sd);
+  }
+  f.d.normalize();
+  f.e2 = (Vector3d::UnitX() - Vector3d::UnitX().dot(f.d) * f.d).normalized();
+  Vector3d n = f.e2.cross(f.d);
+  double s = 1;
+  const bool vertical = b.role == BeamRole::VerticalTail;
+  if ((vertical && n.y() < 0) || (!vertical && n.z() < 0)) {
+    n = -n;
+    s = -1;
+  }
+  f.e3 = n;
+  f.t = s * f.d;
+  return f;
+}
+
+// 6 x n kinematics of the rigid body at point r: translation and rotation.
+MatrixXd rigid_kinematics(const Vector3d& r, int n) {
+  MatrixXd j = MatrixXd::Zero(6, n);
+  j.block<3, 1>(0, 0) = Vector3d::UnitY();
+  j.block<3, 1>(0, 1) = Vector3d::UnitZ();
+  const Vector3d axes[3] = {Vector3d::UnitX(), Vector3d::UnitY(), Vector3d::UnitZ()};
+  for (int k = 0; k < 3; ++k) {
+    j.block<3, 1>(0, 2 + k) = axes[k].cross(r);
+    j.block<3, 1>(3, 2 + k) = axes[k];
+  }
+  return j;
+}
+
+// Shifts 6 x n node kinematics to a point at offset o from the node.
+MatrixXd shifted(const MatrixXd& j, const Vector3d& o) {
+  MatrixXd s = j;
+  s.topRows<3>() -= skew(o) * j.bottomRows<3>();
+  return s;
+}
+
+Eigen::Matrix4d hermite(double ei, double l) {
+  Eigen::Matrix4d k;
+  k << 12, 6 * l, -12, 6 * l, 6 * l, 4 * l * l, -6 * l, 2 * l * l, -12, -6 * l, 12, -6 * l, 6 * l,
+      2 * l * l, -6 * l, 4 * l * l;
+  return k * (ei / (l * l * l));
+}
+
+struct NodeRef {
+  int beam = -1;
+  int node = -1;
+};
+
+}  // namespace
+
+LoadVector LinearModel::stiff_components(bool fuselage) {
+  LoadVector s;
+  if (fuselage) {
+    s << 0, 1, 1, 1, 1, 1;  // no axial stiffness
+  } else {
+    s << 0, 0, 1, 1, 1, 0;  // normal shear, torsion, bending about the chord axis
+  }
+  return s;
+}
+
+LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
+  validate(aircraft_);
+  v_ = aircraft_.flight.true_airspeed_m_per_s;
+  rho_ = air_density(aircraft_.flight);
+  const double qdyn = 0.5 * rho_ * v_ * v_;
+  const auto& beams = aircraft_.beams;
+  const int nb = static_cast<int>(beams.size());
+  std::vector<Frame> frames(nb);
+  for (int b = 0; b < nb; ++b) frames[b] = beam_frame(beams[b]);
+
+  // ---- DOFs: 5 rigid, then per beam, per non-root node.
+  std::vector<DofInfo> full;
+  const char* rigid_names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
+  const DofType rigid_types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll,
+                                  DofType::RigidPitch, DofType::RigidYaw};
+  const Vector3d rigid_axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(),
+                                  Vector3d::UnitY(), Vector3d::UnitZ()};
+  for (int k = 0; k < 5; ++k) full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
+  std::vector<std::vector<int>> first_dof(nb);
+  for (int b = 0; b < nb; ++b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    first_dof[b].assign(beam.sections.size(), -1);
+    for (std::size_t i = 1; i < beam.sections.size(); ++i) {
+      first_dof[b][i] = static_cast<int>(full.size());
+      const std::string p = beam.name + "/" + std::to_string(i) + "/";
+      if (is_fuselage(beam.role)) {
+        full.push_back({DofType::Translation, b, int(i), Vector3d::UnitY(), p + "u_y"});
+        full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitY()), p + "slope_y"});
+        full.push_back({DofType::Translation, b, int(i), Vector3d::UnitZ(), p + "u_z"});
+        full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitZ()), p + "slope_z"});
+        full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
+      } else {
+        full.push_back({DofType::Translation, b, int(i), f.e3, p + "w"});
+        full.push_back({DofType::Slope, b, int(i), f.d.cross(f.e3), p + "slope"});
+        full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
+      }
+    }
+  }
+  const int n = static_cast<int>(full.size());
+
+  // ---- Attachments: surfaces hang on the nearest fuselage node (the frame
+  // itself when that node is a fuselage root, or when there is no fuselage).
+  std::vector<NodeRef> parent(nb);
+  for (int b = 0; b < nb; ++b) {
+    if (is_fuselage(beams[b].role)) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (int p = 0; p < nb; ++p) {
+      if (!is_fuselage(beams[p].role)) continue;
+      for (std::size_t i = 0; i < beams[p].sections.size(); ++i) {
+        const Vector3d r = beams[p].attach_m + beams[p].sections[i].station_m * frames[p].d;
+        const double dist = (r - beams[b].attach_m).norm();
+        if (dist < best) {
+          best = dist;
+          parent[b] = {p, static_cast<int>(i)};
+        }
+      }
+    }
+    if (parent[b].node == 0) parent[b] = {};  // a fuselage root is clamped to the frame
+  }
+
+  // ---- Node kinematics (elastic part): fuselage beams first.
+  std::vector<std::vector<MatrixXd>> jel(nb);
+  std::vector<std::vector<Vector3d>> pos(nb);
+  std::vector<std::vector<int>> node_id(nb);
+  int node_count = 0;
+  auto build_beam = [&](int b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    const std::size_t ns = beam.sections.size();
+    jel[b].resize(ns);
+    pos[b].resize(ns);
+    node_id[b].resize(ns);
+    for (std::size_t i = 0; i < ns; ++i) {
+      pos[b][i] = beam.attach_m + beam.sections[i].station_m * f.d;
+      node_id[b][i] = node_count++;
+      node_position_.push_back(pos[b][i]);
+      MatrixXd j = MatrixXd::Zero(6, n);
+      if (i == 0) {
+        if (parent[b].beam >= 0) {
+          const auto& pp = parent[b];
+          j = shifted(jel[pp.beam][pp.node], pos[b][0] - pos[pp.beam][pp.node]);
+        }
+      } else {
+        for (int k = first_dof[b][i]; k < n && full[k].beam == b && full[k].node == int(i); ++k) {
+          if (full[k].type == DofType::Translation) j.block<3, 1>(0, k) = full[k].axis;
+          else j.block<3, 1>(3, k) = full[k].axis;
+        }
+      }
+      jel[b][i] = j;
+    }
+  };
+  for (int b = 0; b < nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
+  for (int b = 0; b < nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
+  auto total_kin = [&](int b, int i) -> MatrixXd { return jel[b][i] + rigid_kinematics(pos[b][i], n); };
+
+  // ---- Stiffness, and load recovery rows (spring forces per element).
+  MatrixXd kfull = MatrixXd::Zero(n, n);
+  for (int b = 0; b < nb; ++b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    const std::size_t ns = beam.sections.size();
+    for (std::size_t i = 0; i < ns; ++i) {
+      LoadStation st;
+      st.beam = b;
+      st.node = static_cast<int>(i);
+      st.station_m = beam.sections[i].station_m;
+      st.position_m = pos[b][i];
+      if (!is_fuselage(beam.role)) st.axes << f.d, f.e2, f.e3;
+      stations_.push_back(st);
+    }
+  }
+  MatrixXd lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), n);
+  {
+    int station = 0;
+    for (int b = 0; b < nb; ++b) {
+      const auto& beam = beams[b];
+      const Frame& f = frames[b];
+      const std::size_t ns = beam.sections.size();
+      for (std::size_t i = 0; i + 1 < ns; ++i, ++station) {
+        const auto& s0 = beam.sections[i];
+        const auto& s1 = beam.sections[i + 1];
+        const double l = s1.station_m - s0.station_m;
+        const MatrixXd& ji = jel[b][i];
+        const MatrixXd& jj = jel[b][i + 1];
+        Eigen::Matrix3d axes = stations_[station].axes;
+        MatrixXd force = MatrixXd::Zero(3, n), moment = MatrixXd::Zero(3, n);
+        std::vector<std::pair<Vector3d, double>> planes;
+        if (is_fuselage(beam.role)) {
+          planes = {{Vector3d::UnitY(), 0.5 * (s0.ei_z_N_m2 + s1.ei_z_N_m2)},
+                    {Vector3d::UnitZ(), 0.5 * (s0.ei_y_N_m2 + s1.ei_y_N_m2)}};
+        } else {
+          planes = {{f.e3, 0.5 * (s0.ei_normal_N_m2 + s1.ei_normal_N_m2)}};
+        }
+        for (const auto& [bdir, ei] : planes) {
+          const Vector3d rdir = f.d.cross(bdir);
+          MatrixXd e(4, n);
+          e.row(0) = bdir.transpose() * ji.topRows<3>();
+          e.row(1) = rdir.transpose() * ji.bottomRows<3>();
+          e.row(2) = bdir.transpose() * jj.topRows<3>();
+          e.row(3) = rdir.transpose() * jj.bottomRows<3>();
+          const Eigen::Matrix4d ke = hermite(ei, l);
+          kfull += e.transpose() * ke * e;
+          const MatrixXd fe = ke * e;  // forces on the element at its nodes
+          force -= bdir * fe.row(0);
+          moment -= rdir * fe.row(1);
+        }
+        const double gj = 0.5 * (s0.gj_N_m2 + s1.gj_N_m2);
+        Eigen::RowVectorXd phi_i = f.t.transpose() * ji.bottomRows<3>();
+        Eigen::RowVectorXd phi_j = f.t.transpose() * jj.bottomRows<3>();
+        const Eigen::RowVectorXd dphi = phi_j - phi_i;
+        kfull += (gj / l) * dphi.transpose() * dphi;
+        moment += f.t * ((gj / l) * dphi);
+        lrfull.block(6 * station, 0, 3, n) = axes.transpose() * force;
+        lrfull.block(6 * station + 3, 0, 3, n) = axes.transpose() * moment;
+      }
+      ++station;  // the tip station carries no load
+    }
+  }
+
+  // ---- Mass and gravity.
+  MatrixXd mfull = MatrixXd::Zero(n, n);
+  Eigen::VectorXd q0full = Eigen::VectorXd::Zero(n);
+  for (int b = 0; b < nb; ++b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    for (std::size_t i = 0; i < beam.sections.size(); ++i) {
+      const auto& s = beam.sections[i];
+      const Vector3d delta = s.cg_offset_y_m * f.e2 + s.cg_offset_z_m * f.e3;
+      const Vector3d cg = pos[b][i] + delta;
+      const MatrixXd& je = jel[b][i];
+      const MatrixXd torsion = f.t * (f.t.transpose() * je.bottomRows<3>());
+      MatrixXd j = rigid_kinematics(cg, n);
+      j.topRows<3>() += je.topRows<3>() - skew(delta) * torsion;
+      j.bottomRows<3>() += torsion;
+      Eigen::Matrix3d r;
+      r << f.d, f.e2, f.e3;
+      const double ixx_cg = s.inertia_xx_kg_m2 - s.mass_kg * delta.squaredNorm();
+      const Eigen::Matrix3d inertia =
+          r * Eigen::Vector3d(ixx_cg, s.inertia_yy_kg_m2, s.inertia_zz_kg_m2).asDiagonal() * r.transpose();
+      Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
+      body.topLeftCorner<3, 3>() = s.mass_kg * Eigen::Matrix3d::Identity();
+      body.bottomRightCorner<3, 3>() = inertia;
+      mfull += j.transpose() * body * j;
+      const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
+      q0full += j.topRows<3>().transpose() * weight;
+      mass_kg_ += s.mass_kg;
+      NodalApplication app;
+      app.node = node_id[b][i];
+      app.force0 = weight;
+      app.moment0 = f.t * f.t.dot(delta.cross(weight));
+      applications_.push_back(app);
+    }
+  }
+  weight_N_ = mass_kg_ * kGravity_m_per_s2;
+
+  // ---- Strips.
+  MatrixXd kafull = MatrixXd::Zero(n, n), cafull = MatrixXd::Zero(n, n);
+  MatrixXd bufull = MatrixXd::Zero(n, kControlCount);
+  std::vector<Eigen::VectorXd> gust_columns;
+  double wing_incidence = 0;
+  for (const auto& beam : beams) {
+    if (beam.role == BeamRole::RightWing || beam.role == BeamRole::LeftWing) wing_incidence = beam.incidence_rad;
+  }
+  for (int b = 0; b < nb; ++b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    const bool htail = beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
+    int control = kRudder;
+    double control_sign = 1;
+    if (htail) control = kElevator;
+    if (beam.role == BeamRole::RightWing) control = kAileron;
+    if (beam.role == BeamRole::LeftWing) {
+      control = kAileron;
+      control_sign = -1;
+    }
+    for (const auto& strip : beam.strips) {
+      std::size_t k = 0;
+      while (k + 2 < beam.sections.size() && beam.sections[k + 1].station_m < strip.span_station_m) ++k;
+      const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
+      const double xi = std::clamp((strip.span_station_m - s0) / (s1 - s0), 0.0, 1.0);
+      const Vector3d rs = beam.attach_m + strip.span_station_m * f.d;
+      const MatrixXd js = (1 - xi) * jel[b][k] + xi * jel[b][k + 1] + rigid_kinematics(rs, n);
+      const double c = strip.chord_m;
+      const double fr = strip.ref_axis_chord_fraction;
+      const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
+      const Vector3d off_34 = (0.75 - fr) * c * f.e2;
+      const MatrixXd jac = shifted(js, off_ac);
+      const MatrixXd j34 = shifted(js, off_34);
+      StripData sd;
+      sd.beam = b;
+      sd.dynamic_pressure_Pa = qdyn;
+      sd.area_m2 = c * strip.span_width_m;
+      sd.normal = f.e3;
+      sd.ac_point_m = rs + off_ac;
+      sd.lift_slope = strip.lift_slope_per_rad;
+      sd.cl0 = strip.cl0;
+      const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
+      sd.alpha_q = aoa_axis.transpose() * js.bottomRows<3>();
+      sd.alpha_qdot = -(f.e3.transpose() * j34.topRows<3>()) / v_;
+      sd.alpha0_rad = beam.incidence_rad;
+      if (htail) {
+        const double de = beam.downwash_gradient;
+        sd.alpha_q(3) *= (1 - de);
+        sd.alpha_qdot(1) *= (1 - de);
+        sd.alpha0_rad -= de * wing_incidence;
+      }
+      sd.alpha_u.setZero();
+      sd.alpha_u(control) = control_sign * strip.control_effectiveness;
+      sd.alpha_gust_per_m_per_s = f.e3.z() / v_;
+      sd.force_map = jac.topRows<3>();
+      const double qa = qdyn * sd.area_m2;
+      const double dl = qa * strip.lift_slope_per_rad;
+      const Eigen::VectorXd fn = jac.topRows<3>().transpose() * f.e3;  // per N of normal force
+      q0full += fn * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad);
+      const Vector3d moment_axis = f.e3.cross(f.e2);
+      q0full += js.bottomRows<3>().transpose() * moment_axis * (qa * c * strip.cm0);
+      const double drag = qa * strip.cd0;
+      q0full += jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
+      drag_N_ += drag;
+      kafull += fn * (dl * sd.alpha_q);
+      cafull += fn * (dl * sd.alpha_qdot);
+      bufull += fn * (dl * sd.alpha_u);
+      gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
+      // Force summation: the strip's loads lumped to its two nodes as the
+      // kinematics above lump them (force at the node, moment of the offset).
+      for (int side = 0; side < 2; ++side) {
+        const double w = side == 0 ? 1 - xi : xi;
+        if (w == 0) continue;
+        const int nd = node_id[b][k + side];
+        NodalApplication lift;
+        lift.node = nd;
+        lift.force0 = w * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad) * f.e3;
+        lift.dforce_dq = w * dl * f.e3 * sd.alpha_q;
+        lift.dforce_du = w * dl * f.e3 * sd.alpha_u;
+        lift.lever = off_ac;  // moment of the a.c. offset, as the kinematics lump it
+        applications_.push_back(lift);
+        NodalApplication other;
+        other.node = nd;
+        other.force0 = w * drag * Vector3d::UnitX();
+        other.moment0 = off_ac.cross(other.force0) + w * moment_axis * (qa * c * strip.cm0);
+        applications_.push_back(other);
+      }
+      strips_.push_back(sd);
+    }
+  }
+  double min_x = std::numeric_limits<double>::infinity();
+  for (const auto& s : strips_) min_x = std::min(min_x, s.ac_point_m.x());
+  for (auto& s : strips_) {
+    s.penetration_delay_s = aircraft_.options.penetration_delay ? (s.ac_point_m.x() - min_x) / v_ : 0.0;
+  }
+  MatrixXd bgfull(n, static_cast<int>(gust_columns.size()));
+  for (std::size_t s = 0; s < gust_columns.size(); ++s) bgfull.col(static_cast<int>(s)) = gust_columns[s];
+
+  // Thrust acts on the body frame at the thrust line.
+  const Vector3d thrust_point(0, 0, aircraft_.flight.thrust_line_z_m);
+  thrust_map_ = rigid_kinematics(thrust_point, n).topRows<3>();
+  bufull.col(kThrust) = thrust_map_.transpose() * (-Vector3d::UnitX());
+  rigid_rotation_ = MatrixXd::Zero(3, n);
+  rigid_rotation_.block<3, 3>(0, 2).setIdentity();
+
+  // ---- Outboard node sets of each station.
+  outboard_.assign(stations_.size(), std::vector<char>(node_count, 0));
+  for (std::size_t st = 0; st < stations_.size(); ++st) {
+    const int b = stations_[st].beam, i = stations_[st].node;
+    for (std::size_t j = i + 1; j < beams[b].sections.size(); ++j) outboard_[st][node_id[b][j]] = 1;
+    for (int c = 0; c < nb; ++c) {
+      if (parent[c].beam == b && parent[c].node > i) {
+        for (std::size_t j = 0; j < beams[c].sections.size(); ++j) outboard_[st][node_id[c][j]] = 1;
+      }
+    }
+  }
+
+  // ---- Static condensation of slopes that carry no mass and no load.
+  const double mtol = 1e-12 * mfull.diagonal().cwiseAbs().maxCoeff();
+  std::vector<int> keep, drop;
+  for (int k = 0; k < n; ++k) {
+    const bool massless = mfull.row(k).cwiseAbs().maxCoeff() <= mtol;
+    const bool unloaded = kafull.row(k).isZero(0) && cafull.row(k).isZero(0) &&
+                          bufull.row(k).isZero(0) && bgfull.row(k).isZero(0) &&
+                          std::abs(q0full(k)) == 0;
+    if (full[k].type == DofType::Slope && massless && unloaded) drop.push_back(k);
+    else keep.push_back(k);
+  }
+  if (!aircraft_.options.include_elastic) {
+    // Rigid aircraft: keep only the rigid DOFs, the rest held at zero.
+    keep.assign({0, 1, 2, 3, 4});
+    drop.clear();
+  }
+  MatrixXd r = MatrixXd::Zero(n, static_cast<int>(keep.size()));
+  for (std::size_t k = 0; k < keep.size(); ++k) r(keep[k], static_cast<int>(k)) = 1;
+  if (!drop.empty()) {
+    const int nd = static_cast<int>(drop.size());
+    MatrixXd kcc(nd, nd), kck(nd, static_cast<int>(keep.size()));
+    for (int a = 0; a < nd; ++a) {
+      for (int c = 0; c < nd; ++c) kcc(a, c) = kfull(drop[a], drop[c]);
+      for (std::size_t c = 0; c < keep.size(); ++c) kck(a, static_cast<int>(c)) = kfull(drop[a], keep[c]);
+    }
+    Eigen::LDLT<MatrixXd> ldlt(kcc);
+    if (ldlt.info() != Eigen::Success) throw InvalidInput("the beam stiffness is singular: a section with zero stiffness?");
+    const MatrixXd x = -ldlt.solve(kck);
+    for (int a = 0; a < nd; ++a) r.row(drop[a]) = x.row(a);
+  }
+  for (int k : keep) dofs_.push_back(full[k]);
+  m_ = r.transpose() * mfull * r;
+  k_ = r.transpose() * kfull * r;
+  ka_ = r.transpose() * kafull * r;
+  ca_ = r.transpose() * cafull * r;
+  bu_ = r.transpose() * bufull;
+  bg_ = r.transpose() * bgfull;
+  q0_ = r.transpose() * q0full;
+  lr_ = lrfull * r;
+  thrust_map_ = thrust_map_ * r;
+  rigid_rotation_ = rigid_rotation_ * r;
+  for (auto& s : strips_) {
+    s.alpha_q = s.alpha_q * r;
+    s.alpha_qdot = s.alpha_qdot * r;
+    s.force_map = s.force_map * r;
+  }
+  for (auto& a : applications_) {
+    if (a.dforce_dq.size() > 0) a.dforce_dq = a.dforce_dq * r;
+  }
+  k_ = 0.5 * (k_ + k_.transpose());
+  m_ = 0.5 * (m_ + m_.transpose());
+}
+
+Eigen::VectorXd LinearModel::thrust_force(double thrust_N) const {
+  return thrust_map_.transpose() * (-thrust_N * Vector3d::UnitX());
+}
+
+Eigen::MatrixXd LinearModel::follower_stiffness(const Eigen::VectorXd& q, const Eigen::Vector4d& u,
+                                                double thrust_N) const {
+  const int n = size();
+  MatrixXd kf = MatrixXd::Zero(n, n);
+  // Lift rotates with roll (about the wind axis x): F = N0 * (roll x n).
+  MatrixXd roll = MatrixXd::Zero(3, n);
+  roll.row(0) = rigid_rotation_.row(0);
+  for (const auto& s : strips_) {
+    const double alpha = s.alpha0_rad + s.alpha_q.dot(q) + s.alpha_u.dot(u);
+    const double normal = s.dynamic_pressure_Pa * s.area_m2 * (s.cl0 + s.lift_slope * alpha);
+    kf += s.force_map.transpose() * (-normal * skew(s.normal)) * roll;
+  }
+  // Thrust is body-fixed: rotates with pitch and yaw, F = -T (theta x x).
+  MatrixXd pitch_yaw = rigid_rotation_;
+  pitch_yaw.row(0).setZero();
+  kf += thrust_map_.transpose() * (thrust_N * skew(Vector3d::UnitX())) * pitch_yaw;
+  return kf;
+}
+
+std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, const Eigen::Vector4d& u) const {
+  std::vector<Vector3d> force(node_position_.size(), Vector3d::Zero());
+  std::vector<Vector3d> moment(node_position_.size(), Vector3d::Zero());
+  for (const auto& a : applications_) {
+    Vector3d f = a.force0 + a.dforce_du * u;
+    if (a.dforce_dq.size() > 0) f += a.dforce_dq * q;
+    const Vector3d m = a.moment0 + a.lever.cross(f);
+    force[a.node] += f;
+    moment[a.node] += m;
+  }
+  std::vector<LoadVector> out(stations_.size());
+  for (std::size_t st = 0; st < stations_.size(); ++st) {
+    Vector3d fs = Vector3d::Zero(), ms = Vector3d::Zero();
+    for (std::size_t nd = 0; nd < node_position_.size(); ++nd) {
+      if (!outboard_[st][nd]) continue;
+      fs += force[nd];
+      ms += moment[nd] + (node_position_[nd] - stations_[st].position_m).cross(force[nd]);
+    }
+    out[st].head<3>() = stations_[st].axes.transpose() * fs;
+    out[st].tail<3>() = stations_[st].axes.transpose() * ms;
+  }
+  return out;
+}
+
+}  // namespace flexmdo::loads

@@ -1,0 +1,199 @@
+// Loads core against independent references: CS-25 numbers, Euler-Bernoulli
+// and torsion closed forms, the rigid plunge gust closed form, Riccati
+// solutions known in closed form, equilibrium, and integrator convergence.
+#include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/gust.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace flexmdo::loads {
+namespace {
+
+// A uniform beam of `sections` elements: mass per length m, EI, GJ, polar
+// inertia per length ip; lumped: half masses at the ends.
+Beam uniform_beam(BeamRole role, int elements, double length, double m, double ei, double gj, double ip) {
+  Beam b;
+  b.name = "beam";
+  b.role = role;
+  const double dl = length / elements;
+  for (int i = 0; i <= elements; ++i) {
+    Section s;
+    s.station_m = i * dl;
+    const double share = (i == 0 || i == elements) ? 0.5 : 1.0;
+    s.mass_kg = m * dl * share;
+    s.inertia_xx_kg_m2 = ip * dl * share;
+    s.inertia_yy_kg_m2 = s.inertia_zz_kg_m2 = 0;
+    s.ei_normal_N_m2 = s.ei_y_N_m2 = s.ei_z_N_m2 = ei;
+    s.gj_N_m2 = gj;
+    b.sections.push_back(s);
+  }
+  return b;
+}
+
+Aircraft single_beam(const Beam& b) {
+  Aircraft a;
+  a.name = "cantilever";
+  a.beams = {b};
+  a.flight.true_airspeed_m_per_s = 100;
+  a.gust.design_velocity_eas_m_per_s = 10;
+  a.options.control_law = ControlLaw::None;
+  return a;
+}
+
+TEST(Cs25Gust, AlleviationFactorAndDesignVelocityMatchTheLoadsKernelCase) {
+  const double fg = cs25_alleviation_factor(0.992378, 1.0, 0.891492, 8046.72, 0.0);
+  EXPECT_NEAR(fg, 0.916476, 1e-6);  // the reference is given to 6 digits
+  const double u = cs25_design_gust_velocity_eas_m_per_s(cs25_reference_gust_velocity_eas_m_per_s(0), fg, 23);
+  EXPECT_NEAR(u / 70.0, 0.1730, 5e-5);
+  EXPECT_NEAR(cs25_reference_gust_velocity_eas_m_per_s(3000), 14.668, 5e-4);
+  EXPECT_NEAR(cs25_reference_gust_velocity_eas_m_per_s(12192), 9.493, 5e-4);
+  EXPECT_DOUBLE_EQ(cs25_alleviation_factor(0.992378, 1.0, 0.891492, 8046.72, 8046.72), 1.0);
+  EXPECT_DOUBLE_EQ(one_minus_cos(10, 50, 50), 10);
+  EXPECT_DOUBLE_EQ(one_minus_cos(10, 50, 100), 0);
+}
+
+TEST(Atmosphere, IsaDensityMatchesTheStandardTable) {
+  EXPECT_NEAR(isa_density_kg_per_m3(0), 1.2250, 1e-4);
+  EXPECT_NEAR(isa_density_kg_per_m3(6096), 0.6527, 2e-4);   // 20 000 ft
+  EXPECT_NEAR(isa_density_kg_per_m3(11000), 0.36392, 1e-4);
+}
+
+TEST(Cantilever, BendingAndTorsionFrequenciesMatchClosedForms) {
+  const double length = 5, m = 20, ei = 2e6, gj = 5e5, ip = 0.8;
+  const Aircraft a = single_beam(uniform_beam(BeamRole::RightWing, 40, length, m, ei, gj, ip));
+  const LinearModel model(a);
+  const auto modes = clamped_modes(model);
+  std::vector<double> bending, torsion;
+  for (const auto& mode : modes) {
+    (mode.description.find("torsion") != std::string::npos ? torsion : bending).push_back(mode.frequency_hz);
+  }
+  const double beta2[3] = {3.51602, 22.0345, 61.6972};
+  for (int i = 0; i < 3; ++i) {
+    const double exact = beta2[i] * std::sqrt(ei / (m * std::pow(length, 4))) / (2 * M_PI);
+    EXPECT_NEAR(bending[i] / exact, 1.0, 0.01) << "bending mode " << i + 1 << ": " << bending[i]
+                                                << " Hz, Euler-Bernoulli " << exact << " Hz";
+  }
+  for (int i = 0; i < 3; ++i) {
+    const double exact = (2 * i + 1) * M_PI / 2 * std::sqrt(gj / (ip * length * length)) / (2 * M_PI);
+    EXPECT_NEAR(torsion[i] / exact, 1.0, 0.01) << "torsion mode " << i + 1;
+  }
+}
+
+TEST(Cantilever, LumpedMassErrorMatchesThePublishedConvergence) {
+  // Physics notes 4.2: lumped translational masses, rotations condensed:
+  // first-mode error -2.79 % with 4 elements, -0.457 % with 10, -0.115 % with 20.
+  const double expected[3][2] = {{4, -2.79}, {10, -0.457}, {20, -0.115}};
+  for (const auto& [elements, error_percent] : expected) {
+    const Aircraft a = single_beam(uniform_beam(BeamRole::RightWing, int(elements), 1, 1, 1, 1, 1));
+    const auto modes = clamped_modes(LinearModel(a));
+    double f1 = 0;
+    for (const auto& mode : modes) {
+      if (mode.description.find("bending") != std::string::npos) {
+        f1 = mode.frequency_hz;
+        break;
+      }
+    }
+    const double exact = 3.51602 / (2 * M_PI);
+    EXPECT_NEAR(100 * (f1 / exact - 1), error_percent, 0.02) << elements << " elements";
+  }
+}
+
+// Rigid wing of area 30 m^2, 6000 kg, plunge only.
+Aircraft plunge_aircraft(double h) {
+  Beam w;
+  w.name = "wing";
+  w.role = BeamRole::RightWing;
+  for (int i = 0; i <= 2; ++i) {
+    Section s;
+    s.station_m = 5.0 * i;
+    s.mass_kg = 2000;
+    s.inertia_xx_kg_m2 = 10;
+    s.ei_normal_N_m2 = 1e9;
+    s.gj_N_m2 = 1e9;
+    w.sections.push_back(s);
+  }
+  for (int k = 0; k < 5; ++k) {
+    Strip st;
+    st.span_station_m = 1 + 2.0 * k;
+    st.span_width_m = 2;
+    st.chord_m = 3;
+    st.lift_slope_per_rad = 5.084;
+    st.ref_axis_chord_fraction = 0.25;
+    w.strips.push_back(st);
+  }
+  Aircraft a;
+  a.name = "plunge";
+  a.beams = {w};
+  a.flight.true_airspeed_m_per_s = 130;
+  a.flight.air_density_kg_per_m3 = 1.225;
+  a.gust.gradients_m = {h};
+  a.gust.up_and_down = false;
+  a.gust.design_velocity_eas_m_per_s = 15.24;
+  a.options.include_elastic = false;
+  a.options.rigid_dofs = {false, true, false, false, false};
+  a.options.control_law = ControlLaw::None;
+  a.options.penetration_delay = false;
+  a.options.time_span_s = 1.6;
+  a.options.output_rate_hz = 20000;
+  a.options.cvode_relative_tolerance = 1e-9;
+  a.options.cvode_absolute_tolerance = 1e-12;
+  return a;
+}
+
+TEST(PlungeGust, PeakLoadFactorsMatchTheClosedForm) {
+  const double gradients[4] = {9, 30, 60, 107};
+  const double peaks[4] = {2.9395, 2.5486, 2.1379, 1.6997};
+  for (int i = 0; i < 4; ++i) {
+    const Aircraft a = plunge_aircraft(gradients[i]);
+    const LinearModel model(a);
+    const TrimResult t = trim(model);
+    const StateSpace ss = state_space(model, t);
+    ASSERT_GE(ss.plunge_velocity_state, 0);
+    const auto gust = gust_cases(a).front();
+    IntegrationOptions io;
+    io.time_span_s = a.options.time_span_s;
+    io.output_rate_hz = a.options.output_rate_hz;
+    io.relative_tolerance = 1e-9;
+    io.absolute_tolerance = 1e-12;
+    io.closed_loop = false;
+    const Response r = integrate_gust(ss, gust, 130, io);
+    double peak = 0;
+    for (std::size_t k = 0; k < r.time_s.size(); ++k) {
+      const Eigen::VectorXd dx = ss.a * r.states.col(k) + ss.b_gust * gust_inputs(ss, gust, 130, r.time_s[k]);
+      peak = std::max(peak, dx(ss.plunge_velocity_state) / kGravity_m_per_s2);
+    }
+    EXPECT_NEAR(peak / peaks[i], 1.0, 0.005) << "H = " << gradients[i] << " m: peak " << peak
+                                             << ", closed form " << peaks[i];
+  }
+}
+
+TEST(Riccati, ScalarAndDoubleIntegratorMatchClosedForms) {
+  Eigen::MatrixXd a(1, 1), b(1, 1), q(1, 1), r(1, 1);
+  a << 0.7;
+  b << 2.0;
+  q << 3.0;
+  r << 0.5;
+  const auto s = solve_care(a, b, q, r);
+  const double exact = 0.5 * (0.7 + std::sqrt(0.49 + 4.0 * 3.0 / 0.5)) / 4.0;
+  EXPECT_TRUE(s.converged);
+  EXPECT_NEAR(s.x(0, 0), exact, 1e-12);
+
+  Eigen::MatrixXd a2(2, 2), b2(2, 1), q2 = Eigen::MatrixXd::Identity(2, 2), r2(1, 1);
+  a2 << 0, 1, 0, 0;
+  b2 << 0, 1;
+  r2 << 1;
+  CareResult c;
+  const Eigen::MatrixXd k = lqr_gain(a2, b2, q2, r2, &c);
+  Eigen::MatrixXd x_exact(2, 2);
+  x_exact << std::sqrt(3.0), 1, 1, std::sqrt(3.0);
+  EXPECT_LT((c.x - x_exact).norm(), 1e-10) << c.x;
+  EXPECT_LT(c.residual, 1e-12);
+  const Eigen::MatrixXd closed = a2 - b2 * k;
+  Eigen::EigenSolver<Eigen::MatrixXd> es(closed);
+  for (int i = 0; i < 2; ++i) EXPECT_LT(es.eigenvalues()(i).real(), 0);
+}
+
+}  // namespace
+}  // namespace flexmdo::loads
