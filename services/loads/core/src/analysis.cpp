@@ -194,7 +194,13 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim) {
                           opt.rigid_dofs.pitch, opt.rigid_dofs.yaw};
   std::vector<int> rigid;
   for (int k = 0; k < 5; ++k) if (active[k]) rigid.push_back(k);
-  std::vector<Mode> modes = clamped_modes(model);
+  // Elastic coordinates: the free-free elastic modes of the aircraft with
+  // the active rigid DOFs (mean axes: mass-orthogonal to the rigid motions,
+  // so a rigid-body control law feeds back little elastic motion).
+  std::vector<int> active_dofs = rigid;
+  for (int k : elastic_indices(model)) active_dofs.push_back(k);
+  std::vector<Mode> modes = modes_of(model, active_dofs);
+  modes.erase(modes.begin(), modes.begin() + std::min<std::size_t>(rigid.size(), modes.size()));
   if (opt.elastic_mode_count > 0 && static_cast<int>(modes.size()) > opt.elastic_mode_count) {
     modes.resize(opt.elastic_mode_count);
   }
@@ -396,6 +402,7 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, co
     check(CVodeSetLinearSolver(mem, ls, jm), "CVodeSetLinearSolver");
     check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
     check(CVodeSetMaxNumSteps(mem, 1000000), "CVodeSetMaxNumSteps");
+    check(CVodeSetStabLimDet(mem, SUNTRUE), "CVodeSetStabLimDet");
     // Steps never jump over the gust: at most a tenth of its shortest rise.
     check(CVodeSetMaxStep(mem, std::max(1e-4, 0.1 * gust.gradient_m / v)), "CVodeSetMaxStep");
     sunrealtype t = 0;

@@ -176,12 +176,14 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       node_id[b][i] = node_count++;
       node_position_.push_back(pos[b][i]);
       MatrixXd j = MatrixXd::Zero(6, n);
-      if (i == 0) {
-        if (parent[b].beam >= 0) {
-          const auto& pp = parent[b];
-          j = shifted(jel[pp.beam][pp.node], pos[b][0] - pos[pp.beam][pp.node]);
-        }
-      } else {
+      // Every node of a surface hung on a fuselage node moves with that node
+      // as a rigid body (no axial or in-plane flexibility), plus its own
+      // bending and torsion: weights and drags of a tail reach the fuselage.
+      if (parent[b].beam >= 0) {
+        const auto& pp = parent[b];
+        j = shifted(jel[pp.beam][pp.node], pos[b][i] - pos[pp.beam][pp.node]);
+      }
+      if (i > 0) {
         for (int k = first_dof[b][i]; k < n && full[k].beam == b && full[k].node == int(i); ++k) {
           if (full[k].type == DofType::Translation) j.block<3, 1>(0, k) = full[k].axis;
           else j.block<3, 1>(3, k) = full[k].axis;
@@ -360,6 +362,12 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       drag_N_ += drag;
       kafull += fn * (dl * sd.alpha_q);
       cafull += fn * (dl * sd.alpha_qdot);
+      // Quasi-steady pitch damping about the quarter chord (thin-airfoil
+      // theory, circulatory part): Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi,
+      // scaled here by a / (2 pi).
+      const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * js.bottomRows<3>();
+      cafull += js.bottomRows<3>().transpose() * moment_axis *
+                (qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_) * pitch_rate;
       bufull += fn * (dl * sd.alpha_u);
       gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
       // Force summation: the strip's loads lumped to its two nodes as the
@@ -412,13 +420,19 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   }
 
   // ---- Static condensation of slopes that carry no mass and no load.
-  const double mtol = 1e-12 * mfull.diagonal().cwiseAbs().maxCoeff();
+  // Round-off of the kinematics leaves ~1e-16 relative entries where the
+  // geometry gives none: zero is judged relative to each matrix's largest.
+  auto small = [](const MatrixXd& a, int row) {
+    if (a.size() == 0) return true;
+    const double scale = a.cwiseAbs().maxCoeff();
+    return a.row(row).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+  };
+  const double qscale = q0full.cwiseAbs().maxCoeff();
   std::vector<int> keep, drop;
   for (int k = 0; k < n; ++k) {
-    const bool massless = mfull.row(k).cwiseAbs().maxCoeff() <= mtol;
-    const bool unloaded = kafull.row(k).isZero(0) && cafull.row(k).isZero(0) &&
-                          bufull.row(k).isZero(0) && bgfull.row(k).isZero(0) &&
-                          std::abs(q0full(k)) == 0;
+    const bool massless = small(mfull, k);
+    const bool unloaded = small(kafull, k) && small(cafull, k) && small(bufull, k) && small(bgfull, k) &&
+                          std::abs(q0full(k)) <= 1e-12 * qscale;
     if (full[k].type == DofType::Slope && massless && unloaded) drop.push_back(k);
     else keep.push_back(k);
   }

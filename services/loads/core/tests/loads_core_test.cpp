@@ -2,7 +2,9 @@
 // and torsion closed forms, the rigid plunge gust closed form, Riccati
 // solutions known in closed form, equilibrium, and integrator convergence.
 #include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/gust.hpp"
+#include "flexmdo/util/errors.hpp"
 
 #include <gtest/gtest.h>
 
@@ -193,6 +195,145 @@ TEST(Riccati, ScalarAndDoubleIntegratorMatchClosedForms) {
   const Eigen::MatrixXd closed = a2 - b2 * k;
   Eigen::EigenSolver<Eigen::MatrixXd> es(closed);
   for (int i = 0; i < 2; ++i) EXPECT_LT(es.eigenvalues()(i).real(), 0);
+}
+
+std::string example() {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  return std::string(src != nullptr ? src : ".") + "/examples/bizjet.yaml";
+}
+
+TEST(Bizjet, TrimBalancesWeightAndPitchingMoment) {
+  const LinearModel model(read_case_file(example()));
+  const TrimResult t = trim(model);
+  EXPECT_LT(t.residual_norm, 1e-8);
+  // Vertical balance: lift plus the vertical part of the thrust tilted with the attitude.
+  const double vertical = t.lift_N + t.thrust_N * t.angle_of_attack_rad;
+  EXPECT_NEAR(vertical / t.weight_N, 1.0, 1e-8) << "lift " << t.lift_N << " N, weight " << t.weight_N << " N";
+  EXPECT_NEAR(t.thrust_N, model.total_drag_N(), 1e-9 * t.thrust_N);
+  EXPECT_GT(std::abs(t.elevator_rad), 0.0);
+  EXPECT_LT(std::abs(t.angle_of_attack_rad), 0.2);
+}
+
+TEST(Bizjet, RootLoadsBalanceTheOutboardLoads) {
+  // Spring forces (stiffness x relative deformation) at each beam root against
+  // the sum of the aerodynamic and gravity loads outboard (force summation).
+  const LinearModel model(read_case_file(example()));
+  const TrimResult t = trim(model);
+  const auto summed = model.force_summation(t.q, t.controls);
+  const Eigen::VectorXd spring = model.load_recovery() * t.q;
+  int checked = 0;
+  for (std::size_t s = 0; s < model.stations().size(); ++s) {
+    const auto& st = model.stations()[s];
+    if (st.node + 1 == static_cast<int>(model.aircraft().beams[st.beam].sections.size())) continue;
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(model.aircraft().beams[st.beam].role));
+    const double scale = summed[s].cwiseAbs().maxCoeff();
+    for (int c = 0; c < 6; ++c) {
+      if (stiff(c) == 0) continue;
+      EXPECT_NEAR(spring(6 * s + c), summed[s](c), 1e-6 * scale)
+          << model.aircraft().beams[st.beam].name << " station " << st.node << " component " << c;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(Bizjet, FrequenciesAreInTheUsualRangeAndTheClosedLoopIsStable) {
+  const AnalysisResult r = [] {
+    Aircraft a = read_case_file(example());
+    a.gust.gradients_m = {50};
+    a.gust.up_and_down = false;
+    a.options.time_span_s = 2;
+    return analyze(a);
+  }();
+  EXPECT_GE(r.first_wing_bending_hz, 3.0);
+  EXPECT_LE(r.first_wing_bending_hz, 8.0);
+  EXPECT_GE(r.first_fuselage_bending_hz, 5.0);
+  EXPECT_LE(r.first_fuselage_bending_hz, 15.0);
+  EXPECT_TRUE(r.stability.stable) << r.stability.message;
+  EXPECT_LT(r.max_trim_equilibrium_error, 1e-6);
+  // An up gust raises the wing root bending moment above its 1 g value.
+  std::size_t wing_station = 0;
+  {
+    const LinearModel m(read_case_file(example()));
+    for (std::size_t s = 0; s < m.stations().size(); ++s) {
+      if (m.aircraft().beams[m.stations()[s].beam].role == BeamRole::RightWing && m.stations()[s].node == 0) {
+        wing_station = s;
+      }
+    }
+  }
+  const auto& wing_root = r.envelope[wing_station];
+  double static_moment = 0, max_moment = 0;
+  for (const auto& p : wing_root.points) {
+    if (p.quantity == kMomentY && p.maximum) max_moment = p.value;
+    if (p.quantity == kMomentY && !p.maximum) static_moment = p.value;
+  }
+  EXPECT_GT(max_moment, static_moment);
+}
+
+TEST(Integrator, CvodeConvergesToTheRk4ReferenceAndRk4AtFourthOrder) {
+  Aircraft a = read_case_file(example());
+  a.options.elastic_mode_count = 6;
+  const LinearModel model(a);
+  const TrimResult t = trim(model);
+  const StateSpace ss = state_space(model, t);
+  GustCase g{30, 1, 10};
+  IntegrationOptions io;
+  io.time_span_s = 1.0;
+  io.output_rate_hz = 50;
+  const double v = model.airspeed_m_per_s();
+  const Response ref = integrate_gust_rk4(ss, g, v, io, 1.25e-4);
+  const Response coarse = integrate_gust_rk4(ss, g, v, io, 4e-3);
+  const Response fine = integrate_gust_rk4(ss, g, v, io, 2e-3);
+  const double e_coarse = (coarse.states - ref.states).cwiseAbs().maxCoeff();
+  const double e_fine = (fine.states - ref.states).cwiseAbs().maxCoeff();
+  const double order = std::log2(e_coarse / e_fine);
+  EXPECT_NEAR(order, 4.0, 0.4) << "RK4 errors " << e_coarse << " and " << e_fine;
+  const double scale = ref.states.cwiseAbs().maxCoeff();
+  double previous = 1e300;
+  for (double rtol : {1e-4, 1e-6, 1e-8, 1e-10}) {
+    io.relative_tolerance = rtol;
+    io.absolute_tolerance = rtol * 1e-3 * scale;
+    const Response c = integrate_gust(ss, g, v, io);
+    const double e = (c.states - ref.states).cwiseAbs().maxCoeff() / scale;
+    EXPECT_LT(e, previous) << "rtol " << rtol;
+    EXPECT_LT(e, 1000 * rtol) << "rtol " << rtol;
+    previous = e;
+  }
+}
+
+TEST(CaseFile, ErrorsNameFileLineAndKey) {
+  auto error_of = [](const std::string& text) {
+    try {
+      read_case_text(text, "case.yaml");
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string good_beam =
+      "    - name: w\n      role: right_wing\n      sections:\n"
+      "        - {station_m: 0, mass_kg: 10, inertia_xx_kg_m2: 1, ei_normal_N_m2: 1e6, gj_N_m2: 1e6}\n"
+      "        - {station_m: 1, mass_kg: 10, inertia_xx_kg_m2: 1, ei_normal_N_m2: 1e6, gj_N_m2: 1e6}\n";
+  const std::string tail = "flight: {true_airspeed_m_per_s: 100, altitude_m: 0}\ngust: {design_velocity_eas_m_per_s: 10}\n";
+  EXPECT_NO_THROW(read_case_text("aircraft:\n  name: a\n  beams:\n" + good_beam + tail, "case.yaml"));
+  EXPECT_EQ(error_of("aircraft:\n  name: a\n  wingspan_m: 3\n  beams:\n" + good_beam + tail),
+            "case.yaml:3: unknown key 'wingspan_m' in aircraft (allowed here: beams, description, name)");
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + good_beam + "flight: {altitude_m: 0}\n"
+                     "gust: {design_velocity_eas_m_per_s: 10}\n").find("case.yaml:9: missing key flight.true_airspeed_m_per_s"),
+            std::string::npos);
+  std::string bad_role = good_beam;
+  bad_role.replace(bad_role.find("right_wing"), 10, "canard");
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + bad_role + tail).find("role = 'canard' is not a beam role"),
+            std::string::npos);
+  std::string negative = good_beam;
+  negative.replace(negative.find("mass_kg: 10"), 11, "mass_kg: -3");
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + negative + tail)
+                .find("beams[0] 'w' sections[0]: mass_kg = -3 must be greater than 0"),
+            std::string::npos);
+  std::string nan = good_beam;
+  nan.replace(nan.find("gj_N_m2: 1e6"), 12, "gj_N_m2: .nan");
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + nan + tail).find("gj_N_m2 = .nan is not finite"),
+            std::string::npos);
 }
 
 }  // namespace

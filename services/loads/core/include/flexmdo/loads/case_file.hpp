@@ -1,0 +1,21 @@
+#pragma once
+// Reads the aircraft of a case file (YAML). Strict: an unknown key, a
+// missing one, or a value of the wrong kind is an InvalidInput that names
+// the file, the line, the key path and what is allowed. The format is in
+// docs/case-file.md; examples/bizjet.yaml is a complete example.
+#include "flexmdo/loads/model.hpp"
+
+#include <string>
+
+namespace flexmdo::loads {
+
+/// Top-level keys that belong to other disciplines and are left to them.
+inline constexpr const char* kOtherDisciplineKeys[] = {"structure", "study", "materials", "panels",
+                                                       "sections", "condensation"};
+
+/// The aircraft, flight, gust and loads options of a case file.
+Aircraft read_case_file(const std::string& path);
+/// The same from YAML text; `source` names it in messages.
+Aircraft read_case_text(const std::string& yaml, const std::string& source);
+
+}  // namespace flexmdo::loads

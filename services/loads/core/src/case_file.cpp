@@ -1,0 +1,392 @@
+#include "flexmdo/loads/case_file.hpp"
+
+#include "flexmdo/util/errors.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace flexmdo::loads {
+
+namespace {
+
+// One YAML map read strictly: every key must be asked for; leftovers are errors.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, const std::string& source)
+      : node_(node), path_(std::move(path)), source_(source) {
+    if (!node_.IsMap()) fail(node_, path_ + " must be a map of key: value");
+  }
+  ~MapReader() noexcept(false) {
+    if (std::uncaught_exceptions() == 0) finish();
+  }
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
+    const auto mark = at.Mark();
+    throw InvalidInput(source_ + ":" + std::to_string(mark.line + 1) + ": " + what);
+  }
+
+  bool has(const std::string& key) {
+    used_.insert(key);
+    return node_[key].IsDefined() && !node_[key].IsNull();
+  }
+  YAML::Node child(const std::string& key) {
+    used_.insert(key);
+    const YAML::Node c = node_[key];
+    if (!c.IsDefined() || c.IsNull()) fail(node_, "missing key " + path_ + "." + key);
+    return c;
+  }
+  std::string path(const std::string& key) const { return path_ + "." + key; }
+  const std::string& source() const { return source_; }
+
+  double number(const std::string& key) { return as_number(child(key), path(key)); }
+  double number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const YAML::Node c = child(key);
+    try {
+      return c.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(c, path(key) + " = '" + c.as<std::string>("?") + "' is not true or false");
+    }
+  }
+  std::string text(const std::string& key) {
+    const YAML::Node c = child(key);
+    if (!c.IsScalar()) fail(c, path(key) + " must be a text value");
+    return c.as<std::string>();
+  }
+  std::string text(const std::string& key, const std::string& fallback) { return has(key) ? text(key) : fallback; }
+  std::vector<double> numbers(const std::string& key) {
+    const YAML::Node c = child(key);
+    if (!c.IsSequence()) fail(c, path(key) + " must be a list of numbers, e.g. [1.0, 2.0]");
+    std::vector<double> out;
+    for (std::size_t i = 0; i < c.size(); ++i) out.push_back(as_number(c[i], path(key) + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+  // A [root, tip] pair, or one number for both.
+  std::pair<double, double> pair(const std::string& key, std::optional<double> fallback = std::nullopt) {
+    if (!has(key)) {
+      if (fallback) return {*fallback, *fallback};
+      child(key);  // throws "missing key"
+    }
+    const YAML::Node c = child(key);
+    if (c.IsScalar()) {
+      const double v = as_number(c, path(key));
+      return {v, v};
+    }
+    const auto v = numbers(key);
+    if (v.size() != 2) fail(c, path(key) + " has " + std::to_string(v.size()) + " values; give [root, tip] or one value");
+    return {v[0], v[1]};
+  }
+
+  void finish() {
+    if (finished_) return;
+    finished_ = true;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      if (used_.count(key) == 0) {
+        std::string allowed;
+        for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
+        fail(it->first, "unknown key '" + key + "' in " + path_ + " (allowed here: " + allowed + ")");
+      }
+    }
+  }
+
+ private:
+  double as_number(const YAML::Node& c, const std::string& where) const {
+    if (!c.IsScalar()) fail(c, where + " must be a number");
+    try {
+      const double v = c.as<double>();
+      if (!std::isfinite(v)) fail(c, where + " = " + c.as<std::string>() + " is not finite");
+      return v;
+    } catch (const YAML::Exception&) {
+      fail(c, where + " = '" + c.as<std::string>("?") + "' is not a number");
+    }
+  }
+
+  YAML::Node node_;
+  std::string path_;
+  const std::string& source_;
+  std::set<std::string> used_;
+  bool finished_ = false;
+};
+
+double lerp(std::pair<double, double> p, double x) { return p.first + (p.second - p.first) * x; }
+
+Section read_section(MapReader& r) {
+  Section s;
+  s.station_m = r.number("station_m");
+  s.mass_kg = r.number("mass_kg");
+  s.cg_offset_y_m = r.number("cg_offset_y_m", 0);
+  s.cg_offset_z_m = r.number("cg_offset_z_m", 0);
+  s.inertia_xx_kg_m2 = r.number("inertia_xx_kg_m2");
+  s.inertia_yy_kg_m2 = r.number("inertia_yy_kg_m2", 0);
+  s.inertia_zz_kg_m2 = r.number("inertia_zz_kg_m2", 0);
+  s.ei_y_N_m2 = r.number("ei_y_N_m2", 0);
+  s.ei_z_N_m2 = r.number("ei_z_N_m2", 0);
+  s.ei_normal_N_m2 = r.number("ei_normal_N_m2", 0);
+  s.gj_N_m2 = r.number("gj_N_m2");
+  return s;
+}
+
+// Sections at equal spacing from per-length properties varying linearly
+// from root to tip; each element's mass is lumped half to each end.
+std::vector<Section> generate_sections(MapReader& r) {
+  const double count_d = r.number("element_count");
+  if (count_d < 1 || count_d > 400 || count_d != std::floor(count_d)) {
+    r.fail(r.child("element_count"), r.path("element_count") + " = " + format_value(count_d) +
+                                          " must be a whole number in [1, 400]");
+  }
+  const int count = static_cast<int>(count_d);
+  const double length = r.number("length_m");
+  if (!(length > 0)) r.fail(r.child("length_m"), r.path("length_m") + " must be > 0");
+  const auto m = r.pair("mass_per_length_kg_per_m");
+  const auto ip = r.pair("torsional_inertia_per_length_kg_m");
+  const auto ir = r.pair("rotary_inertia_per_length_kg_m", 0.0);
+  const auto cy = r.pair("cg_offset_y_m", 0.0);
+  const auto cz = r.pair("cg_offset_z_m", 0.0);
+  const auto eiy = r.pair("ei_y_N_m2", 0.0);
+  const auto eiz = r.pair("ei_z_N_m2", 0.0);
+  const auto ein = r.pair("ei_normal_N_m2", 0.0);
+  const auto gj = r.pair("gj_N_m2");
+  std::vector<Section> out(count + 1);
+  const double dl = length / count;
+  for (int i = 0; i <= count; ++i) {
+    const double x = static_cast<double>(i) / count;
+    Section& s = out[i];
+    s.station_m = i * dl;
+    s.ei_y_N_m2 = lerp(eiy, x);
+    s.ei_z_N_m2 = lerp(eiz, x);
+    s.ei_normal_N_m2 = lerp(ein, x);
+    s.gj_N_m2 = lerp(gj, x);
+    s.cg_offset_y_m = lerp(cy, x);
+    s.cg_offset_z_m = lerp(cz, x);
+  }
+  for (int e = 0; e < count; ++e) {
+    const double xm = (e + 0.5) / count;
+    const double me = lerp(m, xm) * dl, ie = lerp(ip, xm) * dl, re = lerp(ir, xm) * dl;
+    for (int end = 0; end < 2; ++end) {
+      Section& s = out[e + end];
+      s.mass_kg += 0.5 * me;
+      s.inertia_yy_kg_m2 += 0.5 * re;
+      s.inertia_zz_kg_m2 += 0.5 * re;
+      s.inertia_xx_kg_m2 += 0.5 * ie;
+    }
+  }
+  for (auto& s : out) {
+    s.inertia_xx_kg_m2 += s.mass_kg * (s.cg_offset_y_m * s.cg_offset_y_m + s.cg_offset_z_m * s.cg_offset_z_m);
+  }
+  return out;
+}
+
+void add_point_masses(const YAML::Node& list, const std::string& path, const std::string& source,
+                      std::vector<Section>& sections) {
+  if (!list.IsSequence()) throw InvalidInput(source + ":" + std::to_string(list.Mark().line + 1) + ": " + path + " must be a list");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    MapReader r(list[k], path + "[" + std::to_string(k) + "]", source);
+    const double station = r.number("station_m");
+    const double m = r.number("mass_kg");
+    const double cy = r.number("cg_offset_y_m", 0), cz = r.number("cg_offset_z_m", 0);
+    const double ixx = r.number("inertia_xx_kg_m2", 0);
+    const double iyy = r.number("inertia_yy_kg_m2", 0), izz = r.number("inertia_zz_kg_m2", 0);
+    r.text("description", "");
+    if (!(m > 0)) r.fail(list[k], r.path("mass_kg") + " must be > 0");
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < sections.size(); ++i) {
+      if (std::abs(sections[i].station_m - station) < std::abs(sections[best].station_m - station)) best = i;
+    }
+    Section& s = sections[best];
+    // Combine: new c.g. offset, inertias about the reference axis add.
+    const double mt = s.mass_kg + m;
+    const double ixx_ref = s.inertia_xx_kg_m2 + ixx + m * (cy * cy + cz * cz);
+    s.cg_offset_y_m = (s.mass_kg * s.cg_offset_y_m + m * cy) / mt;
+    s.cg_offset_z_m = (s.mass_kg * s.cg_offset_z_m + m * cz) / mt;
+    s.mass_kg = mt;
+    s.inertia_xx_kg_m2 = ixx_ref;
+    s.inertia_yy_kg_m2 += iyy;
+    s.inertia_zz_kg_m2 += izz;
+  }
+}
+
+Strip read_strip(MapReader& r) {
+  Strip s;
+  s.span_station_m = r.number("span_station_m");
+  s.span_width_m = r.number("span_width_m");
+  s.chord_m = r.number("chord_m");
+  s.lift_slope_per_rad = r.number("lift_slope_per_rad");
+  s.cl0 = r.number("cl0", 0);
+  s.cm0 = r.number("cm0", 0);
+  s.cd0 = r.number("cd0", 0);
+  s.ref_axis_chord_fraction = r.number("ref_axis_chord_fraction", 0.4);
+  s.control_effectiveness = r.number("control_effectiveness", 0);
+  return s;
+}
+
+// Equal-width strips from `from_m` to `to_m` with linearly varying chord; the
+// control surface acts on the strips whose centre lies in [control_from_m, control_to_m].
+std::vector<Strip> generate_strips(MapReader& r) {
+  const double count_d = r.number("strip_count");
+  if (count_d < 1 || count_d > 400 || count_d != std::floor(count_d)) {
+    r.fail(r.child("strip_count"), r.path("strip_count") + " must be a whole number in [1, 400]");
+  }
+  const int count = static_cast<int>(count_d);
+  const double from = r.number("from_m", 0), to = r.number("to_m");
+  const auto chord = r.pair("chord_m");
+  const double a = r.number("lift_slope_per_rad");
+  const double cl0 = r.number("cl0", 0), cm0 = r.number("cm0", 0), cd0 = r.number("cd0", 0);
+  const double fr = r.number("ref_axis_chord_fraction", 0.4);
+  const double tau = r.number("control_effectiveness", 0);
+  const double cfrom = r.number("control_from_m", from), cto = r.number("control_to_m", to);
+  std::vector<Strip> out;
+  const double w = (to - from) / count;
+  if (!(w > 0)) r.fail(r.child("to_m"), r.path("to_m") + " must be greater than from_m");
+  for (int i = 0; i < count; ++i) {
+    Strip s;
+    s.span_station_m = from + (i + 0.5) * w;
+    s.span_width_m = w;
+    s.chord_m = lerp(chord, (s.span_station_m - from) / (to - from));
+    s.lift_slope_per_rad = a;
+    s.cl0 = cl0;
+    s.cm0 = cm0;
+    s.cd0 = cd0;
+    s.ref_axis_chord_fraction = fr;
+    s.control_effectiveness = (s.span_station_m >= cfrom && s.span_station_m <= cto) ? tau : 0.0;
+    out.push_back(s);
+  }
+  return out;
+}
+
+Beam read_beam(const YAML::Node& node, const std::string& path, const std::string& source) {
+  MapReader r(node, path, source);
+  Beam b;
+  b.name = r.text("name");
+  const std::string role = r.text("role");
+  const auto parsed = beam_role_from_string(role);
+  if (!parsed) {
+    r.fail(r.child("role"), r.path("role") + " = '" + role +
+                                "' is not a beam role; allowed: fore_fuselage, aft_fuselage, left_wing, "
+                                "right_wing, left_horizontal_tail, right_horizontal_tail, vertical_tail");
+  }
+  b.role = *parsed;
+  if (r.has("attach_m")) {
+    const auto v = r.numbers("attach_m");
+    if (v.size() != 3) r.fail(r.child("attach_m"), r.path("attach_m") + " must be [x, y, z]");
+    b.attach_m = Eigen::Vector3d(v[0], v[1], v[2]);
+  }
+  b.sweep_rad = r.number("sweep_deg", 0) * M_PI / 180;
+  b.dihedral_rad = r.number("dihedral_deg", 0) * M_PI / 180;
+  b.incidence_rad = r.number("incidence_deg", 0) * M_PI / 180;
+  b.downwash_gradient = r.number("downwash_gradient", 0);
+  const bool listed = r.has("sections"), generated = r.has("distribution");
+  if (listed == generated) {
+    r.fail(node, path + " needs exactly one of 'sections' (a list) or 'distribution' (root-to-tip properties)");
+  }
+  if (listed) {
+    const YAML::Node list = r.child("sections");
+    if (!list.IsSequence()) r.fail(list, r.path("sections") + " must be a list of sections");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      MapReader sr(list[i], r.path("sections") + "[" + std::to_string(i) + "]", source);
+      b.sections.push_back(read_section(sr));
+    }
+  } else {
+    MapReader dr(r.child("distribution"), r.path("distribution"), source);
+    b.sections = generate_sections(dr);
+  }
+  if (r.has("point_masses")) add_point_masses(r.child("point_masses"), r.path("point_masses"), source, b.sections);
+  if (r.has("strips")) {
+    const YAML::Node list = r.child("strips");
+    if (list.IsSequence()) {
+      for (std::size_t i = 0; i < list.size(); ++i) {
+        MapReader sr(list[i], r.path("strips") + "[" + std::to_string(i) + "]", source);
+        b.strips.push_back(read_strip(sr));
+      }
+    } else {
+      MapReader gr(list, r.path("strips"), source);
+      b.strips = generate_strips(gr);
+    }
+  }
+  return b;
+}
+
+}  // namespace
+
+Aircraft read_case_text(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw InvalidInput(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
+  }
+  MapReader top(root, "case", source);
+  for (const char* k : kOtherDisciplineKeys) top.has(k);
+  Aircraft a;
+  {
+    MapReader r(top.child("aircraft"), "aircraft", source);
+    a.name = r.text("name");
+    r.text("description", "");
+    const YAML::Node beams = r.child("beams");
+    if (!beams.IsSequence()) r.fail(beams, "aircraft.beams must be a list of beams");
+    for (std::size_t i = 0; i < beams.size(); ++i) {
+      a.beams.push_back(read_beam(beams[i], "aircraft.beams[" + std::to_string(i) + "]", source));
+    }
+  }
+  {
+    MapReader r(top.child("flight"), "flight", source);
+    a.flight.true_airspeed_m_per_s = r.number("true_airspeed_m_per_s");
+    a.flight.altitude_m = r.number("altitude_m");
+    a.flight.air_density_kg_per_m3 = r.number("air_density_kg_per_m3", 0);
+    a.flight.thrust_line_z_m = r.number("thrust_line_z_m", 0);
+  }
+  {
+    MapReader r(top.child("gust"), "gust", source);
+    if (r.has("gradients_m")) a.gust.gradients_m = r.numbers("gradients_m");
+    a.gust.up_and_down = r.boolean("up_and_down", true);
+    a.gust.design_velocity_eas_m_per_s = r.number("design_velocity_eas_m_per_s", 0);
+    a.gust.max_landing_mass_kg = r.number("max_landing_mass_kg", 0);
+    a.gust.max_takeoff_mass_kg = r.number("max_takeoff_mass_kg", 0);
+    a.gust.max_zero_fuel_mass_kg = r.number("max_zero_fuel_mass_kg", 0);
+    a.gust.max_operating_altitude_m = r.number("max_operating_altitude_m", 0);
+    a.gust.duration_s = r.number("duration_s", 0);
+  }
+  if (top.has("loads_options")) {
+    MapReader r(top.child("loads_options"), "loads_options", source);
+    auto& o = a.options;
+    o.time_span_s = r.number("time_span_s", o.time_span_s);
+    o.output_rate_hz = r.number("output_rate_hz", o.output_rate_hz);
+    o.structural_damping_ratio = r.number("structural_damping_ratio", o.structural_damping_ratio);
+    o.cvode_relative_tolerance = r.number("cvode_relative_tolerance", o.cvode_relative_tolerance);
+    o.cvode_absolute_tolerance = r.number("cvode_absolute_tolerance", o.cvode_absolute_tolerance);
+    const std::string law = r.text("control_law", "lqr");
+    if (law == "lqr") o.control_law = ControlLaw::Lqr;
+    else if (law == "none") o.control_law = ControlLaw::None;
+    else r.fail(r.child("control_law"), "loads_options.control_law = '" + law + "'; allowed: lqr, none");
+    o.lqr_state_weight = r.number("lqr_state_weight", o.lqr_state_weight);
+    o.lqr_control_weight = r.number("lqr_control_weight", o.lqr_control_weight);
+    o.include_elastic = r.boolean("include_elastic", o.include_elastic);
+    o.force_summation_check = r.boolean("force_summation_check", o.force_summation_check);
+    o.penetration_delay = r.boolean("penetration_delay", o.penetration_delay);
+    const double modes = r.number("elastic_mode_count", 0);
+    if (modes < 0 || modes != std::floor(modes)) r.fail(r.child("elastic_mode_count"), "loads_options.elastic_mode_count must be a whole number >= 0");
+    o.elastic_mode_count = static_cast<int>(modes);
+  }
+  top.finish();
+  try {
+    validate(a);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(source + ": " + e.what());
+  }
+  return a;
+}
+
+Aircraft read_case_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InvalidInput(path + ": cannot read the case file");
+  std::stringstream text;
+  text << in.rdbuf();
+  return read_case_text(text.str(), path);
+}
+
+}  // namespace flexmdo::loads
