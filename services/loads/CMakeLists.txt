@@ -5,4 +5,13 @@ flexmdo_core_library(flexmdo_loads_core
   LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial yaml-cpp)
 target_include_directories(flexmdo_loads_core PUBLIC core/include)
 
+add_library(flexmdo_loads_node node/loads_node.cpp)
+add_library(flexmdo::loads_node ALIAS flexmdo_loads_node)
+target_include_directories(flexmdo_loads_node PUBLIC node)
+target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::dds nlohmann_json::nlohmann_json)
+target_compile_options(flexmdo_loads_node PRIVATE ${FLEXMDO_WARNINGS})
+
+flexmdo_executable(flexmdo_loads flexmdo-loads SOURCES main.cpp LINK flexmdo::loads_node CLI11::CLI11)
+
 add_subdirectory(core/tests)
+add_subdirectory(node/tests)

@@ -11,7 +11,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <atomic>
 #include <chrono>
+#include <thread>
 #include <cmath>
 #include <cstring>
 #include <map>
@@ -456,7 +458,7 @@ Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double v
   return r;
 }
 
-AnalysisResult analyze(const Aircraft& aircraft) {
+AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   AnalysisResult out;
   const LinearModel model(aircraft);
@@ -509,8 +511,28 @@ AnalysisResult analyze(const Aircraft& aircraft) {
   }
   std::vector<int> roots;
   for (std::size_t s = 0; s < nst; ++s) if (model.stations()[s].node == 0) roots.push_back(static_cast<int>(s));
+  // Integrate the gusts (in parallel when asked), then reduce in order.
+  std::vector<Response> responses(out.gusts.size());
+  {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::exception_ptr> errors(std::max(1, threads));
+    auto work = [&](int w) {
+      try {
+        for (std::size_t g = next++; g < out.gusts.size(); g = next++) {
+          responses[g] = integrate_gust(ss, out.gusts[g], model.airspeed_m_per_s(), io);
+        }
+      } catch (...) {
+        errors[w] = std::current_exception();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+    work(0);
+    for (auto& t : pool) t.join();
+    for (auto& e : errors) if (e) std::rethrow_exception(e);
+  }
   for (std::size_t g = 0; g < out.gusts.size(); ++g) {
-    const Response r = integrate_gust(ss, out.gusts[g], model.airspeed_m_per_s(), io);
+    const Response& r = responses[g];
     out.cvode.push_back(r.stats);
     if (out.time_s.empty()) out.time_s = r.time_s;
     const MatrixXd dyn = ss.load_output * r.states;  // 6 nst x times
@@ -532,6 +554,7 @@ AnalysisResult analyze(const Aircraft& aircraft) {
     for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
     out.root_histories.push_back(std::move(hist));
   }
+  out.state_space = ss;
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

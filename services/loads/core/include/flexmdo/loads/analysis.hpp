@@ -128,6 +128,7 @@ struct AnalysisResult {
   std::vector<GustCase> gusts;
   std::vector<StationEnvelope> envelope;   ///< per station, static + dynamic
   std::vector<CvodeStats> cvode;           ///< per gust
+  StateSpace state_space;                  ///< the linear model the gusts ran on
   /// Dynamic increments at each beam's root station: per gust, times x 6.
   std::vector<std::vector<Eigen::MatrixXd>> root_histories;
   std::vector<double> time_s;
@@ -138,7 +139,8 @@ struct AnalysisResult {
   double wall_time_s = 0;
 };
 
-/// The whole analysis of one aircraft.
-AnalysisResult analyze(const Aircraft& aircraft);
+/// The whole analysis of one aircraft. Gust cases are independent: with
+/// threads > 1 they are integrated in parallel.
+AnalysisResult analyze(const Aircraft& aircraft, int threads = 1);
 
 }  // namespace flexmdo::loads

@@ -1,0 +1,103 @@
+// flexmdo-loads: trim, discrete-gust response and internal loads of a
+// flexible aircraft (the paper's DARLoads).
+//
+//   flexmdo-loads analyze CASE.yaml --out DIR [--export-state-space] [--threads 2]
+//   flexmdo-loads serve [--threads 2]
+//
+// serve reads flexmdo/loads/request, answers on flexmdo/loads/reply and
+// publishes each load set on flexmdo/loads/load_set (durable, for monitors).
+#include "loads_node.hpp"
+
+#include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/shutdown.hpp"
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <cstdio>
+#include <iostream>
+
+namespace flexmdo::loads {
+
+int run_analyze(const std::string& case_path, const std::string& out_dir, bool export_ss, int threads) {
+  const Aircraft aircraft = read_case_file(case_path);
+  const AnalysisResult r = analyze(aircraft, threads);
+  const LinearModel model(aircraft);
+  std::printf("flexmdo-loads analyze %s (offline, no DDS)\n", case_path.c_str());
+  std::printf("  aircraft %s: %zu beams, %d DOFs, mass %.1f kg, %zu strips\n", aircraft.name.c_str(),
+              aircraft.beams.size(), model.size(), model.total_mass_kg(), model.strips().size());
+  std::printf("  trim: alpha %.3f deg, elevator %.3f deg, thrust %.0f N, lift %.1f N, weight %.1f N, residual %.1e\n",
+              r.trim.angle_of_attack_rad * 180 / M_PI, r.trim.elevator_rad * 180 / M_PI, r.trim.thrust_N,
+              r.trim.lift_N, r.trim.weight_N, r.trim.residual_norm);
+  std::printf("  root equilibrium (spring forces vs force summation): %.1e relative\n", r.max_trim_equilibrium_error);
+  std::printf("  first wing bending %.2f Hz (expected 3 to 8), first fuselage bending %.2f Hz (expected 5 to 15)\n",
+              r.first_wing_bending_hz, r.first_fuselage_bending_hz);
+  int shown = 0;
+  for (const auto& m : r.free_modes) {
+    if (m.frequency_hz < 0.05 || shown++ >= 8) continue;
+    std::printf("    %7.2f Hz  %s\n", m.frequency_hz, m.description.c_str());
+  }
+  std::printf("  stability: %s (max real part %.3g 1/s)\n", r.stability.message.c_str(), r.stability.max_real_part_per_s);
+  long steps = 0;
+  for (const auto& c : r.cvode) steps += c.steps;
+  std::printf("  %zu gust cases, CVODE %ld steps in all; wall time %.2f s\n", r.gusts.size(), steps, r.wall_time_s);
+  write_outputs(out_dir, aircraft, r, export_ss);
+  std::printf("  wrote %s/loads.json, static_loads.csv, envelope.csv, root_histories.csv%s\n", out_dir.c_str(),
+              export_ss ? ", state space (*.mtx)" : "");
+  return r.stability.stable ? 0 : 3;
+}
+
+int run_serve(const dds::ParticipantOptions& popts, int threads) {
+  dds::install_shutdown_handlers();
+  auto o = popts;
+  o.name = "flexmdo-loads";
+  dds::Participant participant(o);
+  const auto topics = dds::service_topics("loads");
+  dds::StatusPublisher status(participant, dds::make_identity("loads", "flexmdo-loads"), topics.request_topic);
+  dds::ServiceServer<LoadsRequestPubSubType, LoadsReplyPubSubType> server(participant, topics, status);
+  dds::Writer<LoadSetPubSubType> live(participant, dds::kLoadSetTopic, dds::profile::kStateWriter);
+  std::cout << "flexmdo-loads: serving as " << status.identity().instance_id << " on '" << topics.request_topic
+            << "', load sets on '" << dds::kLoadSetTopic << "'" << std::endl;
+  server.serve(
+      [&](const LoadsRequest& req, LoadsReply& rep) {
+        const Aircraft aircraft = from_request(req);
+        const AnalysisResult r = analyze(aircraft, threads);
+        rep.load_set(to_load_set(aircraft, r, req.header().study_id(), req.header().outer_iteration()));
+        live.write(rep.load_set());
+      },
+      [] { return dds::shutdown_requested(); });
+  std::cout << "flexmdo-loads: served " << server.served() << std::endl;
+  return 0;
+}
+
+}  // namespace flexmdo::loads
+
+int main(int argc, char** argv) {
+  CLI::App app{"flexmdo-loads: flexible-aircraft trim, discrete gust response and internal loads"};
+  app.require_subcommand(1);
+  flexmdo::dds::ParticipantOptions popts;
+  flexmdo::dds::add_participant_options(app, popts);
+  int threads = 1;
+  auto* analyze = app.add_subcommand("analyze", "analyze a case file without DDS");
+  std::string case_path, out_dir = "loads-out";
+  bool export_ss = false;
+  analyze->add_option("case", case_path, "case file (YAML)")->required();
+  analyze->add_option("--out", out_dir, "output folder");
+  analyze->add_flag("--export-state-space", export_ss, "also write A, B, C in Matrix Market");
+  analyze->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
+  auto* serve = app.add_subcommand("serve", "answer loads requests over DDS until SIGINT/SIGTERM");
+  serve->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
+    if (*serve) return flexmdo::loads::run_serve(popts, threads);
+  } catch (const flexmdo::InvalidInput& e) {
+    std::fprintf(stderr, "flexmdo-loads: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flexmdo-loads: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,328 @@
+#include "loads_node.hpp"
+
+#include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/matrix_market.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+
+namespace flexmdo::loads {
+
+namespace {
+
+const char* kQuantity[6] = {"shear_x_N", "shear_y_N", "shear_z_N", "torsion_N_m", "bending_moment_y_N_m",
+                            "bending_moment_z_N_m"};
+
+flexmdo::BeamRole to_idl(BeamRole r) { return static_cast<flexmdo::BeamRole>(static_cast<int>(r)); }
+BeamRole from_idl(flexmdo::BeamRole r) { return static_cast<BeamRole>(static_cast<int>(r)); }
+
+flexmdo::StationLoads station_loads(double station, const LoadVector& l) {
+  flexmdo::StationLoads s;
+  s.station_m(station);
+  s.shear_x_N(l(kShearX));
+  s.shear_y_N(l(kShearY));
+  s.shear_z_N(l(kShearZ));
+  s.torsion_N_m(l(kTorsion));
+  s.bending_moment_y_N_m(l(kMomentY));
+  s.bending_moment_z_N_m(l(kMomentZ));
+  return s;
+}
+
+}  // namespace
+
+Aircraft from_request(const flexmdo::LoadsRequest& r) {
+  Aircraft a;
+  a.name = r.aircraft_name();
+  const int roles = static_cast<int>(flexmdo::BEAM_VERTICAL_TAIL);
+  for (std::size_t b = 0; b < r.beams().size(); ++b) {
+    const auto& in = r.beams()[b];
+    if (static_cast<int>(in.role()) < 0 || static_cast<int>(in.role()) > roles) {
+      throw InvalidInput("LoadsRequest: beams[" + std::to_string(b) + "].role = " +
+                         std::to_string(static_cast<int>(in.role())) + " is outside [0, " + std::to_string(roles) + "]");
+    }
+    Beam beam;
+    beam.name = in.beam_name();
+    beam.role = from_idl(in.role());
+    beam.attach_m = Eigen::Vector3d(in.attach_x_m(), in.attach_y_m(), in.attach_z_m());
+    beam.sweep_rad = in.sweep_rad();
+    beam.dihedral_rad = in.dihedral_rad();
+    beam.incidence_rad = in.incidence_rad();
+    beam.downwash_gradient = in.downwash_gradient();
+    for (const auto& s : in.sections()) {
+      beam.sections.push_back({s.station_m(), s.mass_kg(), s.cg_offset_y_m(), s.cg_offset_z_m(),
+                               s.inertia_xx_kg_m2(), s.inertia_yy_kg_m2(), s.inertia_zz_kg_m2(), s.ei_y_N_m2(),
+                               s.ei_z_N_m2(), s.ei_normal_N_m2(), s.gj_N_m2()});
+    }
+    for (const auto& s : in.strips()) {
+      beam.strips.push_back({s.span_station_m(), s.span_width_m(), s.chord_m(), s.lift_slope_per_rad(), s.cl0(),
+                             s.cm0(), s.cd0(), s.ref_axis_chord_fraction(), s.control_effectiveness()});
+    }
+    a.beams.push_back(std::move(beam));
+  }
+  a.flight = {r.flight().true_airspeed_m_per_s(), r.flight().altitude_m(), r.flight().air_density_kg_per_m3(),
+              r.flight().thrust_line_z_m()};
+  const auto& g = r.gust();
+  a.gust.gradients_m = g.gradients_m();
+  a.gust.up_and_down = g.up_and_down();
+  a.gust.design_velocity_eas_m_per_s = g.design_velocity_eas_m_per_s();
+  a.gust.max_landing_mass_kg = g.max_landing_mass_kg();
+  a.gust.max_takeoff_mass_kg = g.max_takeoff_mass_kg();
+  a.gust.max_zero_fuel_mass_kg = g.max_zero_fuel_mass_kg();
+  a.gust.max_operating_altitude_m = g.max_operating_altitude_m();
+  a.gust.duration_s = g.duration_s();
+  const auto& o = r.options();
+  a.options.time_span_s = o.time_span_s();
+  a.options.output_rate_hz = o.output_rate_hz();
+  a.options.structural_damping_ratio = o.structural_damping_ratio();
+  a.options.cvode_relative_tolerance = o.cvode_relative_tolerance();
+  a.options.cvode_absolute_tolerance = o.cvode_absolute_tolerance();
+  a.options.lqr_state_weight = o.lqr_state_weight();
+  a.options.lqr_control_weight = o.lqr_control_weight();
+  a.options.control_law = o.lqr_enabled() ? ControlLaw::Lqr : ControlLaw::None;
+  a.options.include_elastic = o.include_elastic();
+  a.options.penetration_delay = o.penetration_delay();
+  if (o.elastic_mode_count() < 0) {
+    throw InvalidInput("LoadsRequest: options.elastic_mode_count = " + std::to_string(o.elastic_mode_count()) +
+                       " must be >= 0 (0: all modes)");
+  }
+  a.options.elastic_mode_count = o.elastic_mode_count();
+  a.options.force_summation_check = o.force_summation_check();
+  if (!r.aft_fuselage_override().empty()) {
+    throw InvalidInput("LoadsRequest: aft_fuselage_override is not supported by this version of flexmdo-loads "
+                       "(0.1); send the request without it");
+  }
+  try {
+    validate(a);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(std::string("LoadsRequest: ") + e.what());
+  }
+  return a;
+}
+
+flexmdo::LoadsRequest to_request(const Aircraft& a) {
+  flexmdo::LoadsRequest r;
+  r.aircraft_name(a.name);
+  for (const auto& beam : a.beams) {
+    flexmdo::Beam b;
+    b.beam_name(beam.name);
+    b.role(to_idl(beam.role));
+    b.attach_x_m(beam.attach_m.x());
+    b.attach_y_m(beam.attach_m.y());
+    b.attach_z_m(beam.attach_m.z());
+    b.sweep_rad(beam.sweep_rad);
+    b.dihedral_rad(beam.dihedral_rad);
+    b.incidence_rad(beam.incidence_rad);
+    b.downwash_gradient(beam.downwash_gradient);
+    for (const auto& s : beam.sections) {
+      flexmdo::BeamSection x;
+      x.station_m(s.station_m);
+      x.mass_kg(s.mass_kg);
+      x.cg_offset_y_m(s.cg_offset_y_m);
+      x.cg_offset_z_m(s.cg_offset_z_m);
+      x.inertia_xx_kg_m2(s.inertia_xx_kg_m2);
+      x.inertia_yy_kg_m2(s.inertia_yy_kg_m2);
+      x.inertia_zz_kg_m2(s.inertia_zz_kg_m2);
+      x.ei_y_N_m2(s.ei_y_N_m2);
+      x.ei_z_N_m2(s.ei_z_N_m2);
+      x.ei_normal_N_m2(s.ei_normal_N_m2);
+      x.gj_N_m2(s.gj_N_m2);
+      b.sections().push_back(x);
+    }
+    for (const auto& s : beam.strips) {
+      flexmdo::AeroStrip x;
+      x.span_station_m(s.span_station_m);
+      x.span_width_m(s.span_width_m);
+      x.chord_m(s.chord_m);
+      x.lift_slope_per_rad(s.lift_slope_per_rad);
+      x.cl0(s.cl0);
+      x.cm0(s.cm0);
+      x.cd0(s.cd0);
+      x.ref_axis_chord_fraction(s.ref_axis_chord_fraction);
+      x.control_effectiveness(s.control_effectiveness);
+      b.strips().push_back(x);
+    }
+    r.beams().push_back(b);
+  }
+  r.flight().true_airspeed_m_per_s(a.flight.true_airspeed_m_per_s);
+  r.flight().altitude_m(a.flight.altitude_m);
+  r.flight().air_density_kg_per_m3(a.flight.air_density_kg_per_m3);
+  r.flight().thrust_line_z_m(a.flight.thrust_line_z_m);
+  r.gust().gradients_m(a.gust.gradients_m);
+  r.gust().up_and_down(a.gust.up_and_down);
+  r.gust().design_velocity_eas_m_per_s(a.gust.design_velocity_eas_m_per_s);
+  r.gust().max_landing_mass_kg(a.gust.max_landing_mass_kg);
+  r.gust().max_takeoff_mass_kg(a.gust.max_takeoff_mass_kg);
+  r.gust().max_zero_fuel_mass_kg(a.gust.max_zero_fuel_mass_kg);
+  r.gust().max_operating_altitude_m(a.gust.max_operating_altitude_m);
+  r.gust().duration_s(a.gust.duration_s);
+  auto& o = r.options();
+  o.time_span_s(a.options.time_span_s);
+  o.output_rate_hz(a.options.output_rate_hz);
+  o.structural_damping_ratio(a.options.structural_damping_ratio);
+  o.cvode_relative_tolerance(a.options.cvode_relative_tolerance);
+  o.cvode_absolute_tolerance(a.options.cvode_absolute_tolerance);
+  o.lqr_state_weight(a.options.lqr_state_weight);
+  o.lqr_control_weight(a.options.lqr_control_weight);
+  o.lqr_enabled(a.options.control_law == ControlLaw::Lqr);
+  o.include_elastic(a.options.include_elastic);
+  o.penetration_delay(a.options.penetration_delay);
+  o.elastic_mode_count(a.options.elastic_mode_count);
+  o.force_summation_check(a.options.force_summation_check);
+  return r;
+}
+
+flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const std::string& study, int iteration) {
+  flexmdo::LoadSet s;
+  s.study_id(study);
+  s.outer_iteration(iteration);
+  s.aircraft_name(a.name);
+  s.trim().angle_of_attack_rad(r.trim.angle_of_attack_rad);
+  s.trim().elevator_rad(r.trim.elevator_rad);
+  s.trim().thrust_N(r.trim.thrust_N);
+  s.trim().residual_norm(r.trim.residual_norm);
+  for (const auto& m : r.free_modes) if (m.frequency_hz > 0.05) s.frequencies_hz().push_back(m.frequency_hz);
+  s.stable(r.stability.stable);
+  s.max_real_eigenvalue_per_s(r.stability.max_real_part_per_s);
+  s.aft_fuselage_matrices_source("beam sections");
+  // Stations in model order: beams one after the other.
+  std::size_t st = 0;
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    flexmdo::ComponentLoads c;
+    c.beam_name(a.beams[b].name);
+    c.role(to_idl(a.beams[b].role));
+    for (std::size_t i = 0; i < a.beams[b].sections.size(); ++i, ++st) {
+      const double station = a.beams[b].sections[i].station_m;
+      c.static_loads().push_back(station_loads(station, r.trim.loads[st]));
+      for (const auto& p : r.envelope[st].points) {
+        if (p.gust < 0) continue;
+        flexmdo::EnvelopePoint e;
+        e.station_m(station);
+        e.quantity(static_cast<flexmdo::LoadQuantity>(p.quantity));
+        e.is_maximum(p.maximum);
+        e.correlated(station_loads(station, p.correlated));
+        e.gust_gradient_m(r.gusts[p.gust].gradient_m);
+        e.gust_sign(r.gusts[p.gust].sign);
+        e.time_s(p.time_s);
+        c.envelope().push_back(e);
+      }
+    }
+    s.components().push_back(c);
+  }
+  return s;
+}
+
+nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
+  nlohmann::json j;
+  j["aircraft"] = a.name;
+  j["trim"] = {{"angle_of_attack_deg", r.trim.angle_of_attack_rad * 180 / M_PI},
+               {"elevator_deg", r.trim.elevator_rad * 180 / M_PI},
+               {"thrust_N", r.trim.thrust_N},
+               {"lift_N", r.trim.lift_N},
+               {"weight_N", r.trim.weight_N},
+               {"residual_norm", r.trim.residual_norm},
+               {"root_equilibrium_error", r.max_trim_equilibrium_error}};
+  for (const auto& m : r.free_modes) {
+    if (m.frequency_hz > 0.05) j["modes"].push_back({{"frequency_hz", m.frequency_hz}, {"description", m.description}});
+  }
+  j["first_wing_bending_hz"] = r.first_wing_bending_hz;
+  j["first_fuselage_bending_hz"] = r.first_fuselage_bending_hz;
+  j["stability"] = {{"stable", r.stability.stable},
+                    {"max_real_part_per_s", r.stability.max_real_part_per_s},
+                    {"message", r.stability.message},
+                    {"lqr", r.state_space.lqr},
+                    {"riccati_residual", r.state_space.care.residual}};
+  for (std::size_t g = 0; g < r.gusts.size(); ++g) {
+    const auto& c = r.cvode[g];
+    j["gusts"].push_back({{"gradient_m", r.gusts[g].gradient_m},
+                          {"sign", r.gusts[g].sign},
+                          {"amplitude_tas_m_per_s", r.gusts[g].amplitude_tas_m_per_s},
+                          {"cvode", {{"steps", c.steps}, {"rhs_evaluations", c.rhs_evaluations},
+                                     {"jacobian_evaluations", c.jacobian_evaluations},
+                                     {"error_test_failures", c.error_test_failures},
+                                     {"nonlinear_iterations", c.nonlinear_iterations}}}});
+  }
+  std::size_t st = 0;
+  for (const auto& beam : a.beams) {
+    nlohmann::json c;
+    c["beam"] = beam.name;
+    c["role"] = to_string(beam.role);
+    c["axes"] = is_fuselage(beam.role) ? "body (x aft, y starboard, z up)" : "beam (x span, y chord aft, z normal)";
+    for (std::size_t i = 0; i < beam.sections.size(); ++i, ++st) {
+      nlohmann::json s;
+      s["station_m"] = beam.sections[i].station_m;
+      for (int q = 0; q < 6; ++q) s["static"][kQuantity[q]] = r.trim.loads[st](q);
+      for (const auto& p : r.envelope[st].points) {
+        if (p.gust < 0) continue;
+        nlohmann::json e = {{"value", p.value}, {"gust_gradient_m", r.gusts[p.gust].gradient_m},
+                            {"gust_sign", r.gusts[p.gust].sign}, {"time_s", p.time_s}};
+        for (int q = 0; q < 6; ++q) e["correlated"][kQuantity[q]] = p.correlated(q);
+        s[p.maximum ? "max" : "min"][kQuantity[p.quantity]] = e;
+      }
+      c["stations"].push_back(s);
+    }
+    j["components"].push_back(c);
+  }
+  j["wall_time_s"] = r.wall_time_s;
+  return j;
+}
+
+void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResult& r, bool export_ss) {
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/loads.json") << to_json(a, r).dump(1) << "\n";
+  std::ofstream st(dir + "/static_loads.csv");
+  std::ofstream env(dir + "/envelope.csv");
+  st << "beam,station_m";
+  env << "beam,station_m,quantity,extreme,value,gust_gradient_m,gust_sign,time_s";
+  for (const char* q : kQuantity) {
+    st << "," << q;
+    env << ",correlated_" << q;
+  }
+  st << "\n" << std::setprecision(10);
+  env << "\n" << std::setprecision(10);
+  std::size_t k = 0;
+  for (const auto& beam : a.beams) {
+    for (std::size_t i = 0; i < beam.sections.size(); ++i, ++k) {
+      st << beam.name << "," << beam.sections[i].station_m;
+      for (int q = 0; q < 6; ++q) st << "," << r.trim.loads[k](q);
+      st << "\n";
+      for (const auto& p : r.envelope[k].points) {
+        if (p.gust < 0) continue;
+        env << beam.name << "," << beam.sections[i].station_m << "," << kQuantity[p.quantity] << ","
+            << (p.maximum ? "max" : "min") << "," << p.value << "," << r.gusts[p.gust].gradient_m << ","
+            << r.gusts[p.gust].sign << "," << p.time_s;
+        for (int q = 0; q < 6; ++q) env << "," << p.correlated(q);
+        env << "\n";
+      }
+    }
+  }
+  std::ofstream h(dir + "/root_histories.csv");
+  h << "gust_gradient_m,gust_sign,time_s";
+  for (const auto& beam : a.beams)
+    for (const char* q : kQuantity) h << "," << beam.name << "_root_d" << q;
+  h << "\n" << std::setprecision(8);
+  for (std::size_t g = 0; g < r.root_histories.size(); ++g) {
+    for (std::size_t t = 0; t < r.time_s.size(); ++t) {
+      h << r.gusts[g].gradient_m << "," << r.gusts[g].sign << "," << r.time_s[t];
+      for (const auto& m : r.root_histories[g])
+        for (int q = 0; q < 6; ++q) h << "," << m(t, q);
+      h << "\n";
+    }
+  }
+  if (export_ss) {
+    const auto& ss = r.state_space;
+    write_matrix_market(dir + "/A.mtx", ss.a, "open-loop state matrix, x' = A x + B_control u + B_gust w");
+    write_matrix_market(dir + "/A_closed.mtx", ss.a_closed, "closed loop A - B_control G");
+    write_matrix_market(dir + "/B_control.mtx", ss.b_control, "controls: elevator, aileron, rudder [rad], thrust [N]");
+    write_matrix_market(dir + "/B_gust.mtx", ss.b_gust, "one column per strip, per m/s of gust (delays in strip_delays.csv)");
+    write_matrix_market(dir + "/C_loads.mtx", ss.load_output, "internal-load increments, 6 rows per station");
+    write_matrix_market(dir + "/G.mtx", ss.gain, "closed-loop gain, u = -G x");
+    std::ofstream labels(dir + "/state_labels.txt");
+    for (const auto& l : ss.state_labels) labels << l << "\n";
+    std::ofstream delays(dir + "/strip_delays.csv");
+    delays << "strip,delay_s\n";
+    for (std::size_t s = 0; s < ss.strip_delays_s.size(); ++s) delays << s << "," << ss.strip_delays_s[s] << "\n";
+  }
+}
+
+}  // namespace flexmdo::loads

@@ -1,0 +1,36 @@
+#pragma once
+// The loads service's node: IDL <-> core translation and the files of an
+// offline analysis. The service main wires these to DDS.
+//   reads:  flexmdo/loads/request (LoadsRequest)
+//   writes: flexmdo/loads/reply (LoadsReply), flexmdo/loads/load_set (LoadSet),
+//           flexmdo/status (ServiceStatus)
+#include "flexmdo/loads/analysis.hpp"
+
+#include "loadsPubSubTypes.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace flexmdo::loads {
+
+/// The aircraft of a request; throws InvalidInput prefixed "LoadsRequest: "
+/// naming the member, value and allowed range.
+Aircraft from_request(const flexmdo::LoadsRequest& request);
+/// The request that carries an aircraft (what a client sends).
+flexmdo::LoadsRequest to_request(const Aircraft& aircraft);
+/// The load set of an analysis for the live topic and the reply.
+flexmdo::LoadSet to_load_set(const Aircraft& aircraft, const AnalysisResult& result,
+                             const std::string& study_id, int outer_iteration);
+
+/// loads.json: trim, frequencies, stability, per component the stations,
+/// static loads and envelopes with correlated loads, CVODE statistics.
+nlohmann::json to_json(const Aircraft& aircraft, const AnalysisResult& result);
+
+/// Writes DIR/loads.json, DIR/static_loads.csv, DIR/envelope.csv and
+/// DIR/root_histories.csv; with export_state_space also the linear model in
+/// Matrix Market (A, A_closed, B_control, B_gust, C_loads, gain) with labels.
+void write_outputs(const std::string& dir, const Aircraft& aircraft, const AnalysisResult& result,
+                   bool export_state_space);
+
+}  // namespace flexmdo::loads
