@@ -1,0 +1,56 @@
+// The loads translator: a request built from an aircraft comes back as the
+// same aircraft; bad members are named in the error.
+#include "loads_node.hpp"
+
+#include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <gtest/gtest.h>
+
+namespace flexmdo::loads {
+namespace {
+
+Aircraft example() {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  return read_case_file(std::string(src != nullptr ? src : ".") + "/examples/bizjet.yaml");
+}
+
+TEST(LoadsTranslator, RequestRoundTripKeepsTheAircraft) {
+  const Aircraft a = example();
+  const Aircraft b = from_request(to_request(a));
+  ASSERT_EQ(a.beams.size(), b.beams.size());
+  const LinearModel ma(a), mb(b);
+  EXPECT_EQ(ma.size(), mb.size());
+  EXPECT_DOUBLE_EQ((ma.mass() - mb.mass()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_DOUBLE_EQ((ma.stiffness() - mb.stiffness()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_DOUBLE_EQ((ma.aero_stiffness() - mb.aero_stiffness()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(a.options.elastic_mode_count, b.options.elastic_mode_count);
+  EXPECT_EQ(a.gust.gradients_m, b.gust.gradients_m);
+}
+
+TEST(LoadsTranslator, BadMembersAreNamed) {
+  auto error_of = [](const LoadsRequest& r) {
+    try {
+      from_request(r);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  LoadsRequest r = to_request(example());
+  r.beams()[1].sections()[2].mass_kg(-5);
+  EXPECT_NE(error_of(r).find("LoadsRequest: beams[1] 'aft_fuselage' sections[2]: mass_kg = -5 must be greater than 0"),
+            std::string::npos) << error_of(r);
+  r = to_request(example());
+  r.flight().true_airspeed_m_per_s(std::nan(""));
+  EXPECT_NE(error_of(r).find("true_airspeed_m_per_s = NaN is not a finite number"), std::string::npos) << error_of(r);
+  r = to_request(example());
+  r.beams()[2].sections().resize(1);
+  EXPECT_NE(error_of(r).find("has 1 section(s); a beam needs at least 2"), std::string::npos) << error_of(r);
+  r = to_request(example());
+  r.beams()[3].strips()[0].chord_m(0);
+  EXPECT_NE(error_of(r).find("strips[0]: chord_m = 0 must be greater than 0"), std::string::npos) << error_of(r);
+}
+
+}  // namespace
+}  // namespace flexmdo::loads
