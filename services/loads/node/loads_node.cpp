@@ -1,5 +1,6 @@
 #include "loads_node.hpp"
 
+#include "flexmdo/dds/validate.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 
@@ -30,6 +31,24 @@ flexmdo::StationLoads station_loads(double station, const LoadVector& l) {
 }
 
 }  // namespace
+
+flexmdo::StructuralMatrices to_structural_matrices(const MatrixOverride& ov) {
+  flexmdo::StructuralMatrices m;
+  m.component_name("aft_fuselage");
+  m.dof_count(static_cast<uint32_t>(ov.labels.size()));
+  for (const auto& l : ov.labels) {
+    flexmdo::DofLabel x;
+    x.station_id(l.station_id);
+    x.station_m(l.station_m);
+    x.kind(static_cast<flexmdo::DofKind>(static_cast<int>(l.kind)));
+    m.dof_labels().push_back(x);
+  }
+  m.stiffness_si().assign(ov.stiffness.data(), ov.stiffness.data() + ov.stiffness.size());
+  m.mass_si().assign(ov.mass.data(), ov.mass.data() + ov.mass.size());
+  m.root_held(true);
+  m.implementation(ov.source);
+  return m;
+}
 
 Aircraft from_request(const flexmdo::LoadsRequest& r) {
   Aircraft a;
@@ -89,13 +108,24 @@ Aircraft from_request(const flexmdo::LoadsRequest& r) {
   a.options.elastic_mode_count = o.elastic_mode_count();
   a.options.force_summation_check = o.force_summation_check();
   if (!r.aft_fuselage_override().empty()) {
-    throw InvalidInput("LoadsRequest: aft_fuselage_override is not supported by this version of flexmdo-loads "
-                       "(0.1); send the request without it");
+    const auto& m = r.aft_fuselage_override()[0];
+    dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
+    MatrixOverride ov;
+    ov.source = m.implementation().empty() ? "override" : m.implementation();
+    const auto n = static_cast<Eigen::Index>(m.dof_count());
+    for (const auto& l : m.dof_labels()) {
+      ov.labels.push_back({l.station_id(), l.station_m(), static_cast<DofKind>(static_cast<int>(l.kind()))});
+    }
+    ov.stiffness = Eigen::Map<const Eigen::MatrixXd>(m.stiffness_si().data(), n, n);
+    ov.mass = Eigen::Map<const Eigen::MatrixXd>(m.mass_si().data(), n, n);
+    a.aft_fuselage_override = std::move(ov);
   }
   try {
     validate(a);
+    if (a.aft_fuselage_override) LinearModel check(a);  // labels against the beam's stations
   } catch (const InvalidInput& e) {
-    throw InvalidInput(std::string("LoadsRequest: ") + e.what());
+    const std::string what = e.what();
+    throw InvalidInput(what.rfind("LoadsRequest", 0) == 0 ? what : "LoadsRequest: " + what);
   }
   return a;
 }
@@ -169,6 +199,7 @@ flexmdo::LoadsRequest to_request(const Aircraft& a) {
   o.penetration_delay(a.options.penetration_delay);
   o.elastic_mode_count(a.options.elastic_mode_count);
   o.force_summation_check(a.options.force_summation_check);
+  if (a.aft_fuselage_override) r.aft_fuselage_override().push_back(to_structural_matrices(*a.aft_fuselage_override));
   return r;
 }
 
@@ -184,7 +215,7 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
   for (const auto& m : r.free_modes) if (m.frequency_hz > 0.05) s.frequencies_hz().push_back(m.frequency_hz);
   s.stable(r.stability.stable);
   s.max_real_eigenvalue_per_s(r.stability.max_real_part_per_s);
-  s.aft_fuselage_matrices_source("beam sections");
+  s.aft_fuselage_matrices_source(r.aft_fuselage_source);
   // Stations in model order: beams one after the other.
   std::size_t st = 0;
   for (std::size_t b = 0; b < a.beams.size(); ++b) {

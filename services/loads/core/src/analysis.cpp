@@ -555,6 +555,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     out.root_histories.push_back(std::move(hist));
   }
   out.state_space = ss;
+  out.aft_fuselage_source = model.aft_fuselage_source();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -81,6 +81,19 @@ Eigen::Matrix4d hermite(double ei, double l) {
   return k * (ei / (l * l * l));
 }
 
+Vector3d label_axis(DofKind k) {
+  switch (k) {
+    case DofKind::TranslationX:
+    case DofKind::RotationX: return Vector3d::UnitX();
+    case DofKind::TranslationY:
+    case DofKind::RotationY: return Vector3d::UnitY();
+    default: return Vector3d::UnitZ();
+  }
+}
+bool label_is_rotation(DofKind k) {
+  return k == DofKind::RotationX || k == DofKind::RotationY || k == DofKind::RotationZ;
+}
+
 struct NodeRef {
   int beam = -1;
   int node = -1;
@@ -196,8 +209,75 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   for (int b = 0; b < nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
   auto total_kin = [&](int b, int i) -> MatrixXd { return jel[b][i] + rigid_kinematics(pos[b][i], n); };
 
+  // ---- The aft fuselage override: labels checked, rows of kinematics.
+  int aft = -1;
+  for (int b = 0; b < nb; ++b) if (beams[b].role == BeamRole::AftFuselage) aft = b;
+  const DofKind layout[5] = {DofKind::TranslationY, DofKind::TranslationZ, DofKind::RotationX,
+                             DofKind::RotationY, DofKind::RotationZ};
+  auto label_rows = [&](const std::vector<DofLabel>& labels, bool with_rigid) {
+    MatrixXd rows(labels.size(), n);
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const auto& l = labels[k];
+      MatrixXd j = jel[aft][l.station_id];
+      if (with_rigid) j += rigid_kinematics(pos[aft][l.station_id], n);
+      const Vector3d axis = label_axis(l.kind);
+      rows.row(static_cast<int>(k)) = axis.transpose() * (label_is_rotation(l.kind) ? j.bottomRows<3>() : j.topRows<3>());
+    }
+    return rows;
+  };
+  const bool overridden = aircraft_.aft_fuselage_override.has_value();
+  if (overridden) {
+    const auto& ov = *aircraft_.aft_fuselage_override;
+    const std::string where = "aft_fuselage_override";
+    if (aft < 0) throw InvalidInput(where + ": the aircraft has no aft_fuselage beam to override");
+    const std::size_t ns = beams[aft].sections.size();
+    const std::size_t expected = 5 * (ns - 1);
+    if (ov.labels.size() != expected) {
+      throw InvalidInput(where + ": has " + std::to_string(ov.labels.size()) + " DOF labels; the aft fuselage's " +
+                         std::to_string(ns - 1) + " stations after the root need " + std::to_string(expected) +
+                         " (TRANSLATION_Y, TRANSLATION_Z, ROTATION_X, ROTATION_Y, ROTATION_Z at each)");
+    }
+    const auto sz = static_cast<Eigen::Index>(expected);
+    if (ov.stiffness.rows() != sz || ov.stiffness.cols() != sz || ov.mass.rows() != sz || ov.mass.cols() != sz) {
+      throw InvalidInput(where + ": stiffness is " + std::to_string(ov.stiffness.rows()) + "x" +
+                         std::to_string(ov.stiffness.cols()) + " and mass " + std::to_string(ov.mass.rows()) + "x" +
+                         std::to_string(ov.mass.cols()) + "; both must be " + std::to_string(expected) + "x" +
+                         std::to_string(expected));
+    }
+    std::vector<int> seen(5 * ns, 0);
+    for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+      const auto& l = ov.labels[k];
+      const std::string at = where + ".labels[" + std::to_string(k) + "]";
+      if (l.station_id < 1 || l.station_id >= static_cast<int>(ns)) {
+        throw InvalidInput(at + ".station_id = " + std::to_string(l.station_id) + " is outside [1, " +
+                           std::to_string(ns - 1) + "] (the stations of the aft fuselage after its root)");
+      }
+      const double want = beams[aft].sections[l.station_id].station_m;
+      if (std::abs(l.station_m - want) > 1e-6 * (1 + std::abs(want))) {
+        throw InvalidInput(at + ".station_m = " + format_value(l.station_m) + " but station " +
+                           std::to_string(l.station_id) + " of the aft fuselage is at " + format_value(want) + " m");
+      }
+      if (l.kind == DofKind::TranslationX) {
+        throw InvalidInput(at + ".kind = TRANSLATION_X: the loads model has no axial DOF; allowed: TRANSLATION_Y, "
+                           "TRANSLATION_Z, ROTATION_X, ROTATION_Y, ROTATION_Z");
+      }
+      if (seen[5 * l.station_id + static_cast<int>(l.kind) - 1]++ != 0) {
+        throw InvalidInput(at + ": station " + std::to_string(l.station_id) + " has this DOF kind twice");
+      }
+    }
+    for (int k = 0; k < sz; ++k) {
+      for (int c = 0; c < sz; ++c) {
+        if (!std::isfinite(ov.stiffness(k, c)) || !std::isfinite(ov.mass(k, c))) {
+          throw InvalidInput(where + ": entry (" + std::to_string(k) + ", " + std::to_string(c) + ") is not finite");
+        }
+      }
+    }
+  }
+
   // ---- Stiffness, and load recovery rows (spring forces per element).
   MatrixXd kfull = MatrixXd::Zero(n, n);
+  MatrixXd kaft = MatrixXd::Zero(n, n), maft = MatrixXd::Zero(n, n);  // the aft beam's own, elastic
+  MatrixXd kov_full;  // the override's stiffness over the model DOFs
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -242,7 +322,8 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
           e.row(2) = bdir.transpose() * jj.topRows<3>();
           e.row(3) = rdir.transpose() * jj.bottomRows<3>();
           const Eigen::Matrix4d ke = hermite(ei, l);
-          kfull += e.transpose() * ke * e;
+          if (b == aft) kaft += e.transpose() * ke * e;
+          if (!(overridden && b == aft)) kfull += e.transpose() * ke * e;
           const MatrixXd fe = ke * e;  // forces on the element at its nodes
           force -= bdir * fe.row(0);
           moment -= rdir * fe.row(1);
@@ -251,7 +332,8 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
         Eigen::RowVectorXd phi_i = f.t.transpose() * ji.bottomRows<3>();
         Eigen::RowVectorXd phi_j = f.t.transpose() * jj.bottomRows<3>();
         const Eigen::RowVectorXd dphi = phi_j - phi_i;
-        kfull += (gj / l) * dphi.transpose() * dphi;
+        if (b == aft) kaft += (gj / l) * dphi.transpose() * dphi;
+        if (!(overridden && b == aft)) kfull += (gj / l) * dphi.transpose() * dphi;
         moment += f.t * ((gj / l) * dphi);
         lrfull.block(6 * station, 0, 3, n) = axes.transpose() * force;
         lrfull.block(6 * station + 3, 0, 3, n) = axes.transpose() * moment;
@@ -283,6 +365,13 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
       body.topLeftCorner<3, 3>() = s.mass_kg * Eigen::Matrix3d::Identity();
       body.bottomRightCorner<3, 3>() = inertia;
+      if (b == aft && i > 0) {
+        MatrixXd jelastic = j;
+        jelastic -= rigid_kinematics(cg, n);
+        jelastic.bottomRows<3>() = torsion;
+        maft += jelastic.transpose() * body * jelastic;
+        if (overridden) continue;  // replaced by the override's mass
+      }
       mfull += j.transpose() * body * j;
       const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
       q0full += j.topRows<3>().transpose() * weight;
@@ -407,6 +496,43 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   rigid_rotation_ = MatrixXd::Zero(3, n);
   rigid_rotation_.block<3, 3>(0, 2).setIdentity();
 
+  // The aft beam's own matrices in the override layout, and the override itself.
+  if (aft >= 0) {
+    own_aft_.source = "beam sections";
+    for (std::size_t i = 1; i < beams[aft].sections.size(); ++i) {
+      for (DofKind k : layout) own_aft_.labels.push_back({static_cast<int>(i), beams[aft].sections[i].station_m, k});
+    }
+    const MatrixXd rows = label_rows(own_aft_.labels, false);
+    // Own DOFs map one to one onto labels (+-1 entries): rows^T selects them back.
+    own_aft_.stiffness = rows * kaft * rows.transpose();
+    own_aft_.mass = rows * maft * rows.transpose();
+  }
+  if (overridden) {
+    const auto& ov = *aircraft_.aft_fuselage_override;
+    const MatrixXd jel_rows = label_rows(ov.labels, false);
+    const MatrixXd jtot_rows = label_rows(ov.labels, true);
+    const MatrixXd ksym = 0.5 * (ov.stiffness + ov.stiffness.transpose());
+    const MatrixXd msym = 0.5 * (ov.mass + ov.mass.transpose());
+    kov_full = jel_rows.transpose() * ksym * jel_rows;
+    kfull += kov_full;
+    mfull += jtot_rows.transpose() * msym * jtot_rows;
+    Eigen::VectorXd accel = Eigen::VectorXd::Zero(ov.labels.size());
+    for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+      if (ov.labels[k].kind == DofKind::TranslationZ) accel(k) = -kGravity_m_per_s2;
+    }
+    const Eigen::VectorXd fgrav = msym * accel;  // generalized gravity on the labelled DOFs
+    q0full += jtot_rows.transpose() * fgrav;
+    for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+      if (ov.labels[k].kind == DofKind::TranslationZ) mass_kg_ += -fgrav(k) / kGravity_m_per_s2;
+      NodalApplication app;
+      app.node = node_id[aft][ov.labels[k].station_id];
+      const Vector3d axis = label_axis(ov.labels[k].kind);
+      if (label_is_rotation(ov.labels[k].kind)) app.moment0 = axis * fgrav(k);
+      else app.force0 = axis * fgrav(k);
+      applications_.push_back(app);
+    }
+  }
+
   // ---- Outboard node sets of each station.
   outboard_.assign(stations_.size(), std::vector<char>(node_count, 0));
   for (std::size_t st = 0; st < stations_.size(); ++st) {
@@ -416,6 +542,30 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       if (parent[c].beam == b && parent[c].node > i) {
         for (std::size_t j = 0; j < beams[c].sections.size(); ++j) outboard_[st][node_id[c][j]] = 1;
       }
+    }
+  }
+
+  if (overridden) {
+    // Internal loads of the aft fuselage from the override's spring forces:
+    // summed over the aft fuselage's own DOFs outboard of the cut, they are
+    // the force and moment its outboard part passes across the cut.
+    std::vector<int> dof_node(n, -1);
+    for (int k = 5; k < n; ++k) dof_node[k] = node_id[full[k].beam][full[k].node];
+    for (std::size_t st = 0; st < stations_.size(); ++st) {
+      if (stations_[st].beam != aft) continue;
+      MatrixXd force = MatrixXd::Zero(3, n), moment = MatrixXd::Zero(3, n);
+      for (int k = 5; k < n; ++k) {
+        if (full[k].beam != aft || !outboard_[st][dof_node[k]]) continue;
+        const Vector3d& a = full[k].axis;
+        if (full[k].type == DofType::Translation) {
+          force += a * kov_full.row(k);
+          moment += (node_position_[dof_node[k]] - stations_[st].position_m).cross(a) * kov_full.row(k);
+        } else {
+          moment += a * kov_full.row(k);
+        }
+      }
+      lrfull.block(6 * st, 0, 3, n) = stations_[st].axes.transpose() * force;
+      lrfull.block(6 * st + 3, 0, 3, n) = stations_[st].axes.transpose() * moment;
     }
   }
 
@@ -476,6 +626,12 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   }
   k_ = 0.5 * (k_ + k_.transpose());
   m_ = 0.5 * (m_ + m_.transpose());
+}
+
+MatrixOverride LinearModel::aft_fuselage_matrices() const { return own_aft_; }
+
+std::string LinearModel::aft_fuselage_source() const {
+  return aircraft_.aft_fuselage_override ? aircraft_.aft_fuselage_override->source : "beam sections";
 }
 
 Eigen::VectorXd LinearModel::thrust_force(double thrust_N) const {

@@ -338,3 +338,85 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
 
 }  // namespace
 }  // namespace flexmdo::loads
+
+namespace flexmdo::loads {
+namespace {
+
+Aircraft override_variant() {
+  Aircraft a = read_case_file(example());
+  for (auto& b : a.beams) {
+    if (b.role != BeamRole::AftFuselage) continue;
+    for (auto& s : b.sections) {
+      s.inertia_xx_kg_m2 -= s.mass_kg * (s.cg_offset_y_m * s.cg_offset_y_m + s.cg_offset_z_m * s.cg_offset_z_m);
+      s.cg_offset_y_m = s.cg_offset_z_m = 0;
+      s.inertia_yy_kg_m2 = s.inertia_zz_kg_m2 = 0;
+    }
+  }
+  return a;
+}
+
+TEST(Override, TheBeamsOwnMatricesAsAnOverrideGiveTheSameAircraft) {
+  Aircraft a = override_variant();
+  const LinearModel own(a);
+  MatrixOverride ov = own.aft_fuselage_matrices();
+  ov.source = "test";
+  EXPECT_EQ(ov.labels.size(), 5u * (a.beams[1].sections.size() - 1));
+  a.aft_fuselage_override = ov;
+  const LinearModel replaced(a);
+  EXPECT_EQ(replaced.aft_fuselage_source(), "test");
+  ASSERT_EQ(own.size(), replaced.size());
+  EXPECT_NEAR(replaced.total_mass_kg(), own.total_mass_kg(), 1e-9 * own.total_mass_kg());
+  EXPECT_LT((own.mass() - replaced.mass()).norm(), 1e-9 * own.mass().norm());
+  EXPECT_LT((own.stiffness() - replaced.stiffness()).norm(), 1e-9 * own.stiffness().norm());
+  const TrimResult t1 = trim(own), t2 = trim(replaced);
+  EXPECT_NEAR(t1.elevator_rad, t2.elevator_rad, 1e-9);
+  for (std::size_t s = 0; s < own.stations().size(); ++s) {
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(a.beams[own.stations()[s].beam].role));
+    for (int c = 0; c < 6; ++c) {
+      if (stiff(c) == 0) continue;
+      EXPECT_NEAR(t1.loads[s](c), t2.loads[s](c), 1e-6 * (1 + std::abs(t1.loads[s](c)))) << "station " << s << " component " << c;
+    }
+  }
+  const auto f1 = free_modes(own), f2 = free_modes(replaced);
+  for (int i = 5; i < 12; ++i) EXPECT_NEAR(f1[i].frequency_hz, f2[i].frequency_hz, 1e-7 * f1[i].frequency_hz);
+}
+
+TEST(Override, StifferAftFuselageDeflectsLessAndBadLabelsAreNamed) {
+  Aircraft a = override_variant();
+  MatrixOverride ov = LinearModel(a).aft_fuselage_matrices();
+  ov.stiffness *= 4.0;
+  Aircraft stiff = a;
+  stiff.aft_fuselage_override = ov;
+  // Four times the stiffness: the aft fuselage's own deflection at 1 g
+  // falls to a quarter (the tails' loads barely change).
+  auto tip_deflection_m = [](const Aircraft& x) {
+    const LinearModel m(x);
+    const TrimResult t = trim(m);
+    for (int k = 0; k < m.size(); ++k)
+      if (m.dofs()[k].label == "aft_fuselage/10/u_z") return t.q(k);
+    return 0.0;
+  };
+  const double ratio = tip_deflection_m(stiff) / tip_deflection_m(a);
+  EXPECT_NEAR(ratio, 0.25, 0.03) << "deflection ratio " << ratio;
+  MatrixOverride bad = ov;
+  bad.labels[3].station_m += 0.5;
+  a.aft_fuselage_override = bad;
+  try {
+    LinearModel m(a);
+    FAIL() << "a label at the wrong station was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("aft_fuselage_override.labels[3].station_m"), std::string::npos) << e.what();
+  }
+  bad = ov;
+  bad.mass.conservativeResize(5, 5);
+  a.aft_fuselage_override = bad;
+  try {
+    LinearModel m(a);
+    FAIL() << "a wrong-size mass matrix was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("both must be 50x50"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flexmdo::loads

@@ -52,5 +52,45 @@ TEST(LoadsTranslator, BadMembersAreNamed) {
   EXPECT_NE(error_of(r).find("strips[0]: chord_m = 0 must be greater than 0"), std::string::npos) << error_of(r);
 }
 
+TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
+  Aircraft a = example();
+  MatrixOverride ov = LinearModel(a).aft_fuselage_matrices();
+  ov.source = "flexmdo-condensation";
+  a.aft_fuselage_override = ov;
+  const LoadsRequest r = to_request(a);
+  ASSERT_EQ(r.aft_fuselage_override().size(), 1u);
+  EXPECT_EQ(r.aft_fuselage_override()[0].dof_count(), ov.labels.size());
+  const Aircraft b = from_request(r);
+  ASSERT_TRUE(b.aft_fuselage_override.has_value());
+  EXPECT_EQ(b.aft_fuselage_override->source, "flexmdo-condensation");
+  EXPECT_DOUBLE_EQ((b.aft_fuselage_override->stiffness - ov.stiffness).cwiseAbs().maxCoeff(), 0.0);
+  const AnalysisResult result = [&] {
+    Aircraft c = b;
+    c.gust.gradients_m = {40};
+    c.gust.up_and_down = false;
+    c.options.time_span_s = 1;
+    return analyze(c);
+  }();
+  EXPECT_EQ(to_load_set(b, result, "s", 0).aft_fuselage_matrices_source(), "flexmdo-condensation");
+
+  LoadsRequest bad = r;
+  bad.aft_fuselage_override()[0].dof_labels()[7].station_id(40);
+  try {
+    from_request(bad);
+    FAIL() << "a label outside the beam was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("LoadsRequest: aft_fuselage_override.labels[7].station_id = 40 is outside [1, 10]"),
+              std::string::npos) << e.what();
+  }
+  bad = r;
+  bad.aft_fuselage_override()[0].stiffness_si()[3] = std::nan("");
+  try {
+    from_request(bad);
+    FAIL() << "NaN accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("LoadsRequest.aft_fuselage_override[0].stiffness_si[3]"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace flexmdo::loads

@@ -137,6 +137,7 @@ struct AnalysisResult {
   double first_fuselage_bending_hz = 0;
   double max_trim_equilibrium_error = 0;   ///< force summation vs spring forces, relative
   double wall_time_s = 0;
+  std::string aft_fuselage_source;         ///< "beam sections" or the override's source
 };
 
 /// The whole analysis of one aircraft. Gust cases are independent: with

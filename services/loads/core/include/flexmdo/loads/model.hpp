@@ -115,12 +115,34 @@ struct LoadsOptions {
   int elastic_mode_count = 0;            ///< elastic modes in the dynamic model; 0: all
 };
 
+/// Kind of a labelled beam DOF, body axes (the wire's DofKind).
+enum class DofKind { TranslationX, TranslationY, TranslationZ, RotationX, RotationY, RotationZ };
+
+struct DofLabel {
+  int station_id = 0;        ///< section index of the beam, 1 .. sections - 1 (the root is held)
+  double station_m = 0;
+  DofKind kind = DofKind::TranslationY;
+};
+
+/// Stiffness and mass of the aft fuselage from elsewhere (condensation),
+/// replacing the beam's own springs and section masses (stations >= 1; the
+/// root section at O_f stays). Root held; one label per row. It must cover,
+/// at every station 1 .. n-1, TranslationY, TranslationZ, RotationX,
+/// RotationY and RotationZ; the mass includes non-structural masses.
+struct MatrixOverride {
+  std::vector<DofLabel> labels;
+  Eigen::MatrixXd stiffness;  ///< SI per DOF pair
+  Eigen::MatrixXd mass;
+  std::string source;         ///< who made it, e.g. flexmdo-condensation
+};
+
 struct Aircraft {
   std::string name;
   std::vector<Beam> beams;
   FlightCondition flight;
   GustDefinition gust;
   LoadsOptions options;
+  std::optional<MatrixOverride> aft_fuselage_override;
 };
 
 /// Checks every field; throws flexmdo::InvalidInput naming the beam, section

@@ -108,6 +108,13 @@ class LinearModel {
   static LoadVector stiff_components(bool fuselage);
 
   const Aircraft& aircraft() const { return aircraft_; }
+  /// The aft fuselage's own springs and section masses in the override's
+  /// label layout (stations 1 .. n-1 x TY, TZ, RX, RY, RZ), root held:
+  /// what an override must look like. Rigid-body-only inertias (I_yy, I_zz
+  /// of sections) and c.g. offsets along x have no place in it.
+  MatrixOverride aft_fuselage_matrices() const;
+  /// "beam sections", or the source of the override in use.
+  std::string aft_fuselage_source() const;
   double airspeed_m_per_s() const { return v_; }
   double density_kg_per_m3() const { return rho_; }
 
@@ -134,6 +141,7 @@ class LinearModel {
   std::vector<NodalApplication> applications_;
   std::vector<std::vector<char>> outboard_;  // per station: global node ids outboard
   std::vector<Eigen::Vector3d> node_position_;
+  MatrixOverride own_aft_;                   // the aft beam's own matrices, label layout
 };
 
 }  // namespace flexmdo::loads
