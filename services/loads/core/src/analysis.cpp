@@ -377,6 +377,49 @@ std::vector<double> output_times(const IntegrationOptions& o) {
   return t;
 }
 
+// A direct SUNLinearSolver on Eigen's partial-pivoting LU: SUNDIALS's own
+// dense LU is unvectorized and was 80 % of the integration time here.
+struct EigenLuContent {
+  Eigen::PartialPivLU<MatrixXd> lu;
+  int last_flag = 0;
+};
+
+SUNLinearSolver_Type eigen_lu_type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID eigen_lu_id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int eigen_lu_setup(SUNLinearSolver s, SUNMatrix a) {
+  auto* c = static_cast<EigenLuContent*>(s->content);
+  const auto n = static_cast<Eigen::Index>(SUNDenseMatrix_Rows(a));
+  c->lu.compute(Eigen::Map<const MatrixXd>(SUNDenseMatrix_Data(a), n, n));
+  const double det = std::abs(c->lu.matrixLU().diagonal().prod());
+  c->last_flag = (det == 0 || !std::isfinite(det)) ? 1 : 0;
+  return c->last_flag;  // > 0: recoverable, CVODE retries with a smaller step
+}
+int eigen_lu_solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
+  auto* c = static_cast<EigenLuContent*>(s->content);
+  const auto n = static_cast<Eigen::Index>(N_VGetLength(b));
+  Eigen::Map<VectorXd>(N_VGetArrayPointer(x), n) = c->lu.solve(Eigen::Map<const VectorXd>(N_VGetArrayPointer(b), n));
+  return 0;
+}
+sunindextype eigen_lu_last_flag(SUNLinearSolver s) { return static_cast<EigenLuContent*>(s->content)->last_flag; }
+int eigen_lu_free(SUNLinearSolver s) {
+  delete static_cast<EigenLuContent*>(s->content);
+  s->content = nullptr;
+  SUNLinSolFreeEmpty(s);
+  return 0;
+}
+
+SUNLinearSolver make_eigen_lu(SUNContext ctx) {
+  SUNLinearSolver s = SUNLinSolNewEmpty(ctx);
+  s->ops->gettype = eigen_lu_type;
+  s->ops->getid = eigen_lu_id;
+  s->ops->setup = eigen_lu_setup;
+  s->ops->solve = eigen_lu_solve;
+  s->ops->lastflag = eigen_lu_last_flag;
+  s->ops->free = eigen_lu_free;
+  s->content = new EigenLuContent();
+  return s;
+}
+
 void check(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed with flag " + std::to_string(flag));
 }
@@ -396,7 +439,7 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, co
   N_VConst(0.0, y);
   void* mem = CVodeCreate(CV_BDF, ctx);
   SUNMatrix jm = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver ls = SUNLinSol_Dense(y, jm, ctx);
+  SUNLinearSolver ls = make_eigen_lu(ctx);
   try {
     check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
     check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
