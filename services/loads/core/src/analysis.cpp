@@ -188,7 +188,7 @@ TrimResult trim(const LinearModel& model) {
   return t;
 }
 
-StateSpace state_space(const LinearModel& model, const TrimResult& trim) {
+StateSpace state_space(const LinearModel& model, const TrimResult& trim, const std::vector<Mode>* free) {
   StateSpace ss;
   const auto& opt = model.aircraft().options;
   const int n = model.size();
@@ -201,7 +201,8 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim) {
   // so a rigid-body control law feeds back little elastic motion).
   std::vector<int> active_dofs = rigid;
   for (int k : elastic_indices(model)) active_dofs.push_back(k);
-  std::vector<Mode> modes = modes_of(model, active_dofs);
+  std::vector<Mode> modes =
+      (free != nullptr && rigid.size() == 5) ? *free : modes_of(model, active_dofs);
   modes.erase(modes.begin(), modes.begin() + std::min<std::size_t>(rigid.size(), modes.size()));
   if (opt.elastic_mode_count > 0 && static_cast<int>(modes.size()) > opt.elastic_mode_count) {
     modes.resize(opt.elastic_mode_count);
@@ -530,7 +531,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
           std::max(out.max_trim_equilibrium_error, std::abs(spring(6 * s + c) - summed[s](c)) / scale);
     }
   }
-  const StateSpace ss = state_space(model, out.trim);
+  const StateSpace ss = state_space(model, out.trim, &out.free_modes);
   out.stability = stability(ss);
   out.gusts = gust_cases(aircraft);
   IntegrationOptions io;

@@ -55,7 +55,10 @@ struct StateSpace {
   bool lqr = false;
 };
 
-StateSpace state_space(const LinearModel& model, const TrimResult& trim);
+/// `free` (optional): the model's free modes when already computed; used when
+/// every rigid-body DOF is active (they are then the same eigenproblem).
+StateSpace state_space(const LinearModel& model, const TrimResult& trim,
+                       const std::vector<Mode>* free = nullptr);
 
 struct Stability {
   bool stable = false;
