@@ -3,6 +3,7 @@
 //
 //   flexmdo-loads analyze CASE.yaml --out DIR [--export-state-space] [--threads 2]
 //   flexmdo-loads serve [--threads 2]
+//   flexmdo-loads request CASE.yaml --out DIR   (a client of a running serve)
 //
 // serve reads flexmdo/loads/request, answers on flexmdo/loads/reply and
 // publishes each load set on flexmdo/loads/load_set (durable, for monitors).
@@ -15,7 +16,10 @@
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
 
+#include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 namespace flexmdo::loads {
@@ -71,6 +75,44 @@ int run_serve(const dds::ParticipantOptions& popts, int threads) {
   return 0;
 }
 
+int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& out_dir,
+                double timeout_s) {
+  const Aircraft aircraft = read_case_file(case_path);
+  dds::Participant participant(popts);
+  dds::StatusTracker tracker(participant);
+  dds::RequestClient<LoadsRequestPubSubType, LoadsReplyPubSubType> client(
+      participant, dds::service_topics("loads"), dds::make_identity("loads-client", "flexmdo-loads"), tracker);
+  LoadsRequest req = to_request(aircraft);
+  req.header().study_id("flexmdo-loads-request");
+  dds::CallOptions call;
+  call.timeout_s = timeout_s;
+  call.discovery_timeout_s = std::min(20.0, timeout_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  const LoadsReply rep = client.call(req, call);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (rep.status().code() != REPLY_OK) {
+    std::fprintf(stderr, "flexmdo-loads request: the service answered: %s\n", rep.status().message().c_str());
+    return 2;
+  }
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(out_dir + "/load_set.json") << to_json(rep.load_set()).dump(1) << "\n";
+  const auto& set = rep.load_set();
+  std::printf("flexmdo-loads request: %s analysed by %s in %.2f s over DDS\n", case_path.c_str(),
+              rep.header().sender_instance().c_str(), s);
+  for (const auto& c : set.components()) {
+    if (c.beam_name() != "aft_fuselage" && c.beam_name() != "right_wing") continue;
+    double mmax = -1e300, mmin = 1e300;
+    for (const auto& e : c.envelope()) {
+      if (e.station_m() != 0 || e.quantity() != LOAD_BENDING_Y) continue;
+      (e.is_maximum() ? mmax : mmin) = e.correlated().bending_moment_y_N_m();
+    }
+    std::printf("  %s root bending moment y: 1 g %.0f N m, gust envelope [%.0f, %.0f] N m\n", c.beam_name().c_str(),
+                c.static_loads()[0].bending_moment_y_N_m(), mmin, mmax);
+  }
+  std::printf("  closed loop %s; wrote %s/load_set.json\n", set.stable() ? "stable" : "UNSTABLE", out_dir.c_str());
+  return set.stable() ? 0 : 3;
+}
+
 }  // namespace flexmdo::loads
 
 int main(int argc, char** argv) {
@@ -88,10 +130,16 @@ int main(int argc, char** argv) {
   analyze->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
   auto* serve = app.add_subcommand("serve", "answer loads requests over DDS until SIGINT/SIGTERM");
   serve->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
+  auto* request = app.add_subcommand("request", "send a case to a running flexmdo-loads serve and save its load set");
+  double timeout_s = 300;
+  request->add_option("case", case_path, "case file (YAML)")->required();
+  request->add_option("--out", out_dir, "output folder");
+  request->add_option("--timeout-s", timeout_s, "how long to wait for the answer [s]")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
     if (*serve) return flexmdo::loads::run_serve(popts, threads);
+    if (*request) return flexmdo::loads::run_request(popts, case_path, out_dir, timeout_s);
   } catch (const flexmdo::InvalidInput& e) {
     std::fprintf(stderr, "flexmdo-loads: %s\n", e.what());
     return 2;

@@ -15,6 +15,24 @@ namespace {
 const char* kQuantity[6] = {"shear_x_N", "shear_y_N", "shear_z_N", "torsion_N_m", "bending_moment_y_N_m",
                             "bending_moment_z_N_m"};
 
+// Core load index (LoadIndex) <-> wire LoadQuantity: the orders differ.
+flexmdo::LoadQuantity to_idl_quantity(int q) {
+  static const flexmdo::LoadQuantity map[6] = {flexmdo::LOAD_SHEAR_X, flexmdo::LOAD_SHEAR_Y, flexmdo::LOAD_SHEAR_Z,
+                                               flexmdo::LOAD_TORSION, flexmdo::LOAD_BENDING_Y, flexmdo::LOAD_BENDING_Z};
+  return map[q];
+}
+const char* quantity_name(flexmdo::LoadQuantity q) {
+  switch (q) {
+    case flexmdo::LOAD_SHEAR_X: return kQuantity[kShearX];
+    case flexmdo::LOAD_SHEAR_Y: return kQuantity[kShearY];
+    case flexmdo::LOAD_SHEAR_Z: return kQuantity[kShearZ];
+    case flexmdo::LOAD_TORSION: return kQuantity[kTorsion];
+    case flexmdo::LOAD_BENDING_Y: return kQuantity[kMomentY];
+    case flexmdo::LOAD_BENDING_Z: return kQuantity[kMomentZ];
+  }
+  return "?";
+}
+
 flexmdo::BeamRole to_idl(BeamRole r) { return static_cast<flexmdo::BeamRole>(static_cast<int>(r)); }
 BeamRole from_idl(flexmdo::BeamRole r) { return static_cast<BeamRole>(static_cast<int>(r)); }
 
@@ -229,7 +247,7 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
         if (p.gust < 0) continue;
         flexmdo::EnvelopePoint e;
         e.station_m(station);
-        e.quantity(static_cast<flexmdo::LoadQuantity>(p.quantity));
+        e.quantity(to_idl_quantity(p.quantity));
         e.is_maximum(p.maximum);
         e.correlated(station_loads(station, p.correlated));
         e.gust_gradient_m(r.gusts[p.gust].gradient_m);
@@ -241,6 +259,38 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
     s.components().push_back(c);
   }
   return s;
+}
+
+nlohmann::json to_json(const flexmdo::LoadSet& set) {
+  auto loads = [](const flexmdo::StationLoads& l) {
+    return nlohmann::json{{"station_m", l.station_m()}, {"shear_x_N", l.shear_x_N()}, {"shear_y_N", l.shear_y_N()},
+                          {"shear_z_N", l.shear_z_N()}, {"torsion_N_m", l.torsion_N_m()},
+                          {"bending_moment_y_N_m", l.bending_moment_y_N_m()},
+                          {"bending_moment_z_N_m", l.bending_moment_z_N_m()}};
+  };
+  nlohmann::json j = {{"study_id", set.study_id()},
+                      {"outer_iteration", set.outer_iteration()},
+                      {"aircraft", set.aircraft_name()},
+                      {"trim", {{"angle_of_attack_rad", set.trim().angle_of_attack_rad()},
+                                {"elevator_rad", set.trim().elevator_rad()},
+                                {"thrust_N", set.trim().thrust_N()},
+                                {"residual_norm", set.trim().residual_norm()}}},
+                      {"frequencies_hz", set.frequencies_hz()},
+                      {"stable", set.stable()},
+                      {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
+                      {"aft_fuselage_matrices_source", set.aft_fuselage_matrices_source()}};
+  for (const auto& c : set.components()) {
+    nlohmann::json comp = {{"beam", c.beam_name()}};
+    for (const auto& s : c.static_loads()) comp["static"].push_back(loads(s));
+    for (const auto& e : c.envelope()) {
+      comp["envelope"].push_back({{"station_m", e.station_m()}, {"quantity", quantity_name(e.quantity())},
+                                  {"extreme", e.is_maximum() ? "max" : "min"}, {"correlated", loads(e.correlated())},
+                                  {"gust_gradient_m", e.gust_gradient_m()}, {"gust_sign", e.gust_sign()},
+                                  {"time_s", e.time_s()}});
+    }
+    j["components"].push_back(comp);
+  }
+  return j;
 }
 
 nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {

@@ -25,6 +25,9 @@ flexmdo::LoadsRequest to_request(const Aircraft& aircraft);
 flexmdo::LoadSet to_load_set(const Aircraft& aircraft, const AnalysisResult& result,
                              const std::string& study_id, int outer_iteration);
 
+/// A load set (as received over DDS) as JSON.
+nlohmann::json to_json(const flexmdo::LoadSet& set);
+
 /// loads.json: trim, frequencies, stability, per component the stations,
 /// static loads and envelopes with correlated loads, CVODE statistics.
 nlohmann::json to_json(const Aircraft& aircraft, const AnalysisResult& result);

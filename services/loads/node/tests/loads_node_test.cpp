@@ -71,7 +71,26 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
     c.options.time_span_s = 1;
     return analyze(c);
   }();
-  EXPECT_EQ(to_load_set(b, result, "s", 0).aft_fuselage_matrices_source(), "flexmdo-condensation");
+  const LoadSet set = to_load_set(b, result, "s", 0);
+  EXPECT_EQ(set.aft_fuselage_matrices_source(), "flexmdo-condensation");
+  // Each envelope point names its quantity right: the correlated value of
+  // that quantity is the extreme itself.
+  for (const auto& e : set.components()[1].envelope()) {
+    const double v = e.quantity() == LOAD_BENDING_Y ? e.correlated().bending_moment_y_N_m()
+                   : e.quantity() == LOAD_TORSION   ? e.correlated().torsion_N_m()
+                   : e.quantity() == LOAD_SHEAR_Z   ? e.correlated().shear_z_N()
+                                                    : 0.0;
+    if (e.quantity() == LOAD_BENDING_Y || e.quantity() == LOAD_TORSION || e.quantity() == LOAD_SHEAR_Z) {
+      const int q = e.quantity() == LOAD_BENDING_Y ? kMomentY : e.quantity() == LOAD_TORSION ? kTorsion : kShearZ;
+      bool found = false;
+      for (std::size_t st = 0; st < result.envelope.size() && !found; ++st) {
+        for (const auto& p : result.envelope[st].points) {
+          if (p.quantity == q && p.maximum == e.is_maximum() && p.value == v) found = true;
+        }
+      }
+      EXPECT_TRUE(found) << "envelope value " << v << " of quantity " << static_cast<int>(e.quantity());
+    }
+  }
 
   LoadsRequest bad = r;
   bad.aft_fuselage_override()[0].dof_labels()[7].station_id(40);
