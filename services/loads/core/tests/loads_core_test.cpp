@@ -166,6 +166,8 @@ TEST(PlungeGust, PeakLoadFactorsMatchTheClosedForm) {
       const Eigen::VectorXd dx = ss.a * r.states.col(k) + ss.b_gust * gust_inputs(ss, gust, 130, r.time_s[k]);
       peak = std::max(peak, dx(ss.plunge_velocity_state) / kGravity_m_per_s2);
     }
+    std::printf("  H = %5.1f m: peak load factor increment %.4f, closed form %.4f (%+.3f %%)\n", gradients[i], peak,
+                peaks[i], 100 * (peak / peaks[i] - 1));
     EXPECT_NEAR(peak / peaks[i], 1.0, 0.005) << "H = " << gradients[i] << " m: peak " << peak
                                              << ", closed form " << peaks[i];
   }
