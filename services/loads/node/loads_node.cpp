@@ -344,6 +344,10 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
     }
     j["components"].push_back(c);
   }
+  for (std::size_t b = 0; b < r.force_summation_difference.size(); ++b) {
+    j["force_summation_difference"][a.beams[b].name] = r.force_summation_difference[b];
+  }
+  j["aft_fuselage_matrices_source"] = r.aft_fuselage_source;
   j["wall_time_s"] = r.wall_time_s;
   return j;
 }

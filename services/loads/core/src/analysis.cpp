@@ -253,6 +253,7 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
   ss.b_gust = MatrixXd::Zero(nx, gx.cols());
   ss.b_gust.bottomRows(nxi) = llt.solve(gx);
   ss.displacement_states = nd;
+  ss.displacement_coordinates = disp;
   for (int i = 0; i < nd; ++i) ss.state_labels.push_back(labels[disp[i]]);
   for (int i = 0; i < nxi; ++i) ss.state_labels.push_back("d/dt " + labels[i]);
   for (int i = 0; i < nr; ++i) if (rigid[i] == 1) ss.plunge_velocity_state = nd + i;
@@ -597,6 +598,40 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     std::vector<MatrixXd> hist;
     for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
     out.root_histories.push_back(std::move(hist));
+    if (aircraft.options.force_summation_check) {
+      // Force summation at the beam roots from q, q', q'' of the response.
+      out.force_summation_difference.resize(roots.size(), 0.0);
+      const int nd = ss.displacement_states;
+      const int nxi = static_cast<int>(ss.coordinates.cols());
+      std::vector<double> scale(roots.size(), 0.0);
+      std::vector<double> worst(roots.size(), 0.0);
+      for (int k = 0; k < dyn.cols(); ++k) {
+        const VectorXd x = r.states.col(k);
+        const VectorXd w = gust_inputs(ss, out.gusts[g], model.airspeed_m_per_s(), r.time_s[k]);
+        const VectorXd dx = ss.a_closed * x + ss.b_gust * w;
+        VectorXd xi = VectorXd::Zero(nxi);
+        for (int i = 0; i < nd; ++i) xi(ss.displacement_coordinates[i]) = x(i);
+        const VectorXd q = out.trim.q + ss.coordinates * xi;
+        const VectorXd qd = ss.coordinates * x.tail(nxi);
+        const VectorXd qdd = ss.coordinates * dx.tail(nxi);
+        const Eigen::Vector4d u = out.trim.controls - ss.gain * x;
+        const auto fs = model.force_summation(q, qd, qdd, u, w, roots);
+        for (std::size_t b = 0; b < roots.size(); ++b) {
+          const int s = roots[b];
+          const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));
+          const LoadVector mdm = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
+          for (int c = 0; c < 6; ++c) {
+            if (stiff(c) == 0) continue;
+            scale[b] = std::max(scale[b], std::abs(mdm(c)));
+            worst[b] = std::max(worst[b], std::abs(mdm(c) - fs[s](c)));
+          }
+        }
+      }
+      for (std::size_t b = 0; b < roots.size(); ++b) {
+        out.force_summation_difference[b] =
+            std::max(out.force_summation_difference[b], scale[b] > 0 ? worst[b] / scale[b] : 0.0);
+      }
+    }
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();

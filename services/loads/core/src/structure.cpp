@@ -373,6 +373,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
         if (overridden) continue;  // replaced by the override's mass
       }
       mfull += j.transpose() * body * j;
+      inertia_.push_back({node_id[b][i], delta, body, j});
       const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
       q0full += j.topRows<3>().transpose() * weight;
       mass_kg_ += s.mass_kg;
@@ -461,23 +462,24 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
       // Force summation: the strip's loads lumped to its two nodes as the
       // kinematics above lump them (force at the node, moment of the offset).
+      StripLumping lump;
+      lump.ac_offset = off_ac;
+      lump.moment_axis = moment_axis;
+      lump.pitch_rate = pitch_rate;
+      lump.pitch_damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
       for (int side = 0; side < 2; ++side) {
         const double w = side == 0 ? 1 - xi : xi;
-        if (w == 0) continue;
         const int nd = node_id[b][k + side];
-        NodalApplication lift;
-        lift.node = nd;
-        lift.force0 = w * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad) * f.e3;
-        lift.dforce_dq = w * dl * f.e3 * sd.alpha_q;
-        lift.dforce_du = w * dl * f.e3 * sd.alpha_u;
-        lift.lever = off_ac;  // moment of the a.c. offset, as the kinematics lump it
-        applications_.push_back(lift);
+        lump.node[side] = nd;
+        lump.weight[side] = w;
+        if (w == 0) continue;
         NodalApplication other;
         other.node = nd;
         other.force0 = w * drag * Vector3d::UnitX();
         other.moment0 = off_ac.cross(other.force0) + w * moment_axis * (qa * c * strip.cm0);
         applications_.push_back(other);
       }
+      strip_lumping_.push_back(lump);
       strips_.push_back(sd);
     }
   }
@@ -519,6 +521,13 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     Eigen::VectorXd accel = Eigen::VectorXd::Zero(ov.labels.size());
     for (std::size_t k = 0; k < ov.labels.size(); ++k) {
       if (ov.labels[k].kind == DofKind::TranslationZ) accel(k) = -kGravity_m_per_s2;
+    }
+    override_rows_ = jtot_rows;
+    override_mass_ = msym;
+    for (const auto& l : ov.labels) {
+      override_node_.push_back(node_id[aft][l.station_id]);
+      override_axis_.push_back(label_axis(l.kind));
+      override_rotation_.push_back(label_is_rotation(l.kind) ? 1 : 0);
     }
     const Eigen::VectorXd fgrav = msym * accel;  // generalized gravity on the labelled DOFs
     q0full += jtot_rows.transpose() * fgrav;
@@ -621,9 +630,9 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     s.alpha_qdot = s.alpha_qdot * r;
     s.force_map = s.force_map * r;
   }
-  for (auto& a : applications_) {
-    if (a.dforce_dq.size() > 0) a.dforce_dq = a.dforce_dq * r;
-  }
+  for (auto& l : strip_lumping_) l.pitch_rate = l.pitch_rate * r;
+  for (auto& in : inertia_) in.kinematics = in.kinematics * r;
+  if (override_rows_.size() > 0) override_rows_ = override_rows_ * r;
   k_ = 0.5 * (k_ + k_.transpose());
   m_ = 0.5 * (m_ + m_.transpose());
 }
@@ -658,17 +667,53 @@ Eigen::MatrixXd LinearModel::follower_stiffness(const Eigen::VectorXd& q, const 
 }
 
 std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, const Eigen::Vector4d& u) const {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(size());
+  return force_summation(q, zero, zero, u, Eigen::VectorXd::Zero(static_cast<int>(strips_.size())));
+}
+
+std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                                     const Eigen::VectorXd& qdd, const Eigen::Vector4d& u,
+                                                     const Eigen::VectorXd& w, const std::vector<int>& only) const {
   std::vector<Vector3d> force(node_position_.size(), Vector3d::Zero());
   std::vector<Vector3d> moment(node_position_.size(), Vector3d::Zero());
   for (const auto& a : applications_) {
-    Vector3d f = a.force0 + a.dforce_du * u;
-    if (a.dforce_dq.size() > 0) f += a.dforce_dq * q;
-    const Vector3d m = a.moment0 + a.lever.cross(f);
-    force[a.node] += f;
-    moment[a.node] += m;
+    force[a.node] += a.force0;
+    moment[a.node] += a.moment0 + a.lever.cross(a.force0);
   }
-  std::vector<LoadVector> out(stations_.size());
-  for (std::size_t st = 0; st < stations_.size(); ++st) {
+  const double roll = q(2);
+  for (std::size_t s = 0; s < strips_.size(); ++s) {
+    const auto& sd = strips_[s];
+    const auto& l = strip_lumping_[s];
+    const double alpha = sd.alpha0_rad + sd.alpha_q.dot(q) + sd.alpha_qdot.dot(qd) + sd.alpha_u.dot(u) +
+                         sd.alpha_gust_per_m_per_s * w(static_cast<int>(s));
+    const double normal = sd.dynamic_pressure_Pa * sd.area_m2 * (sd.cl0 + sd.lift_slope * alpha);
+    // Lift along the normal, turned with the roll angle (about the wind axis).
+    const Vector3d f = normal * (sd.normal + roll * Vector3d::UnitX().cross(sd.normal));
+    const Vector3d m = l.moment_axis * (l.pitch_damping * l.pitch_rate.dot(qd));
+    for (int side = 0; side < 2; ++side) {
+      if (l.weight[side] == 0) continue;
+      force[l.node[side]] += l.weight[side] * f;
+      moment[l.node[side]] += l.weight[side] * (l.ac_offset.cross(f) + m);
+    }
+  }
+  for (const auto& in : inertia_) {
+    const Eigen::Matrix<double, 6, 1> acc = in.kinematics * qdd;
+    const Eigen::Matrix<double, 6, 1> f = -(in.body * acc);
+    force[in.node] += f.head<3>();
+    moment[in.node] += f.tail<3>() + in.offset.cross(Vector3d(f.head<3>()));
+  }
+  if (override_rows_.size() > 0) {
+    const Eigen::VectorXd g = -(override_mass_ * (override_rows_ * qdd));
+    for (std::size_t k = 0; k < override_node_.size(); ++k) {
+      (override_rotation_[k] ? moment : force)[override_node_[k]] += override_axis_[k] * g(static_cast<int>(k));
+    }
+  }
+  std::vector<int> list = only;
+  if (list.empty()) {
+    for (std::size_t st = 0; st < stations_.size(); ++st) list.push_back(static_cast<int>(st));
+  }
+  std::vector<LoadVector> out(stations_.size(), LoadVector::Zero());
+  for (int st : list) {
     Vector3d fs = Vector3d::Zero(), ms = Vector3d::Zero();
     for (std::size_t nd = 0; nd < node_position_.size(); ++nd) {
       if (!outboard_[st][nd]) continue;

@@ -422,3 +422,47 @@ TEST(Override, StifferAftFuselageDeflectsLessAndBadLabelsAreNamed) {
 
 }  // namespace
 }  // namespace flexmdo::loads
+
+namespace flexmdo::loads {
+namespace {
+
+TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
+  // Spring forces from all modes against external minus inertial forces
+  // summed outboard: the same discrete equilibrium, so equal to round-off
+  // (without structural damping, whose forces the spring forces leave out,
+  // and without the sections' rotary inertias, which act on the rigid-body
+  // rotations only: docs/loads.md).
+  Aircraft a = read_case_file(example());
+  for (auto& b : a.beams) {
+    for (auto& s : b.sections) {
+      s.inertia_yy_kg_m2 = s.inertia_zz_kg_m2 = 0;
+      if (is_fuselage(b.role)) {  // a vertical c.g. offset moves the c.g. along x in pitch: no elastic DOF there
+        s.inertia_xx_kg_m2 -= s.mass_kg * s.cg_offset_z_m * s.cg_offset_z_m;
+        s.cg_offset_z_m = 0;
+      }
+    }
+  }
+  a.gust.gradients_m = {40};
+  a.gust.up_and_down = false;
+  a.options.time_span_s = 0.4;
+  a.options.output_rate_hz = 50;
+  a.options.structural_damping_ratio = 0;
+  a.options.elastic_mode_count = 0;
+  a.options.force_summation_check = true;
+  const AnalysisResult all = analyze(a);
+  ASSERT_EQ(all.force_summation_difference.size(), a.beams.size());
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    // Lifting surfaces agree to round-off; the aft fuselage, which carries
+    // the tails, to 5e-4 (an open point, see docs/loads.md).
+    EXPECT_LT(all.force_summation_difference[b], is_fuselage(a.beams[b].role) ? 1e-3 : 1e-5) << a.beams[b].name;
+  }
+  // With 6 modes the mode displacement method is off, force summation is not.
+  a.options.elastic_mode_count = 6;
+  const AnalysisResult few = analyze(a);
+  double largest = 0;
+  for (double d : few.force_summation_difference) largest = std::max(largest, d);
+  EXPECT_GT(largest, 1e-3);
+}
+
+}  // namespace
+}  // namespace flexmdo::loads

@@ -49,6 +49,7 @@ struct StateSpace {
   Eigen::MatrixXd coordinates;      ///< q = coordinates * xi (xi: rigid + modal)
   std::vector<std::string> state_labels;
   int displacement_states = 0;      ///< x = [displacements; velocities of xi]
+  std::vector<int> displacement_coordinates;  ///< index in xi of each displacement state
   int plunge_velocity_state = -1;   ///< index in x of the plunge velocity, -1 if absent
   std::vector<double> strip_delays_s;
   CareResult care;
@@ -139,6 +140,10 @@ struct AnalysisResult {
   double first_wing_bending_hz = 0;
   double first_fuselage_bending_hz = 0;
   double max_trim_equilibrium_error = 0;   ///< force summation vs spring forces, relative
+  /// With options.force_summation_check: per beam, the largest difference of
+  /// the dynamic root loads (stiff components) between the mode displacement
+  /// method and force summation, relative to the largest root load.
+  std::vector<double> force_summation_difference;
   double wall_time_s = 0;
   std::string aft_fuselage_source;         ///< "beam sections" or the override's source
 };

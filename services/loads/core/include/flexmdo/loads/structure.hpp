@@ -104,6 +104,12 @@ class LinearModel {
   /// Internal loads at every station by force summation of the external
   /// forces (aero, gravity) on everything outboard, for a static state q, u.
   std::vector<LoadVector> force_summation(const Eigen::VectorXd& q, const Eigen::Vector4d& u) const;
+  /// The same in motion: external forces (aero with rates, controls and
+  /// strip gust velocities w, gravity) minus inertial forces (M q'') on
+  /// everything outboard. Only the stations listed (all when empty).
+  std::vector<LoadVector> force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
+                                          const Eigen::VectorXd& qddot, const Eigen::Vector4d& u,
+                                          const Eigen::VectorXd& w, const std::vector<int>& stations = {}) const;
   /// Which load components the spring forces carry (1) or not (0).
   static LoadVector stiff_components(bool fuselage);
 
@@ -138,7 +144,27 @@ class LinearModel {
     Eigen::Vector3d moment0 = Eigen::Vector3d::Zero();
     Eigen::Vector3d lever = Eigen::Vector3d::Zero();  // moment += lever x force
   };
-  std::vector<NodalApplication> applications_;
+  std::vector<NodalApplication> applications_;  // constant loads: gravity, drag, CM0
+  struct StripLumping {
+    int node[2] = {0, 0};
+    double weight[2] = {0, 0};
+    Eigen::Vector3d ac_offset = Eigen::Vector3d::Zero();
+    Eigen::Vector3d moment_axis = Eigen::Vector3d::Zero();
+    Eigen::RowVectorXd pitch_rate;      // d(pitch rate)/dq'
+    double pitch_damping = 0;           // moment per rad/s of pitch rate [N m s]
+  };
+  std::vector<StripLumping> strip_lumping_;
+  struct Inertia {
+    int node = 0;
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // c.g. from the node
+    Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::MatrixXd kinematics;         // 6 x n at the c.g.
+  };
+  std::vector<Inertia> inertia_;
+  Eigen::MatrixXd override_rows_, override_mass_;  // labelled DOFs' kinematics and mass
+  std::vector<int> override_node_;
+  std::vector<Eigen::Vector3d> override_axis_;
+  std::vector<char> override_rotation_;
   std::vector<std::vector<char>> outboard_;  // per station: global node ids outboard
   std::vector<Eigen::Vector3d> node_position_;
   MatrixOverride own_aft_;                   // the aft beam's own matrices, label layout
