@@ -29,6 +29,17 @@ inline constexpr const char* kStatusReader = "flexmdo_status_reader";
 
 eprosima::fastrtps::Duration_t to_duration(double seconds);
 
+/// Polls `done` every 10 ms until it is true (true) or timeout_s passed (false).
+template <class Predicate>
+bool wait_until(Predicate done, double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return true;
+}
+
 /// A typed DataWriter. PubSubType is the fastddsgen type support class,
 /// e.g. flexmdo::EchoRequestPubSubType; T its data type.
 template <class PubSubType>
@@ -72,12 +83,7 @@ class Writer {
   }
   /// Waits until at least `count` readers matched; false on timeout.
   bool wait_for_matched(int count, double timeout_s) const {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (matched() < count) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return wait_until([&] { return matched() >= count; }, timeout_s);
   }
   /// Blocks until every matched reliable reader acknowledged all samples.
   bool wait_for_acknowledgments(double timeout_s) {
@@ -140,12 +146,7 @@ class Reader {
     return status.current_count;
   }
   bool wait_for_matched(int count, double timeout_s) const {
-    const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-    while (matched() < count) {
-      if (std::chrono::steady_clock::now() > end) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return true;
+    return wait_until([&] { return matched() >= count; }, timeout_s);
   }
   eprosima::fastdds::dds::DataReader* get() const { return reader_; }
   const std::string& topic_name() const { return topic_name_; }
