@@ -1,2 +1,3 @@
 add_subdirectory(echo)
 add_subdirectory(loads)
+add_subdirectory(panel-sizer)

@@ -1,0 +1,12 @@
+# flexmdo-panel-sizer: composite panel analysis and sizing (issue 4). This
+# version has the verified analysis core (laminates, failure, buckling); the
+# sizing, the equivalent panel and the service follow.
+flexmdo_core_library(flexmdo_panel_core
+  SOURCES core/src/laminate.cpp core/src/buckling.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util)
+target_include_directories(flexmdo_panel_core PUBLIC core/include)
+
+flexmdo_executable(panel_core_test panel_core_test SOURCES core/tests/panel_core_test.cpp
+  LINK flexmdo::panel_core GTest::gtest_main)
+set_target_properties(panel_core_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+flexmdo_add_test(NAME panel_core AREA panel KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:panel_core_test>)

@@ -1,0 +1,171 @@
+// Panel analysis formulas against published numbers (physics notes,
+// section 3: Kassapoglou / saullocastro-composites cases, Hoff-Mautner).
+#include "flexmdo/panel/buckling.hpp"
+#include "flexmdo/panel/laminate.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace flexmdo::panel {
+namespace {
+
+PlyMaterial material(double e1, double e2, double nu, double g, double t) {
+  PlyMaterial m;
+  m.name = "test";
+  m.e1_Pa = e1;
+  m.e2_Pa = e2;
+  m.nu12 = nu;
+  m.g12_Pa = g;
+  m.ply_thickness_m = t;
+  m.density_kg_per_m3 = 1561;
+  m.xt_Pa = m.xc_Pa = m.yt_Pa = m.yc_Pa = 600e6;
+  m.s12_Pa = 90e6;
+  return m;
+}
+
+PlyMaterial baluch_fabric() { return material(45e9, 45e9, 0.03, 4e9, 0.25e-3); }
+
+TEST(Laminate, AbdOfZero45NinetyMatchesTheReferenceCase) {
+  // Physics notes C1: [0/45/90], 0.125 mm, E1 71 GPa, E2 7 GPa, nu12 0.28, G12 7 GPa.
+  const PlyMaterial m = material(71e9, 7e9, 0.28, 7e9, 0.125e-3);
+  const Abd s = abd(make_laminate(m, {0, 45, 90}));
+  EXPECT_NEAR(s.a(0, 0), 13280892.31, 0.01);
+  EXPECT_NEAR(s.a(1, 1), 13280892.31, 0.01);
+  EXPECT_NEAR(s.a(0, 1), 2198758.86, 0.01);
+  EXPECT_NEAR(s.a(0, 2), 2015579.58, 0.01);
+  EXPECT_NEAR(s.a(2, 2), 4083033.36, 0.01);
+  EXPECT_NEAR(std::abs(s.b(0, 0)), 1007.79, 0.005);
+  EXPECT_NEAR(s.b(0, 0), -s.b(1, 1), 1e-9);
+  EXPECT_NEAR(s.d(0, 0), 0.1708233, 5e-8);
+  EXPECT_NEAR(s.d(0, 1), 0.01057886, 5e-9);
+  EXPECT_NEAR(s.d(0, 2), 0.00262445, 5e-9);
+  EXPECT_NEAR(s.d(2, 2), 0.0326602, 5e-8);
+}
+
+TEST(Laminate, BaluchFabricLaminatesMatchHandCalculations) {
+  const PlyMaterial f = baluch_fabric();
+  const Eigen::Matrix3d q = reduced_stiffness(f);
+  EXPECT_NEAR(q(0, 0) / 1e6, 45040.54, 0.01);
+  EXPECT_NEAR(q(0, 1) / 1e6, 1351.22, 0.01);
+  const Eigen::Matrix3d q45 = rotated_stiffness(f, M_PI / 4);
+  EXPECT_NEAR(q45(0, 0) / 1e6, 27195.88, 0.01);
+  EXPECT_NEAR(q45(0, 1) / 1e6, 19195.88, 0.01);
+  EXPECT_NEAR(q45(2, 2) / 1e6, 21844.66, 0.01);
+  const Laminate l = make_laminate(f, {45, 0, 0, 45});
+  const Abd s = abd(l);
+  EXPECT_NEAR(s.a(0, 0) / 1e3, 36118.2, 0.1);  // N/mm
+  EXPECT_NEAR(s.a(0, 1) / 1e3, 10273.6, 0.1);
+  EXPECT_NEAR(s.a(2, 2) / 1e3, 12922.3, 0.1);
+  EXPECT_NEAR(s.d(0, 0) * 1e3, 2452.21, 0.01);  // N mm
+  EXPECT_NEAR(s.d(0, 1) * 1e3, 1413.77, 0.01);
+  EXPECT_NEAR(s.d(2, 2) * 1e3, 1634.51, 0.01);
+  EXPECT_NEAR(l.mass_per_area_kg_per_m2(), 1.561, 1e-9);
+  EXPECT_LT(s.b.norm(), 1e-9);
+}
+
+TEST(TsaiHill, HandCalculationsWithAssumedStrengths) {
+  const PlyMaterial f = baluch_fabric();
+  EXPECT_NEAR(tsai_hill_index(f, {300e6, 0, 0}), 0.25, 1e-12);
+  EXPECT_NEAR(tsai_hill_index(f, {300e6, 300e6, 0}), 0.25, 1e-12);
+  EXPECT_NEAR(tsai_hill_index(f, {0, 0, 45e6}), 0.25, 1e-12);
+  EXPECT_NEAR(tsai_hill_index(f, {200e6, -100e6, 50e6}), 0.5031, 5e-5);
+}
+
+TEST(TsaiHill, PlyStressesOfFortyFiveZeroUnderNx) {
+  // [45/0]s under Nx = 100 N/mm: strains 3.0124e-3, -8.569e-4; 0 deg ply
+  // (134.52, -34.52, 0) MPa, FI 0.0665; 45 deg ply (50, 50, -15.48) MPa, FI 0.0365.
+  const PlyMaterial f = baluch_fabric();
+  const Laminate l = make_laminate(f, {45, 0, 0, 45});
+  Eigen::Matrix<double, 6, 1> loads = Eigen::Matrix<double, 6, 1>::Zero();
+  loads(0) = 100e3;
+  const auto e = midplane_strains(l, loads);
+  EXPECT_NEAR(e(0), 3.0124e-3, 5e-8);
+  EXPECT_NEAR(e(1), -8.569e-4, 5e-8);
+  const auto s = ply_stresses(l, loads);
+  EXPECT_NEAR(s[1].top_Pa(0) / 1e6, 134.52, 0.01);
+  EXPECT_NEAR(s[1].top_Pa(1) / 1e6, -34.52, 0.01);
+  EXPECT_NEAR(tsai_hill_index(f, s[1].top_Pa), 0.0665, 5e-5);
+  EXPECT_NEAR(s[0].top_Pa(0) / 1e6, 50.0, 0.01);
+  EXPECT_NEAR(s[0].top_Pa(1) / 1e6, 50.0, 0.01);
+  EXPECT_NEAR(std::abs(s[0].top_Pa(2)) / 1e6, 15.48, 0.01);
+  EXPECT_NEAR(tsai_hill_index(f, s[0].top_Pa), 0.0365, 5e-5);
+}
+
+TEST(Buckling, OrthotropicPlateInCompressionMatchesKassapoglou) {
+  // Physics notes C2: D11 = D22 = 0.66, D12 = 0.47, D66 = 0.49 N m, b = 0.254 m.
+  const PlateD d{0.66, 0.47, 0.66, 0.49};
+  const double b = 0.254;
+  const double ar[4] = {0.6, 1.0, 1.4, 2.8};
+  const double n[4] = {760.449, 645.572, 693.047, 647.498};
+  const int m[4] = {1, 1, 1, 3};
+  for (int i = 0; i < 4; ++i) {
+    const auto r = compression_buckling(d, ar[i] * b, b);
+    EXPECT_NEAR(r.n_cr_N_per_m, n[i], 5e-4) << "a/b = " << ar[i];
+    EXPECT_EQ(r.half_waves, m[i]) << "a/b = " << ar[i];
+  }
+  // The long-plate limit is the infimum over lengths.
+  EXPECT_LE(long_plate_compression_buckling(d, b), compression_buckling(d, 2.8 * b, b).n_cr_N_per_m);
+}
+
+TEST(Buckling, BaluchFabricPanelBetweenStringers) {
+  // [45/0]s, 1 mm, a = 500 mm, b = 200 mm: Nx,cr = 3.602 N/mm (m = 3), long plate 3.521 N/mm,
+  // Nxy,cr (long plate, width 200 mm) = 4.375 N/mm.
+  const Abd s = abd(make_laminate(baluch_fabric(), {45, 0, 0, 45}));
+  const PlateD d{s.d(0, 0), s.d(0, 1), s.d(1, 1), s.d(2, 2)};
+  const auto r = compression_buckling(d, 0.5, 0.2);
+  EXPECT_NEAR(r.n_cr_N_per_m / 1e3, 3.602, 5e-4);
+  EXPECT_EQ(r.half_waves, 3);
+  EXPECT_NEAR(long_plate_compression_buckling(d, 0.2) / 1e3, 3.521, 5e-4);
+  EXPECT_NEAR(shear_buckling(d, 0.2) / 1e3, 4.375, 5e-3);
+}
+
+TEST(Buckling, ShearBucklingOfALongPlateMatchesKassapoglou) {
+  // Physics notes C3: (68.9, 68.0 GPa, nu 0.05, G 4.83 GPa), [0/90] x 8, ply 0.09525 mm.
+  const PlyMaterial m = material(68.9e9, 68.0e9, 0.05, 4.83e9, 0.09525e-3);
+  std::vector<double> angles;
+  for (int k = 0; k < 8; ++k) {
+    angles.push_back(0);
+    angles.push_back(90);
+  }
+  const Abd s = abd(make_laminate(m, angles));
+  const PlateD d{s.d(0, 0), s.d(0, 1), s.d(1, 1), s.d(2, 2)};
+  EXPECT_NEAR(shear_buckling(d, 0.1), 79688.56, 0.1);
+  EXPECT_NEAR(shear_buckling(d, 0.3), 8854.28, 0.05);
+  EXPECT_NEAR(shear_buckling(d, 0.5), 3187.54, 0.05);
+  // Isotropic check: k_s = N b^2 / (pi^2 D) = 4 sqrt(2) for this single-term formula.
+  const PlateD iso{1.0, 0.3, 1.0, 0.35};
+  EXPECT_NEAR(shear_buckling(iso, 1.0) / (M_PI * M_PI), 4 * std::sqrt(2.0), 1e-6);
+}
+
+TEST(Sandwich, WrinklingAndCrimpingMatchHandCalculations) {
+  EXPECT_NEAR(wrinkling_stress_Pa(45e9, 75e6, 24e6) / 1e6, 216.34, 0.005);
+  EXPECT_NEAR(shear_crimping_N_per_m(24e6, 10e-3, 0.5e-3) / 1e3, 264.6, 1e-9);
+  EXPECT_NEAR(shear_crimping_N_per_m(24e6, 5e-3, 0.5e-3) / 1e3, 145.2, 1e-9);
+  EXPECT_NEAR(sandwich_buckling_N_per_m(100.0, 100.0), 50.0, 1e-12);
+  EXPECT_NEAR(crippling_ratio_one_edge_free(10), 0.313, 5e-4);
+  EXPECT_DOUBLE_EQ(crippling_ratio_one_edge_free(1), 1.0);
+}
+
+TEST(Buckling, CombinedInteractionReserveFactor) {
+  EXPECT_NEAR(combined_reserve_factor(50, 100, 0, 100), 2.0, 1e-12);
+  EXPECT_NEAR(combined_reserve_factor(0, 100, 50, 100), 2.0, 1e-12);
+  const double l = combined_reserve_factor(30, 100, 40, 100);
+  EXPECT_NEAR(l * 0.3 + (l * 0.4) * (l * 0.4), 1.0, 1e-12);
+}
+
+TEST(Materials, BadValuesAreNamed) {
+  PlyMaterial f = baluch_fabric();
+  f.name = "carbon fabric";
+  f.g12_Pa = -1;
+  try {
+    validate(f);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "ply material 'carbon fabric': g12_Pa = -1 must be greater than 0");
+  }
+}
+
+}  // namespace
+}  // namespace flexmdo::panel
