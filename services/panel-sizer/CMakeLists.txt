@@ -2,8 +2,8 @@
 # version has the verified analysis core (laminates, failure, buckling); the
 # sizing, the equivalent panel and the service follow.
 flexmdo_core_library(flexmdo_panel_core
-  SOURCES core/src/laminate.cpp core/src/buckling.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util)
+  SOURCES core/src/laminate.cpp core/src/buckling.cpp core/src/sizing.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE NLopt::nlopt)
 target_include_directories(flexmdo_panel_core PUBLIC core/include)
 
 flexmdo_executable(panel_core_test panel_core_test SOURCES core/tests/panel_core_test.cpp

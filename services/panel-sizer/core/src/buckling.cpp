@@ -39,9 +39,9 @@ double shear_buckling(const PlateD& d, double b) {
   };
   // Coarse grid in log space, then coordinate refinement (the function is smooth, with one minimum).
   double best = std::numeric_limits<double>::infinity(), bt = 1, ba = 1;
-  for (int i = -60; i <= 60; ++i) {
-    for (int j = -60; j <= 60; ++j) {
-      const double t = std::pow(10.0, i / 30.0), ar = std::pow(10.0, j / 30.0);
+  for (int i = -12; i <= 12; ++i) {
+    for (int j = -12; j <= 12; ++j) {
+      const double t = std::pow(10.0, i / 6.0), ar = std::pow(10.0, j / 6.0);
       const double v = n(t, ar);
       if (v < best) {
         best = v;
@@ -50,7 +50,7 @@ double shear_buckling(const PlateD& d, double b) {
       }
     }
   }
-  double step = std::pow(10.0, 1 / 30.0);
+  double step = std::pow(10.0, 1 / 6.0);
   for (int it = 0; it < 200 && step > 1 + 1e-12; ++it) {
     bool moved = false;
     for (const auto& [dt, da] : {std::pair{step, 1.0}, {1 / step, 1.0}, {1.0, step}, {1.0, 1 / step}}) {

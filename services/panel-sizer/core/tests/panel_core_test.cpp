@@ -2,6 +2,7 @@
 // section 3: Kassapoglou / saullocastro-composites cases, Hoff-Mautner).
 #include "flexmdo/panel/buckling.hpp"
 #include "flexmdo/panel/laminate.hpp"
+#include "flexmdo/panel/sizing.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <gtest/gtest.h>
@@ -164,6 +165,103 @@ TEST(Materials, BadValuesAreNamed) {
     FAIL();
   } catch (const InvalidInput& e) {
     EXPECT_STREQ(e.what(), "ply material 'carbon fabric': g12_Pa = -1 must be greater than 0");
+  }
+}
+
+PanelSpec sandwich_panel(double nx, double nxy, double pitch) {
+  PanelSpec p;
+  p.id = "P3";
+  p.width_m = 0.42;
+  p.frame_pitch_m = pitch;
+  p.load_cases = {{"1g", nx / 2.5, 0, nxy / 2.5}, {"gust up", nx, 0, nxy}, {"gust down", -0.4 * nx, 0, -nxy}};
+  p.ply = baluch_fabric();
+  p.core = {"foam", 75e6, 24e6, 52.0, 1.0e6, 0.8e6};
+  return p;
+}
+
+double min_rf(const std::vector<ReserveFactor>& rf) {
+  double m = 1e300;
+  for (const auto& r : rf) m = std::min(m, r.value);
+  return m;
+}
+
+TEST(SandwichSizing, OptimumIsFeasibleActiveAndLocallyLightest) {
+  const PanelSpec p = sandwich_panel(-150e3, 40e3, 1.5);
+  const PanelDesign d = size_sandwich(p);
+  ASSERT_EQ(d.status, SizingStatus::Feasible) << d.message;
+  EXPECT_GE(min_rf(d.reserve_factors), 1.0 - 1e-9);
+  // Active: a thinner core breaks a constraint, a thicker one is heavier.
+  const double dt = 1e-5;
+  if (d.core_thickness_m > SizingOptions{}.min_core_thickness_m + dt) {
+    EXPECT_LT(min_rf(sandwich_reserve_factors(p, d.facing_layup_deg, d.core_thickness_m - dt, {})), 1.0) << d.message;
+  }
+  // No other layup with a feasible core is lighter (sampled over cores).
+  for (int k = 1; k <= 8; ++k) {
+    for (double tc = 2e-3; tc <= 80e-3; tc += 1e-3) {
+      std::vector<double> layup(k, 0.0);
+      const Laminate f = make_laminate(p.ply, layup);
+      const double mass = 2 * f.mass_per_area_kg_per_m2() + tc * p.core.density_kg_per_m3;
+      if (mass < d.mass_per_area_kg_per_m2 - 1e-6) {
+        EXPECT_LT(min_rf(sandwich_reserve_factors(p, layup, tc, {})), 1.0) << k << " plies, core " << tc;
+      }
+    }
+  }
+  EXPECT_NEAR(d.mass_per_length_kg_per_m, d.mass_per_area_kg_per_m2 * p.width_m, 1e-12);
+}
+
+TEST(SandwichSizing, MoreLoadOrLongerFramePitchIsNeverLighter) {
+  const PanelDesign base = size_sandwich(sandwich_panel(-150e3, 40e3, 1.5));
+  const PanelDesign doubled = size_sandwich(sandwich_panel(-300e3, 80e3, 1.5));
+  ASSERT_EQ(doubled.status, SizingStatus::Feasible) << doubled.message;
+  EXPECT_GE(doubled.mass_per_area_kg_per_m2, base.mass_per_area_kg_per_m2);
+  const PanelDesign longer = size_sandwich(sandwich_panel(-150e3, 40e3, 3.0));
+  ASSERT_EQ(longer.status, SizingStatus::Feasible) << longer.message;
+  if (base.limiting == "panel_buckling") {
+    EXPECT_GT(longer.mass_per_area_kg_per_m2, base.mass_per_area_kg_per_m2);
+  }
+  EXPECT_GE(longer.mass_per_area_kg_per_m2, base.mass_per_area_kg_per_m2);
+}
+
+TEST(SandwichSizing, EquivalentPanelReproducesStiffnessAndMass) {
+  const PanelSpec p = sandwich_panel(-150e3, 40e3, 1.5);
+  const PanelDesign d = size_sandwich(p);
+  ASSERT_EQ(d.status, SizingStatus::Feasible);
+  const Laminate f = make_laminate(p.ply, d.facing_layup_deg);
+  const Abd face = abd(f);
+  const double dd = d.core_thickness_m + d.facing_thickness_m;
+  const Eigen::Matrix3d a = 2 * face.a, dm = 2 * face.d + face.a * (dd * dd / 2);
+  const Abd e = abd_of(d.equivalent);
+  EXPECT_LT((e.a - a).norm(), 1e-9 * a.norm());
+  EXPECT_LT((e.d - dm).norm(), 1e-9 * dm.norm());
+  const double mass = 2 * d.equivalent.skin_thickness_m * d.equivalent.skin_density_kg_per_m3 +
+                      d.equivalent.core_thickness_m * d.equivalent.core_density_kg_per_m3;
+  EXPECT_NEAR(mass, d.mass_per_area_kg_per_m2, 1e-9 * mass);
+}
+
+TEST(SandwichSizing, AnOverloadedPanelIsInfeasibleWithItsLimit) {
+  const PanelDesign d = size_sandwich(sandwich_panel(-5e7, 1e6, 1.5));
+  EXPECT_EQ(d.status, SizingStatus::Infeasible);
+  EXPECT_FALSE(d.limiting.empty());
+  EXPECT_NE(d.message.find("cannot be carried within the bounds"), std::string::npos) << d.message;
+  EXPECT_LT(min_rf(d.reserve_factors), 1.0);
+}
+
+TEST(SandwichSizing, BadInputIsNamed) {
+  PanelSpec p = sandwich_panel(-150e3, 40e3, 1.5);
+  p.load_cases[1].nxy_N_per_m = std::nan("");
+  try {
+    size_sandwich(p);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "panel 'P3' load_cases[1] 'gust up': nxy_N_per_m = NaN is not a finite number; give a finite value");
+  }
+  p = sandwich_panel(-150e3, 40e3, 1.5);
+  p.width_m = 0;
+  try {
+    size_sandwich(p);
+    FAIL();
+  } catch (const InvalidInput& e) {
+    EXPECT_STREQ(e.what(), "panel 'P3': width_m = 0 must be greater than 0");
   }
 }
 

@@ -1,0 +1,103 @@
+#pragma once
+// Sizing of one fuselage panel for minimum mass per length, and its
+// equivalent sandwich panel. This version sizes the foam-filled sandwich
+// concept; the blade-stiffened concept is not built yet (docs/panel.md).
+#include "flexmdo/panel/laminate.hpp"
+
+#include <string>
+#include <vector>
+
+namespace flexmdo::panel {
+
+struct CoreMaterial {
+  std::string name;
+  double e_Pa = 0, g_Pa = 0, density_kg_per_m3 = 0;
+  double compressive_strength_Pa = 0, shear_strength_Pa = 0;
+};
+
+void validate(const CoreMaterial& c);
+
+/// Running loads of one load case, panel axes (x along the fuselage, y along
+/// the circumference), tension positive [N/m].
+struct LoadCase {
+  std::string name;
+  double nx_N_per_m = 0, ny_N_per_m = 0, nxy_N_per_m = 0;
+};
+
+struct PanelSpec {
+  std::string id;
+  double width_m = 0;        ///< along the circumference (b), > 0
+  double frame_pitch_m = 0;  ///< between frames (a = Ls), > 0
+  std::vector<LoadCase> load_cases;
+  PlyMaterial ply;
+  CoreMaterial core;
+};
+
+struct SizingOptions {
+  double safety_factor = 1.5;          ///< ultimate / limit, >= 1
+  double buckling_knockdown = 0.8;     ///< on every buckling and wrinkling allowable, (0, 1]
+  int max_plies_per_facing = 8;        ///< fabric plies (0/90 or +-45) in each facing, [1, 40]
+  double min_core_thickness_m = 2e-3;
+  double max_core_thickness_m = 80e-3;
+  double tolerance_m = 1e-7;           ///< on the core thickness
+  double equivalent_skin_thickness_m = 1e-3;  ///< skin thickness of the equivalent panel
+};
+
+void validate(const SizingOptions& o);
+
+struct ReserveFactor {
+  std::string constraint;    ///< tsai_hill, face_wrinkling, crimping_compression, crimping_shear, panel_buckling
+  double value = 0;          ///< >= 1 feasible
+  std::string load_case;     ///< the case that drives it
+};
+
+/// The designed panel as an equivalent sandwich: two skins of fixed
+/// thickness and a core, orthotropic, chosen so that the membrane (A) and
+/// bending (D) stiffnesses and the mass per area of the design are reproduced.
+struct EquivalentPanel {
+  double skin_thickness_m = 0, core_thickness_m = 0;
+  double skin_e1_Pa = 0, skin_e2_Pa = 0, skin_g12_Pa = 0, skin_nu12 = 0, skin_density_kg_per_m3 = 0;
+  double core_e1_Pa = 0, core_e2_Pa = 0, core_g12_Pa = 0, core_nu12 = 0, core_density_kg_per_m3 = 0;
+  double core_transverse_shear_Pa = 0;  ///< the real core's G
+  double mass_per_area_kg_per_m2 = 0;
+};
+
+enum class SizingStatus { Feasible, Infeasible };
+
+struct PanelDesign {
+  std::string id;
+  SizingStatus status = SizingStatus::Infeasible;
+  std::string message;
+  std::vector<double> facing_layup_deg;   ///< one facing, bottom to top (symmetric)
+  double facing_thickness_m = 0;
+  double core_thickness_m = 0;
+  double height_m = 0;
+  double mass_per_area_kg_per_m2 = 0;
+  double mass_per_length_kg_per_m = 0;    ///< mass per area x width
+  std::vector<ReserveFactor> reserve_factors;  ///< the smallest of each constraint over the load cases
+  std::string limiting;                   ///< the smallest reserve factor's constraint
+  int layups_tried = 0;
+  int evaluations = 0;
+  EquivalentPanel equivalent;
+};
+
+/// Reserve factors of a given sandwich (facing layup, core thickness) in every load case.
+std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& spec, const std::vector<double>& layup_deg,
+                                                    double core_thickness_m, const SizingOptions& options);
+
+/// Sizes a foam-filled sandwich panel: enumerates balanced symmetric fabric
+/// facings (k plies, n of them +-45 outside), and for each finds with NLopt
+/// (COBYLA, derivative-free) the core thickness of least mass that keeps
+/// every reserve factor >= 1; the lightest feasible layup wins. A panel no
+/// design within the bounds carries is returned Infeasible with its limiting
+/// constraint and best reserve factor. Throws InvalidInput for bad input.
+PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& options = {});
+
+/// The equivalent panel of a sandwich design (A, D, mass reproduced).
+EquivalentPanel equivalent_of(const Abd& stiffness, double mass_per_area_kg_per_m2, double skin_mass_fraction,
+                              double height_m, double skin_thickness_m, double core_shear_Pa);
+
+/// A and D of an equivalent panel (to check the reproduction).
+Abd abd_of(const EquivalentPanel& e);
+
+}  // namespace flexmdo::panel
