@@ -1,8 +1,8 @@
 # Shared pieces: small utilities (no DDS) and the DDS layer.
-add_library(flexmdo_util util/src/errors.cpp util/src/checksum.cpp util/src/matrix_market.cpp)
+add_library(flexmdo_util util/src/errors.cpp util/src/checksum.cpp util/src/matrix_market.cpp util/src/yaml_reader.cpp)
 add_library(flexmdo::util ALIAS flexmdo_util)
 target_include_directories(flexmdo_util PUBLIC util/include)
-target_link_libraries(flexmdo_util PUBLIC Eigen3::Eigen)
+target_link_libraries(flexmdo_util PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_options(flexmdo_util PRIVATE ${FLEXMDO_WARNINGS})
 
 add_subdirectory(dds)

@@ -2,6 +2,8 @@
 
 #include "flexmdo/util/errors.hpp"
 
+#include "flexmdo/util/yaml_reader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
@@ -12,107 +14,6 @@
 namespace flexmdo::loads {
 
 namespace {
-
-// One YAML map read strictly: every key must be asked for; leftovers are errors.
-class MapReader {
- public:
-  MapReader(const YAML::Node& node, std::string path, const std::string& source)
-      : node_(node), path_(std::move(path)), source_(source) {
-    if (!node_.IsMap()) fail(node_, path_ + " must be a map of key: value");
-  }
-  ~MapReader() noexcept(false) {
-    if (std::uncaught_exceptions() == 0) finish();
-  }
-
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& what) const {
-    const auto mark = at.Mark();
-    throw InvalidInput(source_ + ":" + std::to_string(mark.line + 1) + ": " + what);
-  }
-
-  bool has(const std::string& key) {
-    used_.insert(key);
-    return node_[key].IsDefined() && !node_[key].IsNull();
-  }
-  YAML::Node child(const std::string& key) {
-    used_.insert(key);
-    const YAML::Node c = node_[key];
-    if (!c.IsDefined() || c.IsNull()) fail(node_, "missing key " + path_ + "." + key);
-    return c;
-  }
-  std::string path(const std::string& key) const { return path_ + "." + key; }
-  const std::string& source() const { return source_; }
-
-  double number(const std::string& key) { return as_number(child(key), path(key)); }
-  double number(const std::string& key, double fallback) { return has(key) ? number(key) : fallback; }
-  bool boolean(const std::string& key, bool fallback) {
-    if (!has(key)) return fallback;
-    const YAML::Node c = child(key);
-    try {
-      return c.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(c, path(key) + " = '" + c.as<std::string>("?") + "' is not true or false");
-    }
-  }
-  std::string text(const std::string& key) {
-    const YAML::Node c = child(key);
-    if (!c.IsScalar()) fail(c, path(key) + " must be a text value");
-    return c.as<std::string>();
-  }
-  std::string text(const std::string& key, const std::string& fallback) { return has(key) ? text(key) : fallback; }
-  std::vector<double> numbers(const std::string& key) {
-    const YAML::Node c = child(key);
-    if (!c.IsSequence()) fail(c, path(key) + " must be a list of numbers, e.g. [1.0, 2.0]");
-    std::vector<double> out;
-    for (std::size_t i = 0; i < c.size(); ++i) out.push_back(as_number(c[i], path(key) + "[" + std::to_string(i) + "]"));
-    return out;
-  }
-  // A [root, tip] pair, or one number for both.
-  std::pair<double, double> pair(const std::string& key, std::optional<double> fallback = std::nullopt) {
-    if (!has(key)) {
-      if (fallback) return {*fallback, *fallback};
-      child(key);  // throws "missing key"
-    }
-    const YAML::Node c = child(key);
-    if (c.IsScalar()) {
-      const double v = as_number(c, path(key));
-      return {v, v};
-    }
-    const auto v = numbers(key);
-    if (v.size() != 2) fail(c, path(key) + " has " + std::to_string(v.size()) + " values; give [root, tip] or one value");
-    return {v[0], v[1]};
-  }
-
-  void finish() {
-    if (finished_) return;
-    finished_ = true;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const std::string key = it->first.as<std::string>();
-      if (used_.count(key) == 0) {
-        std::string allowed;
-        for (const auto& k : used_) allowed += (allowed.empty() ? "" : ", ") + k;
-        fail(it->first, "unknown key '" + key + "' in " + path_ + " (allowed here: " + allowed + ")");
-      }
-    }
-  }
-
- private:
-  double as_number(const YAML::Node& c, const std::string& where) const {
-    if (!c.IsScalar()) fail(c, where + " must be a number");
-    try {
-      const double v = c.as<double>();
-      if (!std::isfinite(v)) fail(c, where + " = " + c.as<std::string>() + " is not finite");
-      return v;
-    } catch (const YAML::Exception&) {
-      fail(c, where + " = '" + c.as<std::string>("?") + "' is not a number");
-    }
-  }
-
-  YAML::Node node_;
-  std::string path_;
-  const std::string& source_;
-  std::set<std::string> used_;
-  bool finished_ = false;
-};
 
 double lerp(std::pair<double, double> p, double x) { return p.first + (p.second - p.first) * x; }
 
@@ -314,12 +215,7 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
 }  // namespace
 
 Aircraft read_case_text(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw InvalidInput(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg);
-  }
+  const YAML::Node root = load_yaml(yaml, source);
   MapReader top(root, "case", source);
   for (const char* k : kOtherDisciplineKeys) top.has(k);
   Aircraft a;
@@ -381,12 +277,6 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
   return a;
 }
 
-Aircraft read_case_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InvalidInput(path + ": cannot read the case file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return read_case_text(text.str(), path);
-}
+Aircraft read_case_file(const std::string& path) { return read_case_text(read_text_file(path), path); }
 
 }  // namespace flexmdo::loads
