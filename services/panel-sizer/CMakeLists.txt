@@ -10,3 +10,11 @@ flexmdo_executable(panel_core_test panel_core_test SOURCES core/tests/panel_core
   LINK flexmdo::panel_core GTest::gtest_main)
 set_target_properties(panel_core_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
 flexmdo_add_test(NAME panel_core AREA panel KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:panel_core_test>)
+
+add_library(flexmdo_panel_node node/panel_node.cpp)
+add_library(flexmdo::panel_node ALIAS flexmdo_panel_node)
+target_include_directories(flexmdo_panel_node PUBLIC node)
+target_link_libraries(flexmdo_panel_node PUBLIC flexmdo::panel_core flexmdo::dds nlohmann_json::nlohmann_json)
+target_compile_options(flexmdo_panel_node PRIVATE ${FLEXMDO_WARNINGS})
+
+flexmdo_executable(flexmdo_panel_sizer flexmdo-panel-sizer SOURCES main.cpp LINK flexmdo::panel_node CLI11::CLI11)

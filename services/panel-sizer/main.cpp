@@ -1,0 +1,86 @@
+// flexmdo-panel-sizer: sizes composite fuselage panels for minimum mass per
+// length and gives their equivalent sandwich properties.
+//
+//   flexmdo-panel-sizer size PANELS.yaml --out DIR   (no DDS; writes DIR/panels.json)
+//   flexmdo-panel-sizer serve                        (batches on flexmdo/panel-sizer/request)
+//
+// This version sizes the foam-filled sandwich concept (docs/panel.md).
+#include "panel_node.hpp"
+
+#include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/shutdown.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+namespace flexmdo::panel {
+
+int run_size(const std::string& path, const std::string& out_dir) {
+  const PanelBatch batch = read_panels_file(path);
+  nlohmann::json all;
+  std::printf("flexmdo-panel-sizer size %s (offline, no DDS): %zu panels\n", path.c_str(), batch.panels.size());
+  int infeasible = 0;
+  for (const auto& p : batch.panels) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const PanelDesign d = size_sandwich(p, batch.options);
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    auto j = to_json(d);
+    j["solve_time_s"] = ms / 1e3;
+    all["panels"].push_back(j);
+    infeasible += d.status == SizingStatus::Feasible ? 0 : 1;
+    std::printf("  %-8s %-10s %7.3f kg/m  core %6.2f mm  facing %zu plies  %s  (%.1f ms)\n", d.id.c_str(),
+                d.status == SizingStatus::Feasible ? "feasible" : "INFEASIBLE", d.mass_per_length_kg_per_m,
+                d.core_thickness_m * 1e3, d.facing_layup_deg.size(), d.message.c_str(), ms);
+  }
+  std::filesystem::create_directories(out_dir);
+  std::ofstream(out_dir + "/panels.json") << all.dump(1) << "\n";
+  std::printf("  wrote %s/panels.json\n", out_dir.c_str());
+  return infeasible == 0 ? 0 : 3;
+}
+
+int run_serve(const dds::ParticipantOptions& popts) {
+  dds::install_shutdown_handlers();
+  auto o = popts;
+  o.name = "flexmdo-panel-sizer";
+  dds::Participant participant(o);
+  const auto topics = dds::service_topics("panel-sizer");
+  dds::StatusPublisher status(participant, dds::make_identity("panel-sizer", "flexmdo-panel-sizer"), topics.request_topic);
+  dds::ServiceServer<PanelBatchRequestPubSubType, PanelBatchReplyPubSubType> server(participant, topics, status);
+  std::cout << "flexmdo-panel-sizer: serving as " << status.identity().instance_id << " on '" << topics.request_topic
+            << "'" << std::endl;
+  server.serve([](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req)); },
+               [] { return dds::shutdown_requested(); });
+  std::cout << "flexmdo-panel-sizer: served " << server.served() << std::endl;
+  return 0;
+}
+
+}  // namespace flexmdo::panel
+
+int main(int argc, char** argv) {
+  CLI::App app{"flexmdo-panel-sizer: composite panel sizing and equivalent panel properties"};
+  app.require_subcommand(1);
+  flexmdo::dds::ParticipantOptions popts;
+  flexmdo::dds::add_participant_options(app, popts);
+  std::string path, out_dir = "panels-out";
+  auto* size = app.add_subcommand("size", "size the panels of a file without DDS");
+  size->add_option("panels", path, "panels file (YAML)")->required();
+  size->add_option("--out", out_dir, "output folder");
+  auto* serve = app.add_subcommand("serve", "size panel batches over DDS until SIGINT/SIGTERM");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (*size) return flexmdo::panel::run_size(path, out_dir);
+    if (*serve) return flexmdo::panel::run_serve(popts);
+  } catch (const flexmdo::InvalidInput& e) {
+    std::fprintf(stderr, "flexmdo-panel-sizer: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flexmdo-panel-sizer: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

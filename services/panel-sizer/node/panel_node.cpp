@@ -1,0 +1,234 @@
+#include "panel_node.hpp"
+
+#include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/yaml_reader.hpp"
+
+namespace flexmdo::panel {
+
+namespace {
+
+PlyMaterial read_ply(MapReader& r) {
+  PlyMaterial m;
+  m.name = r.text("name");
+  m.e1_Pa = r.number("e1_Pa");
+  m.e2_Pa = r.number("e2_Pa");
+  m.g12_Pa = r.number("g12_Pa");
+  m.nu12 = r.number("nu12");
+  m.density_kg_per_m3 = r.number("density_kg_per_m3");
+  m.ply_thickness_m = r.number("ply_thickness_m");
+  m.xt_Pa = r.number("xt_Pa");
+  m.xc_Pa = r.number("xc_Pa");
+  m.yt_Pa = r.number("yt_Pa");
+  m.yc_Pa = r.number("yc_Pa");
+  m.s12_Pa = r.number("s12_Pa");
+  return m;
+}
+
+CoreMaterial read_core(MapReader& r) {
+  CoreMaterial c;
+  c.name = r.text("name");
+  c.e_Pa = r.number("e_Pa");
+  c.g_Pa = r.number("g_Pa");
+  c.density_kg_per_m3 = r.number("density_kg_per_m3");
+  c.compressive_strength_Pa = r.number("compressive_strength_Pa");
+  c.shear_strength_Pa = r.number("shear_strength_Pa");
+  return c;
+}
+
+flexmdo::PlyMaterial ply_idl(const PlyMaterial& m) {
+  flexmdo::PlyMaterial x;
+  x.material_name(m.name);
+  x.e11_Pa(m.e1_Pa);
+  x.e22_Pa(m.e2_Pa);
+  x.g12_Pa(m.g12_Pa);
+  x.nu12(m.nu12);
+  x.density_kg_per_m3(m.density_kg_per_m3);
+  x.ply_thickness_m(m.ply_thickness_m);
+  x.tensile_strength_1_Pa(m.xt_Pa);
+  x.compressive_strength_1_Pa(m.xc_Pa);
+  x.tensile_strength_2_Pa(m.yt_Pa);
+  x.compressive_strength_2_Pa(m.yc_Pa);
+  x.shear_strength_12_Pa(m.s12_Pa);
+  return x;
+}
+
+}  // namespace
+
+PanelBatch read_panels_file(const std::string& path) {
+  const YAML::Node root = load_yaml(read_text_file(path), path);
+  MapReader top(root, "panels file", path);
+  PanelBatch batch;
+  PlyMaterial ply;
+  CoreMaterial core;
+  {
+    MapReader m(top.child("materials"), "materials", path);
+    MapReader p(m.child("ply"), "materials.ply", path);
+    ply = read_ply(p);
+    MapReader c(m.child("core"), "materials.core", path);
+    core = read_core(c);
+  }
+  if (top.has("options")) {
+    MapReader o(top.child("options"), "options", path);
+    auto& s = batch.options;
+    s.safety_factor = o.number("safety_factor", s.safety_factor);
+    s.buckling_knockdown = o.number("buckling_knockdown", s.buckling_knockdown);
+    s.max_plies_per_facing = static_cast<int>(o.number("max_plies_per_facing", s.max_plies_per_facing));
+    s.min_core_thickness_m = o.number("min_core_thickness_m", s.min_core_thickness_m);
+    s.max_core_thickness_m = o.number("max_core_thickness_m", s.max_core_thickness_m);
+    s.equivalent_skin_thickness_m = o.number("equivalent_skin_thickness_m", s.equivalent_skin_thickness_m);
+  }
+  const YAML::Node list = top.child("panels");
+  if (!list.IsSequence()) top.fail(list, "panels must be a list of panels");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader r(list[i], "panels[" + std::to_string(i) + "]", path);
+    PanelSpec p;
+    p.id = r.text("id");
+    const std::string concept_name = r.text("concept", "sandwich");
+    if (concept_name != "sandwich") {
+      r.fail(r.child("concept"), r.path("concept") + " = '" + concept_name +
+                                     "': this version sizes 'sandwich' only (the stiffened concept is not built yet)");
+    }
+    p.width_m = r.number("width_m");
+    p.frame_pitch_m = r.number("frame_pitch_m");
+    const YAML::Node cases = r.child("load_cases");
+    if (!cases.IsSequence()) r.fail(cases, r.path("load_cases") + " must be a list");
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      MapReader c(cases[k], r.path("load_cases") + "[" + std::to_string(k) + "]", path);
+      p.load_cases.push_back({c.text("name"), c.number("nx_N_per_m"), c.number("ny_N_per_m", 0), c.number("nxy_N_per_m", 0)});
+    }
+    p.ply = ply;
+    p.core = core;
+    batch.panels.push_back(std::move(p));
+  }
+  return batch;
+}
+
+flexmdo::PanelBatchRequest to_request(const PanelBatch& b) {
+  flexmdo::PanelBatchRequest r;
+  r.safety_factor(b.options.safety_factor);
+  for (const auto& p : b.panels) {
+    flexmdo::PanelSpec x;
+    x.panel_id(p.id);
+    x.concept(flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
+    x.width_m(p.width_m);
+    x.frame_pitch_m(p.frame_pitch_m);
+    for (const auto& c : p.load_cases) {
+      flexmdo::PanelLoadCase l;
+      l.load_case_name(c.name);
+      l.nx_N_per_m(c.nx_N_per_m);
+      l.ny_N_per_m(c.ny_N_per_m);
+      l.nxy_N_per_m(c.nxy_N_per_m);
+      x.load_cases().push_back(l);
+    }
+    x.ply(ply_idl(p.ply));
+    x.core().material_name(p.core.name);
+    x.core().e_Pa(p.core.e_Pa);
+    x.core().g_Pa(p.core.g_Pa);
+    x.core().density_kg_per_m3(p.core.density_kg_per_m3);
+    x.core().compressive_strength_Pa(p.core.compressive_strength_Pa);
+    x.core().shear_strength_Pa(p.core.shear_strength_Pa);
+    r.panels().push_back(x);
+  }
+  return r;
+}
+
+flexmdo::PanelDesign to_idl(const PanelDesign& d) {
+  flexmdo::PanelDesign x;
+  x.panel_id(d.id);
+  x.concept(flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
+  x.design_status(d.status == SizingStatus::Feasible ? flexmdo::DESIGN_FEASIBLE : flexmdo::DESIGN_INFEASIBLE);
+  x.message(d.message);
+  x.mass_per_length_kg_per_m(d.mass_per_length_kg_per_m);
+  x.mass_per_area_kg_per_m2(d.mass_per_area_kg_per_m2);
+  x.height_m(d.height_m);
+  x.facing_thickness_m(d.facing_thickness_m);
+  x.facing_layup_deg(d.facing_layup_deg);
+  for (const auto& r : d.reserve_factors) {
+    flexmdo::ReserveFactor y;
+    y.constraint_name(r.constraint);
+    y.reserve_factor(r.value);
+    y.driving_load_case(r.load_case);
+    y.active(r.value < 1.001);
+    x.reserve_factors().push_back(y);
+  }
+  const auto& e = d.equivalent;
+  auto& q = x.equivalent();
+  q.panel_id(d.id);
+  q.skin_thickness_m(e.skin_thickness_m);
+  q.core_thickness_m(e.core_thickness_m);
+  q.skin_e1_Pa(e.skin_e1_Pa);
+  q.skin_e2_Pa(e.skin_e2_Pa);
+  q.skin_g12_Pa(e.skin_g12_Pa);
+  q.skin_nu12(e.skin_nu12);
+  q.skin_density_kg_per_m3(e.skin_density_kg_per_m3);
+  q.core_e1_Pa(e.core_e1_Pa);
+  q.core_e2_Pa(e.core_e2_Pa);
+  q.core_g12_Pa(e.core_g12_Pa);
+  q.core_g13_Pa(e.core_transverse_shear_Pa);
+  q.core_g23_Pa(e.core_transverse_shear_Pa);
+  q.core_nu12(e.core_nu12);
+  q.core_density_kg_per_m3(e.core_density_kg_per_m3);
+  q.mass_per_area_kg_per_m2(e.mass_per_area_kg_per_m2);
+  x.iterations(d.evaluations);
+  return x;
+}
+
+std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& req) {
+  SizingOptions o;
+  if (req.safety_factor() != 0) o.safety_factor = req.safety_factor();
+  std::vector<flexmdo::PanelDesign> out;
+  for (std::size_t i = 0; i < req.panels().size(); ++i) {
+    const auto& x = req.panels()[i];
+    if (x.concept() != flexmdo::CONCEPT_FOAM_FILLED_SANDWICH) {
+      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "] '" + x.panel_id() +
+                         "': concept " + std::to_string(static_cast<int>(x.concept())) +
+                         " (stiffened) is not built yet in this version; allowed: CONCEPT_FOAM_FILLED_SANDWICH");
+    }
+    PanelSpec p;
+    p.id = x.panel_id();
+    p.width_m = x.width_m();
+    p.frame_pitch_m = x.frame_pitch_m();
+    for (const auto& c : x.load_cases()) p.load_cases.push_back({c.load_case_name(), c.nx_N_per_m(), c.ny_N_per_m(), c.nxy_N_per_m()});
+    const auto& m = x.ply();
+    p.ply = {m.material_name(), m.e11_Pa(), m.e22_Pa(), m.g12_Pa(), m.nu12(), m.density_kg_per_m3(),
+             m.ply_thickness_m(), m.tensile_strength_1_Pa(), m.compressive_strength_1_Pa(),
+             m.tensile_strength_2_Pa(), m.compressive_strength_2_Pa(), m.shear_strength_12_Pa()};
+    const auto& c = x.core();
+    p.core = {c.material_name(), c.e_Pa(), c.g_Pa(), c.density_kg_per_m3(), c.compressive_strength_Pa(), c.shear_strength_Pa()};
+    try {
+      out.push_back(to_idl(size_sandwich(p, o)));
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "]: " + e.what());
+    }
+  }
+  return out;
+}
+
+nlohmann::json to_json(const PanelDesign& d) {
+  nlohmann::json j = {{"id", d.id},
+                      {"concept", "sandwich"},
+                      {"status", d.status == SizingStatus::Feasible ? "feasible" : "infeasible"},
+                      {"message", d.message},
+                      {"facing_layup_deg", d.facing_layup_deg},
+                      {"facing_thickness_m", d.facing_thickness_m},
+                      {"core_thickness_m", d.core_thickness_m},
+                      {"height_m", d.height_m},
+                      {"mass_per_area_kg_per_m2", d.mass_per_area_kg_per_m2},
+                      {"mass_per_length_kg_per_m", d.mass_per_length_kg_per_m},
+                      {"limiting", d.limiting},
+                      {"layups_tried", d.layups_tried},
+                      {"evaluations", d.evaluations}};
+  for (const auto& r : d.reserve_factors) {
+    j["reserve_factors"].push_back({{"constraint", r.constraint}, {"value", r.value}, {"load_case", r.load_case}});
+  }
+  const auto& e = d.equivalent;
+  j["equivalent"] = {{"skin_thickness_m", e.skin_thickness_m}, {"core_thickness_m", e.core_thickness_m},
+                     {"skin_e1_Pa", e.skin_e1_Pa}, {"skin_e2_Pa", e.skin_e2_Pa}, {"skin_g12_Pa", e.skin_g12_Pa},
+                     {"skin_nu12", e.skin_nu12}, {"skin_density_kg_per_m3", e.skin_density_kg_per_m3},
+                     {"core_e1_Pa", e.core_e1_Pa}, {"core_e2_Pa", e.core_e2_Pa}, {"core_g12_Pa", e.core_g12_Pa},
+                     {"core_nu12", e.core_nu12}, {"core_density_kg_per_m3", e.core_density_kg_per_m3},
+                     {"mass_per_area_kg_per_m2", e.mass_per_area_kg_per_m2}};
+  return j;
+}
+
+}  // namespace flexmdo::panel
