@@ -9,3 +9,7 @@ flexmdo_executable(flexmdo_bench_loads flexmdo-bench-loads SOURCES bench_loads.c
   LINK flexmdo::loads_core nlohmann_json::nlohmann_json)
 target_compile_definitions(flexmdo_bench_loads PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
   FLEXMDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+flexmdo_executable(flexmdo_bench_panels flexmdo-bench-panels SOURCES bench_panels.cpp
+  LINK flexmdo::panel_core nlohmann_json::nlohmann_json)
+target_compile_definitions(flexmdo_bench_panels PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}")

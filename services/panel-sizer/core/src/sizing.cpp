@@ -173,6 +173,10 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
   double best_infeasible_rf = -1;
   std::vector<ReserveFactor> best_infeasible;
   for (int k = 1; k <= o.max_plies_per_facing; ++k) {
+    // Facings of k plies weigh the same whatever their angles: once a
+    // lighter design is known, no thicker facing can win.
+    const double facing_mass = 2 * k * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
+    if (facing_mass + o.min_core_thickness_m * spec.core.density_kg_per_m3 >= best.mass_per_area_kg_per_m2) break;
     for (int n45 = 0; n45 <= k; ++n45) {
       const std::vector<double> layup = facing_layup(k, n45);
       best.layups_tried++;

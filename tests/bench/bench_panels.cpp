@@ -1,0 +1,52 @@
+// flexmdo-bench-panels: sandwich panels sized per second on one core, for a
+// spread of load intensities and frame pitches like a section loop's.
+// Prints a table and writes build/bench/panels.json. Not a test.
+#include "flexmdo/panel/sizing.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+int main() {
+  using namespace flexmdo::panel;
+  PanelSpec base;
+  base.width_m = 0.42;
+  base.ply = {"carbon fabric", 45e9, 45e9, 4e9, 0.03, 1561, 0.25e-3, 600e6, 600e6, 600e6, 600e6, 90e6};
+  base.core = {"foam", 75e6, 24e6, 52, 1e6, 0.8e6};
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<double> nx(-150e3, 150e3), nxy(0, 60e3), pitch(0.5, 3.5);
+  const int count = 1000;
+  std::vector<double> ms;
+  int feasible = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < count; ++i) {
+    PanelSpec p = base;
+    p.id = "P" + std::to_string(i);
+    p.frame_pitch_m = pitch(rng);
+    const double x = nx(rng), s = nxy(rng);
+    p.load_cases = {{"1g", x / 2.5, 0, s / 2.5}, {"up", x, 0, s}, {"down", -0.4 * x, 0, -s}};
+    const auto a = std::chrono::steady_clock::now();
+    const PanelDesign d = size_sandwich(p);
+    ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+    feasible += d.status == SizingStatus::Feasible ? 1 : 0;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::sort(ms.begin(), ms.end());
+  const double rate = count / wall;
+  std::printf("flexmdo-bench-panels (1 core)\n\n%-10s %8s %10s %12s %12s %10s\n", "concept", "panels", "panels/s",
+              "median [ms]", "worst [ms]", "feasible");
+  std::printf("%-10s %8d %10.0f %12.3f %12.3f %10d\n", "sandwich", count, rate, ms[ms.size() / 2], ms.back(), feasible);
+  std::printf("%-10s %8s %10s %12s %12s %10s\n", "stiffened", "-", "-", "-", "-", "not built yet");
+  nlohmann::json j = {{"sandwich", {{"panels", count}, {"panels_per_s", rate}, {"median_ms", ms[ms.size() / 2]},
+                                    {"worst_ms", ms.back()}, {"feasible", feasible}}},
+                      {"stiffened", "not built yet"}};
+  std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
+  std::ofstream(std::string(FLEXMDO_BENCH_DIR) + "/panels.json") << j.dump(2) << "\n";
+  std::printf("\nwrote %s/panels.json\n", FLEXMDO_BENCH_DIR);
+  return 0;
+}
