@@ -41,10 +41,31 @@ int main() {
   std::printf("flexmdo-bench-panels (1 core)\n\n%-10s %8s %10s %12s %12s %10s\n", "concept", "panels", "panels/s",
               "median [ms]", "worst [ms]", "feasible");
   std::printf("%-10s %8d %10.0f %12.3f %12.3f %10d\n", "sandwich", count, rate, ms[ms.size() / 2], ms.back(), feasible);
-  std::printf("%-10s %8s %10s %12s %12s %10s\n", "stiffened", "-", "-", "-", "-", "not built yet");
   nlohmann::json j = {{"sandwich", {{"panels", count}, {"panels_per_s", rate}, {"median_ms", ms[ms.size() / 2]},
-                                    {"worst_ms", ms.back()}, {"feasible", feasible}}},
-                      {"stiffened", "not built yet"}};
+                                    {"worst_ms", ms.back()}, {"feasible", feasible}}}};
+  {
+    std::mt19937 rng2(12345);
+    const int n = 100;
+    std::vector<double> ts;
+    int ok = 0;
+    const auto s0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) {
+      PanelSpec p = base;
+      p.id = "S" + std::to_string(i);
+      p.frame_pitch_m = 0.5 + 1.5 * std::uniform_real_distribution<double>(0, 1)(rng2);
+      const double x = 0.6 * nx(rng2), s = 0.6 * nxy(rng2);
+      p.load_cases = {{"1g", x / 2.5, 0, s / 2.5}, {"up", x, 0, s}, {"down", -0.4 * x, 0, -s}};
+      const auto a = std::chrono::steady_clock::now();
+      const StiffenedDesign d = size_stiffened(p);
+      ts.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - a).count());
+      ok += d.design.status == SizingStatus::Feasible ? 1 : 0;
+    }
+    const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+    std::sort(ts.begin(), ts.end());
+    std::printf("%-10s %8d %10.0f %12.3f %12.3f %10d\n", "stiffened", n, n / w, ts[ts.size() / 2], ts.back(), ok);
+    j["stiffened"] = {{"panels", n}, {"panels_per_s", n / w}, {"median_ms", ts[ts.size() / 2]}, {"worst_ms", ts.back()},
+                      {"feasible", ok}, {"loads", "0.6 x the sandwich spread, frame pitch 0.5 to 2 m"}};
+  }
   std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
   std::ofstream(std::string(FLEXMDO_BENCH_DIR) + "/panels.json") << j.dump(2) << "\n";
   std::printf("\nwrote %s/panels.json\n", FLEXMDO_BENCH_DIR);

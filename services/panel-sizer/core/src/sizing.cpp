@@ -35,6 +35,8 @@ void validate(const SizingOptions& o) {
 
 namespace {
 
+double min_rf(const std::vector<ReserveFactor>& rf);
+
 void validate_spec(const PanelSpec& s) {
   const std::string where = "panel '" + s.id + "'";
   require_positive(where, "width_m", s.width_m);
@@ -247,6 +249,241 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
   const double skin_fraction = 2 * w.facing.mass_per_area_kg_per_m2() / w.mass;
   best.equivalent = equivalent_of(w.panel, w.mass, skin_fraction, best.height_m, o.equivalent_skin_thickness_m,
                                   spec.core.g_Pa);
+  return best;
+}
+
+namespace {
+
+struct StiffenedSection {
+  Laminate skin, stiffener;
+  Abd skin_abd;
+  double t1 = 0, t2 = 0;
+  double e_skin_x = 0, e_stiffener = 0;   // membrane moduli along x
+  double ea_per_width = 0;                // N/m: axial stiffness per panel width
+  double ei_per_width = 0;                // N m: bending stiffness per width about the neutral axis
+};
+
+StiffenedSection stiffened_section(const PanelSpec& s, const StiffenedGeometry& g) {
+  StiffenedSection x;
+  x.skin = make_laminate(s.ply, g.skin_layup_deg);
+  x.stiffener = make_laminate(s.ply, std::vector<double>(g.stiffener_plies, 0.0));
+  x.skin_abd = abd(x.skin);
+  x.t1 = x.skin.thickness_m();
+  x.t2 = x.stiffener.thickness_m();
+  x.e_skin_x = 1.0 / (x.skin_abd.a.inverse()(0, 0) * x.t1);
+  const Abd st = abd(x.stiffener);
+  x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
+  // One stiffener pitch w1: skin (w1 x t1), flange (w2 x t2) on it, web (t2 x h) on the flange.
+  const double w1 = g.spacing_m;
+  const double a_skin = x.e_skin_x * w1 * x.t1, a_flange = x.e_stiffener * g.flange_width_m * x.t2,
+               a_web = x.e_stiffener * x.t2 * g.web_height_m;
+  const double z_skin = 0.5 * x.t1, z_flange = x.t1 + 0.5 * x.t2, z_web = x.t1 + x.t2 + 0.5 * g.web_height_m;
+  const double ea = a_skin + a_flange + a_web;
+  const double zc = (a_skin * z_skin + a_flange * z_flange + a_web * z_web) / ea;
+  const double ei = a_skin * (x.t1 * x.t1 / 12 + (z_skin - zc) * (z_skin - zc)) +
+                    a_flange * (x.t2 * x.t2 / 12 + (z_flange - zc) * (z_flange - zc)) +
+                    a_web * (g.web_height_m * g.web_height_m / 12 + (z_web - zc) * (z_web - zc));
+  x.ea_per_width = ea / w1;
+  x.ei_per_width = ei / w1;
+  return x;
+}
+
+}  // namespace
+
+double stiffened_mass_per_area(const PanelSpec& s, const StiffenedGeometry& g) {
+  const double t2 = g.stiffener_plies * s.ply.ply_thickness_m;
+  const double skin = g.skin_layup_deg.size() * s.ply.ply_thickness_m * s.ply.density_kg_per_m3;
+  const double stiffener = (g.flange_width_m + g.web_height_m) * t2 * s.ply.density_kg_per_m3 / g.spacing_m;
+  const double foam = s.core.density_kg_per_m3 * g.web_height_m * (g.spacing_m - t2) / g.spacing_m;
+  return skin + stiffener + foam;
+}
+
+std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& s, const StiffenedGeometry& g,
+                                                     const SizingOptions& o) {
+  const StiffenedSection x = stiffened_section(s, g);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<ReserveFactor> worst = {{"tsai_hill_skin", inf, ""},      {"tsai_hill_stiffener", inf, ""},
+                                      {"skin_buckling", inf, ""},       {"web_local_buckling", inf, ""},
+                                      {"column_buckling", inf, ""},     {"panel_shear_buckling", inf, ""}};
+  auto keep = [&](int k, double v, const std::string& c) {
+    if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
+  };
+  const PlateD skin_d{x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
+  const double clear = g.spacing_m - g.flange_width_m;
+  const double skin_nx_cr = o.buckling_knockdown * compression_buckling(skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
+  const double skin_nxy_cr = o.buckling_knockdown * shear_buckling(skin_d, std::min(clear, s.frame_pitch_m));
+  // Web: a one-edge-free flange on a foam foundation; the better of crippling
+  // (no foam) and wrinkling on the foam.
+  const double web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
+                                        o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
+  const double column = o.buckling_knockdown * column_buckling_N_per_m(x.ei_per_width, s.frame_pitch_m);
+  const PlateD panel_d{x.ei_per_width, skin_d.d12, skin_d.d22, skin_d.d66};
+  const double panel_shear = o.buckling_knockdown * shear_buckling(panel_d, std::min(s.width_m, s.frame_pitch_m));
+  for (const auto& c : s.load_cases) {
+    const double sf = o.safety_factor;
+    const double strain = sf * c.nx_N_per_m / x.ea_per_width;  // common axial strain
+    const double skin_nx = strain * x.e_skin_x * x.t1;
+    Eigen::Matrix<double, 6, 1> skin_loads;
+    skin_loads << skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m, 0, 0, 0;
+    double fi = 0;
+    for (const auto& p : ply_stresses(x.skin, skin_loads)) {
+      fi = std::max({fi, tsai_hill_index(s.ply, p.bottom_Pa), tsai_hill_index(s.ply, p.top_Pa)});
+    }
+    keep(0, fi > 0 ? 1 / std::sqrt(fi) : inf, c.name);
+    Eigen::Matrix<double, 6, 1> st_loads = Eigen::Matrix<double, 6, 1>::Zero();
+    st_loads(0) = strain * x.e_stiffener * x.t2;
+    double fs = 0;
+    for (const auto& p : ply_stresses(x.stiffener, st_loads)) {
+      fs = std::max({fs, tsai_hill_index(s.ply, p.bottom_Pa), tsai_hill_index(s.ply, p.top_Pa)});
+    }
+    keep(1, fs > 0 ? 1 / std::sqrt(fs) : inf, c.name);
+    const double skin_compression = std::max(0.0, -skin_nx);
+    keep(2, combined_reserve_factor(skin_compression, skin_nx_cr, sf * std::abs(c.nxy_N_per_m), skin_nxy_cr), c.name);
+    const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
+    keep(3, web_stress > 0 ? web_allowable / web_stress : inf, c.name);
+    const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
+    keep(4, compression > 0 ? column / compression : inf, c.name);
+    const double shear = std::abs(c.nxy_N_per_m) * sf;
+    keep(5, shear > 0 ? panel_shear / shear : inf, c.name);
+  }
+  return worst;
+}
+
+namespace {
+
+struct StiffenedData {
+  const PanelSpec* spec;
+  StiffenedGeometry geometry;
+  const SizingOptions* options;
+  int evaluations = 0;
+};
+
+StiffenedGeometry with(const StiffenedGeometry& g, const double* x) {
+  StiffenedGeometry out = g;
+  out.web_height_m = x[0];
+  out.spacing_m = x[1];
+  out.flange_width_m = x[2];
+  return out;
+}
+
+double stiffened_objective(unsigned, const double* x, double*, void* data) {
+  auto* d = static_cast<StiffenedData*>(data);
+  return stiffened_mass_per_area(*d->spec, with(d->geometry, x));
+}
+
+double stiffened_constraint(unsigned, const double* x, double*, void* data) {
+  auto* d = static_cast<StiffenedData*>(data);
+  d->evaluations++;
+  try {
+    return 1.0 - min_rf(stiffened_reserve_factors(*d->spec, with(d->geometry, x), *d->options));
+  } catch (...) {
+    return 1.0;
+  }
+}
+
+double flange_limit(unsigned, const double* x, double*, void*) { return x[2] - 0.5 * x[1]; }  // w2 <= w1 / 2
+
+}  // namespace
+
+StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
+  validate_spec(spec);
+  validate(o);
+  StiffenedDesign best;
+  best.design.id = spec.id;
+  best.design.mass_per_area_kg_per_m2 = std::numeric_limits<double>::infinity();
+  std::vector<ReserveFactor> best_infeasible;
+  double best_infeasible_rf = -1;
+  const double max_spacing = std::max(so.min_spacing_m * 1.0001, spec.width_m);
+  for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
+    const double skin_mass = k1 * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
+    if (skin_mass >= best.design.mass_per_area_kg_per_m2) break;
+    for (int n45 = 0; n45 <= k1; ++n45) {
+      for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
+        StiffenedGeometry g;
+        g.skin_layup_deg = facing_layup(k1, n45);
+        g.stiffener_plies = k2;
+        // Lower bound of this combination's mass: the lightest geometry.
+        StiffenedGeometry lightest = g;
+        lightest.web_height_m = so.min_web_height_m;
+        lightest.spacing_m = max_spacing;
+        lightest.flange_width_m = so.min_flange_width_m;
+        if (stiffened_mass_per_area(spec, lightest) >= best.design.mass_per_area_kg_per_m2) break;
+        best.design.layups_tried++;
+        StiffenedData data{&spec, g, &o};
+        nlopt::opt opt(nlopt::LN_COBYLA, 3);
+        opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
+        opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
+        opt.set_min_objective(stiffened_objective, &data);
+        opt.add_inequality_constraint(stiffened_constraint, &data, 1e-9);
+        opt.add_inequality_constraint(flange_limit, nullptr, 1e-12);
+        opt.set_xtol_abs(o.tolerance_m * 10);
+        opt.set_maxeval(250);
+        // Start from the stiffest corner, which is feasible when anything is.
+        std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
+        const auto start = stiffened_reserve_factors(spec, with(g, x.data()), o);
+        if (min_rf(start) < 1) {
+          if (min_rf(start) > best_infeasible_rf) {
+            best_infeasible_rf = min_rf(start);
+            best_infeasible = start;
+          }
+          continue;
+        }
+        double f = 0;
+        try {
+          opt.optimize(x, f);
+        } catch (const std::exception&) {
+        }
+        best.design.evaluations += data.evaluations;
+        StiffenedGeometry found = with(g, x.data());
+        // Make sure the end point is feasible (COBYLA may stop a hair outside).
+        for (int guard = 0; guard < 40 && min_rf(stiffened_reserve_factors(spec, found, o)) < 1; ++guard) {
+          found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
+          found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
+          found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
+        }
+        const auto rf = stiffened_reserve_factors(spec, found, o);
+        if (min_rf(rf) < 1) continue;
+        const double mass = stiffened_mass_per_area(spec, found);
+        if (mass < best.design.mass_per_area_kg_per_m2) {
+          best.design.status = SizingStatus::Feasible;
+          best.design.mass_per_area_kg_per_m2 = mass;
+          best.design.reserve_factors = rf;
+          best.geometry = found;
+        }
+      }
+    }
+  }
+  PanelDesign& d = best.design;
+  if (d.status == SizingStatus::Infeasible) {
+    d.mass_per_area_kg_per_m2 = 0;
+    d.reserve_factors = best_infeasible;
+    const auto worst = std::min_element(best_infeasible.begin(), best_infeasible.end(),
+                                        [](const auto& a, const auto& b) { return a.value < b.value; });
+    d.limiting = worst == best_infeasible.end() ? "" : worst->constraint;
+    d.message = "panel '" + spec.id + "' cannot be carried by a stiffened design within the bounds" +
+                (worst == best_infeasible.end() ? std::string() :
+                 ": best reserve factor " + format_value(worst->value) + " in " + worst->constraint);
+    return best;
+  }
+  d.mass_per_length_kg_per_m = d.mass_per_area_kg_per_m2 * spec.width_m;
+  const auto worst = std::min_element(d.reserve_factors.begin(), d.reserve_factors.end(),
+                                      [](const auto& a, const auto& b) { return a.value < b.value; });
+  d.limiting = worst->constraint;
+  d.message = "feasible; limited by " + worst->constraint + " (RF " + format_value(worst->value) + ", load case '" +
+              worst->load_case + "')";
+  const StiffenedSection x = stiffened_section(spec, best.geometry);
+  d.facing_layup_deg = best.geometry.skin_layup_deg;
+  d.facing_thickness_m = x.t1;
+  d.height_m = x.t1 + x.t2 + best.geometry.web_height_m;
+  // Equivalent: membrane A of skin + smeared stiffeners, bending D11 of the
+  // stiffened section, D22 and D66 of the skin.
+  Abd smeared = x.skin_abd;
+  smeared.a(0, 0) += x.e_stiffener * x.t2 * (best.geometry.flange_width_m + best.geometry.web_height_m) / best.geometry.spacing_m;
+  smeared.d(0, 0) = x.ei_per_width;
+  const double skin_mass = x.skin.mass_per_area_kg_per_m2();
+  d.equivalent = equivalent_of(smeared, d.mass_per_area_kg_per_m2, skin_mass / d.mass_per_area_kg_per_m2,
+                               std::max(d.height_m, 2.5 * o.equivalent_skin_thickness_m),
+                               o.equivalent_skin_thickness_m, spec.core.g_Pa);
   return best;
 }
 

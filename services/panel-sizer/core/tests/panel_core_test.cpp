@@ -265,5 +265,36 @@ TEST(SandwichSizing, BadInputIsNamed) {
   }
 }
 
+TEST(StiffenedSizing, OptimumIsFeasibleAndNeverLighterUnderMoreLoad) {
+  const PanelSpec p = sandwich_panel(-80e3, 20e3, 1.5);
+  const StiffenedDesign d = size_stiffened(p);
+  ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
+  EXPECT_GE(min_rf(d.design.reserve_factors), 1.0 - 1e-9);
+  EXPECT_LT(min_rf(d.design.reserve_factors), 1.05) << "no constraint is near active: " << d.design.message;
+  EXPECT_NEAR(stiffened_mass_per_area(p, d.geometry), d.design.mass_per_area_kg_per_m2, 1e-12);
+  EXPECT_LE(d.geometry.flange_width_m, 0.5 * d.geometry.spacing_m + 1e-9);
+  // Locally lightest: shrinking any continuous variable by 2 % that saves
+  // mass breaks a constraint.
+  for (int v = 0; v < 3; ++v) {
+    StiffenedGeometry g = d.geometry;
+    double* x = v == 0 ? &g.web_height_m : v == 1 ? &g.spacing_m : &g.flange_width_m;
+    for (double f : {0.98, 1.02}) {
+      StiffenedGeometry h = g;
+      double* y = v == 0 ? &h.web_height_m : v == 1 ? &h.spacing_m : &h.flange_width_m;
+      *y = *x * f;
+      if (stiffened_mass_per_area(p, h) < d.design.mass_per_area_kg_per_m2 - 1e-9 && h.flange_width_m <= 0.5 * h.spacing_m &&
+          h.web_height_m >= 5e-3 && h.spacing_m >= 60e-3 && h.flange_width_m >= 10e-3) {
+        EXPECT_LT(min_rf(stiffened_reserve_factors(p, h, {})), 1.0) << "variable " << v << " x " << f;
+      }
+    }
+  }
+  const StiffenedDesign doubled = size_stiffened(sandwich_panel(-160e3, 40e3, 1.5));
+  ASSERT_EQ(doubled.design.status, SizingStatus::Feasible) << doubled.design.message;
+  EXPECT_GE(doubled.design.mass_per_area_kg_per_m2, d.design.mass_per_area_kg_per_m2);
+  const StiffenedDesign longer = size_stiffened(sandwich_panel(-80e3, 20e3, 2.0));
+  ASSERT_EQ(longer.design.status, SizingStatus::Feasible) << longer.design.message;
+  EXPECT_GT(longer.design.mass_per_area_kg_per_m2, d.design.mass_per_area_kg_per_m2);
+}
+
 }  // namespace
 }  // namespace flexmdo::panel

@@ -93,6 +93,44 @@ std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& spec, const
 /// constraint and best reserve factor. Throws InvalidInput for bad input.
 PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& options = {});
 
+/// Foam-filled blade-stiffened panel (docs/panel.md): a skin (fabric plies
+/// n1, thickness t1) with T-shaped blade stiffeners at spacing w1, each a
+/// web of height h and a flange of width w2 bonded to the skin, both of the
+/// stiffener laminate n2 (0/90 fabric plies, thickness t2); foam fills each
+/// bay between the webs up to the web height. Skin, flanges and webs carry
+/// the axial load at a common strain, the skin all the shear; the foam
+/// carries none: it supports the webs laterally (web wrinkling on a foam
+/// foundation) and adds mass.
+struct StiffenedGeometry {
+  std::vector<double> skin_layup_deg;
+  int stiffener_plies = 1;
+  double web_height_m = 0;      ///< h
+  double spacing_m = 0;         ///< w1
+  double flange_width_m = 0;    ///< w2
+};
+
+struct StiffenedOptions {
+  int max_skin_plies = 6;
+  int max_stiffener_plies = 8;
+  double min_web_height_m = 5e-3, max_web_height_m = 60e-3;
+  double min_spacing_m = 60e-3;             ///< and at most the panel width
+  double min_flange_width_m = 10e-3;        ///< and at most half the spacing
+};
+
+std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& spec, const StiffenedGeometry& g,
+                                                     const SizingOptions& options);
+double stiffened_mass_per_area(const PanelSpec& spec, const StiffenedGeometry& g);
+
+struct StiffenedDesign {
+  PanelDesign design;           ///< common report (mass, reserve factors, equivalent)
+  StiffenedGeometry geometry;
+};
+
+/// Sizes the stiffened concept: enumerates skin layups and stiffener ply
+/// counts, and for each optimizes (h, w1, w2) with NLopt COBYLA.
+StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& options = {},
+                               const StiffenedOptions& stiffened = {});
+
 /// The equivalent panel of a sandwich design (A, D, mass reproduced).
 EquivalentPanel equivalent_of(const Abd& stiffness, double mass_per_area_kg_per_m2, double skin_mass_fraction,
                               double height_m, double skin_thickness_m, double core_shear_Pa);
