@@ -30,41 +30,46 @@ double long_plate_compression_buckling(const PlateD& d, double b) {
 
 double shear_buckling(const PlateD& d, double b) {
   require_positive("shear_buckling", "b_m", b);
-  // N(alpha, AR) of Kassapoglou eq. 6.28 with the plate width b in place of a
-  // (infinitely long plate); minimized over t = tan(alpha) > 0 and AR > 0.
-  auto n = [&](double t, double ar) {
-    const double t2 = t * t, ar2 = ar * ar, ar4 = ar2 * ar2;
-    return M_PI * M_PI / (2 * ar2 * b * b * t) *
-           (d.d11 * (1 + 6 * t2 * ar2 + t2 * t2 * ar4) + 2 * (d.d12 + 2 * d.d66) * (ar2 + ar4 * t2) + d.d22 * ar4);
+  // Kassapoglou eq. 6.28 for the infinitely long plate of width b, with
+  // t = tan(alpha) and X = AR^2:
+  //   N = pi^2 / (2 b^2 t) [D11/X + 6 D11 t^2 + D11 t^4 X + 2H (1 + t^2 X) + D22 X],  H = D12 + 2 D66.
+  // The minimum over X is closed form, X* = sqrt(D11 / (D11 t^4 + 2 H t^2 + D22)), which leaves
+  //   N(t) = pi^2 / (2 b^2 t) [2 sqrt(D11 (D11 t^4 + 2 H t^2 + D22)) + 6 D11 t^2 + 2 H],
+  // minimized over t by golden-section search in log t.
+  const double h = d.d12 + 2 * d.d66;
+  auto n = [&](double lt) {
+    const double t = std::exp(lt), t2 = t * t;
+    return M_PI * M_PI / (2 * b * b * t) *
+           (2 * std::sqrt(d.d11 * (d.d11 * t2 * t2 + 2 * h * t2 + d.d22)) + 6 * d.d11 * t2 + 2 * h);
   };
-  // Coarse grid in log space, then coordinate refinement (the function is smooth, with one minimum).
-  double best = std::numeric_limits<double>::infinity(), bt = 1, ba = 1;
-  for (int i = -12; i <= 12; ++i) {
-    for (int j = -12; j <= 12; ++j) {
-      const double t = std::pow(10.0, i / 6.0), ar = std::pow(10.0, j / 6.0);
-      const double v = n(t, ar);
-      if (v < best) {
-        best = v;
-        bt = t;
-        ba = ar;
-      }
+  // Bracket on a coarse log grid, then golden section.
+  double best_lt = 0, best = std::numeric_limits<double>::infinity();
+  for (int i = -40; i <= 40; ++i) {
+    const double v = n(i * 0.1);
+    if (v < best) {
+      best = v;
+      best_lt = i * 0.1;
     }
   }
-  double step = std::pow(10.0, 1 / 6.0);
-  for (int it = 0; it < 200 && step > 1 + 1e-12; ++it) {
-    bool moved = false;
-    for (const auto& [dt, da] : {std::pair{step, 1.0}, {1 / step, 1.0}, {1.0, step}, {1.0, 1 / step}}) {
-      const double v = n(bt * dt, ba * da);
-      if (v < best) {
-        best = v;
-        bt *= dt;
-        ba *= da;
-        moved = true;
-      }
+  const double g = 0.5 * (std::sqrt(5.0) - 1);
+  double lo = best_lt - 0.1, hi = best_lt + 0.1;
+  double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = n(x1), f2 = n(x2);
+  for (int it = 0; it < 60; ++it) {
+    if (f1 < f2) {
+      hi = x2;
+      x2 = x1;
+      f2 = f1;
+      x1 = hi - g * (hi - lo);
+      f1 = n(x1);
+    } else {
+      lo = x1;
+      x1 = x2;
+      f1 = f2;
+      x2 = lo + g * (hi - lo);
+      f2 = n(x2);
     }
-    if (!moved) step = std::sqrt(step);
   }
-  return best;
+  return std::min({best, f1, f2});
 }
 
 double combined_reserve_factor(double nx_c, double nx_cr, double nxy, double nxy_cr) {
