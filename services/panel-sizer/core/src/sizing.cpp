@@ -141,6 +141,29 @@ double min_rf(const std::vector<ReserveFactor>& rf) {
   return m;
 }
 
+// Fills status, mass per length, limiting constraint and message of a design
+// whose reserve factors are set (or, when infeasible, the best attempt's).
+// Returns false for an infeasible design.
+bool finish(PanelDesign& d, const PanelSpec& spec, const std::vector<ReserveFactor>& infeasible,
+            const std::string& bounds) {
+  if (d.status == SizingStatus::Infeasible) d.reserve_factors = infeasible;
+  const auto worst = std::min_element(d.reserve_factors.begin(), d.reserve_factors.end(),
+                                      [](const auto& a, const auto& b) { return a.value < b.value; });
+  d.limiting = worst == d.reserve_factors.end() ? "" : worst->constraint;
+  const std::string where = worst == d.reserve_factors.end()
+                                ? std::string()
+                                : worst->constraint + " (RF " + format_value(worst->value) + ", load case '" +
+                                      worst->load_case + "')";
+  if (d.status == SizingStatus::Infeasible) {
+    d.mass_per_area_kg_per_m2 = 0;
+    d.message = "panel '" + spec.id + "' cannot be carried within the bounds (" + bounds + "); best: " + where;
+    return false;
+  }
+  d.mass_per_length_kg_per_m = d.mass_per_area_kg_per_m2 * spec.width_m;
+  d.message = "feasible; limited by " + where;
+  return true;
+}
+
 struct CobylaData {
   const PanelSpec* spec;
   const std::vector<double>* layup;
@@ -227,24 +250,11 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
       }
     }
   }
-  if (best.status == SizingStatus::Infeasible) {
-    best.reserve_factors = best_infeasible;
-    best.mass_per_area_kg_per_m2 = 0;
-    const auto worst = std::min_element(best_infeasible.begin(), best_infeasible.end(),
-                                        [](const auto& a, const auto& b) { return a.value < b.value; });
-    best.limiting = worst->constraint;
-    best.message = "panel '" + spec.id + "' cannot be carried within the bounds (" +
-                   std::to_string(o.max_plies_per_facing) + " plies per facing, core up to " +
-                   format_value(o.max_core_thickness_m) + " m): best reserve factor " +
-                   format_value(worst->value) + " in " + worst->constraint + ", load case '" + worst->load_case + "'";
+  if (!finish(best, spec, best_infeasible,
+              std::to_string(o.max_plies_per_facing) + " plies per facing, core up to " +
+                  format_value(o.max_core_thickness_m) + " m")) {
     return best;
   }
-  best.mass_per_length_kg_per_m = best.mass_per_area_kg_per_m2 * spec.width_m;
-  const auto worst = std::min_element(best.reserve_factors.begin(), best.reserve_factors.end(),
-                                      [](const auto& a, const auto& b) { return a.value < b.value; });
-  best.limiting = worst->constraint;
-  best.message = "feasible; limited by " + worst->constraint + " (RF " + format_value(worst->value) + ", load case '" +
-                 worst->load_case + "')";
   const Sandwich w = build(spec, best.facing_layup_deg, best.core_thickness_m);
   const double skin_fraction = 2 * w.facing.mass_per_area_kg_per_m2() / w.mass;
   best.equivalent = equivalent_of(w.panel, w.mass, skin_fraction, best.height_m, o.equivalent_skin_thickness_m,
@@ -454,23 +464,11 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
     }
   }
   PanelDesign& d = best.design;
-  if (d.status == SizingStatus::Infeasible) {
-    d.mass_per_area_kg_per_m2 = 0;
-    d.reserve_factors = best_infeasible;
-    const auto worst = std::min_element(best_infeasible.begin(), best_infeasible.end(),
-                                        [](const auto& a, const auto& b) { return a.value < b.value; });
-    d.limiting = worst == best_infeasible.end() ? "" : worst->constraint;
-    d.message = "panel '" + spec.id + "' cannot be carried by a stiffened design within the bounds" +
-                (worst == best_infeasible.end() ? std::string() :
-                 ": best reserve factor " + format_value(worst->value) + " in " + worst->constraint);
+  if (!finish(d, spec, best_infeasible,
+              std::to_string(so.max_skin_plies) + " skin plies, " + std::to_string(so.max_stiffener_plies) +
+                  " stiffener plies, web up to " + format_value(so.max_web_height_m) + " m")) {
     return best;
   }
-  d.mass_per_length_kg_per_m = d.mass_per_area_kg_per_m2 * spec.width_m;
-  const auto worst = std::min_element(d.reserve_factors.begin(), d.reserve_factors.end(),
-                                      [](const auto& a, const auto& b) { return a.value < b.value; });
-  d.limiting = worst->constraint;
-  d.message = "feasible; limited by " + worst->constraint + " (RF " + format_value(worst->value) + ", load case '" +
-              worst->load_case + "')";
   const StiffenedSection x = stiffened_section(spec, best.geometry);
   d.facing_layup_deg = best.geometry.skin_layup_deg;
   d.facing_thickness_m = x.t1;
