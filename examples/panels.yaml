@@ -41,3 +41,11 @@ panels:
     frame_pitch_m: 1.0
     load_cases:
       - {name: gust-up, nx_N_per_m: -95000, nxy_N_per_m: 6000}
+  - id: P7-keel-stiffened
+    concept: stiffened
+    width_m: 0.42
+    frame_pitch_m: 1.0
+    load_cases:
+      - {name: 1g, nx_N_per_m: -40000, nxy_N_per_m: 2000}
+      - {name: gust-up, nx_N_per_m: -95000, nxy_N_per_m: 6000}
+      - {name: gust-down, nx_N_per_m: 25000, nxy_N_per_m: -6000}

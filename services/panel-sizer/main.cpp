@@ -4,7 +4,7 @@
 //   flexmdo-panel-sizer size PANELS.yaml --out DIR   (no DDS; writes DIR/panels.json)
 //   flexmdo-panel-sizer serve                        (batches on flexmdo/panel-sizer/request)
 //
-// This version sizes the foam-filled sandwich concept (docs/panel.md).
+// Concepts: foam-filled sandwich and foam-filled blade-stiffened (docs/panel.md).
 #include "panel_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
@@ -25,17 +25,19 @@ int run_size(const std::string& path, const std::string& out_dir) {
   nlohmann::json all;
   std::printf("flexmdo-panel-sizer size %s (offline, no DDS): %zu panels\n", path.c_str(), batch.panels.size());
   int infeasible = 0;
-  for (const auto& p : batch.panels) {
+  for (std::size_t i = 0; i < batch.panels.size(); ++i) {
+    const auto& p = batch.panels[i];
     const auto t0 = std::chrono::steady_clock::now();
-    const PanelDesign d = size_sandwich(p, batch.options);
+    flexmdo::PanelDesign d = size_one(p, batch.concepts[i], batch.options);
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    d.solve_time_s(ms / 1e3);
     auto j = to_json(d);
     j["solve_time_s"] = ms / 1e3;
     all["panels"].push_back(j);
-    infeasible += d.status == SizingStatus::Feasible ? 0 : 1;
-    std::printf("  %-8s %-10s %7.3f kg/m  core %6.2f mm  facing %zu plies  %s  (%.1f ms)\n", d.id.c_str(),
-                d.status == SizingStatus::Feasible ? "feasible" : "INFEASIBLE", d.mass_per_length_kg_per_m,
-                d.core_thickness_m * 1e3, d.facing_layup_deg.size(), d.message.c_str(), ms);
+    infeasible += d.design_status() == flexmdo::DESIGN_FEASIBLE ? 0 : 1;
+    std::printf("  %-18s %-9s %-10s %7.3f kg/m  %s  (%.1f ms)\n", d.panel_id().c_str(), j["concept"].get<std::string>().c_str(),
+                d.design_status() == flexmdo::DESIGN_FEASIBLE ? "feasible" : "INFEASIBLE", d.mass_per_length_kg_per_m(),
+                d.message().c_str(), ms);
   }
   std::filesystem::create_directories(out_dir);
   std::ofstream(out_dir + "/panels.json") << all.dump(1) << "\n";

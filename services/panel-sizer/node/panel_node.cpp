@@ -84,10 +84,10 @@ PanelBatch read_panels_file(const std::string& path) {
     PanelSpec p;
     p.id = r.text("id");
     const std::string concept_name = r.text("concept", "sandwich");
-    if (concept_name != "sandwich") {
-      r.fail(r.child("concept"), r.path("concept") + " = '" + concept_name +
-                                     "': this version sizes 'sandwich' only (the stiffened concept is not built yet)");
+    if (concept_name != "sandwich" && concept_name != "stiffened") {
+      r.fail(r.child("concept"), r.path("concept") + " = '" + concept_name + "' is not a concept; allowed: sandwich, stiffened");
     }
+    batch.concepts.push_back(concept_name == "sandwich" ? Concept::Sandwich : Concept::Stiffened);
     p.width_m = r.number("width_m");
     p.frame_pitch_m = r.number("frame_pitch_m");
     const YAML::Node cases = r.child("load_cases");
@@ -106,10 +106,12 @@ PanelBatch read_panels_file(const std::string& path) {
 flexmdo::PanelBatchRequest to_request(const PanelBatch& b) {
   flexmdo::PanelBatchRequest r;
   r.safety_factor(b.options.safety_factor);
-  for (const auto& p : b.panels) {
+  for (std::size_t i = 0; i < b.panels.size(); ++i) {
+    const auto& p = b.panels[i];
     flexmdo::PanelSpec x;
     x.panel_id(p.id);
-    x.concept(flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
+    x.concept(i < b.concepts.size() && b.concepts[i] == Concept::Stiffened ? flexmdo::CONCEPT_FOAM_FILLED_STIFFENED
+                                                                            : flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
     x.width_m(p.width_m);
     x.frame_pitch_m(p.frame_pitch_m);
     for (const auto& c : p.load_cases) {
@@ -179,10 +181,9 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
   std::vector<flexmdo::PanelDesign> out;
   for (std::size_t i = 0; i < req.panels().size(); ++i) {
     const auto& x = req.panels()[i];
-    if (x.concept() != flexmdo::CONCEPT_FOAM_FILLED_SANDWICH) {
-      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "] '" + x.panel_id() +
-                         "': concept " + std::to_string(static_cast<int>(x.concept())) +
-                         " (stiffened) is not built yet in this version; allowed: CONCEPT_FOAM_FILLED_SANDWICH");
+    if (x.concept() != flexmdo::CONCEPT_FOAM_FILLED_SANDWICH && x.concept() != flexmdo::CONCEPT_FOAM_FILLED_STIFFENED) {
+      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "] '" + x.panel_id() + "': concept = " +
+                         std::to_string(static_cast<int>(x.concept())) + " is outside [0, 1]");
     }
     PanelSpec p;
     p.id = x.panel_id();
@@ -196,12 +197,53 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
     const auto& c = x.core();
     p.core = {c.material_name(), c.e_Pa(), c.g_Pa(), c.density_kg_per_m3(), c.compressive_strength_Pa(), c.shear_strength_Pa()};
     try {
-      out.push_back(to_idl(size_sandwich(p, o)));
+      out.push_back(size_one(p, x.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED ? Concept::Stiffened : Concept::Sandwich, o));
     } catch (const InvalidInput& e) {
       throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "]: " + e.what());
     }
   }
   return out;
+}
+
+flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options) {
+  if (concept == Concept::Sandwich) return to_idl(size_sandwich(spec, options));
+  const StiffenedDesign s = size_stiffened(spec, options);
+  flexmdo::PanelDesign d = to_idl(s.design);
+  d.concept(flexmdo::CONCEPT_FOAM_FILLED_STIFFENED);
+  d.stiffener_thickness_m(s.geometry.stiffener_plies * spec.ply.ply_thickness_m);
+  d.stiffener_spacing_m(s.geometry.spacing_m);
+  d.stiffener_width_m(s.geometry.flange_width_m);
+  d.stiffener_layup_deg(std::vector<double>(s.geometry.stiffener_plies, 0.0));
+  return d;
+}
+
+nlohmann::json to_json(const flexmdo::PanelDesign& d) {
+  nlohmann::json j = {{"id", d.panel_id()},
+                      {"concept", d.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED ? "stiffened" : "sandwich"},
+                      {"status", d.design_status() == flexmdo::DESIGN_FEASIBLE ? "feasible" : "infeasible"},
+                      {"message", d.message()},
+                      {"mass_per_length_kg_per_m", d.mass_per_length_kg_per_m()},
+                      {"mass_per_area_kg_per_m2", d.mass_per_area_kg_per_m2()},
+                      {"height_m", d.height_m()},
+                      {"facing_or_skin_thickness_m", d.facing_thickness_m()},
+                      {"facing_or_skin_layup_deg", d.facing_layup_deg()},
+                      {"evaluations", d.iterations()}};
+  if (d.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED) {
+    j["stiffener"] = {{"thickness_m", d.stiffener_thickness_m()}, {"spacing_m", d.stiffener_spacing_m()},
+                      {"flange_width_m", d.stiffener_width_m()}, {"layup_deg", d.stiffener_layup_deg()}};
+  }
+  for (const auto& r : d.reserve_factors()) {
+    j["reserve_factors"].push_back({{"constraint", r.constraint_name()}, {"value", r.reserve_factor()},
+                                    {"load_case", r.driving_load_case()}, {"active", r.active()}});
+  }
+  const auto& e = d.equivalent();
+  j["equivalent"] = {{"skin_thickness_m", e.skin_thickness_m()}, {"core_thickness_m", e.core_thickness_m()},
+                     {"skin_e1_Pa", e.skin_e1_Pa()}, {"skin_e2_Pa", e.skin_e2_Pa()}, {"skin_g12_Pa", e.skin_g12_Pa()},
+                     {"skin_nu12", e.skin_nu12()}, {"skin_density_kg_per_m3", e.skin_density_kg_per_m3()},
+                     {"core_e1_Pa", e.core_e1_Pa()}, {"core_e2_Pa", e.core_e2_Pa()}, {"core_g12_Pa", e.core_g12_Pa()},
+                     {"core_nu12", e.core_nu12()}, {"core_density_kg_per_m3", e.core_density_kg_per_m3()},
+                     {"mass_per_area_kg_per_m2", e.mass_per_area_kg_per_m2()}};
+  return j;
 }
 
 nlohmann::json to_json(const PanelDesign& d) {

@@ -13,10 +13,16 @@
 
 namespace flexmdo::panel {
 
+enum class Concept { Sandwich, Stiffened };
+
 struct PanelBatch {
   std::vector<PanelSpec> panels;
+  std::vector<Concept> concepts;  ///< one per panel
   SizingOptions options;
 };
+
+/// Sizes one panel with its concept (the stiffened geometry goes in the IDL design).
+flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options);
 
 /// A panels file (YAML, strict; docs/panel.md): materials, options, panels.
 PanelBatch read_panels_file(const std::string& path);
@@ -28,5 +34,6 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
 flexmdo::PanelBatchRequest to_request(const PanelBatch& batch);
 flexmdo::PanelDesign to_idl(const PanelDesign& design);
 nlohmann::json to_json(const PanelDesign& design);
+nlohmann::json to_json(const flexmdo::PanelDesign& design);
 
 }  // namespace flexmdo::panel

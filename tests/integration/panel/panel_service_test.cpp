@@ -29,6 +29,7 @@ TEST(PanelService, SizesBatchesOverTwoWorkersAndSurvivesBadOnes) {
   ASSERT_TRUE(tracker.wait_for("panel-sizer", 2, 10));
   std::vector<std::future<PanelBatchReply>> futures;
   for (int i = 0; i < 6; ++i) futures.push_back(client.call_async(panel::to_request(batch)));
+  ASSERT_EQ(batch.panels.size(), 5u);
   std::map<std::string, int> workers;
   const auto expected = panel::size_sandwich(batch.panels[2], batch.options);
   for (auto& f : futures) {
@@ -50,7 +51,14 @@ TEST(PanelService, SizesBatchesOverTwoWorkersAndSurvivesBadOnes) {
             std::string::npos) << error.status().message();
   PanelBatchRequest stiffened = panel::to_request(batch);
   stiffened.panels()[0].concept(CONCEPT_FOAM_FILLED_STIFFENED);
-  EXPECT_EQ(client.call(stiffened).status().code(), REPLY_INVALID_REQUEST);
+  const PanelBatchReply s = client.call(stiffened);
+  ASSERT_EQ(s.status().code(), REPLY_OK) << s.status().message();
+  EXPECT_EQ(s.designs()[0].concept(), CONCEPT_FOAM_FILLED_STIFFENED);
+  EXPECT_EQ(s.designs()[0].design_status(), DESIGN_FEASIBLE) << s.designs()[0].message();
+  EXPECT_GT(s.designs()[0].stiffener_spacing_m(), 0.0);
+  PanelBatchRequest bad_concept = panel::to_request(batch);
+  bad_concept.panels()[0].concept(static_cast<PanelConcept>(7));
+  EXPECT_EQ(client.call(bad_concept).status().code(), REPLY_INVALID_REQUEST);
   EXPECT_EQ(client.call(panel::to_request(batch)).status().code(), REPLY_OK);
   EXPECT_EQ(a.stop(), 0);
   EXPECT_EQ(b.stop(), 0);

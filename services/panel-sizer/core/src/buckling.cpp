@@ -12,15 +12,17 @@ CompressionBuckling compression_buckling(const PlateD& d, double a, double b) {
   require_positive("compression_buckling", "a_m", a);
   require_positive("compression_buckling", "b_m", b);
   const double ar = a / b;
-  CompressionBuckling best{std::numeric_limits<double>::infinity(), 1};
-  for (int m = 1; m <= 200; ++m) {
-    const double mm = m * m;
-    const double n = M_PI * M_PI *
-                     (d.d11 * mm * mm + 2 * (d.d12 + 2 * d.d66) * mm * ar * ar + d.d22 * ar * ar * ar * ar) /
-                     (a * a * mm);
-    if (n < best.n_cr_N_per_m) best = {n, m};
-    else if (m > 2 * ar + 2) break;  // past the minimum
-  }
+  auto n_of = [&](int m) {
+    const double mm = static_cast<double>(m) * m;
+    return M_PI * M_PI * (d.d11 * mm * mm + 2 * (d.d12 + 2 * d.d66) * mm * ar * ar + d.d22 * ar * ar * ar * ar) /
+           (a * a * mm);
+  };
+  // N(m) = pi^2 [D11 m^2 / a^2 + 2 H / b^2 + D22 a^2 / (m^2 b^4)] is convex in m^2 with its
+  // minimum at m* = AR (D22 / D11)^(1/4): only the integers around m* need checking.
+  const double m_star = ar * std::pow(d.d22 / d.d11, 0.25);
+  const int m_lo = std::max(1, static_cast<int>(std::floor(m_star)));
+  CompressionBuckling best{n_of(m_lo), m_lo};
+  if (n_of(m_lo + 1) < best.n_cr_N_per_m) best = {n_of(m_lo + 1), m_lo + 1};
   return best;
 }
 
@@ -54,7 +56,7 @@ double shear_buckling(const PlateD& d, double b) {
   const double g = 0.5 * (std::sqrt(5.0) - 1);
   double lo = best_lt - 0.1, hi = best_lt + 0.1;
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = n(x1), f2 = n(x2);
-  for (int it = 0; it < 60; ++it) {
+  for (int it = 0; it < 40; ++it) {
     if (f1 < f2) {
       hi = x2;
       x2 = x1;

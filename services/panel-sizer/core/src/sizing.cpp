@@ -264,25 +264,60 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
 
 namespace {
 
-struct StiffenedSection {
+// Everything that depends only on the discrete choice (skin layup,
+// stiffener plies): computed once per choice, not per evaluation.
+struct StiffenedChoice {
   Laminate skin, stiffener;
   Abd skin_abd;
-  double t1 = 0, t2 = 0;
-  double e_skin_x = 0, e_stiffener = 0;   // membrane moduli along x
-  double ea_per_width = 0;                // N/m: axial stiffness per panel width
-  double ei_per_width = 0;                // N m: bending stiffness per width about the neutral axis
+  double t1 = 0, t2 = 0, e_skin_x = 0, e_stiffener = 0;
+  PlateD skin_d;
+  double skin_shear_constant = 0;           // N_xy,cr b^2 of the skin (long plate)
+  std::vector<Eigen::Matrix3d> skin_maps;   // per ply face: material stresses from (Nx, Ny, Nxy)
+  std::vector<Eigen::Matrix3d> stiffener_maps;
 };
 
-StiffenedSection stiffened_section(const PanelSpec& s, const StiffenedGeometry& g) {
-  StiffenedSection x;
-  x.skin = make_laminate(s.ply, g.skin_layup_deg);
-  x.stiffener = make_laminate(s.ply, std::vector<double>(g.stiffener_plies, 0.0));
+// Ply-face stresses in material axes per unit membrane load: T Qbar (F0 + z F1).
+std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s) {
+  const Eigen::Matrix<double, 6, 6> inv = s.full().inverse();
+  const Eigen::Matrix3d f0 = inv.block<3, 3>(0, 0), f1 = inv.block<3, 3>(3, 0);
+  std::vector<Eigen::Matrix3d> maps;
+  double z = -0.5 * l.thickness_m();
+  for (std::size_t k = 0; k < l.angles_rad.size(); ++k) {
+    const double z1 = z + l.thicknesses_m[k];
+    const Eigen::Matrix3d qbar = rotated_stiffness(*l.materials[k], l.angles_rad[k]);
+    const double c = std::cos(l.angles_rad[k]), sn = std::sin(l.angles_rad[k]);
+    Eigen::Matrix3d t;
+    t << c * c, sn * sn, 2 * sn * c, sn * sn, c * c, -2 * sn * c, -sn * c, sn * c, c * c - sn * sn;
+    maps.push_back(t * qbar * (f0 + z * f1));
+    maps.push_back(t * qbar * (f0 + z1 * f1));
+    z = z1;
+  }
+  return maps;
+}
+
+StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies) {
+  StiffenedChoice x;
+  x.skin = make_laminate(s.ply, skin_layup);
+  x.stiffener = make_laminate(s.ply, std::vector<double>(stiffener_plies, 0.0));
   x.skin_abd = abd(x.skin);
   x.t1 = x.skin.thickness_m();
   x.t2 = x.stiffener.thickness_m();
   x.e_skin_x = 1.0 / (x.skin_abd.a.inverse()(0, 0) * x.t1);
   const Abd st = abd(x.stiffener);
   x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
+  x.skin_d = {x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
+  x.skin_shear_constant = shear_buckling(x.skin_d, 1.0);
+  x.skin_maps = stress_maps(x.skin, x.skin_abd);
+  x.stiffener_maps = stress_maps(x.stiffener, st);
+  return x;
+}
+
+struct SectionProperties {
+  double ea_per_width = 0;  // N/m
+  double ei_per_width = 0;  // N m
+};
+
+SectionProperties section_properties(const StiffenedChoice& x, const StiffenedGeometry& g) {
   // One stiffener pitch w1: skin (w1 x t1), flange (w2 x t2) on it, web (t2 x h) on the flange.
   const double w1 = g.spacing_m;
   const double a_skin = x.e_skin_x * w1 * x.t1, a_flange = x.e_stiffener * g.flange_width_m * x.t2,
@@ -293,9 +328,54 @@ StiffenedSection stiffened_section(const PanelSpec& s, const StiffenedGeometry& 
   const double ei = a_skin * (x.t1 * x.t1 / 12 + (z_skin - zc) * (z_skin - zc)) +
                     a_flange * (x.t2 * x.t2 / 12 + (z_flange - zc) * (z_flange - zc)) +
                     a_web * (g.web_height_m * g.web_height_m / 12 + (z_web - zc) * (z_web - zc));
-  x.ea_per_width = ea / w1;
-  x.ei_per_width = ei / w1;
-  return x;
+  return {ea / w1, ei / w1};
+}
+
+double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads) {
+  double fi = 0;
+  for (const auto& map : maps) fi = std::max(fi, tsai_hill_index(m, map * loads));
+  return fi;
+}
+
+std::vector<ReserveFactor> reserve_factors(const PanelSpec& s, const StiffenedChoice& x, const StiffenedGeometry& g,
+                                           const SizingOptions& o) {
+  const SectionProperties sp = section_properties(x, g);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<ReserveFactor> worst = {{"tsai_hill_skin", inf, ""},      {"tsai_hill_stiffener", inf, ""},
+                                      {"skin_buckling", inf, ""},       {"web_local_buckling", inf, ""},
+                                      {"column_buckling", inf, ""},     {"panel_shear_buckling", inf, ""}};
+  auto keep = [&](int k, double v, const std::string& c) {
+    if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
+  };
+  const double clear = g.spacing_m - g.flange_width_m;
+  const double skin_nx_cr = o.buckling_knockdown * compression_buckling(x.skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
+  const double span = std::min(clear, s.frame_pitch_m);
+  const double skin_nxy_cr = o.buckling_knockdown * x.skin_shear_constant / (span * span);
+  // Web: a one-edge-free flange on a foam foundation; the better of crippling
+  // (no foam) and wrinkling on the foam.
+  const double web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
+                                        o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
+  const double column = o.buckling_knockdown * column_buckling_N_per_m(sp.ei_per_width, s.frame_pitch_m);
+  const PlateD panel_d{sp.ei_per_width, x.skin_d.d12, x.skin_d.d22, x.skin_d.d66};
+  const double panel_shear = o.buckling_knockdown * shear_buckling(panel_d, std::min(s.width_m, s.frame_pitch_m));
+  for (const auto& c : s.load_cases) {
+    const double sf = o.safety_factor;
+    const double strain = sf * c.nx_N_per_m / sp.ea_per_width;  // common axial strain
+    const double skin_nx = strain * x.e_skin_x * x.t1;
+    const double fi = max_tsai_hill(s.ply, x.skin_maps, {skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m});
+    keep(0, fi > 0 ? 1 / std::sqrt(fi) : inf, c.name);
+    const double fs = max_tsai_hill(s.ply, x.stiffener_maps, {strain * x.e_stiffener * x.t2, 0, 0});
+    keep(1, fs > 0 ? 1 / std::sqrt(fs) : inf, c.name);
+    const double skin_compression = std::max(0.0, -skin_nx);
+    keep(2, combined_reserve_factor(skin_compression, skin_nx_cr, sf * std::abs(c.nxy_N_per_m), skin_nxy_cr), c.name);
+    const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
+    keep(3, web_stress > 0 ? web_allowable / web_stress : inf, c.name);
+    const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
+    keep(4, compression > 0 ? column / compression : inf, c.name);
+    const double shear = std::abs(c.nxy_N_per_m) * sf;
+    keep(5, shear > 0 ? panel_shear / shear : inf, c.name);
+  }
+  return worst;
 }
 
 }  // namespace
@@ -310,53 +390,7 @@ double stiffened_mass_per_area(const PanelSpec& s, const StiffenedGeometry& g) {
 
 std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& s, const StiffenedGeometry& g,
                                                      const SizingOptions& o) {
-  const StiffenedSection x = stiffened_section(s, g);
-  const double inf = std::numeric_limits<double>::infinity();
-  std::vector<ReserveFactor> worst = {{"tsai_hill_skin", inf, ""},      {"tsai_hill_stiffener", inf, ""},
-                                      {"skin_buckling", inf, ""},       {"web_local_buckling", inf, ""},
-                                      {"column_buckling", inf, ""},     {"panel_shear_buckling", inf, ""}};
-  auto keep = [&](int k, double v, const std::string& c) {
-    if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
-  };
-  const PlateD skin_d{x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
-  const double clear = g.spacing_m - g.flange_width_m;
-  const double skin_nx_cr = o.buckling_knockdown * compression_buckling(skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
-  const double skin_nxy_cr = o.buckling_knockdown * shear_buckling(skin_d, std::min(clear, s.frame_pitch_m));
-  // Web: a one-edge-free flange on a foam foundation; the better of crippling
-  // (no foam) and wrinkling on the foam.
-  const double web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
-                                        o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
-  const double column = o.buckling_knockdown * column_buckling_N_per_m(x.ei_per_width, s.frame_pitch_m);
-  const PlateD panel_d{x.ei_per_width, skin_d.d12, skin_d.d22, skin_d.d66};
-  const double panel_shear = o.buckling_knockdown * shear_buckling(panel_d, std::min(s.width_m, s.frame_pitch_m));
-  for (const auto& c : s.load_cases) {
-    const double sf = o.safety_factor;
-    const double strain = sf * c.nx_N_per_m / x.ea_per_width;  // common axial strain
-    const double skin_nx = strain * x.e_skin_x * x.t1;
-    Eigen::Matrix<double, 6, 1> skin_loads;
-    skin_loads << skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m, 0, 0, 0;
-    double fi = 0;
-    for (const auto& p : ply_stresses(x.skin, skin_loads)) {
-      fi = std::max({fi, tsai_hill_index(s.ply, p.bottom_Pa), tsai_hill_index(s.ply, p.top_Pa)});
-    }
-    keep(0, fi > 0 ? 1 / std::sqrt(fi) : inf, c.name);
-    Eigen::Matrix<double, 6, 1> st_loads = Eigen::Matrix<double, 6, 1>::Zero();
-    st_loads(0) = strain * x.e_stiffener * x.t2;
-    double fs = 0;
-    for (const auto& p : ply_stresses(x.stiffener, st_loads)) {
-      fs = std::max({fs, tsai_hill_index(s.ply, p.bottom_Pa), tsai_hill_index(s.ply, p.top_Pa)});
-    }
-    keep(1, fs > 0 ? 1 / std::sqrt(fs) : inf, c.name);
-    const double skin_compression = std::max(0.0, -skin_nx);
-    keep(2, combined_reserve_factor(skin_compression, skin_nx_cr, sf * std::abs(c.nxy_N_per_m), skin_nxy_cr), c.name);
-    const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
-    keep(3, web_stress > 0 ? web_allowable / web_stress : inf, c.name);
-    const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
-    keep(4, compression > 0 ? column / compression : inf, c.name);
-    const double shear = std::abs(c.nxy_N_per_m) * sf;
-    keep(5, shear > 0 ? panel_shear / shear : inf, c.name);
-  }
-  return worst;
+  return reserve_factors(s, make_choice(s, g.skin_layup_deg, g.stiffener_plies), g, o);
 }
 
 namespace {
@@ -365,6 +399,7 @@ struct StiffenedData {
   const PanelSpec* spec;
   StiffenedGeometry geometry;
   const SizingOptions* options;
+  const StiffenedChoice* choice;
   int evaluations = 0;
 };
 
@@ -385,7 +420,7 @@ double stiffened_constraint(unsigned, const double* x, double*, void* data) {
   auto* d = static_cast<StiffenedData*>(data);
   d->evaluations++;
   try {
-    return 1.0 - min_rf(stiffened_reserve_factors(*d->spec, with(d->geometry, x), *d->options));
+    return 1.0 - min_rf(reserve_factors(*d->spec, *d->choice, with(d->geometry, x), *d->options));
   } catch (...) {
     return 1.0;
   }
@@ -408,6 +443,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
     const double skin_mass = k1 * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
     if (skin_mass >= best.design.mass_per_area_kg_per_m2) break;
     for (int n45 = 0; n45 <= k1; ++n45) {
+      double previous_mass = std::numeric_limits<double>::infinity();
       for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
         StiffenedGeometry g;
         g.skin_layup_deg = facing_layup(k1, n45);
@@ -419,18 +455,21 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
         lightest.flange_width_m = so.min_flange_width_m;
         if (stiffened_mass_per_area(spec, lightest) >= best.design.mass_per_area_kg_per_m2) break;
         best.design.layups_tried++;
-        StiffenedData data{&spec, g, &o};
+        const StiffenedChoice choice = make_choice(spec, g.skin_layup_deg, k2);
+        StiffenedData data{&spec, g, &o, &choice};
         nlopt::opt opt(nlopt::LN_COBYLA, 3);
         opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
         opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
         opt.set_min_objective(stiffened_objective, &data);
         opt.add_inequality_constraint(stiffened_constraint, &data, 1e-9);
         opt.add_inequality_constraint(flange_limit, nullptr, 1e-12);
-        opt.set_xtol_abs(o.tolerance_m * 10);
-        opt.set_maxeval(250);
+        opt.set_xtol_rel(1e-4);  // 0.01 % of a dimension: far below manufacturing tolerances
+        opt.set_maxeval(100);
+        opt.set_initial_step({0.1 * (so.max_web_height_m - so.min_web_height_m), 0.1 * (max_spacing - so.min_spacing_m),
+                              0.05 * max_spacing});
         // Start from the stiffest corner, which is feasible when anything is.
         std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
-        const auto start = stiffened_reserve_factors(spec, with(g, x.data()), o);
+        const auto start = reserve_factors(spec, choice, with(g, x.data()), o);
         if (min_rf(start) < 1) {
           if (min_rf(start) > best_infeasible_rf) {
             best_infeasible_rf = min_rf(start);
@@ -446,20 +485,25 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
         best.design.evaluations += data.evaluations;
         StiffenedGeometry found = with(g, x.data());
         // Make sure the end point is feasible (COBYLA may stop a hair outside).
-        for (int guard = 0; guard < 40 && min_rf(stiffened_reserve_factors(spec, found, o)) < 1; ++guard) {
+        for (int guard = 0; guard < 40 && min_rf(reserve_factors(spec, choice, found, o)) < 1; ++guard) {
           found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
           found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
           found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
         }
-        const auto rf = stiffened_reserve_factors(spec, found, o);
+        const auto rf = reserve_factors(spec, choice, found, o);
         if (min_rf(rf) < 1) continue;
         const double mass = stiffened_mass_per_area(spec, found);
+        // Heuristic: for one skin, the optimum mass is unimodal in the
+        // stiffener ply count; stop once it grows (docs/panel.md).
+        const bool growing = mass > previous_mass;
+        previous_mass = std::min(previous_mass, mass);
         if (mass < best.design.mass_per_area_kg_per_m2) {
           best.design.status = SizingStatus::Feasible;
           best.design.mass_per_area_kg_per_m2 = mass;
           best.design.reserve_factors = rf;
           best.geometry = found;
         }
+        if (growing) break;
       }
     }
   }
@@ -469,7 +513,8 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
                   " stiffener plies, web up to " + format_value(so.max_web_height_m) + " m")) {
     return best;
   }
-  const StiffenedSection x = stiffened_section(spec, best.geometry);
+  const StiffenedChoice x = make_choice(spec, best.geometry.skin_layup_deg, best.geometry.stiffener_plies);
+  const SectionProperties sp = section_properties(x, best.geometry);
   d.facing_layup_deg = best.geometry.skin_layup_deg;
   d.facing_thickness_m = x.t1;
   d.height_m = x.t1 + x.t2 + best.geometry.web_height_m;
@@ -477,7 +522,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
   // stiffened section, D22 and D66 of the skin.
   Abd smeared = x.skin_abd;
   smeared.a(0, 0) += x.e_stiffener * x.t2 * (best.geometry.flange_width_m + best.geometry.web_height_m) / best.geometry.spacing_m;
-  smeared.d(0, 0) = x.ei_per_width;
+  smeared.d(0, 0) = sp.ei_per_width;
   const double skin_mass = x.skin.mass_per_area_kg_per_m2();
   d.equivalent = equivalent_of(smeared, d.mass_per_area_kg_per_m2, skin_mass / d.mass_per_area_kg_per_m2,
                                std::max(d.height_m, 2.5 * o.equivalent_skin_thickness_m),
