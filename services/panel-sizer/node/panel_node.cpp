@@ -3,6 +3,8 @@
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
+#include <chrono>
+
 namespace flexmdo::panel {
 
 namespace {
@@ -197,7 +199,9 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
     const auto& c = x.core();
     p.core = {c.material_name(), c.e_Pa(), c.g_Pa(), c.density_kg_per_m3(), c.compressive_strength_Pa(), c.shear_strength_Pa()};
     try {
+      const auto t0 = std::chrono::steady_clock::now();
       out.push_back(size_one(p, x.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED ? Concept::Stiffened : Concept::Sandwich, o));
+      out.back().solve_time_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     } catch (const InvalidInput& e) {
       throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "]: " + e.what());
     }

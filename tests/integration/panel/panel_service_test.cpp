@@ -39,6 +39,7 @@ TEST(PanelService, SizesBatchesOverTwoWorkersAndSurvivesBadOnes) {
     EXPECT_EQ(rep.designs()[2].panel_id(), "P7-keel");
     EXPECT_EQ(rep.designs()[2].design_status(), DESIGN_FEASIBLE);
     EXPECT_DOUBLE_EQ(rep.designs()[2].mass_per_length_kg_per_m(), expected.mass_per_length_kg_per_m);
+    EXPECT_GT(rep.designs()[2].solve_time_s(), 0.0);
     workers[rep.header().sender_instance()]++;
   }
   EXPECT_EQ(workers.size(), 2u);
