@@ -250,31 +250,4 @@ nlohmann::json to_json(const flexmdo::PanelDesign& d) {
   return j;
 }
 
-nlohmann::json to_json(const PanelDesign& d) {
-  nlohmann::json j = {{"id", d.id},
-                      {"concept", "sandwich"},
-                      {"status", d.status == SizingStatus::Feasible ? "feasible" : "infeasible"},
-                      {"message", d.message},
-                      {"facing_layup_deg", d.facing_layup_deg},
-                      {"facing_thickness_m", d.facing_thickness_m},
-                      {"core_thickness_m", d.core_thickness_m},
-                      {"height_m", d.height_m},
-                      {"mass_per_area_kg_per_m2", d.mass_per_area_kg_per_m2},
-                      {"mass_per_length_kg_per_m", d.mass_per_length_kg_per_m},
-                      {"limiting", d.limiting},
-                      {"layups_tried", d.layups_tried},
-                      {"evaluations", d.evaluations}};
-  for (const auto& r : d.reserve_factors) {
-    j["reserve_factors"].push_back({{"constraint", r.constraint}, {"value", r.value}, {"load_case", r.load_case}});
-  }
-  const auto& e = d.equivalent;
-  j["equivalent"] = {{"skin_thickness_m", e.skin_thickness_m}, {"core_thickness_m", e.core_thickness_m},
-                     {"skin_e1_Pa", e.skin_e1_Pa}, {"skin_e2_Pa", e.skin_e2_Pa}, {"skin_g12_Pa", e.skin_g12_Pa},
-                     {"skin_nu12", e.skin_nu12}, {"skin_density_kg_per_m3", e.skin_density_kg_per_m3},
-                     {"core_e1_Pa", e.core_e1_Pa}, {"core_e2_Pa", e.core_e2_Pa}, {"core_g12_Pa", e.core_g12_Pa},
-                     {"core_nu12", e.core_nu12}, {"core_density_kg_per_m3", e.core_density_kg_per_m3},
-                     {"mass_per_area_kg_per_m2", e.mass_per_area_kg_per_m2}};
-  return j;
-}
-
 }  // namespace flexmdo::panel

@@ -33,7 +33,7 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
 
 flexmdo::PanelBatchRequest to_request(const PanelBatch& batch);
 flexmdo::PanelDesign to_idl(const PanelDesign& design);
-nlohmann::json to_json(const PanelDesign& design);
+/// A design (as on the wire) as JSON, for panels.json.
 nlohmann::json to_json(const flexmdo::PanelDesign& design);
 
 }  // namespace flexmdo::panel

@@ -207,7 +207,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   };
   for (int b = 0; b < nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
   for (int b = 0; b < nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
-  auto total_kin = [&](int b, int i) -> MatrixXd { return jel[b][i] + rigid_kinematics(pos[b][i], n); };
 
   // ---- The aft fuselage override: labels checked, rows of kinematics.
   int aft = -1;
@@ -678,7 +677,7 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
   std::vector<Vector3d> moment(node_position_.size(), Vector3d::Zero());
   for (const auto& a : applications_) {
     force[a.node] += a.force0;
-    moment[a.node] += a.moment0 + a.lever.cross(a.force0);
+    moment[a.node] += a.moment0;
   }
   const double roll = q(2);
   for (std::size_t s = 0; s < strips_.size(); ++s) {

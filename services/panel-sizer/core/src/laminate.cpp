@@ -33,15 +33,12 @@ Eigen::Matrix3d reduced_stiffness(const PlyMaterial& m) {
   return q;
 }
 
-namespace {
-// Stress transformation from laminate (x, y) to material (1, 2) axes.
 Eigen::Matrix3d stress_to_material(double theta) {
   const double c = std::cos(theta), s = std::sin(theta);
   Eigen::Matrix3d t;
   t << c * c, s * s, 2 * s * c, s * s, c * c, -2 * s * c, -s * c, s * c, c * c - s * s;
   return t;
 }
-}  // namespace
 
 Eigen::Matrix3d rotated_stiffness(const PlyMaterial& m, double theta) {
   const Eigen::Matrix3d q = reduced_stiffness(m);

@@ -36,6 +36,8 @@ void validate(const SizingOptions& o) {
 namespace {
 
 double min_rf(const std::vector<ReserveFactor>& rf);
+std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s);
+double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads);
 
 void validate_spec(const PanelSpec& s) {
   const std::string where = "panel '" + s.id + "'";
@@ -59,9 +61,6 @@ void validate_spec(const PanelSpec& s) {
 
 // Balanced symmetric facing of k fabric plies with n45 +-45 plies outside.
 std::vector<double> facing_layup(int k, int n45) {
-  std::vector<double> half;
-  const int outer45 = n45 / 2 + (n45 % 2);
-  (void)outer45;
   std::vector<double> l(k, 0.0);
   // Put the 45s on the outside, symmetric about the facing's mid-plane.
   for (int i = 0; i < n45; ++i) {
@@ -113,15 +112,12 @@ std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& s, const st
   const double nb = compression_buckling(dp, s.frame_pitch_m, s.width_m).n_cr_N_per_m;
   const double nc = o.buckling_knockdown * sandwich_buckling_N_per_m(nb, shear_crimping_N_per_m(s.core.g_Pa, tc, w.tf));
   const double sb = shear_buckling(dp, std::min(s.frame_pitch_m, s.width_m));
+  const std::vector<Eigen::Matrix3d> facing_maps = stress_maps(w.facing, w.facing_abd);
   const double ns = o.buckling_knockdown * sandwich_buckling_N_per_m(sb, shear_crimping_N_per_m(s.core.g_Pa, tc, w.tf));
   for (const auto& c : s.load_cases) {
     const double sf = o.safety_factor;
-    Eigen::Matrix<double, 6, 1> face_loads;
-    face_loads << sf * c.nx_N_per_m / 2, sf * c.ny_N_per_m / 2, sf * c.nxy_N_per_m / 2, 0, 0, 0;
-    double fi = 0;
-    for (const auto& p : ply_stresses(w.facing, face_loads)) {
-      fi = std::max({fi, tsai_hill_index(s.ply, p.bottom_Pa), tsai_hill_index(s.ply, p.top_Pa)});
-    }
+    const double fi = max_tsai_hill(s.ply, facing_maps,
+                                    {sf * c.nx_N_per_m / 2, sf * c.ny_N_per_m / 2, sf * c.nxy_N_per_m / 2});
     keep(0, fi > 0 ? 1 / std::sqrt(fi) : inf, c.name);
     const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
     const double shear = std::abs(c.nxy_N_per_m) * sf;
@@ -285,9 +281,7 @@ std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s) {
   for (std::size_t k = 0; k < l.angles_rad.size(); ++k) {
     const double z1 = z + l.thicknesses_m[k];
     const Eigen::Matrix3d qbar = rotated_stiffness(*l.materials[k], l.angles_rad[k]);
-    const double c = std::cos(l.angles_rad[k]), sn = std::sin(l.angles_rad[k]);
-    Eigen::Matrix3d t;
-    t << c * c, sn * sn, 2 * sn * c, sn * sn, c * c, -2 * sn * c, -sn * c, sn * c, c * c - sn * sn;
+    const Eigen::Matrix3d t = stress_to_material(l.angles_rad[k]);
     maps.push_back(t * qbar * (f0 + z * f1));
     maps.push_back(t * qbar * (f0 + z1 * f1));
     z = z1;

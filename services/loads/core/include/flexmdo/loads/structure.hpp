@@ -134,15 +134,12 @@ class LinearModel {
   std::vector<LoadStation> stations_;
   Eigen::MatrixXd thrust_map_;       // 3 x n
   Eigen::MatrixXd rigid_rotation_;   // 3 x n: rigid rotation vector
-  // Force summation: per external load application, the force (3) and
-  // moment (3) at each node, affine in (q, u).
+  // Force summation: constant external loads (gravity, drag, CM0) as a
+  // force and a moment at a node; lift and inertia are added in motion.
   struct NodalApplication {
     int node = 0;           // global node id
     Eigen::Vector3d force0 = Eigen::Vector3d::Zero();
-    Eigen::MatrixXd dforce_dq;            // 3 x n (may be empty)
-    Eigen::Matrix<double, 3, kControlCount> dforce_du = Eigen::Matrix<double, 3, kControlCount>::Zero();
     Eigen::Vector3d moment0 = Eigen::Vector3d::Zero();
-    Eigen::Vector3d lever = Eigen::Vector3d::Zero();  // moment += lever x force
   };
   std::vector<NodalApplication> applications_;  // constant loads: gravity, drag, CM0
   struct StripLumping {

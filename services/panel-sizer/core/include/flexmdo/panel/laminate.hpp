@@ -22,6 +22,8 @@ void validate(const PlyMaterial& m);
 
 /// Reduced stiffness Q in material axes [Pa] (1-2 plane, engineering shear).
 Eigen::Matrix3d reduced_stiffness(const PlyMaterial& m);
+/// Stress transformation from laminate (x, y, xy) to material (1, 2, 12) axes.
+Eigen::Matrix3d stress_to_material(double theta_rad);
 /// Q-bar of a ply at angle theta [rad] to the laminate x axis.
 Eigen::Matrix3d rotated_stiffness(const PlyMaterial& m, double theta_rad);
 
