@@ -34,6 +34,17 @@ function(flexmdo_executable target output)
   target_link_libraries(${target} PRIVATE ${ARG_LINK})
 endfunction()
 
+# flexmdo_test_program(<target> SOURCES ... LINK ... [DEPENDS targets...]):
+# a GoogleTest program in build/tests; DEPENDS names executables it starts.
+function(flexmdo_test_program target)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LINK;DEPENDS" ${ARGN})
+  flexmdo_executable(${target} ${target} SOURCES ${ARG_SOURCES} LINK ${ARG_LINK} GTest::gtest_main)
+  set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+  if(ARG_DEPENDS)
+    add_dependencies(${target} ${ARG_DEPENDS})
+  endif()
+endfunction()
+
 # Every test gets its own DDS domain id, so tests that run at the same time
 # (ctest -j) never see each other's participants (SHM is not isolated).
 set_property(GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN 10)

@@ -10,7 +10,6 @@ target_compile_options(flexmdo_dds PRIVATE ${FLEXMDO_WARNINGS})
 target_compile_definitions(flexmdo_dds PRIVATE
   FLEXMDO_DEFAULT_PROFILES_FILES="${PROJECT_SOURCE_DIR}/deploy/profiles/qos.xml:${PROJECT_SOURCE_DIR}/deploy/profiles/loopback.xml")
 
-flexmdo_executable(dds_unit_test dds_unit_test SOURCES tests/dds_unit_test.cpp
-  LINK flexmdo::dds GTest::gtest_main)
-set_target_properties(dds_unit_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+flexmdo_test_program(dds_unit_test SOURCES tests/dds_unit_test.cpp
+  LINK flexmdo::dds)
 flexmdo_add_test(NAME dds_unit AREA dds KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:dds_unit_test>)

@@ -6,9 +6,8 @@ flexmdo_core_library(flexmdo_panel_core
   LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE NLopt::nlopt)
 target_include_directories(flexmdo_panel_core PUBLIC core/include)
 
-flexmdo_executable(panel_core_test panel_core_test SOURCES core/tests/panel_core_test.cpp
-  LINK flexmdo::panel_core GTest::gtest_main)
-set_target_properties(panel_core_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
+flexmdo_test_program(panel_core_test SOURCES core/tests/panel_core_test.cpp
+  LINK flexmdo::panel_core)
 flexmdo_add_test(NAME panel_core AREA panel KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:panel_core_test>)
 
 add_library(flexmdo_panel_node node/panel_node.cpp)

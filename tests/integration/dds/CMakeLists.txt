@@ -1,8 +1,5 @@
-flexmdo_executable(dds_integration_test dds_integration_test
-  SOURCES dds_integration_test.cpp
-  LINK flexmdo::echo_node flexmdo::test_support GTest::gtest_main)
-set_target_properties(dds_integration_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/tests)
-add_dependencies(dds_integration_test flexmdo_echo)
+flexmdo_test_program(dds_integration_test SOURCES dds_integration_test.cpp
+  LINK flexmdo::echo_node flexmdo::test_support DEPENDS flexmdo_echo)
 
 foreach(case
     RequestReply.TwoProcessesExchangeRequestAndReply
