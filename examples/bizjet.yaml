@@ -203,3 +203,29 @@ loads_options:
   lqr_state_weight: 1.0
   lqr_control_weight: 10.0
   elastic_mode_count: 30
+
+# Materials of the aft fuselage panels: the paper's Table 2 moduli and
+# densities, with ASSUMED ply thickness and strengths (the paper gives none):
+# ply 0.25 mm, X = Y = 600 MPa, S = 90 MPa; foam 1.0 MPa compression, 0.8 MPa shear.
+materials:
+  ply: {name: carbon fabric, e1_Pa: 45.0e9, e2_Pa: 45.0e9, g12_Pa: 4.0e9, nu12: 0.03,
+        density_kg_per_m3: 1561, ply_thickness_m: 0.25e-3,
+        xt_Pa: 600.0e6, xc_Pa: 600.0e6, yt_Pa: 600.0e6, yc_Pa: 600.0e6, s12_Pa: 90.0e6}
+  core: {name: foam, e_Pa: 75.0e6, g_Pa: 24.0e6, density_kg_per_m3: 52,
+         compressive_strength_Pa: 1.0e6, shear_strength_Pa: 0.8e6}
+
+# Section sizing (flexmdo-section-sizer, docs/section.md). ASSUMED outline: a
+# 1.6 m cabin section for the first 2 m of the aft fuselage, tapering to
+# 0.7 m at the tail cone (the beam stiffness above falls as radius^3).
+sections:
+  outline:
+    panel_count: 12
+    station_m: [0, 2.0, 7.1]
+    half_width_m: [0.80, 0.80, 0.35]
+    half_height_m: [0.80, 0.80, 0.35]
+  min_frame_pitch_m: 0.1
+  safety_factor: 1.5
+  frame: {model: shanley}
+  concepts:
+    - {concept: sandwich}                        # Lmax: the length left (the paper)
+    - {concept: stiffened, max_frame_pitch_m: 2.0}

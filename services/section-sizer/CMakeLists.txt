@@ -1,9 +1,19 @@
-# flexmdo-section-sizer (issue 5). This version has the verified thin-walled
-# section analysis core; the frame-pitch loop and the service follow.
-flexmdo_core_library(flexmdo_section_core SOURCES core/src/section_analysis.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util)
+# flexmdo-section-sizer (issue 5): the thin-walled section analysis, the
+# frame-pitch loop along the aft fuselage, and the service.
+flexmdo_core_library(flexmdo_section_core
+  SOURCES core/src/section_analysis.cpp core/src/section_sizing.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::panel_core PRIVATE NLopt::nlopt Threads::Threads)
 target_include_directories(flexmdo_section_core PUBLIC core/include)
 
-flexmdo_test_program(section_core_test SOURCES core/tests/section_core_test.cpp
+flexmdo_test_program(section_core_test SOURCES core/tests/section_core_test.cpp core/tests/section_sizing_test.cpp
   LINK flexmdo::section_core)
-flexmdo_add_test(NAME section_core AREA section KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:section_core_test>)
+flexmdo_add_test(NAME section_core AREA section KIND unit TIMEOUT 120 COMMAND $<TARGET_FILE:section_core_test>)
+
+add_library(flexmdo_section_node node/section_node.cpp)
+add_library(flexmdo::section_node ALIAS flexmdo_section_node)
+target_include_directories(flexmdo_section_node PUBLIC node)
+target_link_libraries(flexmdo_section_node PUBLIC flexmdo::section_core flexmdo::panel_node flexmdo::loads_core
+  flexmdo::dds nlohmann_json::nlohmann_json)
+target_compile_options(flexmdo_section_node PRIVATE ${FLEXMDO_WARNINGS})
+
+flexmdo_executable(flexmdo_section_sizer flexmdo-section-sizer SOURCES main.cpp LINK flexmdo::section_node CLI11::CLI11)

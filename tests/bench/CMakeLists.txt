@@ -13,3 +13,9 @@ target_compile_definitions(flexmdo_bench_loads PRIVATE FLEXMDO_BENCH_DIR="${FLEX
 flexmdo_executable(flexmdo_bench_panels flexmdo-bench-panels SOURCES bench_panels.cpp
   LINK flexmdo::panel_core nlohmann_json::nlohmann_json)
 target_compile_definitions(flexmdo_bench_panels PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}")
+
+flexmdo_executable(flexmdo_bench_sections flexmdo-bench-sections SOURCES bench_sections.cpp
+  LINK flexmdo::section_node flexmdo::loads_node flexmdo::test_support nlohmann_json::nlohmann_json)
+target_compile_definitions(flexmdo_bench_sections PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
+  FLEXMDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMDO_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+add_dependencies(flexmdo_bench_sections flexmdo_panel_sizer)

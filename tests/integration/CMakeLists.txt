@@ -1,3 +1,4 @@
 add_subdirectory(dds)
 add_subdirectory(loads)
 add_subdirectory(panel)
+add_subdirectory(section)

@@ -280,7 +280,7 @@ nlohmann::json to_json(const flexmdo::LoadSet& set) {
                       {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
                       {"aft_fuselage_matrices_source", set.aft_fuselage_matrices_source()}};
   for (const auto& c : set.components()) {
-    nlohmann::json comp = {{"beam", c.beam_name()}};
+    nlohmann::json comp = {{"beam", c.beam_name()}, {"role", to_string(from_idl(c.role()))}};
     for (const auto& s : c.static_loads()) comp["static"].push_back(loads(s));
     for (const auto& e : c.envelope()) {
       comp["envelope"].push_back({{"station_m", e.station_m()}, {"quantity", quantity_name(e.quantity())},

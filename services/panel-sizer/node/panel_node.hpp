@@ -3,6 +3,7 @@
 //   reads:  flexmdo/panel-sizer/request (PanelBatchRequest)
 //   writes: flexmdo/panel-sizer/reply (PanelBatchReply), flexmdo/status
 #include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/util/yaml_reader.hpp"
 
 #include "panelPubSubTypes.h"
 
@@ -24,6 +25,10 @@ struct PanelBatch {
 /// Sizes one panel with its concept (the stiffened geometry goes in the IDL design).
 flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options);
 
+/// The materials of a panels or case file (materials.ply, materials.core).
+PlyMaterial read_ply(MapReader& reader);
+CoreMaterial read_core(MapReader& reader);
+
 /// A panels file (YAML, strict; docs/panel.md): materials, options, panels.
 PanelBatch read_panels_file(const std::string& path);
 
@@ -32,6 +37,10 @@ PanelBatch read_panels_file(const std::string& path);
 std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& request);
 
 flexmdo::PanelBatchRequest to_request(const PanelBatch& batch);
+flexmdo::PanelSpec to_idl(const PanelSpec& spec, Concept concept);
+PanelSpec from_idl(const flexmdo::PanelSpec& spec);
+/// A design from the wire; for the stiffened concept also its geometry.
+PanelDesign from_idl(const flexmdo::PanelDesign& design, StiffenedGeometry* geometry = nullptr);
 flexmdo::PanelDesign to_idl(const PanelDesign& design);
 /// A design (as on the wire) as JSON, for panels.json.
 nlohmann::json to_json(const flexmdo::PanelDesign& design);

@@ -46,17 +46,17 @@ double shear_buckling(const PlateD& d, double b) {
   };
   // Bracket on a coarse log grid, then golden section.
   double best_lt = 0, best = std::numeric_limits<double>::infinity();
-  for (int i = -40; i <= 40; ++i) {
-    const double v = n(i * 0.1);
+  for (int i = -16; i <= 16; ++i) {
+    const double v = n(i * 0.25);
     if (v < best) {
       best = v;
-      best_lt = i * 0.1;
+      best_lt = i * 0.25;
     }
   }
   const double g = 0.5 * (std::sqrt(5.0) - 1);
-  double lo = best_lt - 0.1, hi = best_lt + 0.1;
+  double lo = best_lt - 0.25, hi = best_lt + 0.25;
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = n(x1), f2 = n(x2);
-  for (int it = 0; it < 40; ++it) {
+  for (int it = 0; it < 34; ++it) {  // bracket 0.5 * 0.618^34: 4e-8 in log t
     if (f1 < f2) {
       hi = x2;
       x2 = x1;

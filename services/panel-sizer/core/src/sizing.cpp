@@ -433,9 +433,59 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
   std::vector<ReserveFactor> best_infeasible;
   double best_infeasible_rf = -1;
   const double max_spacing = std::max(so.min_spacing_m * 1.0001, spec.width_m);
+  // COBYLA on (h, w1, w2) from x for one combination; the end point is
+  // nudged until feasible (COBYLA may stop a hair outside). Returns false
+  // when no feasible end point was reached.
+  struct Found {
+    StiffenedGeometry geometry;
+    std::vector<ReserveFactor> rf;
+    double mass = 0;
+  };
+  auto optimise = [&](const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
+                      int maxeval, Found& out) {
+    StiffenedData data{&spec, g, &o, &choice};
+    nlopt::opt opt(nlopt::LN_COBYLA, 3);
+    opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
+    opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
+    opt.set_min_objective(stiffened_objective, &data);
+    opt.add_inequality_constraint(stiffened_constraint, &data, 1e-9);
+    opt.add_inequality_constraint(flange_limit, nullptr, 1e-12);
+    opt.set_xtol_rel(xtol);
+    opt.set_maxeval(maxeval);
+    opt.set_initial_step({0.1 * (so.max_web_height_m - so.min_web_height_m), 0.1 * (max_spacing - so.min_spacing_m),
+                          0.05 * max_spacing});
+    double f = 0;
+    try {
+      opt.optimize(x, f);
+    } catch (const std::exception&) {
+    }
+    best.design.evaluations += data.evaluations;
+    StiffenedGeometry found = with(g, x.data());
+    for (int guard = 0; guard < 40 && min_rf(reserve_factors(spec, choice, found, o)) < 1; ++guard) {
+      found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
+      found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
+      found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
+    }
+    out.rf = reserve_factors(spec, choice, found, o);
+    if (min_rf(out.rf) < 1) return false;
+    out.geometry = found;
+    out.mass = stiffened_mass_per_area(spec, found);
+    return true;
+  };
+  // Stage 1: every combination of skin layup and stiffener plies that its
+  // lightest geometry does not rule out, with a loose COBYLA (1 % of a
+  // dimension, 25 evaluations). Stage 2: the combinations within 5 % of the
+  // lightest are refined from there (0.1 %, 60 evaluations): far below
+  // manufacturing tolerances, at a third of the cost of refining them all.
+  struct Candidate {
+    Found found;
+    StiffenedChoice choice;
+  };
+  std::vector<Candidate> candidates;
+  double loose_best = std::numeric_limits<double>::infinity();
   for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
     const double skin_mass = k1 * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
-    if (skin_mass >= best.design.mass_per_area_kg_per_m2) break;
+    if (skin_mass >= loose_best) break;
     for (int n45 = 0; n45 <= k1; ++n45) {
       double previous_mass = std::numeric_limits<double>::infinity();
       for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
@@ -447,22 +497,11 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
         lightest.web_height_m = so.min_web_height_m;
         lightest.spacing_m = max_spacing;
         lightest.flange_width_m = so.min_flange_width_m;
-        if (stiffened_mass_per_area(spec, lightest) >= best.design.mass_per_area_kg_per_m2) break;
+        if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
         best.design.layups_tried++;
         const StiffenedChoice choice = make_choice(spec, g.skin_layup_deg, k2);
-        StiffenedData data{&spec, g, &o, &choice};
-        nlopt::opt opt(nlopt::LN_COBYLA, 3);
-        opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
-        opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
-        opt.set_min_objective(stiffened_objective, &data);
-        opt.add_inequality_constraint(stiffened_constraint, &data, 1e-9);
-        opt.add_inequality_constraint(flange_limit, nullptr, 1e-12);
-        opt.set_xtol_rel(1e-4);  // 0.01 % of a dimension: far below manufacturing tolerances
-        opt.set_maxeval(100);
-        opt.set_initial_step({0.1 * (so.max_web_height_m - so.min_web_height_m), 0.1 * (max_spacing - so.min_spacing_m),
-                              0.05 * max_spacing});
         // Start from the stiffest corner, which is feasible when anything is.
-        std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
+        const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
         const auto start = reserve_factors(spec, choice, with(g, x.data()), o);
         if (min_rf(start) < 1) {
           if (min_rf(start) > best_infeasible_rf) {
@@ -471,34 +510,32 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
           }
           continue;
         }
-        double f = 0;
-        try {
-          opt.optimize(x, f);
-        } catch (const std::exception&) {
-        }
-        best.design.evaluations += data.evaluations;
-        StiffenedGeometry found = with(g, x.data());
-        // Make sure the end point is feasible (COBYLA may stop a hair outside).
-        for (int guard = 0; guard < 40 && min_rf(reserve_factors(spec, choice, found, o)) < 1; ++guard) {
-          found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
-          found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
-          found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
-        }
-        const auto rf = reserve_factors(spec, choice, found, o);
-        if (min_rf(rf) < 1) continue;
-        const double mass = stiffened_mass_per_area(spec, found);
+        Found found;
+        if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
         // Heuristic: for one skin, the optimum mass is unimodal in the
         // stiffener ply count; stop once it grows (docs/panel.md).
-        const bool growing = mass > previous_mass;
-        previous_mass = std::min(previous_mass, mass);
-        if (mass < best.design.mass_per_area_kg_per_m2) {
-          best.design.status = SizingStatus::Feasible;
-          best.design.mass_per_area_kg_per_m2 = mass;
-          best.design.reserve_factors = rf;
-          best.geometry = found;
-        }
+        const bool growing = found.mass > previous_mass;
+        previous_mass = std::min(previous_mass, found.mass);
+        loose_best = std::min(loose_best, found.mass);
+        candidates.push_back({found, choice});
         if (growing) break;
       }
+    }
+  }
+  for (const auto& c : candidates) {
+    if (c.found.mass > 1.05 * loose_best) continue;
+    const auto& g0 = c.found.geometry;
+    Found refined;
+    const Found* pick = &c.found;
+    if (optimise(g0, c.choice, {g0.web_height_m, g0.spacing_m, g0.flange_width_m}, 1e-3, 60, refined) &&
+        refined.mass < c.found.mass) {
+      pick = &refined;
+    }
+    if (pick->mass < best.design.mass_per_area_kg_per_m2) {
+      best.design.status = SizingStatus::Feasible;
+      best.design.mass_per_area_kg_per_m2 = pick->mass;
+      best.design.reserve_factors = pick->rf;
+      best.geometry = pick->geometry;
     }
   }
   PanelDesign& d = best.design;
@@ -544,20 +581,59 @@ Eigen::Matrix3d q_of(double e1, double e2, double g12, double nu12) {
 }
 }  // namespace
 
-EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, double height, double ts,
+EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, double height, double requested_ts,
                               double core_shear) {
   EquivalentPanel e;
-  if (!(height > 2 * ts)) {
+  if (!(height > 2 * requested_ts)) {
     throw InvalidInput("equivalent panel: height_m = " + format_value(height) +
-                       " must exceed twice the equivalent skin thickness " + format_value(2 * ts));
+                       " must exceed twice the equivalent skin thickness " + format_value(2 * requested_ts));
+  }
+  // A = 2 ts Qs + tc Qc;  D = alpha Qs + beta Qc, solved per component.
+  // A symmetric two-material panel can only have D/A between the core-only
+  // value beta/tc = tc^2/12 and the skins-only value alpha/(2 ts). Two things
+  // fall outside: (1) a skin thicker than the design's facings would need a
+  // negative core: the skin is thinned (10 % steps) until both Qs and Qc are
+  // positive definite (Qc's least eigenvalue at least 1e-6 of Qs's largest);
+  // (2) a stiffened panel's transverse D22, D66 (the skin alone, about its own
+  // mid-plane) lie below the core-only value: those entries are raised to it,
+  // keeping A exact (docs/panel.md). Thin enough skins always work.
+  Eigen::Matrix3d qs, qc;
+  auto definite = [](const Eigen::Matrix3d& q, double floor) {
+    return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(q).eigenvalues().minCoeff() >= floor;
+  };
+  auto solve = [&](double ts, bool clamp) {
+    const double tc = height - 2 * ts;
+    const double alpha = 2.0 / 3.0 * (std::pow(tc / 2 + ts, 3) - std::pow(tc / 2, 3));
+    const double beta = tc * tc * tc / 12.0;
+    const double det = 2 * ts * beta - tc * alpha;
+    Eigen::Matrix3d d = s.d;
+    if (clamp) {
+      const double lo = beta / tc * (1 + 1e-3), hi = alpha / (2 * ts) * (1 - 1e-3);
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) {
+          if (s.a(i, j) > 0) d(i, j) = std::clamp(s.d(i, j), lo * s.a(i, j), hi * s.a(i, j));
+        }
+      }
+    }
+    qs = (beta * s.a - tc * d) / det;
+    qc = (2 * ts * d - alpha * s.a) / det;
+    const double scale = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(qs).eigenvalues().maxCoeff();
+    return definite(qs, 0) && definite(qc, 1e-6 * scale);
+  };
+  double ts = requested_ts;
+  bool found = false;
+  for (int step = 0; step <= 200 && !found; ++step, ts *= 0.9) found = solve(ts, false);
+  if (found) {
+    ts /= 0.9;
+  } else {
+    for (ts = requested_ts; ts > 1e-3 * requested_ts && !found; ts *= 0.9) found = solve(ts, true);
+    if (found) ts /= 0.9;
+  }
+  if (!found) {
+    throw InvalidInput("equivalent panel: no skin thickness up to " + format_value(requested_ts) +
+                       " m reproduces A and D with a positive core (height " + format_value(height) + " m)");
   }
   const double tc = height - 2 * ts;
-  // A = 2 ts Qs + tc Qc;  D = alpha Qs + beta Qc.
-  const double alpha = 2.0 / 3.0 * (std::pow(tc / 2 + ts, 3) - std::pow(tc / 2, 3));
-  const double beta = tc * tc * tc / 12.0;
-  const double det = 2 * ts * beta - tc * alpha;
-  Eigen::Matrix3d qs = (beta * s.a - tc * s.d) / det;
-  Eigen::Matrix3d qc = (2 * ts * s.d - alpha * s.a) / det;
   e.skin_thickness_m = ts;
   e.core_thickness_m = tc;
   constants(qs, e.skin_e1_Pa, e.skin_e2_Pa, e.skin_g12_Pa, e.skin_nu12);

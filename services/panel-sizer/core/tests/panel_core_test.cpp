@@ -298,3 +298,40 @@ TEST(StiffenedSizing, OptimumIsFeasibleAndNeverLighterUnderMoreLoad) {
 
 }  // namespace
 }  // namespace flexmdo::panel
+
+namespace flexmdo::panel {
+namespace {
+
+// The equivalent panel must be physical for the shell model (positive
+// moduli and densities) whatever the design: thin facings (a 1 mm skin would
+// need a negative core) and the stiffened concept (transverse D of the skin
+// alone). A stays exact in both.
+TEST(EquivalentPanel, ModuliArePositiveAndMembraneExact) {
+  auto check = [](const PanelDesign& d, const Eigen::Matrix3d& a_design) {
+    const auto& e = d.equivalent;
+    for (double v : {e.skin_e1_Pa, e.skin_e2_Pa, e.skin_g12_Pa, e.core_e1_Pa, e.core_e2_Pa, e.core_g12_Pa,
+                     e.skin_density_kg_per_m3, e.core_density_kg_per_m3, e.skin_thickness_m, e.core_thickness_m}) {
+      EXPECT_TRUE(std::isfinite(v) && v > 0) << d.id << ": " << v;
+    }
+    EXPECT_LE(e.skin_thickness_m, 1e-3 + 1e-15);
+    EXPECT_LT((abd_of(e).a - a_design).norm(), 1e-9 * a_design.norm()) << d.id;
+  };
+  for (double nx : {-20e3, -60e3, -150e3}) {
+    PanelSpec p = sandwich_panel(nx, 5e3, 2.0);
+    p.id = "sandwich " + std::to_string(nx);
+    const PanelDesign d = size_sandwich(p);
+    ASSERT_EQ(d.status, SizingStatus::Feasible) << d.message;
+    check(d, 2 * abd(make_laminate(p.ply, d.facing_layup_deg)).a);
+  }
+  PanelSpec p = sandwich_panel(-80e3, 20e3, 1.0);
+  p.id = "stiffened";
+  const StiffenedDesign s = size_stiffened(p);
+  ASSERT_EQ(s.design.status, SizingStatus::Feasible) << s.design.message;
+  const auto& e = s.design.equivalent;
+  for (double v : {e.skin_e1_Pa, e.skin_e2_Pa, e.skin_g12_Pa, e.core_e1_Pa, e.core_e2_Pa, e.core_g12_Pa}) {
+    EXPECT_TRUE(std::isfinite(v) && v > 0) << "stiffened: " << v;
+  }
+}
+
+}  // namespace
+}  // namespace flexmdo::panel

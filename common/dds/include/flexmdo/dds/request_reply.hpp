@@ -321,7 +321,8 @@ class ServiceServer {
   using Rep = typename RepPS::type;
   /// Fills the reply's payload from a request. Throws flexmdo::InvalidInput
   /// for a bad request (answered REPLY_INVALID_REQUEST with its message),
-  /// flexmdo::Infeasible (REPLY_INFEASIBLE); anything else is REPLY_FAILED.
+  /// flexmdo::Infeasible (REPLY_INFEASIBLE, keeping what the handler already
+  /// filled in); anything else is REPLY_FAILED with an empty payload.
   using Handler = std::function<void(const Req&, Rep&)>;
 
   ServiceServer(Participant& participant, ServiceTopics topics, StatusPublisher& status,
@@ -411,7 +412,8 @@ class ServiceServer {
       reply.status().code(flexmdo::REPLY_INVALID_REQUEST);
       reply.status().message(e.what());
     } catch (const Infeasible& e) {
-      reply = Rep();
+      // Keep what the handler filled in: the part of a design that was
+      // feasible is the evidence the caller needs.
       reply.status().code(flexmdo::REPLY_INFEASIBLE);
       reply.status().message(e.what());
     } catch (const std::exception& e) {

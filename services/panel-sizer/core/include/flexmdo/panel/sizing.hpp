@@ -40,7 +40,8 @@ struct SizingOptions {
   double min_core_thickness_m = 2e-3;
   double max_core_thickness_m = 80e-3;
   double tolerance_m = 1e-7;           ///< on the core thickness
-  double equivalent_skin_thickness_m = 1e-3;  ///< skin thickness of the equivalent panel
+  double equivalent_skin_thickness_m = 1e-3;  ///< skin thickness of the equivalent panel (thinner where a
+                                              ///< positive core needs it, see equivalent_of)
 };
 
 void validate(const SizingOptions& o);

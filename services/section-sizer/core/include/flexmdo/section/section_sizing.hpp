@@ -1,0 +1,180 @@
+#pragma once
+// Layer 2 of Baluch and van Tooren: the while loop along the aft fuselage.
+// For each section Ns starting at station x, the frame pitch Ls is chosen in
+// [Lmin, min(Lmax, Lf - x)] to minimise (mass of the 12 panels + mass of a
+// frame) / Ls; each panel is sized (layer 3) for the load intensities that
+// the section's root loads give it (section_analysis.hpp), iterating on the
+// panels' own axial stiffnesses. No DDS here: panels are sized through a
+// PanelBatchSizer, which the service implements in-process or over DDS.
+#include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/section/section_analysis.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace flexmdo::section {
+
+/// The aft fuselage outline: panel_count flat panels on an ellipse whose
+/// half-axes vary linearly between profile stations (measured aft from the
+/// aft fuselage root, the first at 0 and the last at length_m or beyond).
+struct FuselageOutline {
+  double length_m = 0;  ///< Lf
+  int panel_count = 12;
+  std::vector<double> profile_station_m, half_width_m, half_height_m;
+};
+
+void validate(const FuselageOutline& outline);
+/// Half-width and half-height at a station (linear interpolation).
+std::pair<double, double> half_axes_at(const FuselageOutline& outline, double station_m);
+/// The panels at a station with the given axial stiffnesses (one per panel).
+std::vector<PanelGeometry> panels_at(const FuselageOutline& outline, double station_m,
+                                     const std::vector<double>& axial_stiffness_N_per_m);
+
+/// One design load case at every station of a load table.
+struct LoadCaseTable {
+  std::string name;
+  std::vector<RootLoads> at_station;  ///< one per LoadTable::station_m
+};
+
+/// Internal loads of the aft fuselage along its length, per design load case
+/// (the 1 g trim and each envelope point with its correlated loads).
+struct LoadTable {
+  std::string source;                   ///< file or topic, for messages
+  std::vector<double> station_m;        ///< increasing, from the aft fuselage root
+  std::vector<LoadCaseTable> cases;
+};
+
+struct NamedRootLoads {
+  std::string name;
+  RootLoads loads;
+};
+
+void validate(const LoadTable& table, double length_m);
+/// Every case at one station, interpolated linearly between table stations.
+std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
+
+enum class Concept { Sandwich, Stiffened };
+const char* concept_name(Concept c);
+
+/// Frames. None: the paper's formulation (frame mass excluded). Shanley:
+/// each frame has the bending stiffness (EI)_f = C_f M D^2 / Ls (M the
+/// section's largest root bending moment, D its largest outer dimension)
+/// with a cross-section of two caps on a web of depth h (docs/section.md):
+/// EI = E (A_cap h^2 / 2 + t_w h^3 / 12), mass = rho (2 A_cap + t_w h) x perimeter.
+/// FixedMass: every frame weighs mass_kg.
+enum class FrameModel { None, Shanley, FixedMass };
+const char* frame_model_name(FrameModel m);
+
+struct FrameOptions {
+  FrameModel model = FrameModel::Shanley;
+  double fixed_mass_kg = 0;                 ///< FixedMass only, > 0
+  double shanley_coefficient = 1.0 / 16000; ///< C_f
+  double depth_m = 0.075;                   ///< h
+  double web_thickness_m = 1.5e-3;          ///< t_w (minimum gauge)
+  double modulus_Pa = 45e9;                 ///< of the frame laminate
+  double density_kg_per_m3 = 1561;
+};
+
+struct FrameDesign {
+  double mass_kg = 0;
+  double required_ei_N_m2 = 0;   ///< Shanley only
+  double cap_area_m2 = 0;        ///< Shanley only
+};
+
+/// The frame at a section root for a pitch (its mass, and for Shanley the
+/// required stiffness and cap area).
+FrameDesign frame_for(const FrameOptions& frame, double bending_moment_N_m, double depth_m_of_section,
+                      double perimeter_m, double frame_pitch_m);
+
+/// A sized panel as the section loop sees it: the core design (mass,
+/// reserve factors, equivalent) and, for the stiffened concept, its geometry.
+struct SizedPanel {
+  panel::PanelDesign design;
+  bool stiffened = false;
+  panel::StiffenedGeometry geometry;   ///< stiffened only
+};
+
+/// Sizes a batch of panels of one concept; returns one design per spec, in
+/// order. Implementations: in_process_sizer below, and the DDS one of the
+/// service. Throws on failure (the loop reports which section it was in).
+using PanelBatchSizer = std::function<std::vector<SizedPanel>(const std::vector<panel::PanelSpec>&)>;
+
+/// Sizes with the panel core in this process on `threads` threads, with the
+/// panel sizer's default options except the safety factor (what the
+/// panel-sizer service does, so both give the same designs).
+PanelBatchSizer in_process_sizer(Concept concept, double safety_factor, int threads);
+
+struct SectionOptions {
+  Concept concept = Concept::Sandwich;
+  double min_frame_pitch_m = 0.1;        ///< Lmin
+  double max_frame_pitch_m = 0;          ///< Lmax; 0: the length left (the paper's sandwich case)
+  FrameOptions frame;
+  panel::PlyMaterial ply;
+  panel::CoreMaterial core;
+  int scan_points = 6;                   ///< coarse scan of Ls, [3, 64]
+  int refine_evaluations = 6;            ///< NLopt LN_BOBYQA evaluations after the scan, [0, 200]
+  double pitch_tolerance_m = 2e-3;       ///< on Ls in the refinement
+  double tie_tolerance = 1e-3;           ///< relative: masses per length this close count as equal
+  int max_stiffness_iterations = 4;      ///< panel stiffness updates per section, [1, 20]
+  double stiffness_tolerance = 0.03;     ///< on the running loads: |change| / peak |N| (see load_mismatch)
+};
+
+void validate(const SectionOptions& options);
+
+struct PanelResult {
+  SizedPanel sized;
+  double width_m = 0;
+  std::vector<panel::LoadCase> load_cases;  ///< the load intensities it was sized for (limit)
+  double axial_stiffness_N_per_m = 0;       ///< of the design (1 / a11 of the equivalent)
+};
+
+struct SectionResult {
+  int index = 0;                       ///< 1-based, from the aft fuselage root
+  double start_station_m = 0, frame_pitch_m = 0;
+  double panel_mass_per_length_kg_per_m = 0;
+  double frame_mass_kg = 0;
+  double mass_per_length_kg_per_m = 0; ///< (panels x Ls + frame) / Ls
+  double mass_kg = 0;
+  bool feasible = false;
+  std::string limiting;                ///< the panel and constraint that limit (or make it infeasible)
+  FrameDesign frame;
+  double half_width_m = 0, half_height_m = 0;
+  std::vector<NamedRootLoads> root_loads;  ///< distinct cases at the root (identical ones merged, names joined)
+  std::vector<PanelResult> panels;
+  int pitch_evaluations = 0;           ///< distinct Ls tried
+  int stiffness_iterations = 0;
+  double stiffness_mismatch = 0;       ///< the design's own load distribution vs the one sized for (relative)
+  bool stiffness_converged = false;    ///< stiffness_mismatch <= stiffness_tolerance
+};
+
+struct SectionLoopResult {
+  Concept concept = Concept::Sandwich;
+  bool feasible = false;               ///< every section designed and feasible
+  std::string message;                 ///< why not, when not
+  std::vector<SectionResult> sections; ///< the last one is the infeasible one when !feasible
+  double total_mass_kg = 0;
+  double covered_length_m = 0;
+  long panels_sized = 0;               ///< panel sizings requested
+  long batches = 0;                    ///< PanelBatchSizer calls
+  double wall_time_s = 0;
+};
+
+/// Marches along the aft fuselage from station 0 to outline.length_m.
+/// Throws InvalidInput for bad options, outline or load table; a section the
+/// panels cannot carry even at Lmin ends the loop with feasible = false and
+/// the limiting panel and constraint in message.
+/// `on_section`, when given, is called as each section is designed (progress).
+SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable& loads, const SectionOptions& options,
+                                const PanelBatchSizer& sizer,
+                                const std::function<void(const SectionResult&)>& on_section = {});
+
+/// Axial membrane stiffness Ex t = 1 / a11 of an equivalent panel [N/m].
+double axial_stiffness_of(const panel::EquivalentPanel& equivalent);
+
+/// The load cases of a panel from its running loads: Nx the end value of
+/// larger magnitude (conservative along the panel), Nxy the largest
+/// magnitude with the sign of the mean flow.
+panel::LoadCase panel_load_case(const std::string& name, const PanelLoads& loads);
+
+}  // namespace flexmdo::section

@@ -1,0 +1,647 @@
+#include "flexmdo/section/section_sizing.hpp"
+
+#include "flexmdo/util/errors.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace flexmdo::section {
+
+namespace {
+constexpr double kInfeasible = std::numeric_limits<double>::infinity();
+
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
+  if (at <= x.front()) return y.front();
+  if (at >= x.back()) return y.back();
+  const auto it = std::upper_bound(x.begin(), x.end(), at);
+  const std::size_t i = static_cast<std::size_t>(it - x.begin());
+  const double t = (at - x[i - 1]) / (x[i] - x[i - 1]);
+  return (1 - t) * y[i - 1] + t * y[i];
+}
+}  // namespace
+
+// ---------------------------------------------------------------- geometry
+
+void validate(const FuselageOutline& o) {
+  const std::string who = "sections.outline";
+  require_positive(who, "length_m", o.length_m);
+  require_in_range(who, "panel_count", o.panel_count, 3, 400);
+  const std::size_t n = o.profile_station_m.size();
+  if (n < 1 || o.half_width_m.size() != n || o.half_height_m.size() != n) {
+    throw InvalidInput(who + ": station_m, half_width_m and half_height_m must be lists of the same length (>= 1); got " +
+                       std::to_string(n) + ", " + std::to_string(o.half_width_m.size()) + ", " +
+                       std::to_string(o.half_height_m.size()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string at = "[" + std::to_string(i) + "]";
+    require_finite(who, "station_m" + at, o.profile_station_m[i]);
+    require_positive(who, "half_width_m" + at, o.half_width_m[i]);
+    require_positive(who, "half_height_m" + at, o.half_height_m[i]);
+    if (i > 0 && !(o.profile_station_m[i] > o.profile_station_m[i - 1])) {
+      throw InvalidInput(who + ": station_m must increase; station_m" + at + " = " + format_value(o.profile_station_m[i]) +
+                         " follows " + format_value(o.profile_station_m[i - 1]));
+    }
+  }
+  if (o.profile_station_m.front() > 1e-9 || o.profile_station_m.back() < o.length_m - 1e-9) {
+    throw InvalidInput(who + ": station_m spans [" + format_value(o.profile_station_m.front()) + ", " +
+                       format_value(o.profile_station_m.back()) + "] m but must cover the aft fuselage [0, " +
+                       format_value(o.length_m) + "] m");
+  }
+}
+
+std::pair<double, double> half_axes_at(const FuselageOutline& o, double x) {
+  return {interpolate(o.profile_station_m, o.half_width_m, x), interpolate(o.profile_station_m, o.half_height_m, x)};
+}
+
+std::vector<PanelGeometry> panels_at(const FuselageOutline& o, double x, const std::vector<double>& k) {
+  if (static_cast<int>(k.size()) != o.panel_count) {
+    throw InvalidInput("section: " + std::to_string(k.size()) + " panel stiffnesses for " +
+                       std::to_string(o.panel_count) + " panels");
+  }
+  const auto [a, b] = half_axes_at(o, x);
+  auto panels = elliptic_polygon(o.panel_count, a, b, 1.0);
+  for (std::size_t i = 0; i < panels.size(); ++i) panels[i].axial_stiffness_N_per_m = k[i];
+  return panels;
+}
+
+// ------------------------------------------------------------------- loads
+
+void validate(const LoadTable& t, double length_m) {
+  const std::string who = "loads " + t.source;
+  if (t.station_m.size() < 2) throw InvalidInput(who + ": needs at least 2 aft fuselage stations, has " + std::to_string(t.station_m.size()));
+  if (t.cases.empty()) throw InvalidInput(who + ": no load cases");
+  for (std::size_t i = 1; i < t.station_m.size(); ++i) {
+    if (!(t.station_m[i] > t.station_m[i - 1])) {
+      throw InvalidInput(who + ": aft fuselage stations must increase; station " + format_value(t.station_m[i]) +
+                         " m follows " + format_value(t.station_m[i - 1]) + " m");
+    }
+  }
+  const double tol = 1e-6 * std::max(1.0, length_m);
+  if (t.station_m.front() > tol || t.station_m.back() < length_m - tol) {
+    throw InvalidInput(who + ": its aft fuselage stations span [" + format_value(t.station_m.front()) + ", " +
+                       format_value(t.station_m.back()) + "] m but the case's aft fuselage is [0, " +
+                       format_value(length_m) + "] m: are the loads from another case?");
+  }
+  for (const auto& c : t.cases) {
+    if (c.at_station.size() != t.station_m.size()) {
+      throw InvalidInput(who + ": case '" + c.name + "' has " + std::to_string(c.at_station.size()) + " stations, the table " +
+                         std::to_string(t.station_m.size()));
+    }
+    for (std::size_t i = 0; i < c.at_station.size(); ++i) {
+      const RootLoads& l = c.at_station[i];
+      const std::pair<const char*, double> v[] = {{"shear_x_N (axial)", l.axial_N}, {"shear_y_N", l.shear_y_N},
+                                                  {"shear_z_N", l.shear_z_N}, {"torsion_N_m", l.torsion_N_m},
+                                                  {"bending_moment_y_N_m", l.bending_moment_y_N_m},
+                                                  {"bending_moment_z_N_m", l.bending_moment_z_N_m}};
+      for (const auto& [name, value] : v) {
+        if (!std::isfinite(value)) {
+          throw InvalidInput(who + ": case '" + c.name + "' at station " + format_value(t.station_m[i]) + " m: " + name +
+                             " = " + format_value(value) + " is not a finite number");
+        }
+      }
+    }
+  }
+}
+
+std::vector<NamedRootLoads> loads_at(const LoadTable& t, double x) {
+  std::vector<NamedRootLoads> out;
+  const auto& s = t.station_m;
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(s.begin(), s.end(), x) - s.begin());
+  i = std::clamp<std::size_t>(i, 1, s.size() - 1);
+  const double u = std::clamp((x - s[i - 1]) / (s[i] - s[i - 1]), 0.0, 1.0);
+  for (const auto& c : t.cases) {
+    const RootLoads& p = c.at_station[i - 1];
+    const RootLoads& q = c.at_station[i];
+    auto mix = [u](double a, double b) { return (1 - u) * a + u * b; };
+    out.push_back({c.name, {mix(p.axial_N, q.axial_N), mix(p.shear_y_N, q.shear_y_N), mix(p.shear_z_N, q.shear_z_N),
+                            mix(p.torsion_N_m, q.torsion_N_m), mix(p.bending_moment_y_N_m, q.bending_moment_y_N_m),
+                            mix(p.bending_moment_z_N_m, q.bending_moment_z_N_m)}});
+  }
+  return out;
+}
+
+// ------------------------------------------------------------------ frames
+
+const char* concept_name(Concept c) { return c == Concept::Sandwich ? "sandwich" : "stiffened"; }
+
+const char* frame_model_name(FrameModel m) {
+  switch (m) {
+    case FrameModel::None: return "none";
+    case FrameModel::Shanley: return "shanley";
+    case FrameModel::FixedMass: return "fixed_mass";
+  }
+  return "?";
+}
+
+FrameDesign frame_for(const FrameOptions& f, double moment, double depth, double perimeter, double pitch) {
+  FrameDesign d;
+  switch (f.model) {
+    case FrameModel::None: return d;
+    case FrameModel::FixedMass: d.mass_kg = f.fixed_mass_kg; return d;
+    case FrameModel::Shanley: break;
+  }
+  d.required_ei_N_m2 = f.shanley_coefficient * std::abs(moment) * depth * depth / pitch;
+  const double h = f.depth_m;
+  const double web_ei = f.modulus_Pa * f.web_thickness_m * h * h * h / 12;
+  d.cap_area_m2 = std::max(0.0, (d.required_ei_N_m2 - web_ei) * 2 / (f.modulus_Pa * h * h));
+  d.mass_kg = f.density_kg_per_m3 * (2 * d.cap_area_m2 + f.web_thickness_m * h) * perimeter;
+  return d;
+}
+
+// ------------------------------------------------------------ panel sizing
+
+PanelBatchSizer in_process_sizer(Concept concept, double safety_factor, int threads) {
+  panel::SizingOptions options;
+  options.safety_factor = safety_factor;
+  panel::validate(options);
+  require_in_range("in-process panel sizer", "threads", threads, 1, 256);
+  return [concept, options, threads](const std::vector<panel::PanelSpec>& specs) {
+    std::vector<SizedPanel> out(specs.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto work = [&] {
+      for (std::size_t i = next++; i < specs.size(); i = next++) {
+        try {
+          if (concept == Concept::Sandwich) {
+            out[i].design = panel::size_sandwich(specs[i], options);
+          } else {
+            auto s = panel::size_stiffened(specs[i], options);
+            out[i].design = std::move(s.design);
+            out[i].stiffened = true;
+            out[i].geometry = s.geometry;
+          }
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    const int n = std::min<int>(threads, static_cast<int>(specs.size()));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    return out;
+  };
+}
+
+double axial_stiffness_of(const panel::EquivalentPanel& e) {
+  const Eigen::Matrix3d a = panel::abd_of(e).a;
+  return 1.0 / a.inverse()(0, 0);
+}
+
+panel::LoadCase panel_load_case(const std::string& name, const PanelLoads& l) {
+  panel::LoadCase c;
+  c.name = name;
+  c.nx_N_per_m = std::abs(l.nx_start_N_per_m) >= std::abs(l.nx_end_N_per_m) ? l.nx_start_N_per_m : l.nx_end_N_per_m;
+  c.ny_N_per_m = 0;
+  c.nxy_N_per_m = std::copysign(l.nxy_max_abs_N_per_m, l.nxy_mean_N_per_m);
+  return c;
+}
+
+void validate(const SectionOptions& o) {
+  const std::string who = "sections";
+  require_positive(who, "min_frame_pitch_m", o.min_frame_pitch_m);
+  if (o.max_frame_pitch_m < 0 || !std::isfinite(o.max_frame_pitch_m)) {
+    throw InvalidInput(who + ": max_frame_pitch_m = " + format_value(o.max_frame_pitch_m) +
+                       " must be > 0, or 0 for the length left");
+  }
+  if (o.max_frame_pitch_m > 0 && o.max_frame_pitch_m < o.min_frame_pitch_m) {
+    throw InvalidInput(who + ": min_frame_pitch_m = " + format_value(o.min_frame_pitch_m) + " exceeds max_frame_pitch_m = " +
+                       format_value(o.max_frame_pitch_m) + "; need Lmin <= Lmax");
+  }
+  require_in_range(who, "scan_points", o.scan_points, 3, 64);
+  require_in_range(who, "refine_evaluations", o.refine_evaluations, 0, 200);
+  require_positive(who, "pitch_tolerance_m", o.pitch_tolerance_m);
+  require_in_range(who, "tie_tolerance", o.tie_tolerance, 0.0, 0.1);
+  require_in_range(who, "max_stiffness_iterations", o.max_stiffness_iterations, 1, 20);
+  require_positive(who, "stiffness_tolerance", o.stiffness_tolerance);
+  const auto& f = o.frame;
+  if (f.model == FrameModel::FixedMass) require_positive(who + ".frame", "mass_kg", f.fixed_mass_kg);
+  if (f.model == FrameModel::Shanley) {
+    require_positive(who + ".frame", "shanley_coefficient", f.shanley_coefficient);
+    require_positive(who + ".frame", "depth_m", f.depth_m);
+    require_positive(who + ".frame", "web_thickness_m", f.web_thickness_m);
+    require_positive(who + ".frame", "modulus_Pa", f.modulus_Pa);
+    require_positive(who + ".frame", "density_kg_per_m3", f.density_kg_per_m3);
+  }
+  panel::validate(o.ply);
+  panel::validate(o.core);
+}
+
+// ------------------------------------------------------------- the loop
+
+namespace {
+
+struct Evaluation {
+  double pitch_m = 0;
+  double objective = kInfeasible;  ///< mass per length, +inf when a panel is infeasible
+  double panel_mass_per_length = 0;
+  FrameDesign frame;
+  std::vector<PanelResult> panels;
+  std::string limiting;
+};
+
+/// Cases whose six loads agree to 1e-9 of the largest force (or moment) of
+/// any case are one case (e.g. the 1 g trim and the extremes of the axial
+/// force, which stays at its trim value in a vertical gust); names are joined.
+std::vector<NamedRootLoads> distinct(std::vector<NamedRootLoads> cases) {
+  double force = 0, moment = 0;
+  auto forces = [](const RootLoads& l) { return std::array<double, 3>{l.axial_N, l.shear_y_N, l.shear_z_N}; };
+  auto moments = [](const RootLoads& l) {
+    return std::array<double, 3>{l.torsion_N_m, l.bending_moment_y_N_m, l.bending_moment_z_N_m};
+  };
+  for (const auto& c : cases) {
+    for (double v : forces(c.loads)) force = std::max(force, std::abs(v));
+    for (double v : moments(c.loads)) moment = std::max(moment, std::abs(v));
+  }
+  std::vector<NamedRootLoads> out;
+  for (auto& c : cases) {
+    auto same = [&](const NamedRootLoads& d) {
+      const auto f1 = forces(c.loads), f2 = forces(d.loads), m1 = moments(c.loads), m2 = moments(d.loads);
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(f1[i] - f2[i]) > 1e-9 * force || std::abs(m1[i] - m2[i]) > 1e-9 * moment) return false;
+      }
+      return true;
+    };
+    const auto it = std::find_if(out.begin(), out.end(), same);
+    if (it == out.end()) {
+      out.push_back(std::move(c));
+    } else {
+      it->name += ", " + c.name;
+    }
+  }
+  return out;
+}
+
+class SectionProblem {
+ public:
+  SectionProblem(const FuselageOutline& outline, const SectionOptions& o, const PanelBatchSizer& sizer,
+                 SectionLoopResult& totals, int index, double start, std::vector<NamedRootLoads> loads)
+      : outline_(outline), o_(o), sizer_(sizer), totals_(totals), index_(index), start_(start),
+        loads_(distinct(std::move(loads))) {
+    const auto [a, b] = half_axes_at(outline, start);
+    half_width_ = a;
+    half_height_ = b;
+    for (const auto& c : loads_) {
+      moment_ = std::max(moment_, std::hypot(c.loads.bending_moment_y_N_m, c.loads.bending_moment_z_N_m));
+    }
+  }
+
+  void set_stiffness(std::vector<double> k) {
+    k_ = std::move(k);
+    cache_.clear();
+    // Running loads depend on the stiffnesses only: compute them once per K.
+    const auto panels = panels_at(outline_, start_, k_);
+    perimeter_ = 0;
+    widths_.clear();
+    for (const auto& p : panels) {
+      widths_.push_back((p.end_m - p.start_m).norm());
+      perimeter_ += widths_.back();
+    }
+    cases_.assign(panels.size(), {});
+    for (const auto& c : loads_) {
+      const auto pl = panel_loads(panels, c.loads);
+      for (std::size_t i = 0; i < pl.size(); ++i) cases_[i].push_back(panel_load_case(c.name, pl[i]));
+    }
+  }
+  const std::vector<double>& stiffness() const { return k_; }
+
+  /// How far the running loads with stiffnesses k are from those the panels
+  /// were sized for: max |dNx|, |dNxy| over panels and cases / the peak |Nx|.
+  double load_mismatch(const std::vector<double>& k) const {
+    const auto panels = panels_at(outline_, start_, k);
+    double peak = 0, worst = 0;
+    for (std::size_t c = 0; c < loads_.size(); ++c) {
+      const auto pl = panel_loads(panels, loads_[c].loads);
+      for (std::size_t i = 0; i < pl.size(); ++i) {
+        const panel::LoadCase now = panel_load_case(loads_[c].name, pl[i]);
+        const panel::LoadCase& was = cases_[i][c];
+        peak = std::max({peak, std::abs(was.nx_N_per_m), std::abs(was.nxy_N_per_m)});
+        worst = std::max({worst, std::abs(now.nx_N_per_m - was.nx_N_per_m), std::abs(now.nxy_N_per_m - was.nxy_N_per_m)});
+      }
+    }
+    return peak > 0 ? worst / peak : 0;
+  }
+
+  /// Evaluates the pitches not yet in the cache, as one batch.
+  void evaluate(const std::vector<double>& pitches) {
+    std::vector<double> todo;
+    for (double p : pitches) {
+      if (!cache_.count(p) && std::find(todo.begin(), todo.end(), p) == todo.end()) todo.push_back(p);
+    }
+    if (todo.empty()) return;
+    std::vector<panel::PanelSpec> specs;
+    for (double p : todo) {
+      for (std::size_t i = 0; i < widths_.size(); ++i) {
+        panel::PanelSpec s;
+        s.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
+        s.width_m = widths_[i];
+        s.frame_pitch_m = p;
+        s.load_cases = cases_[i];
+        s.ply = o_.ply;
+        s.core = o_.core;
+        specs.push_back(std::move(s));
+      }
+    }
+    std::vector<SizedPanel> sized;
+    try {
+      sized = sizer_(specs);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput("section " + std::to_string(index_) + " at station " + format_value(start_) + " m: " + e.what());
+    } catch (const std::exception& e) {
+      throw std::runtime_error("section " + std::to_string(index_) + " at station " + format_value(start_) +
+                               " m: the panel sizer failed: " + e.what());
+    }
+    if (sized.size() != specs.size()) {
+      throw std::runtime_error("section " + std::to_string(index_) + ": the panel sizer returned " +
+                               std::to_string(sized.size()) + " designs for " + std::to_string(specs.size()) + " panels");
+    }
+    totals_.panels_sized += static_cast<long>(specs.size());
+    totals_.batches++;
+    const std::size_t n = widths_.size();
+    for (std::size_t j = 0; j < todo.size(); ++j) {
+      Evaluation e;
+      e.pitch_m = todo[j];
+      bool feasible = true;
+      double worst_rf = kInfeasible;
+      for (std::size_t i = 0; i < n; ++i) {
+        PanelResult r;
+        r.sized = std::move(sized[j * n + i]);
+        r.width_m = widths_[i];
+        r.load_cases = cases_[i];
+        const auto& d = r.sized.design;
+        if (d.status != panel::SizingStatus::Feasible) {
+          feasible = false;
+          if (e.limiting.empty()) e.limiting = "panel " + std::to_string(i + 1) + ": " + d.message;
+          r.axial_stiffness_N_per_m = k_[i];
+        } else {
+          e.panel_mass_per_length += d.mass_per_length_kg_per_m;
+          r.axial_stiffness_N_per_m = axial_stiffness_of(d.equivalent);
+          for (const auto& rf : d.reserve_factors) {
+            if (feasible && rf.value < worst_rf) {
+              worst_rf = rf.value;
+              e.limiting = "panel " + std::to_string(i + 1) + " " + rf.constraint + " (RF " + format_value(rf.value) +
+                           ", " + rf.load_case + ")";
+            }
+          }
+        }
+        e.panels.push_back(std::move(r));
+      }
+      e.frame = frame_for(o_.frame, moment_, 2 * std::max(half_width_, half_height_), perimeter_, e.pitch_m);
+      if (feasible) e.objective = e.panel_mass_per_length + e.frame.mass_kg / e.pitch_m;
+      cache_[e.pitch_m] = std::move(e);
+    }
+  }
+
+  const Evaluation& at(double pitch) {
+    evaluate({pitch});
+    return cache_.at(pitch);
+  }
+
+  /// The chosen evaluation: the least mass per length, ties (within the
+  /// tie tolerance) broken towards the longest pitch, among `allowed`.
+  const Evaluation* best(const std::function<bool(double)>& allowed) const {
+    double least = kInfeasible;
+    for (const auto& [p, e] : cache_) {
+      if (allowed(p)) least = std::min(least, e.objective);
+    }
+    if (!std::isfinite(least)) return nullptr;
+    const Evaluation* pick = nullptr;
+    for (const auto& [p, e] : cache_) {
+      if (allowed(p) && e.objective <= least * (1 + o_.tie_tolerance)) pick = &e;  // map order: longest last
+    }
+    return pick;
+  }
+
+  /// The coarse scan of [lo, hi].
+  std::vector<double> scan(double lo, double hi) const {
+    std::vector<double> grid;
+    for (int i = 0; i < o_.scan_points; ++i) grid.push_back(lo + (hi - lo) * i / (o_.scan_points - 1));
+    grid.back() = hi;
+    return grid;
+  }
+
+  /// Evaluates the grid (increasing, within [lo, hi]), then NLopt LN_BOBYQA
+  /// on the bracket around its best point, on the mass per length less a
+  /// reward for length of the size of the tie tolerance (so a plateau is left
+  /// towards longer pitches), then bisects towards the longest tied pitch.
+  void search(double lo, double hi, const std::vector<double>& grid) {
+    if (hi - lo <= o_.pitch_tolerance_m) {
+      evaluate({hi});
+      return;
+    }
+    evaluate(grid);
+    auto in = [lo, hi](double p) { return p >= lo && p <= hi; };
+    const Evaluation* b = best(in);
+    if (!b || o_.refine_evaluations == 0) return;
+    const auto it = std::find(grid.begin(), grid.end(), b->pitch_m);
+    const std::size_t k = static_cast<std::size_t>(it - grid.begin());
+    const double left = grid[k == 0 ? 0 : k - 1], right = grid[std::min(k + 1, grid.size() - 1)];
+    if (right - left <= o_.pitch_tolerance_m) return;
+    const double reference = b->objective;
+    struct Data {
+      SectionProblem* self;
+      double reference, hi;
+      std::exception_ptr failure;
+    } data{this, reference, hi, nullptr};
+    nlopt::opt opt(nlopt::LN_BOBYQA, 1);
+    opt.set_lower_bounds(std::vector<double>{left});
+    opt.set_upper_bounds(std::vector<double>{right});
+    opt.set_xtol_abs(o_.pitch_tolerance_m);
+    opt.set_maxeval(o_.refine_evaluations);
+    opt.set_initial_step(std::vector<double>{0.25 * (right - left)});
+    opt.set_min_objective(
+        [](const std::vector<double>& x, std::vector<double>&, void* raw) -> double {
+          auto* d = static_cast<Data*>(raw);
+          try {
+            const Evaluation& e = d->self->at(x[0]);
+            const double w = std::isfinite(e.objective) ? e.objective : 10 * d->reference;
+            return w - d->self->o_.tie_tolerance * d->reference * x[0] / d->hi;
+          } catch (...) {
+            d->failure = std::current_exception();
+            throw nlopt::forced_stop();
+          }
+        },
+        &data);
+    std::vector<double> x{b->pitch_m};
+    double f = 0;
+    try {
+      opt.optimize(x, f);
+    } catch (const nlopt::forced_stop&) {
+    } catch (const std::runtime_error&) {
+      // NLopt roundoff-limited stop: the evaluations made are in the cache.
+    }
+    if (data.failure) std::rethrow_exception(data.failure);
+    // Ties: move to the longest pitch of least mass, by bisection between
+    // the chosen pitch and the next one evaluated above it.
+    for (int guard = 0; guard < 30; ++guard) {
+      const Evaluation* chosen = best(in);
+      const auto above = cache_.upper_bound(chosen->pitch_m);
+      if (above == cache_.end() || above->first > hi || above->first - chosen->pitch_m <= o_.pitch_tolerance_m) break;
+      evaluate({0.5 * (chosen->pitch_m + above->first)});
+    }
+  }
+
+  int evaluations() const { return static_cast<int>(cache_.size()); }
+  const std::vector<NamedRootLoads>& loads() const { return loads_; }
+
+ private:
+  const FuselageOutline& outline_;
+  const SectionOptions& o_;
+  const PanelBatchSizer& sizer_;
+  SectionLoopResult& totals_;
+  int index_;
+  double start_;
+  std::vector<NamedRootLoads> loads_;
+  double half_width_ = 0, half_height_ = 0, moment_ = 0, perimeter_ = 0;
+  std::vector<double> k_, widths_;
+  std::vector<std::vector<panel::LoadCase>> cases_;
+  std::map<double, Evaluation> cache_;
+};
+
+}  // namespace
+
+SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable& table, const SectionOptions& o,
+                                const PanelBatchSizer& sizer,
+                                const std::function<void(const SectionResult&)>& on_section) {
+  const auto t0 = std::chrono::steady_clock::now();
+  validate(outline);
+  validate(o);
+  validate(table, outline.length_m);
+  if (!sizer) throw InvalidInput("sections: no panel sizer given");
+  const double lf = outline.length_m, lmin = o.min_frame_pitch_m;
+  if (lf < lmin) {
+    throw InvalidInput("sections: the aft fuselage (" + format_value(lf) + " m) is shorter than min_frame_pitch_m = " +
+                       format_value(lmin) + " m");
+  }
+  SectionLoopResult result;
+  result.concept = o.concept;
+  std::vector<double> k(outline.panel_count, 1.0);  // uniform until the first designs are known
+  double x = 0;
+  const double eps = 1e-9 * lf;
+  for (int index = 1; x < lf - eps; ++index) {
+    const double left = lf - x;
+    const double hi = o.max_frame_pitch_m > 0 ? std::min(o.max_frame_pitch_m, left) : left;
+    SectionProblem problem(outline, o, sizer, result, index, x, loads_at(table, x));
+    problem.set_stiffness(k);
+    SectionResult s;
+    s.index = index;
+    s.start_station_m = x;
+    s.root_loads = problem.loads();
+    std::tie(s.half_width_m, s.half_height_m) = half_axes_at(outline, x);
+    // A pitch is allowed when what it leaves is 0 or at least Lmin.
+    auto allowed = [&](double p) {
+      const double r = left - p;
+      return p >= lmin - eps && p <= hi + eps && (r <= eps || r >= lmin - eps);
+    };
+    const Evaluation* chosen = nullptr;
+    int evaluations = 0;
+    const double spacing = (hi - lmin) / (o.scan_points - 1);
+    double last_pitch = 0;
+    for (int it = 1; it <= o.max_stiffness_iterations; ++it) {
+      s.stiffness_iterations = it;
+      if (it == 1) {
+        problem.search(lmin, hi, problem.scan(lmin, hi));
+      } else {
+        // Updated stiffnesses move the optimum a little: search around the last one.
+        const double c = last_pitch, h = 0.5 * spacing;
+        std::vector<double> local;
+        for (double p : {c - h, c, c + h}) {
+          if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
+        }
+        problem.search(lmin, hi, local);
+      }
+      chosen = problem.best(allowed);
+      if (!chosen) {
+        // The best may leave less than Lmin: try the two ways out.
+        std::vector<double> alternatives;
+        if (left <= hi + eps) alternatives.push_back(left);
+        if (left - lmin >= lmin - eps) alternatives.push_back(std::min(hi, left - lmin));
+        problem.evaluate(alternatives);
+        chosen = problem.best(allowed);
+      }
+      if (!chosen) break;
+      std::vector<double> k_design;
+      for (const auto& p : chosen->panels) k_design.push_back(p.axial_stiffness_N_per_m);
+      s.stiffness_mismatch = problem.load_mismatch(k_design);
+      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
+      if (s.stiffness_converged || it == o.max_stiffness_iterations) break;
+      // Damped update (geometric mean): load follows stiffness, and the
+      // undamped fixed point oscillates between layups.
+      std::vector<double> k_next(k_design.size());
+      for (std::size_t i = 0; i < k_next.size(); ++i) k_next[i] = std::sqrt(problem.stiffness()[i] * k_design[i]);
+      evaluations += problem.evaluations();
+      last_pitch = chosen->pitch_m;
+      chosen = nullptr;  // the cache it points into is about to be cleared
+      problem.set_stiffness(k_next);
+    }
+    // Pitches the search found but that leave a sliver: also try the ways out.
+    if (chosen) {
+      std::vector<double> alternatives;
+      if (left <= hi + eps) alternatives.push_back(left);
+      if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
+      if (!alternatives.empty()) {
+        problem.evaluate(alternatives);
+        chosen = problem.best(allowed);
+      }
+    }
+    if (chosen) {
+      std::vector<double> k_design;
+      for (const auto& p : chosen->panels) k_design.push_back(p.axial_stiffness_N_per_m);
+      s.stiffness_mismatch = problem.load_mismatch(k_design);
+      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
+    }
+    s.pitch_evaluations = evaluations + problem.evaluations();
+    if (!chosen) {
+      const Evaluation& at_min = problem.at(allowed(lmin) ? lmin : left);
+      s.frame_pitch_m = at_min.pitch_m;
+      s.feasible = false;
+      s.limiting = at_min.limiting;
+      s.panels = at_min.panels;
+      s.frame = at_min.frame;
+      if (on_section) on_section(s);
+      result.sections.push_back(std::move(s));
+      result.message = "section " + std::to_string(index) + " at station " + format_value(x) +
+                       " m: no frame pitch in [" + format_value(lmin) + ", " + format_value(hi) +
+                       "] m carries the loads; limiting: " + at_min.limiting;
+      result.covered_length_m = x;
+      result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return result;
+    }
+    const double pitch = (left - chosen->pitch_m <= eps) ? left : chosen->pitch_m;
+    s.frame_pitch_m = pitch;
+    s.feasible = true;
+    s.limiting = chosen->limiting;
+    s.panel_mass_per_length_kg_per_m = chosen->panel_mass_per_length;
+    s.frame = chosen->frame;
+    s.frame_mass_kg = chosen->frame.mass_kg;
+    s.mass_per_length_kg_per_m = chosen->objective;
+    s.mass_kg = chosen->panel_mass_per_length * pitch + chosen->frame.mass_kg;
+    s.panels = chosen->panels;
+    k.clear();
+    for (const auto& p : s.panels) k.push_back(p.axial_stiffness_N_per_m);
+    result.total_mass_kg += s.mass_kg;
+    if (on_section) on_section(s);
+    result.sections.push_back(std::move(s));
+    x = (left - pitch <= eps) ? lf : x + pitch;
+  }
+  result.feasible = true;
+  result.covered_length_m = lf;
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace flexmdo::section

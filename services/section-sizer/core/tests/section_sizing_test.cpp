@@ -1,0 +1,292 @@
+// The frame-pitch loop: the optimiser against brute force on an analytic
+// mass model, the loop's invariants (lengths sum to Lf, no sliver shorter
+// than Lmin, a lower Lmax never gives fewer sections), infeasible sections
+// reported with their cause, bad input, the Shanley frame against the worked
+// number of the physics notes, and a real sandwich loop whose panels are all
+// feasible and whose load distribution matches the designed stiffnesses.
+#include "flexmdo/section/section_sizing.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+namespace flexmdo::section {
+namespace {
+
+panel::PlyMaterial fabric() {
+  return {"carbon fabric", 45e9, 45e9, 4e9, 0.03, 1561, 0.25e-3, 600e6, 600e6, 600e6, 600e6, 90e6};
+}
+panel::CoreMaterial foam() { return {"foam", 75e6, 24e6, 52, 1.0e6, 0.8e6}; }
+
+FuselageOutline outline(double length = 7.1) {
+  FuselageOutline o;
+  o.length_m = length;
+  o.profile_station_m = {0, length};
+  o.half_width_m = {0.8, 0.5};
+  o.half_height_m = {0.8, 0.5};
+  return o;
+}
+
+/// Root loads falling linearly to zero at the end (a tail load), 1 g and a gust.
+LoadTable cantilever_loads(double length, double moment_root) {
+  LoadTable t;
+  t.source = "test";
+  for (int i = 0; i <= 10; ++i) t.station_m.push_back(length * i / 10);
+  for (double factor : {1.0, 2.2, -0.4}) {
+    LoadCaseTable c;
+    c.name = factor == 1.0 ? "1g" : factor > 0 ? "gust up" : "gust down";
+    for (double x : t.station_m) {
+      RootLoads l;
+      l.bending_moment_y_N_m = factor * moment_root * (1 - x / length);
+      l.shear_z_N = -factor * moment_root / length;
+      c.at_station.push_back(l);
+    }
+    t.cases.push_back(c);
+  }
+  return t;
+}
+
+SectionOptions options() {
+  SectionOptions o;
+  o.ply = fabric();
+  o.core = foam();
+  o.frame.model = FrameModel::None;
+  return o;
+}
+
+panel::EquivalentPanel some_equivalent() {
+  panel::EquivalentPanel e;
+  e.skin_thickness_m = 1e-3;
+  e.core_thickness_m = 10e-3;
+  e.skin_e1_Pa = e.skin_e2_Pa = 40e9;
+  e.skin_g12_Pa = 4e9;
+  e.skin_nu12 = 0.05;
+  e.core_e1_Pa = e.core_e2_Pa = 1e6;
+  e.core_g12_Pa = 4e5;
+  e.core_nu12 = 0.2;
+  return e;
+}
+
+/// Analytic panels: mass per length m0 f(Ls), f flat to a knee then
+/// quadratic (buckling taking over), feasible up to `infeasible_above`.
+PanelBatchSizer analytic_sizer(double m0, double knee, double curvature, double infeasible_above, long* calls = nullptr) {
+  return [=](const std::vector<panel::PanelSpec>& specs) {
+    if (calls) ++*calls;
+    std::vector<SizedPanel> out;
+    for (const auto& s : specs) {
+      SizedPanel p;
+      p.design.id = s.id;
+      const double l = s.frame_pitch_m;
+      if (l > infeasible_above) {
+        p.design.status = panel::SizingStatus::Infeasible;
+        p.design.message = "panel '" + s.id + "' cannot be carried; best: panel_buckling (RF 0.7)";
+        p.design.limiting = "panel_buckling";
+      } else {
+        p.design.status = panel::SizingStatus::Feasible;
+        const double excess = std::max(0.0, l - knee);
+        p.design.mass_per_length_kg_per_m = m0 * (1 + curvature * excess * excess);
+        p.design.reserve_factors = {{"tsai_hill", 1.0 + excess, "1g"}};
+      }
+      p.design.equivalent = some_equivalent();
+      out.push_back(p);
+    }
+    return out;
+  };
+}
+
+TEST(SectionLoop, PlateauIsLeftTowardsTheLongestPitch) {
+  // No frames: the mass per length is flat up to the knee (1.5 m) and rises
+  // after; the paper's choice is the longest pitch of least mass, the knee.
+  const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), options(), analytic_sizer(1.0, 1.5, 10, 1e9));
+  ASSERT_TRUE(r.feasible) << r.message;
+  const double tie = std::sqrt(options().tie_tolerance / 10);  // where f exceeds 1 + tie
+  EXPECT_NEAR(r.sections[0].frame_pitch_m, 1.5 + tie / 2, tie / 2 + 2 * options().pitch_tolerance_m);
+}
+
+TEST(SectionLoop, OptimumWithFramesMatchesBruteForce) {
+  // Fixed frames: w(L) = 12 m0 f(L) + F / L has an interior minimum.
+  SectionOptions o = options();
+  o.frame.model = FrameModel::FixedMass;
+  o.frame.fixed_mass_kg = 6;
+  o.max_frame_pitch_m = 4;
+  const double m0 = 1.0, knee = 0.8, c = 0.5;
+  const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), o, analytic_sizer(m0, knee, c, 1e9));
+  ASSERT_TRUE(r.feasible) << r.message;
+  double best = 1e300, best_l = 0;
+  for (int i = 0; i <= 200000; ++i) {
+    const double l = 0.1 + (4 - 0.1) * i / 200000.0;
+    const double e = std::max(0.0, l - knee);
+    const double w = 12 * m0 * (1 + c * e * e) + 6 / l;
+    if (w < best) best = w, best_l = l;
+  }
+  const auto& s = r.sections[0];
+  EXPECT_NEAR(s.mass_per_length_kg_per_m, best, 2e-3 * best) << "brute force Ls " << best_l << ", found " << s.frame_pitch_m;
+  EXPECT_NEAR(s.frame_pitch_m, best_l, 0.05);
+  EXPECT_NEAR(s.mass_kg, s.mass_per_length_kg_per_m * s.frame_pitch_m, 1e-9 * s.mass_kg);
+}
+
+TEST(SectionLoop, LengthsSumToLfWithoutSlivers) {
+  for (double lf : {7.1, 3.05, 0.15, 1.55}) {
+    SCOPED_TRACE("Lf " + std::to_string(lf));
+    const auto r = size_sections(outline(lf), cantilever_loads(lf, 1e5), options(), analytic_sizer(1.0, 1.5, 10, 1e9));
+    ASSERT_TRUE(r.feasible) << r.message;
+    double sum = 0;
+    for (const auto& s : r.sections) {
+      EXPECT_GE(s.frame_pitch_m, options().min_frame_pitch_m - 1e-12);
+      EXPECT_NEAR(s.start_station_m, sum, 1e-12);
+      sum += s.frame_pitch_m;
+    }
+    EXPECT_NEAR(sum, lf, 1e-12);
+    EXPECT_DOUBLE_EQ(r.covered_length_m, lf);
+  }
+}
+
+TEST(SectionLoop, LowerLmaxNeverGivesFewerSections) {
+  std::size_t previous = 0;
+  for (double lmax : {0.0, 3.0, 2.0, 1.2, 0.7, 0.3}) {
+    SectionOptions o = options();
+    o.max_frame_pitch_m = lmax;
+    const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9));
+    ASSERT_TRUE(r.feasible);
+    EXPECT_GE(r.sections.size(), previous) << "Lmax " << lmax;
+    for (const auto& s : r.sections) {
+      if (lmax > 0) {
+        EXPECT_LE(s.frame_pitch_m, lmax + 1e-12);
+      }
+    }
+    previous = r.sections.size();
+  }
+}
+
+TEST(SectionLoop, SectionInfeasibleAtLminIsReportedWithItsCause) {
+  const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), options(), analytic_sizer(1.0, 1.5, 10, 0.05));
+  EXPECT_FALSE(r.feasible);
+  ASSERT_EQ(r.sections.size(), 1u);
+  EXPECT_FALSE(r.sections[0].feasible);
+  EXPECT_NE(r.message.find("section 1"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("panel 1"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("panel_buckling"), std::string::npos) << r.message;
+  EXPECT_DOUBLE_EQ(r.total_mass_kg, 0);
+}
+
+TEST(SectionLoop, PitchesBeyondTheFeasibleRangeAreNeverChosen) {
+  // Feasible only up to 0.9 m although lighter beyond: every section <= 0.9 m.
+  const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), options(), analytic_sizer(1.0, 5, 1, 0.9));
+  ASSERT_TRUE(r.feasible) << r.message;
+  for (const auto& s : r.sections) EXPECT_LE(s.frame_pitch_m, 0.9);
+  EXPECT_GE(r.sections.size(), 8u);
+}
+
+TEST(SectionLoop, BadInputIsNamed) {
+  auto message = [](auto&& f) {
+    try {
+      f();
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto sizer = analytic_sizer(1.0, 1.5, 10, 1e9);
+  SectionOptions o = options();
+  o.min_frame_pitch_m = 2.5;
+  o.max_frame_pitch_m = 2.0;
+  EXPECT_NE(message([&] { size_sections(outline(), cantilever_loads(7.1, 1e5), o, sizer); }).find("exceeds max_frame_pitch_m"),
+            std::string::npos);
+  o = options();
+  o.min_frame_pitch_m = 0.5;
+  EXPECT_NE(message([&] { size_sections(outline(0.3), cantilever_loads(0.3, 1e5), o, sizer); }).find("shorter than min_frame_pitch_m"),
+            std::string::npos);
+  EXPECT_NE(message([&] { size_sections(outline(), cantilever_loads(5.0, 1e5), options(), sizer); }).find("another case"),
+            std::string::npos);
+  auto nan_loads = cantilever_loads(7.1, 1e5);
+  nan_loads.cases[1].at_station[3].bending_moment_y_N_m = std::nan("");
+  const std::string nan_message = message([&] { size_sections(outline(), nan_loads, options(), sizer); });
+  EXPECT_NE(nan_message.find("'gust up' at station 2.13 m: bending_moment_y_N_m = NaN"), std::string::npos) << nan_message;
+  auto bad_outline = outline();
+  bad_outline.half_width_m[1] = -1;
+  EXPECT_NE(message([&] { size_sections(bad_outline, cantilever_loads(7.1, 1e5), options(), sizer); }).find("half_width_m[1]"),
+            std::string::npos);
+  // A sizer that fails: the error says which section it was working on.
+  const PanelBatchSizer broken = [](const std::vector<panel::PanelSpec>&) -> std::vector<SizedPanel> {
+    throw std::runtime_error("no panel-sizer answered within 5 s");
+  };
+  try {
+    size_sections(outline(), cantilever_loads(7.1, 1e5), options(), broken);
+    ADD_FAILURE() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("section 1 at station 0 m: the panel sizer failed: no panel-sizer"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SectionLoop, LoadsAreInterpolatedLinearly) {
+  const auto t = cantilever_loads(7.1, 1e5);
+  const auto at = loads_at(t, 1.0);
+  ASSERT_EQ(at.size(), 3u);
+  EXPECT_NEAR(at[1].loads.bending_moment_y_N_m, 2.2e5 * (1 - 1.0 / 7.1), 1e-6);
+  EXPECT_EQ(at[2].name, "gust down");
+}
+
+TEST(Frames, ShanleyMatchesTheWorkedNumber) {
+  // physics-notes: M = 500 kN m, D = 2 m, L = 0.5 m -> (EI)_f = 250 N m^2.
+  FrameOptions f;
+  f.model = FrameModel::Shanley;
+  const auto d = frame_for(f, 500e3, 2.0, 6.0, 0.5);
+  EXPECT_NEAR(d.required_ei_N_m2, 250, 1e-9);
+  // The web alone gives E t h^3 / 12; the caps the rest at (h/2)^2 each.
+  const double web = f.modulus_Pa * f.web_thickness_m * std::pow(f.depth_m, 3) / 12;
+  const double caps = d.cap_area_m2 * f.modulus_Pa * f.depth_m * f.depth_m / 2;
+  EXPECT_NEAR(std::max(web, web + caps), std::max(web, 250.0), 1e-9 * 250);
+  EXPECT_NEAR(d.mass_kg, f.density_kg_per_m3 * (2 * d.cap_area_m2 + f.web_thickness_m * f.depth_m) * 6.0, 1e-12);
+  // A large moment needs caps, and their stiffness is exactly the shortfall.
+  const auto big = frame_for(f, 5e8, 2.0, 6.0, 0.5);
+  EXPECT_GT(big.cap_area_m2, 0);
+  EXPECT_NEAR(web + big.cap_area_m2 * f.modulus_Pa * f.depth_m * f.depth_m / 2, big.required_ei_N_m2, 1e-9 * big.required_ei_N_m2);
+  f.model = FrameModel::None;
+  EXPECT_EQ(frame_for(f, 5e8, 2, 6, 0.5).mass_kg, 0);
+}
+
+TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
+  SectionOptions o = options();
+  o.frame.model = FrameModel::Shanley;
+  const auto fo = outline();
+  const auto loads = cantilever_loads(7.1, 1.5e5);
+  const auto r = size_sections(fo, loads, o, in_process_sizer(Concept::Sandwich, 1.5, 2), [](const SectionResult& s) {
+    for (const auto& p : s.panels) std::printf(" %g", p.axial_stiffness_N_per_m);
+    std::printf("\n");
+  });
+  ASSERT_TRUE(r.feasible) << r.message;
+  double sum = 0;
+  for (const auto& s : r.sections) {
+    sum += s.frame_pitch_m;
+    ASSERT_EQ(s.panels.size(), 12u);
+    std::vector<double> k;
+    for (const auto& p : s.panels) {
+      EXPECT_EQ(p.sized.design.status, panel::SizingStatus::Feasible) << p.sized.design.message;
+      for (const auto& rf : p.sized.design.reserve_factors) EXPECT_GE(rf.value, 1.0 - 1e-9) << rf.constraint;
+      EXPECT_EQ(p.load_cases.size(), 3u);
+      k.push_back(p.axial_stiffness_N_per_m);
+    }
+    EXPECT_GT(s.frame_mass_kg, 0);
+    // The load intensities the panels were sized for come from stiffnesses
+    // within the stiffness tolerance of the designs' own: recompute them.
+    const auto geometry = panels_at(fo, s.start_station_m, k);
+    const auto recomputed = panel_loads(geometry, s.root_loads[1].loads);
+    double peak = 0;
+    for (const auto& p : recomputed) peak = std::max(peak, std::abs(p.nx_start_N_per_m));
+    for (std::size_t i = 0; i < 12; ++i) {
+      const double nx = panel_load_case("gust up", recomputed[i]).nx_N_per_m;
+      if (s.stiffness_converged) {
+        EXPECT_NEAR(s.panels[i].load_cases[1].nx_N_per_m, nx, o.stiffness_tolerance * peak)
+          << "section " << s.index << " panel " << i + 1 << " after " << s.stiffness_iterations << " iterations";
+      }
+    }
+  }
+  EXPECT_NEAR(sum, 7.1, 1e-12);
+  EXPECT_GT(r.panels_sized, 12);
+}
+
+}  // namespace
+}  // namespace flexmdo::section

@@ -1,0 +1,73 @@
+#pragma once
+// The section sizer's node: case and loads files, IDL translation, the DDS
+// panel sizer, and the outputs (sections.json, sections.csv).
+//   reads:  flexmdo/section-sizer/request (SectionRequest),
+//           flexmdo/panel-sizer/reply (PanelBatchReply), flexmdo/status
+//   writes: flexmdo/section-sizer/reply (SectionDesign),
+//           flexmdo/panel-sizer/request (PanelBatchRequest), flexmdo/status
+#include "flexmdo/section/section_sizing.hpp"
+
+#include "flexmdo/dds/request_reply.hpp"
+
+#include "loadsPubSubTypes.h"
+#include "panelPubSubTypes.h"
+#include "sectionPubSubTypes.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace flexmdo::section {
+
+/// The section-sizing part of a case file (docs/section.md): the outline,
+/// the materials and, per concept to run, the options.
+struct SectionCase {
+  std::string path;
+  FuselageOutline outline;
+  std::vector<SectionOptions> runs;   ///< one per concept, in the file's order
+  double safety_factor = 1.5;
+};
+
+/// Reads `materials` and `sections` of a case file, and the aft fuselage
+/// length from its aircraft. Strict: names file, line, key and allowed values.
+SectionCase read_section_case(const std::string& path);
+
+/// The aft fuselage loads of a loads file: flexmdo-loads' loads.json
+/// (offline) or a load set as JSON (load_set.json, the DDS sample).
+LoadTable read_loads_file(const std::string& path);
+/// The same from a LoadSet sample.
+LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source);
+
+using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, flexmdo::PanelBatchReplyPubSubType>;
+
+/// Sizes panel batches over DDS: splits each batch into one request per
+/// live panel-sizer worker (at least `min_chunks`) and sends them at once.
+/// Throws naming the worker's answer when a worker reports an error, and
+/// ServiceUnavailable when none answers within the call options.
+PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Concept concept, double safety_factor,
+                          dds::CallOptions call = {}, int min_chunks = 1);
+
+struct SectionJob {
+  FuselageOutline outline;
+  LoadTable loads;
+  SectionOptions options;
+  double safety_factor = 1.5;
+};
+
+flexmdo::SectionRequest to_request(const SectionJob& job);
+/// Throws InvalidInput prefixed "SectionRequest: " naming the member.
+SectionJob from_request(const flexmdo::SectionRequest& request);
+/// The reply of a loop (status left to the caller).
+flexmdo::SectionDesign to_idl(const SectionLoopResult& result);
+
+/// sections.json content for one run: its options (not the load table)
+/// and the design, whether computed here or received over DDS.
+nlohmann::json to_json(const flexmdo::SectionRequest& request, const flexmdo::SectionDesign& design);
+
+/// Writes DIR/sections.json (every run) and DIR/sections.csv (the paper's
+/// Table 3 columns: concept, section, start, length, weight per length,
+/// mass, then a total row per concept).
+void write_outputs(const std::string& dir, const std::vector<nlohmann::json>& runs);
+
+}  // namespace flexmdo::section

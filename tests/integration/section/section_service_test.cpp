@@ -1,0 +1,208 @@
+// flexmdo-section-sizer as its own process with two flexmdo-panel-sizer
+// workers: the design over DDS equals the in-process one exactly; bad
+// requests are answered with an error naming the case and station, and the
+// service goes on; with no panel sizer the request fails in bounded time
+// naming the missing service. Then the paper's example through the
+// executables (flexmdo-loads analyze, flexmdo-section-sizer size), with the
+// trends of the paper's Table 3 checked and the numbers printed side by side.
+#include "section_node.hpp"
+#include "process.hpp"
+
+#include "flexmdo/dds/request_reply.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace flexmdo {
+namespace {
+
+using SectionClient = dds::RequestClient<SectionRequestPubSubType, SectionDesignPubSubType>;
+
+std::string source(const std::string& rel) {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  return std::string(src ? src : ".") + "/" + rel;
+}
+
+/// Root loads of a tail-loaded cantilever: 1 g and two gusts.
+section::LoadTable synthetic_loads(double length) {
+  section::LoadTable t;
+  t.source = "synthetic";
+  for (int i = 0; i <= 10; ++i) t.station_m.push_back(length * i / 10);
+  for (double f : {1.0, 2.1, -0.3}) {
+    section::LoadCaseTable c;
+    c.name = f == 1.0 ? "1g" : f > 0 ? "gust up" : "gust down";
+    for (double x : t.station_m) {
+      section::RootLoads l;
+      l.bending_moment_y_N_m = f * 9e4 * (1 - x / length);
+      l.shear_z_N = -f * 9e4 / length;
+      l.axial_N = 1000;
+      c.at_station.push_back(l);
+    }
+    t.cases.push_back(c);
+  }
+  return t;
+}
+
+section::SectionJob example_job() {
+  const section::SectionCase c = section::read_section_case(source("examples/bizjet.yaml"));
+  section::SectionJob job{c.outline, synthetic_loads(c.outline.length_m), c.runs.at(0), c.safety_factor};
+  EXPECT_EQ(job.options.concept, section::Concept::Sandwich);
+  return job;
+}
+
+TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
+  testing::ChildProcess p1({testing::bin("flexmdo-panel-sizer"), "serve"});
+  testing::ChildProcess p2({testing::bin("flexmdo-panel-sizer"), "serve"});
+  testing::ChildProcess sizer({testing::bin("flexmdo-section-sizer"), "serve", "--panel-timeout", "4"});
+  ASSERT_TRUE(p1.wait_for_output("serving as", 20) && p2.wait_for_output("serving as", 20));
+  ASSERT_TRUE(sizer.wait_for_output("serving as", 20));
+  const section::SectionJob job = example_job();
+  const auto local = section::size_sections(job.outline, job.loads, job.options,
+                                            section::in_process_sizer(job.options.concept, job.safety_factor, 2));
+  ASSERT_TRUE(local.feasible) << local.message;
+
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  SectionClient client(participant, dds::service_topics("section-sizer"), dds::make_identity("test", "section_service_test"),
+                       tracker);
+  ASSERT_TRUE(tracker.wait_for("panel-sizer", 2, 10));
+  dds::CallOptions call;
+  call.timeout_s = 120;
+  const SectionDesign remote = client.call(section::to_request(job), call);
+  ASSERT_EQ(remote.status().code(), REPLY_OK) << remote.status().message();
+  ASSERT_EQ(remote.sections().size(), local.sections.size());
+  EXPECT_EQ(remote.panels_sized(), static_cast<unsigned long long>(local.panels_sized));
+  for (std::size_t i = 0; i < local.sections.size(); ++i) {
+    const auto& a = local.sections[i];
+    const auto& b = remote.sections()[i];
+    EXPECT_EQ(b.frame_pitch_m(), a.frame_pitch_m) << "section " << i + 1;
+    EXPECT_EQ(b.mass_per_length_kg_per_m(), a.mass_per_length_kg_per_m);
+    ASSERT_EQ(b.panels().size(), 12u);
+    for (std::size_t k = 0; k < 12; ++k) {
+      EXPECT_EQ(b.panels()[k].mass_per_length_kg_per_m(), a.panels[k].sized.design.mass_per_length_kg_per_m);
+      EXPECT_EQ(b.panels()[k].equivalent().skin_e1_Pa(), a.panels[k].sized.design.equivalent.skin_e1_Pa);
+    }
+  }
+  EXPECT_EQ(remote.total_mass_kg(), local.total_mass_kg);
+
+  // Bad input: a NaN root load is named with its case and station.
+  SectionRequest bad = section::to_request(job);
+  bad.load_cases()[14].bending_moment_y_N_m(std::nan(""));
+  const SectionDesign error = client.call(bad, call);
+  EXPECT_EQ(error.status().code(), REPLY_INVALID_REQUEST);
+  EXPECT_NE(error.status().message().find("case 'gust up' at station 2.13 m: bending_moment_y_N_m = NaN"), std::string::npos)
+      << error.status().message();
+  SectionRequest inverted = section::to_request(job);
+  inverted.min_frame_pitch_m(3);
+  inverted.max_frame_pitch_m(2);
+  const SectionDesign e2 = client.call(inverted, call);
+  EXPECT_EQ(e2.status().code(), REPLY_INVALID_REQUEST);
+  EXPECT_NE(e2.status().message().find("exceeds max_frame_pitch_m"), std::string::npos) << e2.status().message();
+
+  // Both workers took part; then without them the request fails in bounded time.
+  EXPECT_EQ(p1.stop(), 0);
+  EXPECT_EQ(p2.stop(), 0);
+  const auto served = [](const std::string& out) {
+    const auto at = out.rfind("served ");
+    return at == std::string::npos ? -1 : std::stoi(out.substr(at + 7));
+  };
+  EXPECT_GT(served(p1.output()), 0) << p1.output();
+  EXPECT_GT(served(p2.output()), 0) << p2.output();
+  const auto t0 = std::chrono::steady_clock::now();
+  const SectionDesign orphan = client.call(section::to_request(job), call);
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(orphan.status().code(), REPLY_FAILED);
+  EXPECT_NE(orphan.status().message().find("panel-sizer"), std::string::npos) << orphan.status().message();
+  EXPECT_LT(waited, 30);
+  // And it still serves once a worker is back.
+  testing::ChildProcess p3({testing::bin("flexmdo-panel-sizer"), "serve"});
+  ASSERT_TRUE(p3.wait_for_output("serving as", 20));
+  ASSERT_TRUE(tracker.wait_for("panel-sizer", 1, 10));
+  EXPECT_EQ(client.call(section::to_request(job), call).status().code(), REPLY_OK);
+  EXPECT_EQ(sizer.stop(), 0);
+  EXPECT_EQ(p3.stop(), 0);
+}
+
+// ------------------------------------------------------------------------
+
+nlohmann::json run_sizer(const std::string& loads, const std::string& out, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {testing::bin("flexmdo-section-sizer"), "size", source("examples/bizjet.yaml"),
+                                   "--loads", loads, "--out", out};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  testing::ChildProcess p(argv);
+  EXPECT_EQ(p.wait(1000), 0) << p.output();
+  std::cout << p.output();
+  std::ifstream in(out + "/sections.json");
+  nlohmann::json j;
+  in >> j;
+  EXPECT_TRUE(std::filesystem::exists(out + "/sections.csv"));
+  return j["runs"];
+}
+
+void check_run(const nlohmann::json& run, double lf) {
+  ASSERT_TRUE(run["feasible"].get<bool>()) << run["message"];
+  double sum = 0;
+  for (const auto& s : run["sections"]) {
+    sum += s["length_m"].get<double>();
+    for (const auto& p : s["panels"]) {
+      EXPECT_EQ(p["status"], "feasible") << p.dump();
+      for (const auto& rf : p["reserve_factors"]) {  // null: infinite (a constraint the loads do not load)
+        if (!rf["value"].is_null()) {
+          EXPECT_GE(rf["value"].get<double>(), 1.0 - 1e-9) << p.dump();
+        }
+      }
+    }
+  }
+  EXPECT_NEAR(sum, lf, 1e-9);
+}
+
+TEST(PaperExample, Table3TrendsOnTheExample) {
+  const std::string dir = std::filesystem::temp_directory_path() / ("flexmdo-paper-" + std::to_string(getpid()));
+  testing::ChildProcess loads({testing::bin("flexmdo-loads"), "analyze", source("examples/bizjet.yaml"), "--out", dir + "/loads"});
+  ASSERT_EQ(loads.wait(300), 0) << loads.output();
+  const std::string l = dir + "/loads/loads.json";
+  // The paper's formulation (frames excluded) for the sandwich, and both
+  // concepts with Shanley frames (the case's default). The stiffened concept
+  // without frames takes about 70 sections of Lmin and four minutes here: it
+  // is in flexmdo-bench-sections --frame none and docs/section.md, not in CI.
+  const auto none = run_sizer(l, dir + "/none", {"--frame", "none", "--concept", "sandwich"});
+  const auto framed = run_sizer(l, dir + "/shanley", {"--frame", "shanley"});
+  ASSERT_EQ(none.size(), 1u);
+  ASSERT_EQ(framed.size(), 2u);
+  check_run(none[0], 7.1);
+  for (const auto& r : framed) check_run(r, 7.1);
+  auto table = [](const nlohmann::json& r) {
+    std::string out;
+    for (const auto& s : r["sections"]) {
+      char line[160];
+      std::snprintf(line, sizeof line, "    %2d: %.4f m, %.3f kg/m\n", s["section"].get<int>(), s["length_m"].get<double>(),
+                    s["mass_per_length_kg_per_m"].get<double>());
+      out += line;
+    }
+    return out;
+  };
+  std::printf("paper Table 3: sandwich 2 sections (3.63, 3.48 m), stiffened (Ls <= 2 m) 5 sections\n");
+  for (const auto& r : {none[0], framed[0], framed[1]}) {
+    std::printf("  %s, frames %s: %zu sections, %.2f kg\n%s", r["concept"].get<std::string>().c_str(),
+                r["options"]["frame_model"].get<std::string>().c_str(), r["sections"].size(),
+                r["total_mass_kg"].get<double>(), table(r).c_str());
+  }
+  // Trends that hold for this aircraft (docs/section.md explains where and
+  // why they differ from the paper's): the stiffened concept, capped at 2 m,
+  // needs more sections than the sandwich; with frames the sandwich takes
+  // long sections (its panel mass per length is nearly flat once Ls exceeds
+  // the panel width, so the frames decide); without frames shorter bays are
+  // never heavier, so the sandwich sections fall to about Lmin.
+  EXPECT_GT(framed[1]["sections"].size(), framed[0]["sections"].size());
+  EXPECT_LE(framed[0]["sections"].size(), 2u);
+  EXPECT_GT(none[0]["sections"].size(), framed[0]["sections"].size());
+  for (const auto& s : framed[1]["sections"]) EXPECT_LE(s["length_m"].get<double>(), 2.0 + 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace flexmdo
