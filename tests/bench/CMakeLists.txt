@@ -19,3 +19,7 @@ flexmdo_executable(flexmdo_bench_sections flexmdo-bench-sections SOURCES bench_s
 target_compile_definitions(flexmdo_bench_sections PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
   FLEXMDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMDO_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(flexmdo_bench_sections flexmdo_panel_sizer)
+
+flexmdo_executable(flexmdo_bench_condensation flexmdo-bench-condensation SOURCES bench_condensation.cpp
+  LINK flexmdo::condensation_core nlohmann_json::nlohmann_json)
+target_compile_definitions(flexmdo_bench_condensation PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}")

@@ -294,7 +294,8 @@ nlohmann::json to_json(const flexmdo::PanelDesign& d) {
                      {"skin_e1_Pa", e.skin_e1_Pa()}, {"skin_e2_Pa", e.skin_e2_Pa()}, {"skin_g12_Pa", e.skin_g12_Pa()},
                      {"skin_nu12", e.skin_nu12()}, {"skin_density_kg_per_m3", e.skin_density_kg_per_m3()},
                      {"core_e1_Pa", e.core_e1_Pa()}, {"core_e2_Pa", e.core_e2_Pa()}, {"core_g12_Pa", e.core_g12_Pa()},
-                     {"core_nu12", e.core_nu12()}, {"core_density_kg_per_m3", e.core_density_kg_per_m3()},
+                     {"core_nu12", e.core_nu12()}, {"core_g13_Pa", e.core_g13_Pa()}, {"core_g23_Pa", e.core_g23_Pa()},
+                     {"core_density_kg_per_m3", e.core_density_kg_per_m3()},
                      {"mass_per_area_kg_per_m2", e.mass_per_area_kg_per_m2()}};
   return j;
 }

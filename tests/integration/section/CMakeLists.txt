@@ -1,5 +1,5 @@
 flexmdo_test_program(section_service_test SOURCES section_service_test.cpp
-  LINK flexmdo::section_node flexmdo::test_support DEPENDS flexmdo_section_sizer flexmdo_panel_sizer)
+  LINK flexmdo::section_node flexmdo::test_support DEPENDS flexmdo_section_sizer flexmdo_panel_sizer flexmdo_condensation flexmdo_condensation_beam)
 flexmdo_add_test(NAME section_service_dds AREA section KIND integration TIMEOUT 300
   COMMAND $<TARGET_FILE:section_service_test> --gtest_filter=SectionService.*)
 # The paper's example (Table 3) on examples/bizjet.yaml, through the

@@ -201,6 +201,33 @@ TEST(PaperExample, Table3TrendsOnTheExample) {
   EXPECT_LE(framed[0]["sections"].size(), 2u);
   EXPECT_GT(none[0]["sections"].size(), framed[0]["sections"].size());
   for (const auto& s : framed[1]["sections"]) EXPECT_LE(s["length_m"].get<double>(), 2.0 + 1e-12);
+  // The sized sandwich goes on to both condensation implementations.
+  for (const char* exe : {"flexmdo-condensation", "flexmdo-condensation-beam"}) {
+    const std::string out = dir + "/" + exe;
+    testing::ChildProcess c({testing::bin(exe), "condense", source("examples/bizjet.yaml"), "--sections",
+                             dir + "/shanley/sections.json", "--concept", "sandwich", "--out", out});
+    ASSERT_EQ(c.wait(120), 0) << c.output();
+    std::cout << c.output();
+    nlohmann::json j;
+    std::ifstream(out + "/condensation.json") >> j;
+    EXPECT_EQ(j["implementation"], exe);
+    EXPECT_EQ(j["dof_count"], 50);
+    EXPECT_TRUE(j["checks_passed"].get<bool>());
+    EXPECT_TRUE(std::filesystem::exists(out + "/stiffness.mtx") && std::filesystem::exists(out + "/mass.mtx"));
+    if (std::string(exe) == "flexmdo-condensation") {
+      std::ifstream bdf(out + "/aft_fuselage.bdf");
+      std::string line;
+      int quads = 0, rbe2 = 0, pcomp = 0;
+      while (std::getline(bdf, line)) {
+        quads += line.rfind("CQUAD4", 0) == 0;
+        rbe2 += line.rfind("RBE2", 0) == 0;
+        pcomp += line.rfind("PCOMP", 0) == 0;
+      }
+      EXPECT_EQ(rbe2, 11);            // one rigid ring per loads-model station
+      EXPECT_EQ(pcomp, 12 * static_cast<int>(framed[0]["sections"].size()));
+      EXPECT_GT(quads, 1000);
+    }
+  }
   std::filesystem::remove_all(dir);
 }
 
