@@ -22,6 +22,23 @@ static double peak_rss_mb() {
   return u.ru_maxrss / 1024.0;
 }
 
+/// The example's outline, the loads model's 11 stations, one section of
+/// quasi-isotropic 1.5 mm panels.
+static ShellModelSpec example_spec() {
+  ShellModelSpec s;
+  s.length_m = 7.1;
+  s.profile_station_m = {0, 2.0, 7.1};
+  s.half_width_m = {0.8, 0.8, 0.35};
+  s.half_height_m = {0.8, 0.8, 0.35};
+  for (int i = 0; i <= 10; ++i) s.master_station_m.push_back(0.71 * i);
+  SectionProperties q;
+  q.start_m = 0;
+  q.end_m = 7.1;
+  q.panels.assign(12, isotropic_section(45e9, 0.05, 1.5e-3, 1561));
+  s.sections = {q};
+  return s;
+}
+
 int main() {
   struct Size {
     int per_panel;
@@ -33,17 +50,7 @@ int main() {
               "condensation [s]", "total [s]", "peak RSS [MB]");
   nlohmann::json out = nlohmann::json::array();
   for (const auto& z : sizes) {
-    ShellModelSpec s;
-    s.length_m = 7.1;
-    s.profile_station_m = {0, 2.0, 7.1};
-    s.half_width_m = {0.8, 0.8, 0.35};
-    s.half_height_m = {0.8, 0.8, 0.35};
-    for (int i = 0; i <= 10; ++i) s.master_station_m.push_back(0.71 * i);
-    SectionProperties q;
-    q.start_m = 0;
-    q.end_m = 7.1;
-    q.panels.assign(12, isotropic_section(45e9, 0.05, 1.5e-3, 1561));
-    s.sections = {q};
+    ShellModelSpec s = example_spec();
     s.elements_per_panel = z.per_panel;
     s.max_element_length_m = z.element_m;
     const auto t0 = std::chrono::steady_clock::now();
@@ -57,17 +64,7 @@ int main() {
                    {"peak_rss_mb", rss}, {"first_frequency_hz", c.checks.frequencies_hz[0]}});
   }
   {
-    ShellModelSpec s;
-    s.length_m = 7.1;
-    s.profile_station_m = {0, 2.0, 7.1};
-    s.half_width_m = {0.8, 0.8, 0.35};
-    s.half_height_m = {0.8, 0.8, 0.35};
-    for (int i = 0; i <= 10; ++i) s.master_station_m.push_back(0.71 * i);
-    SectionProperties q;
-    q.start_m = 0;
-    q.end_m = 7.1;
-    q.panels.assign(12, isotropic_section(45e9, 0.05, 1.5e-3, 1561));
-    s.sections = {q};
+    ShellModelSpec s = example_spec();
     const auto t0 = std::chrono::steady_clock::now();
     const CondensedMatrices c = condense_beam(s);
     const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

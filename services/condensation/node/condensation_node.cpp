@@ -6,6 +6,7 @@
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
+#include "panel_node.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -18,25 +19,6 @@ namespace flexmdo::condensation {
 
 namespace {
 
-panel::EquivalentPanel core_of(const flexmdo::EquivalentPanel& q) {
-  panel::EquivalentPanel e;
-  e.skin_thickness_m = q.skin_thickness_m();
-  e.core_thickness_m = q.core_thickness_m();
-  e.skin_e1_Pa = q.skin_e1_Pa();
-  e.skin_e2_Pa = q.skin_e2_Pa();
-  e.skin_g12_Pa = q.skin_g12_Pa();
-  e.skin_nu12 = q.skin_nu12();
-  e.skin_density_kg_per_m3 = q.skin_density_kg_per_m3();
-  e.core_e1_Pa = q.core_e1_Pa();
-  e.core_e2_Pa = q.core_e2_Pa();
-  e.core_g12_Pa = q.core_g12_Pa();
-  e.core_nu12 = q.core_nu12();
-  e.core_density_kg_per_m3 = q.core_density_kg_per_m3();
-  e.core_transverse_shear_Pa = q.core_g13_Pa();
-  e.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
-  return e;
-}
-
 /// A, D of the equivalent sandwich; transverse shear G_c d^2 / t_c (d the
 /// distance between the skins' mid-planes, the sandwich's shear stiffness).
 ShellSection section_of(const flexmdo::EquivalentPanel& q, const std::string& where) {
@@ -48,7 +30,7 @@ ShellSection section_of(const flexmdo::EquivalentPanel& q, const std::string& wh
   for (const auto& [name, value] : fields) require_positive(where, name, value);
   require_in_range(where, "skin_nu12", q.skin_nu12(), -0.99, 0.99);
   require_in_range(where, "core_nu12", q.core_nu12(), -0.99, 0.99);
-  const panel::Abd abd = panel::abd_of(core_of(q));
+  const panel::Abd abd = panel::abd_of(panel::from_idl(q));
   ShellSection s;
   s.a = abd.a;
   s.d = abd.d;

@@ -145,6 +145,25 @@ PanelSpec from_idl(const flexmdo::PanelSpec& x) {
   return p;
 }
 
+EquivalentPanel from_idl(const flexmdo::EquivalentPanel& q) {
+  EquivalentPanel e;
+  e.skin_thickness_m = q.skin_thickness_m();
+  e.core_thickness_m = q.core_thickness_m();
+  e.skin_e1_Pa = q.skin_e1_Pa();
+  e.skin_e2_Pa = q.skin_e2_Pa();
+  e.skin_g12_Pa = q.skin_g12_Pa();
+  e.skin_nu12 = q.skin_nu12();
+  e.skin_density_kg_per_m3 = q.skin_density_kg_per_m3();
+  e.core_e1_Pa = q.core_e1_Pa();
+  e.core_e2_Pa = q.core_e2_Pa();
+  e.core_g12_Pa = q.core_g12_Pa();
+  e.core_nu12 = q.core_nu12();
+  e.core_density_kg_per_m3 = q.core_density_kg_per_m3();
+  e.core_transverse_shear_Pa = q.core_g13_Pa();
+  e.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
+  return e;
+}
+
 PanelDesign from_idl(const flexmdo::PanelDesign& x, StiffenedGeometry* geometry) {
   PanelDesign d;
   d.id = x.panel_id();
@@ -160,22 +179,7 @@ PanelDesign from_idl(const flexmdo::PanelDesign& x, StiffenedGeometry* geometry)
                                       [](const auto& a, const auto& b) { return a.value < b.value; });
   d.limiting = worst == d.reserve_factors.end() ? "" : worst->constraint;
   d.evaluations = x.iterations();
-  const auto& q = x.equivalent();
-  auto& e = d.equivalent;
-  e.skin_thickness_m = q.skin_thickness_m();
-  e.core_thickness_m = q.core_thickness_m();
-  e.skin_e1_Pa = q.skin_e1_Pa();
-  e.skin_e2_Pa = q.skin_e2_Pa();
-  e.skin_g12_Pa = q.skin_g12_Pa();
-  e.skin_nu12 = q.skin_nu12();
-  e.skin_density_kg_per_m3 = q.skin_density_kg_per_m3();
-  e.core_e1_Pa = q.core_e1_Pa();
-  e.core_e2_Pa = q.core_e2_Pa();
-  e.core_g12_Pa = q.core_g12_Pa();
-  e.core_nu12 = q.core_nu12();
-  e.core_density_kg_per_m3 = q.core_density_kg_per_m3();
-  e.core_transverse_shear_Pa = q.core_g13_Pa();
-  e.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
+  d.equivalent = from_idl(x.equivalent());
   if (geometry != nullptr && x.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED) {
     geometry->skin_layup_deg = x.facing_layup_deg();
     geometry->stiffener_plies = static_cast<int>(x.stiffener_layup_deg().size());

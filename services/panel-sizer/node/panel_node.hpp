@@ -39,6 +39,8 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
 flexmdo::PanelBatchRequest to_request(const PanelBatch& batch);
 flexmdo::PanelSpec to_idl(const PanelSpec& spec, Concept concept);
 PanelSpec from_idl(const flexmdo::PanelSpec& spec);
+/// An equivalent panel from the wire (core_g13 is the core's transverse shear).
+EquivalentPanel from_idl(const flexmdo::EquivalentPanel& equivalent);
 /// A design from the wire; for the stiffened concept also its geometry.
 PanelDesign from_idl(const flexmdo::PanelDesign& design, StiffenedGeometry* geometry = nullptr);
 flexmdo::PanelDesign to_idl(const PanelDesign& design);

@@ -191,15 +191,12 @@ TEST(PaperExample, Table3TrendsOnTheExample) {
                 r["options"]["frame_model"].get<std::string>().c_str(), r["sections"].size(),
                 r["total_mass_kg"].get<double>(), table(r).c_str());
   }
-  // Trends that hold for this aircraft (docs/section.md explains where and
-  // why they differ from the paper's): the stiffened concept, capped at 2 m,
-  // needs more sections than the sandwich; with frames the sandwich takes
-  // long sections (its panel mass per length is nearly flat once Ls exceeds
-  // the panel width, so the frames decide); without frames shorter bays are
-  // never heavier, so the sandwich sections fall to about Lmin.
+  // Trends that hold for this aircraft and match the paper's (docs/section.md
+  // explains where and why the numbers differ): few long sandwich sections,
+  // with or without frames, and more for the stiffened concept capped at 2 m.
   EXPECT_GT(framed[1]["sections"].size(), framed[0]["sections"].size());
   EXPECT_LE(framed[0]["sections"].size(), 2u);
-  EXPECT_GT(none[0]["sections"].size(), framed[0]["sections"].size());
+  EXPECT_LE(none[0]["sections"].size(), 2u);
   for (const auto& s : framed[1]["sections"]) EXPECT_LE(s["length_m"].get<double>(), 2.0 + 1e-12);
   // The sized sandwich goes on to both condensation implementations.
   for (const char* exe : {"flexmdo-condensation", "flexmdo-condensation-beam"}) {

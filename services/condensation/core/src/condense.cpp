@@ -365,12 +365,13 @@ CondensedMatrices condense_shell(const ShellModelSpec& s) {
   t0 = std::chrono::steady_clock::now();
   const Sparse kss = select(r.k, r.condensed, r.condensed);
   Eigen::SimplicialLDLT<Sparse> ldlt(kss);
-  if (ldlt.info() != Eigen::Success || (ldlt.vectorD().array() <= 0).any()) {
-    int worst = 0;
-    if (ldlt.info() == Eigen::Success) ldlt.vectorD().minCoeff(&worst);
-    throw std::runtime_error("condensation: the shell model is a mechanism (singular or indefinite stiffness; "
-                             "smallest pivot near condensed DOF " + std::to_string(worst) +
-                             "): check the panels' properties and the master stations");
+  // A pivot at round-off level (relative to the largest) is a mechanism too.
+  const double largest = ldlt.info() == Eigen::Success ? ldlt.vectorD().cwiseAbs().maxCoeff() : 0;
+  const double smallest = ldlt.info() == Eigen::Success ? ldlt.vectorD().minCoeff() : 0;
+  if (ldlt.info() != Eigen::Success || smallest <= 1e-12 * largest) {
+    throw std::runtime_error("condensation: the shell model is a mechanism (singular stiffness: smallest pivot " +
+                             format_value(smallest) + " against " + format_value(largest) +
+                             "); check the panels' properties, the drilling stiffness and the master stations");
   }
   out.factorisation_s = seconds_since(t0);
 

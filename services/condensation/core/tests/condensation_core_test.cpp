@@ -238,6 +238,22 @@ TEST(Condensation, BadInputNamesSectionPanelAndStation) {
   EXPECT_NE(message(s).find("the sections end at 5 m"), std::string::npos) << message(s);
 }
 
+TEST(Condensation, AMechanismIsAnErrorNotAResult) {
+  // Without the drilling penalty, a node inside a flat panel (two coplanar
+  // elements) has a free rotation about the panel's normal: a mechanism.
+  ShellModelSpec s = cylinder(12, 0.355, 11);  // rings between the master rings
+  s.elements_per_panel = 2;
+  s.element.drilling_factor = 0;
+  try {
+    condense_shell(s);
+    ADD_FAILURE() << "a mechanism was condensed";
+  } catch (const InvalidInput& e) {
+    ADD_FAILURE() << "not a bad-input error: " << e.what();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("mechanism"), std::string::npos) << e.what();
+  }
+}
+
 TEST(BeamCondensation, SectionPropertiesOfAThinPolygon) {
   // 48-gon, isotropic: EI of the polygon, Bredt's GJ, and the thin circle's
   // shear coefficient 1/2 (GA_eff = G A / 2) in the many-sided limit.

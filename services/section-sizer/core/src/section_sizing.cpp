@@ -377,7 +377,13 @@ class SectionProblem {
       e.pitch_m = todo[j];
       bool feasible = true;
       double worst_rf = kInfeasible;
+      // Each panel is sized for the root loads but weighs what its own
+      // (tapering) area weighs: mean width over the section by Simpson's rule.
+      const auto mid = panels_at(outline_, start_ + 0.5 * e.pitch_m, k_);
+      const auto end = panels_at(outline_, start_ + e.pitch_m, k_);
       for (std::size_t i = 0; i < n; ++i) {
+        const double mean_width = (widths_[i] + 4 * (mid[i].end_m - mid[i].start_m).norm() +
+                                   (end[i].end_m - end[i].start_m).norm()) / 6;
         PanelResult r;
         r.sized = std::move(sized[j * n + i]);
         r.width_m = widths_[i];
@@ -388,7 +394,7 @@ class SectionProblem {
           if (e.limiting.empty()) e.limiting = "panel " + std::to_string(i + 1) + ": " + d.message;
           r.axial_stiffness_N_per_m = k_[i];
         } else {
-          e.panel_mass_per_length += d.mass_per_length_kg_per_m;
+          e.panel_mass_per_length += d.mass_per_area_kg_per_m2 * mean_width;
           r.axial_stiffness_N_per_m = axial_stiffness_of(d.equivalent);
           for (const auto& rf : d.reserve_factors) {
             if (feasible && rf.value < worst_rf) {

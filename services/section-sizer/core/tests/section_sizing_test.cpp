@@ -20,12 +20,12 @@ panel::PlyMaterial fabric() {
 }
 panel::CoreMaterial foam() { return {"foam", 75e6, 24e6, 52, 1.0e6, 0.8e6}; }
 
-FuselageOutline outline(double length = 7.1) {
+FuselageOutline outline(double length = 7.1, double end_radius = 0.5) {
   FuselageOutline o;
   o.length_m = length;
   o.profile_station_m = {0, length};
-  o.half_width_m = {0.8, 0.5};
-  o.half_height_m = {0.8, 0.5};
+  o.half_width_m = {0.8, end_radius};
+  o.half_height_m = {0.8, end_radius};
   return o;
 }
 
@@ -87,6 +87,7 @@ PanelBatchSizer analytic_sizer(double m0, double knee, double curvature, double 
         p.design.status = panel::SizingStatus::Feasible;
         const double excess = std::max(0.0, l - knee);
         p.design.mass_per_length_kg_per_m = m0 * (1 + curvature * excess * excess);
+        p.design.mass_per_area_kg_per_m2 = p.design.mass_per_length_kg_per_m / s.width_m;
         p.design.reserve_factors = {{"tsai_hill", 1.0 + excess, "1g"}};
       }
       p.design.equivalent = some_equivalent();
@@ -112,7 +113,8 @@ TEST(SectionLoop, OptimumWithFramesMatchesBruteForce) {
   o.frame.fixed_mass_kg = 6;
   o.max_frame_pitch_m = 4;
   const double m0 = 1.0, knee = 0.8, c = 0.5;
-  const auto r = size_sections(outline(), cantilever_loads(7.1, 1e5), o, analytic_sizer(m0, knee, c, 1e9));
+  // A prismatic outline: the panel mass per length is 12 m0 f(L) exactly.
+  const auto r = size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(m0, knee, c, 1e9));
   ASSERT_TRUE(r.feasible) << r.message;
   double best = 1e300, best_l = 0;
   for (int i = 0; i <= 200000; ++i) {
@@ -125,6 +127,25 @@ TEST(SectionLoop, OptimumWithFramesMatchesBruteForce) {
   EXPECT_NEAR(s.mass_per_length_kg_per_m, best, 2e-3 * best) << "brute force Ls " << best_l << ", found " << s.frame_pitch_m;
   EXPECT_NEAR(s.frame_pitch_m, best_l, 0.05);
   EXPECT_NEAR(s.mass_kg, s.mass_per_length_kg_per_m * s.frame_pitch_m, 1e-9 * s.mass_kg);
+}
+
+TEST(SectionLoop, PanelsWeighTheirTaperingArea) {
+  // Sized for the root loads, but a panel of a tapering section weighs its
+  // own trapezoid: mean width over the section (linear taper: exact).
+  SectionOptions o = options();
+  o.max_frame_pitch_m = 2.0;
+  const auto fo = outline(7.1, 0.4);
+  const auto r = size_sections(fo, cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 10, 0, 1e9));
+  ASSERT_TRUE(r.feasible) << r.message;
+  const double sin_half = std::sin(M_PI / 12);
+  for (const auto& s : r.sections) {
+    const double x0 = s.start_station_m, x1 = x0 + s.frame_pitch_m;
+    const double r0 = 0.8 + (0.4 - 0.8) * x0 / 7.1, r1 = 0.8 + (0.4 - 0.8) * x1 / 7.1;
+    // m0 per root width on each of 12 panels of width 2 r sin(pi/12).
+    const double expected = 12 * (1.0 / (2 * r0 * sin_half)) * (r0 + r1) * sin_half;
+    EXPECT_NEAR(s.panel_mass_per_length_kg_per_m, expected, 1e-12 * expected) << "section " << s.index;
+    EXPECT_LT(s.panel_mass_per_length_kg_per_m, 12.0);
+  }
 }
 
 TEST(SectionLoop, LengthsSumToLfWithoutSlivers) {
@@ -253,10 +274,7 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
   o.frame.model = FrameModel::Shanley;
   const auto fo = outline();
   const auto loads = cantilever_loads(7.1, 1.5e5);
-  const auto r = size_sections(fo, loads, o, in_process_sizer(Concept::Sandwich, 1.5, 2), [](const SectionResult& s) {
-    for (const auto& p : s.panels) std::printf(" %g", p.axial_stiffness_N_per_m);
-    std::printf("\n");
-  });
+  const auto r = size_sections(fo, loads, o, in_process_sizer(Concept::Sandwich, 1.5, 2));
   ASSERT_TRUE(r.feasible) << r.message;
   double sum = 0;
   for (const auto& s : r.sections) {

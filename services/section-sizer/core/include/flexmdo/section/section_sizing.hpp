@@ -132,7 +132,7 @@ struct PanelResult {
 struct SectionResult {
   int index = 0;                       ///< 1-based, from the aft fuselage root
   double start_station_m = 0, frame_pitch_m = 0;
-  double panel_mass_per_length_kg_per_m = 0;
+  double panel_mass_per_length_kg_per_m = 0;  ///< mass of the 12 panels over the section / Ls (their tapering areas)
   double frame_mass_kg = 0;
   double mass_per_length_kg_per_m = 0; ///< (panels x Ls + frame) / Ls
   double mass_kg = 0;

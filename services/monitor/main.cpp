@@ -1,0 +1,216 @@
+// flexmdo-monitor: watches a running flexmdo system without disturbing it.
+// It only creates readers (no writer, no request), so a study never sees it.
+//
+//   flexmdo-monitor services [--wait S]            live services: kind, implementation, host, state
+//   flexmdo-monitor loads [--study ID] [--count N] [--timeout S]
+//                                                   each load set: study, iteration, peak root loads
+//   flexmdo-monitor progress [--study ID] [--count N] [--timeout S]
+//   flexmdo-monitor echo TOPIC [--count N] [--timeout S]   any flexmdo state topic as JSON lines
+//
+// State topics are durable (TRANSIENT_LOCAL), so a monitor started mid-study
+// prints the current load sets and progress at once. --timeout 0: until
+// SIGINT/SIGTERM. Several monitors on other workstations work the same way
+// through the discovery server (FLEXMDO_DISCOVERY_SERVER, docs/deployment.md).
+#include "loads_node.hpp"
+
+#include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/entities.hpp"
+#include "flexmdo/dds/shutdown.hpp"
+#include "flexmdo/dds/status.hpp"
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include "statusPubSubTypes.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <thread>
+
+namespace flexmdo::monitor {
+
+namespace {
+
+const char* state_name(flexmdo::ServiceState s) {
+  switch (s) {
+    case flexmdo::SERVICE_STARTING: return "starting";
+    case flexmdo::SERVICE_IDLE: return "idle";
+    case flexmdo::SERVICE_BUSY: return "busy";
+    case flexmdo::SERVICE_STOPPING: return "stopping";
+  }
+  return "?";
+}
+
+nlohmann::json to_json(const flexmdo::ServiceStatus& s) {
+  return {{"instance_id", s.instance_id()}, {"service_kind", s.service_kind()}, {"implementation", s.implementation()},
+          {"version", s.version()}, {"host", s.host()}, {"pid", s.pid()}, {"state", state_name(s.state())},
+          {"queue_length", s.queue_length()}, {"requests_served", s.requests_served()},
+          {"requests_failed", s.requests_failed()}, {"lease_s", s.lease_s()}, {"request_topic", s.request_topic()},
+          {"time_stamp_unix_ns", s.time_stamp_unix_ns()}};
+}
+
+nlohmann::json to_json(const flexmdo::StudyProgress& p) {
+  return {{"study_id", p.study_id()}, {"outer_iteration", p.outer_iteration()}, {"discipline", p.discipline()},
+          {"phase", p.phase()}, {"sections_done", p.sections_done()}, {"sections_total", p.sections_total()},
+          {"elapsed_s", p.elapsed_s()}, {"finished", p.finished()}, {"verdict", p.verdict()},
+          {"time_stamp_unix_ns", p.time_stamp_unix_ns()}};
+}
+
+/// Runs `take` until count samples (0: no limit) or timeout (0: until a signal).
+template <class F>
+int follow(int count, double timeout_s, F take) {
+  dds::install_shutdown_handlers();
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  int seen = 0;
+  while (!dds::shutdown_requested() && (count == 0 || seen < count)) {
+    const double left = timeout_s > 0 ? std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count() : 0.5;
+    if (timeout_s > 0 && left <= 0) break;
+    if (take(std::min(0.5, left))) ++seen;
+  }
+  std::fflush(stdout);
+  return count > 0 && seen < count ? 4 : 0;  // 4: fewer samples than asked for within the timeout
+}
+
+void print_load_set(const flexmdo::LoadSet& set) {
+  std::printf("load set: study '%s' iteration %d, aircraft %s, %s (max real eigenvalue %.3f 1/s), aft fuselage matrices: %s\n",
+              set.study_id().c_str(), set.outer_iteration(), set.aircraft_name().c_str(),
+              set.stable() ? "stable" : "UNSTABLE", set.max_real_eigenvalue_per_s(),
+              set.aft_fuselage_matrices_source().c_str());
+  for (const auto& c : set.components()) {
+    if (c.static_loads().empty()) continue;
+    const auto& root = c.static_loads().front();
+    double mmin = root.bending_moment_y_N_m(), mmax = mmin, smax = 0, tmax = 0;
+    for (const auto& e : c.envelope()) {
+      if (e.station_m() != root.station_m()) continue;
+      mmin = std::min(mmin, e.correlated().bending_moment_y_N_m());
+      mmax = std::max(mmax, e.correlated().bending_moment_y_N_m());
+      smax = std::max(smax, std::abs(e.correlated().shear_z_N()));
+      tmax = std::max(tmax, std::abs(e.correlated().torsion_N_m()));
+    }
+    std::printf("  %-22s root: My 1 g %11.0f N m, envelope [%11.0f, %11.0f] N m, |Sz| <= %9.0f N, |T| <= %9.0f N m\n",
+                c.beam_name().c_str(), root.bending_moment_y_N_m(), mmin, mmax, smax, tmax);
+  }
+}
+
+}  // namespace
+
+int run_services(const dds::ParticipantOptions& popts, double wait_s) {
+  dds::Participant participant(popts);
+  dds::StatusTracker tracker(participant);
+  std::this_thread::sleep_for(std::chrono::duration<double>(wait_s));
+  const auto all = tracker.all();
+  int live = 0;
+  std::printf("%-14s %-26s %-14s %-7s %-9s %6s %8s %7s  %s\n", "kind", "implementation", "host", "pid", "state", "queue",
+              "served", "failed", "instance");
+  for (const auto& [s, is_live] : all) {
+    if (!is_live) continue;
+    ++live;
+    std::printf("%-14s %-26s %-14s %-7d %-9s %6u %8llu %7llu  %s\n", s.service_kind().c_str(), s.implementation().c_str(),
+                s.host().c_str(), s.pid(), state_name(s.state()), s.queue_length(),
+                static_cast<unsigned long long>(s.requests_served()), static_cast<unsigned long long>(s.requests_failed()),
+                s.instance_id().c_str());
+  }
+  std::printf("%d live service%s (heard for %.1f s)\n", live, live == 1 ? "" : "s", wait_s);
+  return 0;
+}
+
+int run_loads(const dds::ParticipantOptions& popts, const std::string& study, int count, double timeout_s, bool json) {
+  dds::Participant participant(popts);
+  dds::Reader<LoadSetPubSubType> reader(participant, dds::kLoadSetTopic, dds::profile::kStateReader);
+  return follow(count, timeout_s, [&](double t) {
+    auto s = reader.take_data(t);
+    if (!s || (!study.empty() && s->study_id() != study)) return false;
+    if (json) {
+      std::printf("%s\n", loads::to_json(*s).dump().c_str());
+    } else {
+      print_load_set(*s);
+    }
+    std::fflush(stdout);
+    return true;
+  });
+}
+
+int run_progress(const dds::ParticipantOptions& popts, const std::string& study, int count, double timeout_s) {
+  dds::Participant participant(popts);
+  dds::Reader<StudyProgressPubSubType> reader(participant, dds::kStudyProgressTopic, dds::profile::kStateReader);
+  return follow(count, timeout_s, [&](double t) {
+    auto p = reader.take_data(t);
+    if (!p || (!study.empty() && p->study_id() != study)) return false;
+    std::printf("study '%s' iteration %d: %s, %s (%d/%d sections) at %.1f s%s%s\n", p->study_id().c_str(),
+                p->outer_iteration(), p->discipline().c_str(), p->phase().c_str(), p->sections_done(), p->sections_total(),
+                p->elapsed_s(), p->finished() ? ", finished: " : "", p->verdict().c_str());
+    std::fflush(stdout);
+    return true;
+  });
+}
+
+int run_echo(const dds::ParticipantOptions& popts, const std::string& topic, int count, double timeout_s) {
+  dds::Participant participant(popts);
+  if (topic == dds::kLoadSetTopic) {
+    return run_loads(popts, "", count, timeout_s, true);
+  }
+  if (topic == dds::kStatusTopic) {
+    dds::Reader<ServiceStatusPubSubType> reader(participant, topic, dds::profile::kStatusReader);
+    return follow(count, timeout_s, [&](double t) {
+      auto s = reader.take_data(t);
+      if (s) std::printf("%s\n", to_json(*s).dump().c_str());
+      return s.has_value();
+    });
+  }
+  if (topic == dds::kStudyProgressTopic) {
+    dds::Reader<StudyProgressPubSubType> reader(participant, topic, dds::profile::kStateReader);
+    return follow(count, timeout_s, [&](double t) {
+      auto p = reader.take_data(t);
+      if (p) std::printf("%s\n", to_json(*p).dump().c_str());
+      return p.has_value();
+    });
+  }
+  throw InvalidInput("flexmdo-monitor echo: topic '" + topic + "' is not one it can print; allowed: " +
+                     std::string(dds::kStatusTopic) + ", " + dds::kStudyProgressTopic + ", " + dds::kLoadSetTopic +
+                     " (request/reply topics carry one study's traffic: see docs/topics.md)");
+}
+
+}  // namespace flexmdo::monitor
+
+int main(int argc, char** argv) {
+  CLI::App app{"flexmdo-monitor: watch a running flexmdo system (subscribes only)"};
+  app.require_subcommand(1);
+  flexmdo::dds::ParticipantOptions popts;
+  flexmdo::dds::add_participant_options(app, popts);
+  double wait_s = 3, timeout_s = 0;
+  int count = 0;
+  std::string study, topic;
+  bool json = false;
+  auto* services = app.add_subcommand("services", "list the live services");
+  services->add_option("--wait", wait_s, "seconds to listen before listing")->check(CLI::Range(0.1, 600.0));
+  auto add_follow = [&](CLI::App* s) {
+    s->add_option("--count", count, "stop after this many samples (0: no limit)")->check(CLI::Range(0, 1000000));
+    s->add_option("--timeout", timeout_s, "stop after this many seconds (0: until SIGINT)")->check(CLI::Range(0.0, 1e6));
+  };
+  auto* loads = app.add_subcommand("loads", "print each load set as it is published");
+  loads->add_option("--study", study, "only this study");
+  loads->add_flag("--json", json, "one JSON line per load set");
+  add_follow(loads);
+  auto* progress = app.add_subcommand("progress", "follow studies' progress");
+  progress->add_option("--study", study, "only this study");
+  add_follow(progress);
+  auto* echo = app.add_subcommand("echo", "print a topic's samples as JSON lines");
+  echo->add_option("topic", topic, "flexmdo/status, flexmdo/study/progress or flexmdo/loads/load_set")->required();
+  add_follow(echo);
+  CLI11_PARSE(app, argc, argv);
+  popts.super_client = true;  // with a discovery server: hear of every topic, as a monitor must
+  try {
+    if (*services) return flexmdo::monitor::run_services(popts, wait_s);
+    if (*loads) return flexmdo::monitor::run_loads(popts, study, count, timeout_s, json);
+    if (*progress) return flexmdo::monitor::run_progress(popts, study, count, timeout_s);
+    if (*echo) return flexmdo::monitor::run_echo(popts, topic, count, timeout_s);
+  } catch (const flexmdo::InvalidInput& e) {
+    std::fprintf(stderr, "flexmdo-monitor: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flexmdo-monitor: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
