@@ -114,16 +114,10 @@ int main(int argc, char** argv) {
   request->add_option("--out", out_dir, "output folder");
   request->add_option("--timeout", timeout_s, "seconds to wait")->check(CLI::Range(1.0, 86400.0));
   CLI11_PARSE(app, argc, argv);
-  try {
+  return flexmdo::dds::run_reporting_errors(name, [&] {
     if (*condense) return flexmdo::condensation::run_condense(case_path, sections, concept, out_dir);
     if (*serve) return flexmdo::condensation::run_serve(popts);
     if (*request) return flexmdo::condensation::run_request(popts, case_path, sections, concept, out_dir, timeout_s);
-  } catch (const flexmdo::InvalidInput& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

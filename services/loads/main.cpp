@@ -140,16 +140,10 @@ int main(int argc, char** argv) {
   request->add_option("--out", out_dir, "output folder");
   request->add_option("--timeout-s", timeout_s, "how long to wait for the answer [s]")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return flexmdo::dds::run_reporting_errors("flexmdo-loads", [&] {
     if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
     if (*serve) return flexmdo::loads::run_serve(popts, threads);
     if (*request) return flexmdo::loads::run_request(popts, case_path, out_dir, timeout_s);
-  } catch (const flexmdo::InvalidInput& e) {
-    std::fprintf(stderr, "flexmdo-loads: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "flexmdo-loads: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -166,7 +166,7 @@ int run_echo(const dds::ParticipantOptions& popts, const std::string& topic, int
       return p.has_value();
     });
   }
-  throw InvalidInput("flexmdo-monitor echo: topic '" + topic + "' is not one it can print; allowed: " +
+  throw InvalidInput("echo: topic '" + topic + "' is not one it can print; allowed: " +
                      std::string(dds::kStatusTopic) + ", " + dds::kStudyProgressTopic + ", " + dds::kLoadSetTopic +
                      " (request/reply topics carry one study's traffic: see docs/topics.md)");
 }
@@ -200,17 +200,11 @@ int main(int argc, char** argv) {
   add_follow(echo);
   CLI11_PARSE(app, argc, argv);
   popts.super_client = true;  // with a discovery server: hear of every topic, as a monitor must
-  try {
+  return flexmdo::dds::run_reporting_errors("flexmdo-monitor", [&] {
     if (*services) return flexmdo::monitor::run_services(popts, wait_s);
     if (*loads) return flexmdo::monitor::run_loads(popts, study, count, timeout_s, json);
     if (*progress) return flexmdo::monitor::run_progress(popts, study, count, timeout_s);
     if (*echo) return flexmdo::monitor::run_echo(popts, topic, count, timeout_s);
-  } catch (const flexmdo::InvalidInput& e) {
-    std::fprintf(stderr, "flexmdo-monitor: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "flexmdo-monitor: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

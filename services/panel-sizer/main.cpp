@@ -74,15 +74,9 @@ int main(int argc, char** argv) {
   size->add_option("--out", out_dir, "output folder");
   auto* serve = app.add_subcommand("serve", "size panel batches over DDS until SIGINT/SIGTERM");
   CLI11_PARSE(app, argc, argv);
-  try {
+  return flexmdo::dds::run_reporting_errors("flexmdo-panel-sizer", [&] {
     if (*size) return flexmdo::panel::run_size(path, out_dir);
     if (*serve) return flexmdo::panel::run_serve(popts);
-  } catch (const flexmdo::InvalidInput& e) {
-    std::fprintf(stderr, "flexmdo-panel-sizer: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "flexmdo-panel-sizer: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

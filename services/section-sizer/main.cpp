@@ -189,16 +189,10 @@ int main(int argc, char** argv) {
   add_case(request);
   request->add_option("--timeout", timeout_s, "seconds to wait for each run")->check(CLI::Range(1.0, 86400.0));
   CLI11_PARSE(app, argc, argv);
-  try {
+  return flexmdo::dds::run_reporting_errors("flexmdo-section-sizer", [&] {
     if (*size) return flexmdo::section::run_size(popts, case_path, loads_path, out_dir, ov, threads, panel_sizers);
     if (*serve) return flexmdo::section::run_serve(popts, timeout_s);
     if (*request) return flexmdo::section::run_request(popts, case_path, loads_path, out_dir, ov, timeout_s);
-  } catch (const flexmdo::InvalidInput& e) {
-    std::fprintf(stderr, "flexmdo-section-sizer: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "flexmdo-section-sizer: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+    return 0;
+  });
 }

@@ -2,8 +2,12 @@
 // Command-line options every service shares (CLI11), so that each names them
 // the same: --dds-profiles, --dds-profile, --domain-id, --discovery-server.
 #include "flexmdo/dds/participant.hpp"
+#include "flexmdo/util/errors.hpp"
 
 #include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <string>
 
 namespace flexmdo::dds {
 
@@ -18,6 +22,21 @@ inline void add_participant_options(CLI::App& app, ParticipantOptions& options) 
   app.add_option("--discovery-server", options.discovery_server,
                  "IPv4:port of a Fast DDS discovery server (default $FLEXMDO_DISCOVERY_SERVER; "
                  "empty: loopback discovery)");
+}
+
+/// Runs the body of a service's main: a flexmdo::InvalidInput exits 2, any
+/// other exception 1, each with its message after the executable's name.
+template <class Body>
+int run_reporting_errors(const std::string& name, Body body) {
+  try {
+    return body();
+  } catch (const flexmdo::InvalidInput& e) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name.c_str(), e.what());
+    return 1;
+  }
 }
 
 }  // namespace flexmdo::dds
