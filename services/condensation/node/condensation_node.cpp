@@ -277,10 +277,7 @@ std::string bulk_data(const flexmdo::CondensationRequest& request) {
     const double mass = request.sections()[s].frame_mass_kg();
     if (mass <= 0) continue;
     const double x = request.sections()[s].start_station_m();
-    int ring = 0;
-    for (std::size_t j = 0; j < mesh.ring_station_m.size(); ++j) {
-      if (std::abs(mesh.ring_station_m[j] - x) < std::abs(mesh.ring_station_m[ring] - x)) ring = static_cast<int>(j);
-    }
+    const int ring = nearest_station(mesh.ring_station_m, x);
     out << "$ frame of section " << s + 1 << " lumped on its ring\n";
     for (int c = 0; c < mesh.nodes_per_ring; ++c) {
       char line[96];

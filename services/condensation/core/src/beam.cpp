@@ -1,5 +1,7 @@
 #include "flexmdo/condensation/beam.hpp"
 
+#include "outline.hpp"
+
 #include "flexmdo/section/section_analysis.hpp"
 #include "flexmdo/util/errors.hpp"
 
@@ -12,14 +14,6 @@ namespace flexmdo::condensation {
 namespace {
 using Eigen::MatrixXd;
 using Eigen::Vector2d;
-
-double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-  if (at <= x.front()) return y.front();
-  if (at >= x.back()) return y.back();
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
-  const double t = (at - x[i - 1]) / (x[i] - x[i - 1]);
-  return (1 - t) * y[i - 1] + t * y[i];
-}
 
 const SectionProperties& section_at(const ShellModelSpec& s, double x) {
   for (const auto& q : s.sections) {
@@ -58,8 +52,7 @@ Eigen::Matrix<double, 12, 12> timoshenko(double l, const BeamSection& b) {
 }  // namespace
 
 BeamSection beam_section(const ShellModelSpec& s, const SectionProperties& q, double x) {
-  const double a = interpolate(s.profile_station_m, s.half_width_m, x);
-  const double b = interpolate(s.profile_station_m, s.half_height_m, x);
+  const auto [a, b] = section::half_axes_at(outline_of(s), x);
   auto outline = section::elliptic_polygon(s.panel_count, a, b, 1.0);
   std::vector<double> shear_stiffness;
   for (std::size_t p = 0; p < outline.size(); ++p) {
@@ -118,20 +111,7 @@ BeamSection beam_section(const ShellModelSpec& s, const SectionProperties& q, do
 CondensedMatrices condense_beam(const ShellModelSpec& s) {
   validate(s);
   const auto t0 = std::chrono::steady_clock::now();
-  // Nodes: masters, section boundaries, subdivisions.
-  std::vector<double> fixed = s.master_station_m;
-  for (const auto& q : s.sections) fixed.push_back(q.start_m);
-  std::sort(fixed.begin(), fixed.end());
-  std::vector<double> unique;
-  for (double x : fixed) {
-    if (unique.empty() || x - unique.back() > 1e-9) unique.push_back(x);
-  }
-  std::vector<double> nodes;
-  for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
-    const int n = std::max(1, static_cast<int>(std::ceil((unique[i + 1] - unique[i]) / s.max_element_length_m - 1e-9)));
-    for (int k = 0; k < n; ++k) nodes.push_back(unique[i] + (unique[i + 1] - unique[i]) * k / n);
-  }
-  nodes.push_back(unique.back());
+  const std::vector<double> nodes = model_stations(s);
   const int nn = static_cast<int>(nodes.size()), n = 6 * nn;
   MatrixXd k = MatrixXd::Zero(n, n), m = MatrixXd::Zero(n, n);
   double structural_mass = 0;
@@ -160,11 +140,8 @@ CondensedMatrices condense_beam(const ShellModelSpec& s) {
   }
   for (const auto& q : s.sections) {
     if (q.frame_mass_kg <= 0) continue;
-    const int at = static_cast<int>(std::min_element(nodes.begin(), nodes.end(), [&](double a, double b) {
-                                      return std::abs(a - q.start_m) < std::abs(b - q.start_m);
-                                    }) - nodes.begin());
-    const double a = interpolate(s.profile_station_m, s.half_width_m, q.start_m);
-    const double b = interpolate(s.profile_station_m, s.half_height_m, q.start_m);
+    const int at = nearest_station(nodes, q.start_m);
+    const auto [a, b] = section::half_axes_at(outline_of(s), q.start_m);
     for (int p = 0; p < 3; ++p) m(6 * at + p, 6 * at + p) += q.frame_mass_kg;
     m(6 * at + 3, 6 * at + 3) += q.frame_mass_kg * 0.5 * (a * a + b * b);
     m(6 * at + 4, 6 * at + 4) += q.frame_mass_kg * 0.5 * b * b;
@@ -179,9 +156,7 @@ CondensedMatrices condense_beam(const ShellModelSpec& s) {
         std::find(s.retained_stations.begin(), s.retained_stations.end(), mst) == s.retained_stations.end()) {
       continue;
     }
-    const int node = static_cast<int>(std::min_element(nodes.begin(), nodes.end(), [&](double a, double b) {
-                                        return std::abs(a - s.master_station_m[mst]) < std::abs(b - s.master_station_m[mst]);
-                                      }) - nodes.begin());
+    const int node = nearest_station(nodes, s.master_station_m[mst]);
     for (DofKind kind : s.retained) {
       retained.push_back(6 * node + static_cast<int>(kind));
       is_retained[6 * node + static_cast<int>(kind)] = true;
@@ -211,16 +186,7 @@ CondensedMatrices condense_beam(const ShellModelSpec& s) {
   const MatrixXd kr = pick(k, retained, retained) + ksm.transpose() * x;
   const MatrixXd mr = pick(m, retained, retained) + msm.transpose() * x + x.transpose() * msm +
                       x.transpose() * pick(m, condensed, condensed) * x;
-  out.checks.symmetry_error = (kr - kr.transpose()).cwiseAbs().maxCoeff() / kr.cwiseAbs().maxCoeff();
-  out.stiffness = 0.5 * (kr + kr.transpose());
-  out.mass = 0.5 * (mr + mr.transpose());
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> ek(out.stiffness);
-  out.checks.min_stiffness_eigenvalue = ek.eigenvalues().minCoeff();
-  out.checks.max_stiffness_eigenvalue = ek.eigenvalues().maxCoeff();
-  out.checks.positive_definite = out.checks.min_stiffness_eigenvalue > 1e-12 * out.checks.max_stiffness_eigenvalue;
-  if (!out.checks.positive_definite) throw std::runtime_error("condensation-beam: the condensed stiffness is not positive definite");
-  out.checks.frequencies_hz = frequencies_hz(out.stiffness, out.mass);
-  out.checks.frequencies_real = out.checks.frequencies_hz.front() >= 0;
+  finish_checks(out, kr, mr);
   out.checks.structural_mass_kg = structural_mass;
   out.size.nodes = nn;
   out.size.elements = nn - 1;

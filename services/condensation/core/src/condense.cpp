@@ -1,5 +1,7 @@
 #include "flexmdo/condensation/condense.hpp"
 
+#include "outline.hpp"
+
 #include "flexmdo/util/errors.hpp"
 
 #include <Eigen/SparseCholesky>
@@ -18,14 +20,6 @@ using Triplets = std::vector<Eigen::Triplet<double>>;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-  if (at <= x.front()) return y.front();
-  if (at >= x.back()) return y.back();
-  const std::size_t i = static_cast<std::size_t>(std::upper_bound(x.begin(), x.end(), at) - x.begin());
-  const double t = (at - x[i - 1]) / (x[i] - x[i - 1]);
-  return (1 - t) * y[i - 1] + t * y[i];
 }
 
 Eigen::Matrix3d skew(const Vector3d& r) {
@@ -47,10 +41,7 @@ struct Model {
 
 }  // namespace
 
-ShellMesh build_mesh(const ShellModelSpec& s) {
-  validate(s);
-  ShellMesh mesh;
-  // Rings: masters, section boundaries, then subdivisions of every bay.
+std::vector<double> model_stations(const ShellModelSpec& s) {
   std::vector<double> fixed = s.master_station_m;
   for (const auto& sec : s.sections) {
     fixed.push_back(sec.start_m);
@@ -61,31 +52,38 @@ ShellMesh build_mesh(const ShellModelSpec& s) {
   for (double x : fixed) {
     if (unique.empty() || x - unique.back() > 1e-9) unique.push_back(x);
   }
-  auto& rings = mesh.ring_station_m;
+  std::vector<double> stations;
   for (std::size_t i = 0; i + 1 < unique.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil((unique[i + 1] - unique[i]) / s.max_element_length_m - 1e-9)));
-    for (int k = 0; k < n; ++k) rings.push_back(unique[i] + (unique[i + 1] - unique[i]) * k / n);
+    for (int k = 0; k < n; ++k) stations.push_back(unique[i] + (unique[i + 1] - unique[i]) * k / n);
   }
-  rings.push_back(unique.back());
-  for (double x : s.master_station_m) {
-    const auto it = std::min_element(rings.begin(), rings.end(),
-                                     [x](double a, double b) { return std::abs(a - x) < std::abs(b - x); });
-    mesh.master_ring.push_back(static_cast<int>(it - rings.begin()));
-  }
-  // Nodes: panel vertices on the ellipse (panel 1 centred on the crown,
-  // then towards +y) and points along each straight panel.
+  stations.push_back(unique.back());
+  return stations;
+}
+
+int nearest_station(const std::vector<double>& stations, double x) {
+  const auto it = std::min_element(stations.begin(), stations.end(),
+                                   [x](double a, double b) { return std::abs(a - x) < std::abs(b - x); });
+  return static_cast<int>(it - stations.begin());
+}
+
+namespace {
+
+/// The mesh of a spec already validated.
+ShellMesh mesh_of(const ShellModelSpec& s) {
+  ShellMesh mesh;
+  mesh.ring_station_m = model_stations(s);
+  const auto& rings = mesh.ring_station_m;
+  for (double x : s.master_station_m) mesh.master_ring.push_back(nearest_station(rings, x));
+  // Nodes: the polygon's vertices (the section sizer's outline: panel 1
+  // centred on the crown, then towards +y) and points along each panel.
   const int np = s.panel_count, ne = s.elements_per_panel;
   mesh.nodes_per_ring = np * ne;
-  const double step = 2 * M_PI / np;
+  const section::FuselageOutline outline = outline_of(s);
   for (double x : rings) {
-    const double a = interpolate(s.profile_station_m, s.half_width_m, x);
-    const double b = interpolate(s.profile_station_m, s.half_height_m, x);
-    auto vertex = [&](int i) {
-      const double t = M_PI / 2 + step / 2 - i * step;
-      return Vector3d(x, a * std::cos(t), b * std::sin(t));
-    };
-    for (int p = 0; p < np; ++p) {
-      const Vector3d v0 = vertex(p), v1 = vertex(p + 1);
+    const auto [a, b] = section::half_axes_at(outline, x);
+    for (const auto& panel : section::elliptic_polygon(np, a, b, 1.0)) {
+      const Vector3d v0(x, panel.start_m.x(), panel.start_m.y()), v1(x, panel.end_m.x(), panel.end_m.y());
       for (int e = 0; e < ne; ++e) mesh.nodes.push_back(v0 + (v1 - v0) * (static_cast<double>(e) / ne));
     }
   }
@@ -105,11 +103,9 @@ ShellMesh build_mesh(const ShellModelSpec& s) {
   return mesh;
 }
 
-namespace {
-
 Model assemble(const ShellModelSpec& s) {
   Model model;
-  const ShellMesh mesh = build_mesh(s);
+  const ShellMesh mesh = mesh_of(s);
   model.rings = mesh.ring_station_m;
   model.master_ring = mesh.master_ring;
   model.per_ring = mesh.nodes_per_ring;
@@ -157,9 +153,7 @@ Model assemble(const ShellModelSpec& s) {
   // Frames: lumped on the ring nearest their station.
   for (const auto& q : s.sections) {
     if (q.frame_mass_kg <= 0) continue;
-    const auto it = std::min_element(model.rings.begin(), model.rings.end(),
-                                     [&](double a, double b) { return std::abs(a - q.start_m) < std::abs(b - q.start_m); });
-    const int ring = static_cast<int>(it - model.rings.begin());
+    const int ring = nearest_station(model.rings, q.start_m);
     for (int c = 0; c < model.per_ring; ++c) {
       for (int p = 0; p < 3; ++p) mt.emplace_back(6 * node(ring, c) + p, 6 * node(ring, c) + p, q.frame_mass_kg / model.per_ring);
     }
@@ -174,7 +168,7 @@ Model assemble(const ShellModelSpec& s) {
 
 /// q_full = T q_reduced: masters (6 each) first, then the nodes not on a
 /// master ring (6 each); ring nodes follow their master rigidly (RBE2).
-Sparse rbe2_map(const Model& model, const ShellModelSpec& s, int& independent_nodes) {
+Sparse rbe2_map(const Model& model, const ShellModelSpec& s) {
   const int nodes = static_cast<int>(model.position.size()), masters = static_cast<int>(s.master_station_m.size());
   std::vector<int> master_of(nodes, -1);
   for (int m = 0; m < masters; ++m) {
@@ -182,12 +176,10 @@ Sparse rbe2_map(const Model& model, const ShellModelSpec& s, int& independent_no
   }
   Triplets t;
   int next = 6 * masters;
-  independent_nodes = 0;
   for (int n = 0; n < nodes; ++n) {
     if (master_of[n] < 0) {
       for (int p = 0; p < 6; ++p) t.emplace_back(6 * n + p, next + p, 1.0);
       next += 6;
-      independent_nodes++;
       continue;
     }
     const int m = master_of[n];
@@ -318,8 +310,8 @@ struct Reduced {
   int masters = 0;
 };
 
-Reduced reduce(const ShellModelSpec& s, const Model& model, int& independent) {
-  const Sparse t = rbe2_map(model, s, independent);
+Reduced reduce(const ShellModelSpec& s, const Model& model) {
+  const Sparse t = rbe2_map(model, s);
   Reduced r;
   r.k = Sparse(t.transpose() * model.k * t);
   r.m = Sparse(t.transpose() * model.m * t);
@@ -351,8 +343,7 @@ CondensedMatrices condense_shell(const ShellModelSpec& s) {
   CondensedMatrices out;
   auto t0 = std::chrono::steady_clock::now();
   const Model model = assemble(s);
-  int independent = 0;
-  const Reduced r = reduce(s, model, independent);
+  const Reduced r = reduce(s, model);
   out.assembly_s = seconds_since(t0);
   out.size.nodes = static_cast<int>(model.position.size()) + r.masters;
   out.size.elements = model.elements;
@@ -387,11 +378,15 @@ CondensedMatrices condense_shell(const ShellModelSpec& s) {
   const Eigen::MatrixXd m = mmm + msm.transpose() * x + x.transpose() * msm + x.transpose() * mx;
   out.condensation_s = seconds_since(t0);
 
-  const double scale = k.cwiseAbs().maxCoeff();
-  out.checks.symmetry_error = (k - k.transpose()).cwiseAbs().maxCoeff() / scale;
+  out.labels = r.labels;
+  finish_checks(out, k, m);
+  return out;
+}
+
+void finish_checks(CondensedMatrices& out, const Eigen::MatrixXd& k, const Eigen::MatrixXd& m) {
+  out.checks.symmetry_error = (k - k.transpose()).cwiseAbs().maxCoeff() / k.cwiseAbs().maxCoeff();
   out.stiffness = 0.5 * (k + k.transpose());
   out.mass = 0.5 * (m + m.transpose());
-  out.labels = r.labels;
   if (out.checks.symmetry_error > 1e-8) {
     throw std::runtime_error("condensation: the condensed stiffness is not symmetric (" +
                              format_value(out.checks.symmetry_error) + " relative)");
@@ -410,14 +405,17 @@ CondensedMatrices condense_shell(const ShellModelSpec& s) {
   }
   out.checks.frequencies_hz = frequencies_hz(out.stiffness, out.mass);
   out.checks.frequencies_real = out.checks.frequencies_hz.front() >= 0;
-  return out;
+}
+
+ShellMesh build_mesh(const ShellModelSpec& s) {
+  validate(s);
+  return mesh_of(s);
 }
 
 std::vector<double> full_model_frequencies_hz(const ShellModelSpec& s, int count) {
   validate(s);
   const Model model = assemble(s);
-  int independent = 0;
-  const Reduced r = reduce(s, model, independent);
+  const Reduced r = reduce(s, model);
   // Free DOFs (everything but the held root); those with mass are kept,
   // the massless ones condensed exactly.
   std::vector<int> free = r.retained;

@@ -60,6 +60,12 @@ struct ShellMesh {
 
 ShellMesh build_mesh(const ShellModelSpec& spec);
 
+/// The model's stations (rings of the shell, nodes of the beam): the
+/// masters, the section boundaries and every max_element_length_m between.
+std::vector<double> model_stations(const ShellModelSpec& spec);
+/// Index of the station nearest x.
+int nearest_station(const std::vector<double>& stations, double x);
+
 struct ModelSize {
   int nodes = 0, elements = 0, full_dofs = 0, condensed_dofs = 0, retained_dofs = 0;
   long stiffness_nonzeros = 0;
