@@ -42,6 +42,8 @@ const char* state_name(flexmdo::ServiceState s) {
   return "?";
 }
 
+using loads::to_json;  // the load set's JSON, beside the two below
+
 nlohmann::json to_json(const flexmdo::ServiceStatus& s) {
   return {{"instance_id", s.instance_id()}, {"service_kind", s.service_kind()}, {"implementation", s.implementation()},
           {"version", s.version()}, {"host", s.host()}, {"pid", s.pid()}, {"state", state_name(s.state())},
@@ -145,26 +147,30 @@ int run_progress(const dds::ParticipantOptions& popts, const std::string& study,
   });
 }
 
-int run_echo(const dds::ParticipantOptions& popts, const std::string& topic, int count, double timeout_s) {
+namespace {
+/// Every sample of a topic as one JSON line.
+template <class PubSubType>
+int echo_json(const dds::ParticipantOptions& popts, const char* topic, const char* profile, int count, double timeout_s) {
   dds::Participant participant(popts);
+  dds::Reader<PubSubType> reader(participant, topic, profile);
+  return follow(count, timeout_s, [&](double t) {
+    auto sample = reader.take_data(t);
+    if (sample) std::printf("%s\n", to_json(*sample).dump().c_str());
+    return sample.has_value();
+  });
+}
+}  // namespace
+
+int run_echo(const dds::ParticipantOptions& popts, const std::string& topic, int count, double timeout_s) {
   if (topic == dds::kLoadSetTopic) {
-    return run_loads(popts, "", count, timeout_s, true);
+    return echo_json<LoadSetPubSubType>(popts, dds::kLoadSetTopic, dds::profile::kStateReader, count, timeout_s);
   }
   if (topic == dds::kStatusTopic) {
-    dds::Reader<ServiceStatusPubSubType> reader(participant, topic, dds::profile::kStatusReader);
-    return follow(count, timeout_s, [&](double t) {
-      auto s = reader.take_data(t);
-      if (s) std::printf("%s\n", to_json(*s).dump().c_str());
-      return s.has_value();
-    });
+    return echo_json<ServiceStatusPubSubType>(popts, dds::kStatusTopic, dds::profile::kStatusReader, count, timeout_s);
   }
   if (topic == dds::kStudyProgressTopic) {
-    dds::Reader<StudyProgressPubSubType> reader(participant, topic, dds::profile::kStateReader);
-    return follow(count, timeout_s, [&](double t) {
-      auto p = reader.take_data(t);
-      if (p) std::printf("%s\n", to_json(*p).dump().c_str());
-      return p.has_value();
-    });
+    return echo_json<StudyProgressPubSubType>(popts, dds::kStudyProgressTopic, dds::profile::kStateReader, count,
+                                              timeout_s);
   }
   throw InvalidInput("echo: topic '" + topic + "' is not one it can print; allowed: " +
                      std::string(dds::kStatusTopic) + ", " + dds::kStudyProgressTopic + ", " + dds::kLoadSetTopic +

@@ -262,16 +262,20 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
   return out;
 }
 
+flexmdo::PanelDesign to_idl(const PanelDesign& design, const StiffenedGeometry& g, double stiffener_thickness_m) {
+  flexmdo::PanelDesign d = to_idl(design);
+  d.concept(flexmdo::CONCEPT_FOAM_FILLED_STIFFENED);
+  d.stiffener_thickness_m(stiffener_thickness_m);
+  d.stiffener_spacing_m(g.spacing_m);
+  d.stiffener_width_m(g.flange_width_m);
+  d.stiffener_layup_deg(std::vector<double>(g.stiffener_plies, 0.0));  // 0/90 fabric plies
+  return d;
+}
+
 flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options) {
   if (concept == Concept::Sandwich) return to_idl(size_sandwich(spec, options));
   const StiffenedDesign s = size_stiffened(spec, options);
-  flexmdo::PanelDesign d = to_idl(s.design);
-  d.concept(flexmdo::CONCEPT_FOAM_FILLED_STIFFENED);
-  d.stiffener_thickness_m(s.geometry.stiffener_plies * spec.ply.ply_thickness_m);
-  d.stiffener_spacing_m(s.geometry.spacing_m);
-  d.stiffener_width_m(s.geometry.flange_width_m);
-  d.stiffener_layup_deg(std::vector<double>(s.geometry.stiffener_plies, 0.0));
-  return d;
+  return to_idl(s.design, s.geometry, s.geometry.stiffener_plies * spec.ply.ply_thickness_m);
 }
 
 nlohmann::json to_json(const flexmdo::PanelDesign& d) {

@@ -44,6 +44,8 @@ EquivalentPanel from_idl(const flexmdo::EquivalentPanel& equivalent);
 /// A design from the wire; for the stiffened concept also its geometry.
 PanelDesign from_idl(const flexmdo::PanelDesign& design, StiffenedGeometry* geometry = nullptr);
 flexmdo::PanelDesign to_idl(const PanelDesign& design);
+/// A stiffened design with its geometry (stiffener laminate thickness t2).
+flexmdo::PanelDesign to_idl(const PanelDesign& design, const StiffenedGeometry& geometry, double stiffener_thickness_m);
 /// A design (as on the wire) as JSON, for panels.json.
 nlohmann::json to_json(const flexmdo::PanelDesign& design);
 

@@ -440,17 +440,11 @@ flexmdo::SectionDesign to_idl(const SectionLoopResult& result) {
       spec.frame_pitch_m = s.frame_pitch_m;
       spec.load_cases = p.load_cases;
       x.panel_specs().push_back(panel::to_idl(spec, pc));
-      flexmdo::PanelDesign pd = panel::to_idl(p.sized.design);
-      if (p.sized.stiffened) {
-        const auto& g = p.sized.geometry;
-        pd.concept(flexmdo::CONCEPT_FOAM_FILLED_STIFFENED);
-        const double t2 = p.sized.design.height_m - p.sized.design.facing_thickness_m - g.web_height_m;
-        pd.stiffener_thickness_m(t2);
-        pd.stiffener_spacing_m(g.spacing_m);
-        pd.stiffener_width_m(g.flange_width_m);
-        pd.stiffener_layup_deg(std::vector<double>(g.stiffener_plies, 0.0));
-      }
-      x.panels().push_back(pd);
+      const auto& pd = p.sized.design;
+      // height = t1 + t2 + web height (docs/panel.md)
+      x.panels().push_back(p.sized.stiffened ? panel::to_idl(pd, p.sized.geometry,
+                                                             pd.height_m - pd.facing_thickness_m - p.sized.geometry.web_height_m)
+                                             : panel::to_idl(pd));
     }
     d.sections().push_back(x);
   }

@@ -554,6 +554,14 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
       return p >= lmin - eps && p <= hi + eps && (r <= eps || r >= lmin - eps);
     };
     const Evaluation* chosen = nullptr;
+    // How far the chosen designs' own load distribution is from the one they were sized for.
+    auto measure = [&](const Evaluation& e) {
+      std::vector<double> k_design;
+      for (const auto& p : e.panels) k_design.push_back(p.axial_stiffness_N_per_m);
+      s.stiffness_mismatch = problem.load_mismatch(k_design);
+      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
+      return k_design;
+    };
     int evaluations = 0;
     const double spacing = (hi - lmin) / (o.scan_points - 1);
     double last_pitch = 0;
@@ -580,10 +588,7 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
         chosen = problem.best(allowed);
       }
       if (!chosen) break;
-      std::vector<double> k_design;
-      for (const auto& p : chosen->panels) k_design.push_back(p.axial_stiffness_N_per_m);
-      s.stiffness_mismatch = problem.load_mismatch(k_design);
-      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
+      const std::vector<double> k_design = measure(*chosen);
       if (s.stiffness_converged || it == o.max_stiffness_iterations) break;
       // Damped update (geometric mean): load follows stiffness, and the
       // undamped fixed point oscillates between layups.
@@ -601,14 +606,10 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
       if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
       if (!alternatives.empty()) {
         problem.evaluate(alternatives);
+        const Evaluation* before = chosen;
         chosen = problem.best(allowed);
+        if (chosen != before) measure(*chosen);
       }
-    }
-    if (chosen) {
-      std::vector<double> k_design;
-      for (const auto& p : chosen->panels) k_design.push_back(p.axial_stiffness_N_per_m);
-      s.stiffness_mismatch = problem.load_mismatch(k_design);
-      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
     }
     s.pitch_evaluations = evaluations + problem.evaluations();
     if (!chosen) {
