@@ -10,6 +10,7 @@
 #include "condensation_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -72,20 +73,10 @@ int run_request(const dds::ParticipantOptions& popts, const std::string& case_pa
 }
 
 int run_serve(const dds::ParticipantOptions& popts) {
-  dds::install_shutdown_handlers();
-  auto o = popts;
-  o.name = implementation_name(kImplementation);
-  dds::Participant participant(o);
-  const auto topics = dds::service_topics("condensation");
-  dds::StatusPublisher status(participant, dds::make_identity("condensation", implementation_name(kImplementation)),
-                              topics.request_topic);
-  dds::ServiceServer<CondensationRequestPubSubType, CondensationReplyPubSubType> server(participant, topics, status);
-  std::cout << implementation_name(kImplementation) << ": serving as " << status.identity().instance_id << " on '"
-            << topics.request_topic << "'" << std::endl;
-  server.serve([](const CondensationRequest& req, CondensationReply& rep) { condense(req, kImplementation, rep); },
-               [] { return dds::shutdown_requested(); });
-  std::cout << implementation_name(kImplementation) << ": served " << server.served() << std::endl;
-  return 0;
+  return dds::run_service<CondensationRequestPubSubType, CondensationReplyPubSubType>(
+      popts, "condensation", implementation_name(kImplementation), [](dds::Participant&, dds::StatusPublisher&) {
+        return [](const CondensationRequest& req, CondensationReply& rep) { condense(req, kImplementation, rep); };
+      });
 }
 
 }  // namespace flexmdo::condensation

@@ -10,6 +10,7 @@
 #include "loads_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/dds/topics.hpp"
@@ -57,26 +58,19 @@ int run_analyze(const std::string& case_path, const std::string& out_dir, bool e
 }
 
 int run_serve(const dds::ParticipantOptions& popts, int threads) {
-  dds::install_shutdown_handlers();
-  auto o = popts;
-  o.name = "flexmdo-loads";
-  dds::Participant participant(o);
-  const auto topics = dds::service_topics("loads");
-  dds::StatusPublisher status(participant, dds::make_identity("loads", "flexmdo-loads"), topics.request_topic);
-  dds::ServiceServer<LoadsRequestPubSubType, LoadsReplyPubSubType> server(participant, topics, status);
-  dds::Writer<LoadSetPubSubType> live(participant, dds::kLoadSetTopic, dds::profile::kStateWriter);
-  std::cout << "flexmdo-loads: serving as " << status.identity().instance_id << " on '" << topics.request_topic
-            << "', load sets on '" << dds::kLoadSetTopic << "'" << std::endl;
-  server.serve(
-      [&](const LoadsRequest& req, LoadsReply& rep) {
-        const Aircraft aircraft = from_request(req);
-        const AnalysisResult r = analyze(aircraft, threads);
-        rep.load_set(to_load_set(aircraft, r, req.header().study_id(), req.header().outer_iteration()));
-        live.write(rep.load_set());
+  return dds::run_service<LoadsRequestPubSubType, LoadsReplyPubSubType>(
+      popts, "loads", "flexmdo-loads",
+      [threads](dds::Participant& participant, dds::StatusPublisher&) {
+        auto live = std::make_shared<dds::Writer<LoadSetPubSubType>>(participant, dds::kLoadSetTopic,
+                                                                     dds::profile::kStateWriter);
+        return [live, threads](const LoadsRequest& req, LoadsReply& rep) {
+          const Aircraft aircraft = from_request(req);
+          const AnalysisResult r = analyze(aircraft, threads);
+          rep.load_set(to_load_set(aircraft, r, req.header().study_id(), req.header().outer_iteration()));
+          live->write(rep.load_set());
+        };
       },
-      [] { return dds::shutdown_requested(); });
-  std::cout << "flexmdo-loads: served " << server.served() << std::endl;
-  return 0;
+      std::string(", load sets on '") + dds::kLoadSetTopic + "'");
 }
 
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& out_dir,

@@ -8,6 +8,7 @@
 #include "panel_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -46,19 +47,10 @@ int run_size(const std::string& path, const std::string& out_dir) {
 }
 
 int run_serve(const dds::ParticipantOptions& popts) {
-  dds::install_shutdown_handlers();
-  auto o = popts;
-  o.name = "flexmdo-panel-sizer";
-  dds::Participant participant(o);
-  const auto topics = dds::service_topics("panel-sizer");
-  dds::StatusPublisher status(participant, dds::make_identity("panel-sizer", "flexmdo-panel-sizer"), topics.request_topic);
-  dds::ServiceServer<PanelBatchRequestPubSubType, PanelBatchReplyPubSubType> server(participant, topics, status);
-  std::cout << "flexmdo-panel-sizer: serving as " << status.identity().instance_id << " on '" << topics.request_topic
-            << "'" << std::endl;
-  server.serve([](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req)); },
-               [] { return dds::shutdown_requested(); });
-  std::cout << "flexmdo-panel-sizer: served " << server.served() << std::endl;
-  return 0;
+  return dds::run_service<PanelBatchRequestPubSubType, PanelBatchReplyPubSubType>(
+      popts, "panel-sizer", "flexmdo-panel-sizer", [](dds::Participant&, dds::StatusPublisher&) {
+        return [](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req)); };
+      });
 }
 
 }  // namespace flexmdo::panel

@@ -12,6 +12,7 @@
 #include "section_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
@@ -106,32 +107,24 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
 }
 
 int run_serve(const dds::ParticipantOptions& popts, double panel_timeout_s) {
-  dds::install_shutdown_handlers();
-  auto o = popts;
-  o.name = "flexmdo-section-sizer";
-  dds::Participant participant(o);
-  const auto topics = dds::service_topics("section-sizer");
-  dds::StatusPublisher status(participant, dds::make_identity("section-sizer", "flexmdo-section-sizer"),
-                              topics.request_topic);
-  dds::StatusTracker tracker(participant);
-  PanelClient client(participant, dds::service_topics("panel-sizer"), status.identity(), tracker);
-  dds::ServiceServer<SectionRequestPubSubType, SectionDesignPubSubType> server(participant, topics, status);
-  std::cout << "flexmdo-section-sizer: serving as " << status.identity().instance_id << " on '" << topics.request_topic
-            << "'" << std::endl;
   dds::CallOptions call;
   call.timeout_s = panel_timeout_s;
   call.discovery_timeout_s = std::min(30.0, panel_timeout_s);
-  server.serve(
-      [&](const SectionRequest& req, SectionDesign& rep) {
-        const SectionJob job = from_request(req);
-        const auto result = size_sections(job.outline, job.loads, job.options,
-                                          dds_sizer(client, tracker, job.options.concept, job.safety_factor, call));
-        rep = to_idl(result);
-        if (!result.feasible) throw Infeasible(result.message);
-      },
-      [] { return dds::shutdown_requested(); });
-  std::cout << "flexmdo-section-sizer: served " << server.served() << std::endl;
-  return 0;
+  return dds::run_service<SectionRequestPubSubType, SectionDesignPubSubType>(
+      popts, "section-sizer", "flexmdo-section-sizer",
+      [call](dds::Participant& participant, dds::StatusPublisher& status) {
+        // The panel-sizer client: its workers are found on flexmdo/status.
+        auto tracker = std::make_shared<dds::StatusTracker>(participant);
+        auto client = std::make_shared<PanelClient>(participant, dds::service_topics("panel-sizer"), status.identity(),
+                                                    *tracker);
+        return [tracker, client, call](const SectionRequest& req, SectionDesign& rep) {
+          const SectionJob job = from_request(req);
+          const auto result = size_sections(job.outline, job.loads, job.options,
+                                            dds_sizer(*client, *tracker, job.options.concept, job.safety_factor, call));
+          rep = to_idl(result);
+          if (!result.feasible) throw Infeasible(result.message);
+        };
+      });
 }
 
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& loads_path,
