@@ -229,3 +229,16 @@ sections:
   concepts:
     - {concept: sandwich}                        # Lmax: the length left (the paper)
     - {concept: stiffened, max_frame_pitch_m: 2.0}
+
+# The closed loop (flexmdo-orchestrator, docs/orchestrator.md). ASSUMED:
+# 100 kg of the aft fuselage beam's section masses above are its structure
+# (skins and frames); the condensed structure of each design replaces it,
+# the rest (systems, furnishing, the engines' pylons) stays.
+study:
+  concepts: [sandwich, stiffened]
+  max_iterations: 6
+  mass_tolerance: 0.01
+  root_load_tolerance: 0.02
+  layout_tolerance_m: 0.02
+  loads_reuse_tolerance: 0.005
+  structural_mass_in_beam_kg: 100

@@ -66,7 +66,7 @@ int run_serve(const dds::ParticipantOptions& popts, int threads) {
         return [live, threads](const LoadsRequest& req, LoadsReply& rep) {
           const Aircraft aircraft = from_request(req);
           const AnalysisResult r = analyze(aircraft, threads);
-          rep.load_set(to_load_set(aircraft, r, req.header().study_id(), req.header().outer_iteration()));
+          fill_reply(aircraft, r, req.header().study_id(), req.header().outer_iteration(), rep);
           live->write(rep.load_set());
         };
       },

@@ -12,12 +12,17 @@
 #include "section_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
+#include "flexmdo/dds/entities.hpp"
 #include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
 
+#include "statusPubSubTypes.h"
+
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -117,10 +122,32 @@ int run_serve(const dds::ParticipantOptions& popts, double panel_timeout_s) {
         auto tracker = std::make_shared<dds::StatusTracker>(participant);
         auto client = std::make_shared<PanelClient>(participant, dds::service_topics("panel-sizer"), status.identity(),
                                                     *tracker);
-        return [tracker, client, call](const SectionRequest& req, SectionDesign& rep) {
+        // Within a study, one progress sample per section designed.
+        auto progress = std::make_shared<dds::Writer<StudyProgressPubSubType>>(participant, dds::kStudyProgressTopic,
+                                                                             dds::profile::kStateWriter);
+        return [tracker, client, call, progress](const SectionRequest& req, SectionDesign& rep) {
           const SectionJob job = from_request(req);
+          const auto t0 = std::chrono::steady_clock::now();
+          auto on_section = [&](const SectionResult& s) {
+            if (req.header().study_id().empty()) return;
+            StudyProgress p;
+            p.study_id(req.header().study_id());
+            p.outer_iteration(req.header().outer_iteration());
+            p.discipline("section-sizer");
+            p.phase(progress_phase(s));
+            p.sections_done(s.index);
+            p.sections_total(-1);
+            p.elapsed_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            p.time_stamp_unix_ns(unix_time_ns());
+            try {
+              progress->write(p);
+            } catch (const dds::DdsError&) {
+              // progress is for monitors only
+            }
+          };
           const auto result = size_sections(job.outline, job.loads, job.options,
-                                            dds_sizer(*client, *tracker, job.options.concept, job.safety_factor, call));
+                                            dds_sizer(*client, *tracker, job.options.concept, job.safety_factor, call),
+                                            on_section);
           rep = to_idl(result);
           if (!result.feasible) throw Infeasible(result.message);
         };

@@ -72,8 +72,7 @@ const char* implementation_name(Implementation i) {
   return i == Implementation::Shell ? "flexmdo-condensation" : "flexmdo-condensation-beam";
 }
 
-flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
-                                                const std::string& concept) {
+flexmdo::CondensationRequest request_from_case(const std::string& case_path) {
   flexmdo::CondensationRequest r;
   const loads::Aircraft aircraft = loads::read_case_file(case_path);
   const auto aft = std::find_if(aircraft.beams.begin(), aircraft.beams.end(),
@@ -100,6 +99,37 @@ flexmdo::CondensationRequest request_from_files(const std::string& case_path, co
     r.elements_across_panel(static_cast<int>(c.number("elements_across_panel", 2)));
     r.max_element_length_m(c.number("max_element_length_m", 0.1));
   }
+  return r;
+}
+
+void set_sections(flexmdo::CondensationRequest& r, const nlohmann::json& run, const std::string& source) {
+  if (!run.value("feasible", false)) {
+    throw InvalidInput(source + ": the " + run.value("concept", "?") + " run is not feasible: " +
+                       run.value("message", ""));
+  }
+  r.sections().clear();
+  for (const auto& s : run.at("sections")) {
+    flexmdo::SectionPanels p;
+    const int index = s.at("section").get<int>();
+    p.start_station_m(s.at("start_station_m").get<double>());
+    p.frame_pitch_m(s.at("length_m").get<double>());
+    p.frame_mass_kg(s.at("frame").at("mass_kg").get<double>());
+    int k = 0;
+    for (const auto& panel : s.at("panels")) {
+      ++k;
+      const std::string where = source + ": section " + std::to_string(index) + " panel " + std::to_string(k);
+      if (!panel.contains("equivalent")) throw InvalidInput(where + ": no equivalent panel");
+      auto q = equivalent_from_json(panel["equivalent"], where);
+      q.panel_id(panel.value("id", ""));
+      p.panels().push_back(q);
+    }
+    r.sections().push_back(p);
+  }
+}
+
+flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
+                                                const std::string& concept) {
+  flexmdo::CondensationRequest r = request_from_case(case_path);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_text_file(sections_path));
@@ -115,27 +145,7 @@ flexmdo::CondensationRequest request_from_files(const std::string& case_path, co
     }
   }
   if (!run) throw InvalidInput(sections_path + ": no run of concept '" + concept + "' (flexmdo-section-sizer's sections.json)");
-  if (!run->value("feasible", false)) {
-    throw InvalidInput(sections_path + ": the " + run->value("concept", "?") + " run is not feasible: " +
-                       run->value("message", ""));
-  }
-  for (const auto& s : run->at("sections")) {
-    flexmdo::SectionPanels p;
-    const int index = s.at("section").get<int>();
-    p.start_station_m(s.at("start_station_m").get<double>());
-    p.frame_pitch_m(s.at("length_m").get<double>());
-    p.frame_mass_kg(s.at("frame").at("mass_kg").get<double>());
-    int k = 0;
-    for (const auto& panel : s.at("panels")) {
-      ++k;
-      const std::string where = sections_path + ": section " + std::to_string(index) + " panel " + std::to_string(k);
-      if (!panel.contains("equivalent")) throw InvalidInput(where + ": no equivalent panel");
-      auto q = equivalent_from_json(panel["equivalent"], where);
-      q.panel_id(panel.value("id", ""));
-      p.panels().push_back(q);
-    }
-    r.sections().push_back(p);
-  }
+  set_sections(r, *run, sections_path);
   return r;
 }
 

@@ -26,6 +26,12 @@ const char* implementation_name(Implementation implementation);
 flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
                                                 const std::string& concept);
 
+/// The request's case part: outline, mesh options and master stations (no sections yet).
+flexmdo::CondensationRequest request_from_case(const std::string& case_path);
+/// Sets the request's sections from one run of sections.json (the section
+/// sizer's to_json of a design); `source` names it in errors.
+void set_sections(flexmdo::CondensationRequest& request, const nlohmann::json& run, const std::string& source);
+
 /// Throws InvalidInput prefixed "CondensationRequest: " naming the section,
 /// panel and member.
 ShellModelSpec from_request(const flexmdo::CondensationRequest& request);

@@ -4,6 +4,7 @@
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -259,6 +260,36 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
     s.components().push_back(c);
   }
   return s;
+}
+
+void fill_reply(const Aircraft& a, const AnalysisResult& r, const std::string& study, int iteration,
+                flexmdo::LoadsReply& reply) {
+  reply.load_set(to_load_set(a, r, study, iteration));
+  reply.aft_root_histories().clear();
+  const auto aft = std::find_if(a.beams.begin(), a.beams.end(),
+                                [](const Beam& b) { return b.role == BeamRole::AftFuselage; });
+  if (aft == a.beams.end() || r.time_s.empty()) return;
+  const auto b = static_cast<std::size_t>(aft - a.beams.begin());
+  std::size_t root = 0;  // the aft root's station index in model order
+  for (std::size_t k = 0; k < b; ++k) root += a.beams[k].sections.size();
+  std::vector<int> gusts;
+  for (const auto& p : r.envelope[root].points) {
+    if (p.gust >= 0 && std::find(gusts.begin(), gusts.end(), p.gust) == gusts.end()) gusts.push_back(p.gust);
+  }
+  std::sort(gusts.begin(), gusts.end());
+  const std::size_t n = r.time_s.size();
+  const std::size_t stride = (n + 999) / 1000;
+  for (int g : gusts) {
+    flexmdo::RootHistory h;
+    h.gust_gradient_m(r.gusts[g].gradient_m);
+    h.gust_sign(r.gusts[g].sign);
+    const Eigen::MatrixXd& m = r.root_histories[g][b];
+    for (std::size_t t = 0; t < n; t += stride) {
+      h.time_s().push_back(r.time_s[t]);
+      h.increments().push_back(station_loads(0.0, m.row(static_cast<Eigen::Index>(t)).transpose()));
+    }
+    reply.aft_root_histories().push_back(std::move(h));
+  }
 }
 
 nlohmann::json to_json(const flexmdo::LoadSet& set) {

@@ -25,6 +25,12 @@ flexmdo::LoadsRequest to_request(const Aircraft& aircraft);
 flexmdo::LoadSet to_load_set(const Aircraft& aircraft, const AnalysisResult& result,
                              const std::string& study_id, int outer_iteration);
 
+/// The reply's payload: the load set, and the dynamic root histories of the
+/// aft fuselage for the gust cases that define its root envelope (each
+/// decimated to at most 1000 samples).
+void fill_reply(const Aircraft& aircraft, const AnalysisResult& result, const std::string& study_id,
+                int outer_iteration, flexmdo::LoadsReply& reply);
+
 /// A load set (as received over DDS) as JSON.
 nlohmann::json to_json(const flexmdo::LoadSet& set);
 

@@ -6,6 +6,7 @@
 #include "panel_node.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <future>
@@ -449,6 +450,14 @@ flexmdo::SectionDesign to_idl(const SectionLoopResult& result) {
     d.sections().push_back(x);
   }
   return d;
+}
+
+std::string progress_phase(const SectionResult& s) {
+  char line[160];
+  std::snprintf(line, sizeof line, "section %d: %.3f to %.3f m, Ls %.3f m, %.2f kg/m%s", s.index, s.start_station_m,
+                s.start_station_m + s.frame_pitch_m, s.frame_pitch_m, s.mass_per_length_kg_per_m,
+                s.feasible ? "" : ", INFEASIBLE");
+  return line;
 }
 
 nlohmann::json to_json(const flexmdo::SectionRequest& r, const flexmdo::SectionDesign& d) {

@@ -61,6 +61,10 @@ SectionJob from_request(const flexmdo::SectionRequest& request);
 /// The reply of a loop (status left to the caller).
 flexmdo::SectionDesign to_idl(const SectionLoopResult& result);
 
+/// One line on a designed section, for progress: "section 2: 3.628 to
+/// 7.100 m, Ls 3.472 m, 20.31 kg/m".
+std::string progress_phase(const SectionResult& section);
+
 /// sections.json content for one run: its options (not the load table)
 /// and the design, whether computed here or received over DDS.
 nlohmann::json to_json(const flexmdo::SectionRequest& request, const flexmdo::SectionDesign& design);

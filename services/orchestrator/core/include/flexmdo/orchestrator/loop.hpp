@@ -1,0 +1,101 @@
+#pragma once
+// The closed loop's arithmetic (no DDS): when a study has converged, whether
+// a structure is stable, whether new aft fuselage matrices change the
+// aircraft enough to call the loads again, and the aft fuselage mass the
+// loads model gets (docs/orchestrator.md).
+#include <Eigen/Dense>
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace flexmdo::orchestrator {
+
+/// The study part of a case file (`study:`, docs/case-file.md).
+struct StudyOptions {
+  std::vector<std::string> concepts;     ///< runs of sections.concepts to study; empty: all
+  int max_iterations = 6;                ///< outer iterations at most, [1, 50]
+  double mass_tolerance = 0.01;          ///< relative change of the aft fuselage structural mass, (0, 1)
+  double root_load_tolerance = 0.02;     ///< relative change of the design root loads, (0, 1)
+  double layout_tolerance_m = 0.02;      ///< largest change of a section length [m], (0, 1]
+  double loads_reuse_tolerance = 0.005;  ///< frequencies and static stiffness change below this: reuse the loads, [0, 1)
+  /// Structure already inside the aft fuselage beam's section masses [kg],
+  /// replaced by the condensed structure; [0, the beam's mass).
+  double structural_mass_in_beam_kg = 0;
+  int frequency_count = 4;               ///< frequencies compared for the loads reuse, [1, 20]
+};
+
+/// Throws InvalidInput naming the study.* key, its value and range.
+void validate(const StudyOptions& options, const std::string& source);
+
+/// The six design root loads of the aft fuselage: the largest magnitude of
+/// Fx, Fy, Fz, My, Mz, Mx over the 1 g case and the gust envelope.
+using RootLoads = std::array<double, 6>;
+
+/// What the convergence test compares from one iteration to the next.
+struct IterationState {
+  double structural_mass_kg = 0;          ///< the aft fuselage's sized sections and frames
+  RootLoads root_loads{};                 ///< the loads the sections were sized for
+  std::vector<double> section_lengths_m;  ///< the layout, root first
+};
+
+struct ConvergenceCheck {
+  double mass_change = 0;        ///< |m - m_prev| / m
+  double root_load_change = 0;   ///< largest |L - L_prev| / max(|L|, 5 % of the largest of its group, forces or moments)
+  double layout_change_m = 0;    ///< largest change of a section length; inf if the count changed
+  bool layout_stable = false;
+  bool converged = false;
+  std::string summary;           ///< one line for the terminal and results.json
+};
+
+/// Compares two successive iterations against the tolerances.
+ConvergenceCheck check_convergence(const IterationState& previous, const IterationState& current,
+                                   const StudyOptions& options);
+
+/// The stability of condensed matrices: K symmetric positive semi-definite
+/// (a cantilever: definite), M symmetric positive definite.
+struct MatrixCheck {
+  bool stiffness_ok = false, mass_ok = false;
+  double min_stiffness_eigenvalue_ratio = 0;  ///< lambda_min / lambda_max of K
+  double min_mass_eigenvalue_ratio = 0;       ///< lambda_min / lambda_max of M
+  double asymmetry = 0;                       ///< max |A - A^T| / max |A| of K and M
+  std::string message;
+};
+MatrixCheck check_matrices(const Eigen::MatrixXd& stiffness, const Eigen::MatrixXd& mass);
+
+/// How much a new structure changes the aircraft, as the loads would see it.
+struct StructureChange {
+  std::vector<double> frequencies_before_hz, frequencies_after_hz;
+  double frequency_change = 0;   ///< largest relative change of the first `count` frequencies
+  double stiffness_change = 0;   ///< largest relative change of the chosen diagonal entries of K^-1 (static flexibility)
+  double change() const { return frequency_change > stiffness_change ? frequency_change : stiffness_change; }
+};
+/// Compares the first `count` natural frequencies (the aircraft's elastic
+/// modes) and the static flexibility of the changed component: the diagonal
+/// entries `flexibility_rows` of K^-1 of its root-held stiffness (the
+/// orchestrator takes the tip's TY, TZ, RX: tip deflection under a tip
+/// force, tip twist under a tip torque); empty: every row.
+StructureChange structure_change(const std::vector<double>& frequencies_before_hz,
+                                 const std::vector<double>& frequencies_after_hz,
+                                 const Eigen::MatrixXd& stiffness_before, const Eigen::MatrixXd& stiffness_after,
+                                 int count, const std::vector<int>& flexibility_rows = {});
+
+/// The lowest `count` natural frequencies of K x = w^2 M x [Hz] (M positive definite).
+std::vector<double> natural_frequencies_hz(const Eigen::MatrixXd& stiffness, const Eigen::MatrixXd& mass, int count);
+
+/// The rigid heave mass of a mass matrix in the loads' label layout: u^T M u
+/// with u = 1 on every TRANSLATION_Z row (`heave_rows`).
+double heave_mass_kg(const Eigen::MatrixXd& mass, const std::vector<int>& heave_rows);
+
+/// The aft fuselage mass matrix for the loads: the beam's own mass with its
+/// structural share taken out (scaled by 1 - structural / heave mass), plus
+/// the condensed structure's. Throws InvalidInput when the share is not in
+/// [0, the beam's heave mass).
+Eigen::MatrixXd combine_mass(const Eigen::MatrixXd& own_mass, const std::vector<int>& heave_rows,
+                             double structural_mass_in_beam_kg, const Eigen::MatrixXd& condensed_mass);
+
+/// The verdict of one concept's study.
+enum class Verdict { Running, Converged, NotConverged, Unstable, Infeasible, Failed };
+const char* verdict_name(Verdict verdict);  ///< converged, not-converged, unstable, infeasible, failed
+
+}  // namespace flexmdo::orchestrator

@@ -1,0 +1,170 @@
+#include "disciplines.hpp"
+
+#include "loads_node.hpp"
+#include "section_node.hpp"
+
+#include "flexmdo/dds/entities.hpp"
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/status.hpp"
+#include "flexmdo/dds/topics.hpp"
+#include "flexmdo/util/clock.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <chrono>
+#include <future>
+#include <unistd.h>
+
+namespace flexmdo::orchestrator {
+
+namespace {
+
+// The same answer a ServiceServer gives: the handler's payload, the status
+// from the exception it threw, and a header naming who served it.
+template <class Req, class Rep, class Handler>
+Rep serve_in_process(const Req& request, const char* service, const std::string& implementation, Handler&& handler) {
+  Rep reply;
+  try {
+    handler(request, reply);
+    reply.status().code(REPLY_OK);
+  } catch (const InvalidInput& e) {
+    reply.status().code(REPLY_INVALID_REQUEST);
+    reply.status().message(e.what());
+  } catch (const Infeasible& e) {
+    reply.status().code(REPLY_INFEASIBLE);
+    reply.status().message(e.what());
+  } catch (const std::exception& e) {
+    reply.status().code(REPLY_FAILED);
+    reply.status().message(std::string("the service failed: ") + e.what());
+  }
+  auto& h = reply.header();
+  h.study_id(request.header().study_id());
+  h.outer_iteration(request.header().outer_iteration());
+  h.sender_service(service);
+  h.sender_implementation(implementation);
+  h.sender_instance("in-process/" + std::to_string(::getpid()));
+  h.time_stamp_unix_ns(unix_time_ns());
+  return reply;
+}
+
+class InProcess final : public Disciplines {
+ public:
+  explicit InProcess(const InProcessOptions& o) : options_(o) {}
+  std::string transport() const override { return "in-process"; }
+
+  LoadsReply loads(const LoadsRequest& request) override {
+    return serve_in_process<LoadsRequest, LoadsReply>(request, "loads", "flexmdo-loads", [this](const auto& req, auto& rep) {
+      const loads::Aircraft aircraft = loads::from_request(req);
+      const loads::AnalysisResult r = loads::analyze(aircraft, options_.threads);
+      loads::fill_reply(aircraft, r, req.header().study_id(), req.header().outer_iteration(), rep);
+    });
+  }
+
+  SectionDesign sections(const SectionRequest& request) override {
+    return serve_in_process<SectionRequest, SectionDesign>(
+        request, "section-sizer", "flexmdo-section-sizer", [this](const auto& req, auto& rep) {
+          const section::SectionJob job = section::from_request(req);
+          const auto result = section::size_sections(
+              job.outline, job.loads, job.options,
+              section::in_process_sizer(job.options.concept, job.safety_factor, options_.threads),
+              [&](const section::SectionResult& s) {
+                if (listener_) listener_(s.index, section::progress_phase(s));
+              });
+          rep = section::to_idl(result);
+          if (!result.feasible) throw Infeasible(result.message);
+        });
+  }
+
+  CondensationReply condense(const CondensationRequest& request) override {
+    return serve_in_process<CondensationRequest, CondensationReply>(
+        request, "condensation", condensation::implementation_name(options_.condensation),
+        [this](const auto& req, auto& rep) { condensation::condense(req, options_.condensation, rep); });
+  }
+
+  void progress(const StudyProgress&) override {}
+  void on_section(SectionListener listener) override { listener_ = std::move(listener); }
+
+ private:
+  InProcessOptions options_;
+  SectionListener listener_;
+};
+
+class OverDds final : public Disciplines {
+ public:
+  explicit OverDds(const DdsDisciplineOptions& o)
+      : options_(o),
+        participant_(o.participant),
+        tracker_(participant_),
+        self_(dds::make_identity("orchestrator", "flexmdo-orchestrator")),
+        loads_(participant_, dds::service_topics("loads"), self_, tracker_),
+        sections_(participant_, dds::service_topics("section-sizer"), self_, tracker_),
+        condensation_(participant_, dds::service_topics("condensation"), self_, tracker_),
+        progress_writer_(participant_, dds::kStudyProgressTopic, dds::profile::kStateWriter),
+        progress_reader_(participant_, dds::kStudyProgressTopic, dds::profile::kStateReader) {}
+
+  std::string transport() const override { return "dds"; }
+
+  LoadsReply loads(const LoadsRequest& request) override { return loads_.call(request, call(options_.loads_timeout_s)); }
+
+  SectionDesign sections(const SectionRequest& request) override {
+    auto reply = sections_.call_async(request, call(options_.section_timeout_s));
+    // The section sizer publishes a progress sample per section designed.
+    auto drain = [&] {
+      while (auto p = progress_reader_.take_data(0.0)) {
+        if (listener_ && p->discipline() == "section-sizer" && p->study_id() == request.header().study_id() &&
+            p->outer_iteration() == request.header().outer_iteration()) {
+          listener_(static_cast<int>(p->sections_done()), p->phase());
+        }
+      }
+    };
+    while (reply.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) drain();
+    auto design = reply.get();
+    // The last samples may arrive just after the reply.
+    progress_reader_.take_data(0.05);
+    drain();
+    return design;
+  }
+
+  CondensationReply condense(const CondensationRequest& request) override {
+    return condensation_.call(request, call(options_.condensation_timeout_s));
+  }
+
+  void progress(const StudyProgress& p) override {
+    try {
+      progress_writer_.write(p);
+    } catch (const dds::DdsError&) {
+      // Progress is for monitors; a full history never stops the study.
+    }
+  }
+  void on_section(SectionListener listener) override { listener_ = std::move(listener); }
+
+ private:
+  dds::CallOptions call(double timeout_s) const {
+    dds::CallOptions c;
+    c.timeout_s = timeout_s;
+    c.discovery_timeout_s = options_.discovery_timeout_s;
+    return c;
+  }
+
+  DdsDisciplineOptions options_;
+  dds::Participant participant_;
+  dds::StatusTracker tracker_;
+  dds::Identity self_;
+  dds::RequestClient<LoadsRequestPubSubType, LoadsReplyPubSubType> loads_;
+  dds::RequestClient<SectionRequestPubSubType, SectionDesignPubSubType> sections_;
+  dds::RequestClient<CondensationRequestPubSubType, CondensationReplyPubSubType> condensation_;
+  dds::Writer<StudyProgressPubSubType> progress_writer_;
+  dds::Reader<StudyProgressPubSubType> progress_reader_;
+  SectionListener listener_;
+};
+
+}  // namespace
+
+std::unique_ptr<Disciplines> in_process_disciplines(const InProcessOptions& options) {
+  return std::make_unique<InProcess>(options);
+}
+
+std::unique_ptr<Disciplines> dds_disciplines(const DdsDisciplineOptions& options) {
+  return std::make_unique<OverDds>(options);
+}
+
+}  // namespace flexmdo::orchestrator

@@ -1,0 +1,33 @@
+#pragma once
+// The orchestrator's commands: run or resume a study (and write its folder),
+// serve studies over DDS, and submit one to a serve.
+#include "disciplines.hpp"
+#include "study.hpp"
+
+#include <string>
+
+namespace flexmdo::orchestrator {
+
+struct RunOptions {
+  std::string case_path, study_dir, study_id;
+  bool resume = false;
+  bool in_process = false;
+  bool quiet = false;
+  InProcessOptions in_process_options;
+  DdsDisciplineOptions dds;
+};
+
+/// Exit status of a study's verdict: 0 converged, 3 otherwise.
+int exit_status(Verdict verdict);
+
+/// Runs (or resumes) the study, writes the study folder, prints where the
+/// report is. Returns exit_status of the verdict.
+int run_study_command(const RunOptions& options);
+
+/// Serves StudyRequest on flexmdo/orchestrator/request until SIGINT/SIGTERM.
+int serve_studies(const RunOptions& options);
+
+/// Sends a case to a serve and waits for its reply.
+int submit_study(const RunOptions& options, double timeout_s);
+
+}  // namespace flexmdo::orchestrator

@@ -1,0 +1,603 @@
+#include "study.hpp"
+
+#include "loads_node.hpp"
+
+#include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/loads/structure.hpp"
+#include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/util/checksum.hpp"
+#include "flexmdo/util/clock.hpp"
+#include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/yaml_reader.hpp"
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace flexmdo::orchestrator {
+
+namespace fs = std::filesystem;
+
+// ---------------------------------------------------------------- the case
+
+StudyCase read_study_case(const std::string& path) {
+  StudyCase c;
+  c.path = path;
+  c.text = read_text_file(path);
+  c.aircraft = loads::read_case_file(path);
+  c.sections = section::read_section_case(path);
+  c.condensation = condensation::request_from_case(path);
+  const YAML::Node root = load_yaml(c.text, path);
+  if (root["study"]) {
+    MapReader r(root["study"], "study", path);
+    StudyOptions& o = c.options;
+    if (r.has("concepts")) {
+      const YAML::Node list = r.child("concepts");
+      if (!list.IsSequence()) r.fail(list, "study.concepts must be a list, e.g. [sandwich, stiffened]");
+      for (std::size_t i = 0; i < list.size(); ++i) o.concepts.push_back(list[i].as<std::string>());
+    }
+    o.max_iterations = static_cast<int>(r.number("max_iterations", o.max_iterations));
+    o.mass_tolerance = r.number("mass_tolerance", o.mass_tolerance);
+    o.root_load_tolerance = r.number("root_load_tolerance", o.root_load_tolerance);
+    o.layout_tolerance_m = r.number("layout_tolerance_m", o.layout_tolerance_m);
+    o.loads_reuse_tolerance = r.number("loads_reuse_tolerance", o.loads_reuse_tolerance);
+    o.structural_mass_in_beam_kg = r.number("structural_mass_in_beam_kg", o.structural_mass_in_beam_kg);
+    o.frequency_count = static_cast<int>(r.number("frequency_count", o.frequency_count));
+  }
+  validate(c.options, path);
+  if (!c.options.concepts.empty()) {
+    std::vector<section::SectionOptions> runs;
+    for (const auto& name : c.options.concepts) {
+      const auto it = std::find_if(c.sections.runs.begin(), c.sections.runs.end(),
+                                   [&](const auto& o) { return name == section::concept_name(o.concept); });
+      if (it == c.sections.runs.end()) {
+        std::string have;
+        for (const auto& o : c.sections.runs) have += std::string(have.empty() ? "" : ", ") + section::concept_name(o.concept);
+        throw InvalidInput(path + ": study.concepts names '" + name + "' but sections.concepts has only: " + have);
+      }
+      runs.push_back(*it);
+    }
+    c.sections.runs = runs;
+  }
+  return c;
+}
+
+// ------------------------------------------------------- helpers of the loop
+
+namespace {
+
+template <class PS>
+std::vector<unsigned char> to_cdr(const typename PS::type& value) {
+  PS type;
+  auto* data = const_cast<typename PS::type*>(&value);
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(data)());
+  if (!type.serialize(data, &payload)) throw std::runtime_error("could not serialize a " + std::string(type.getName()));
+  return {payload.data, payload.data + payload.length};
+}
+
+template <class PS>
+typename PS::type from_cdr(const std::vector<unsigned char>& bytes, const std::string& what) {
+  PS type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<std::uint32_t>(bytes.size()));
+  std::memcpy(payload.data, bytes.data(), bytes.size());
+  payload.length = static_cast<std::uint32_t>(bytes.size());
+  typename PS::type value;
+  if (!type.deserialize(&payload, &value)) throw std::runtime_error("the study record's " + what + " does not deserialize");
+  return value;
+}
+
+// The request's content without its header: what decides the reply.
+template <class PS>
+std::uint64_t request_hash(typename PS::type request) {
+  request.header(flexmdo::Header{});
+  const auto bytes = to_cdr<PS>(request);
+  return fnv1a(bytes.data(), bytes.size());
+}
+
+std::string served_by(const flexmdo::Header& h) { return h.sender_implementation() + " (" + h.sender_instance() + ")"; }
+
+std::string code_name(flexmdo::ReplyCode c) {
+  switch (c) {
+    case REPLY_OK: return "ok";
+    case REPLY_ACCEPTED: return "accepted";
+    case REPLY_INVALID_REQUEST: return "invalid request";
+    case REPLY_INFEASIBLE: return "infeasible";
+    case REPLY_FAILED: return "failed";
+  }
+  return "?";
+}
+
+// One labelled square matrix of the wire, column-major.
+Eigen::MatrixXd dense(const std::vector<double>& v, std::size_t n) {
+  Eigen::MatrixXd m(n, n);
+  for (std::size_t j = 0; j < n; ++j)
+    for (std::size_t i = 0; i < n; ++i) m(i, j) = v[i + j * n];
+  return m;
+}
+
+std::vector<double> elastic_frequencies_hz(const loads::Aircraft& aircraft) {
+  const loads::LinearModel model(aircraft);
+  std::vector<double> f;
+  for (const auto& m : loads::free_modes(model)) if (m.frequency_hz > 0.05) f.push_back(m.frequency_hz);
+  return f;
+}
+
+nlohmann::json loads_json(const RootLoads& r) {
+  return {{"shear_x_N", r[0]}, {"shear_y_N", r[1]}, {"shear_z_N", r[2]},
+          {"bending_moment_y_N_m", r[3]}, {"bending_moment_z_N_m", r[4]}, {"torsion_N_m", r[5]}};
+}
+
+class Clock {
+ public:
+  double elapsed_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count(); }
+
+ private:
+  std::chrono::steady_clock::time_point t0_ = std::chrono::steady_clock::now();
+};
+
+// The loop of one study: the record, the counters, the progress.
+class Loop {
+ public:
+  Loop(const StudyCase& c, const StudySettings& s, Disciplines& d, StudyRecord& record, StudyResult& result)
+      : case_(c), settings_(s), disciplines_(d), record_(record), result_(result) {}
+
+  ConceptStudy run_concept(const section::SectionOptions& run);
+
+ private:
+  // A step: taken from the record when its request was completed before,
+  // otherwise computed and recorded. `source` says which.
+  template <class ReqPS, class RepPS, class Call>
+  typename RepPS::type step(const std::string& discipline, const std::string& concept, int iteration,
+                            const typename ReqPS::type& request, Call&& call, nlohmann::json& entry) {
+    const std::uint64_t hash = request_hash<ReqPS>(request);
+    if (auto recorded = record_.find(discipline, hash)) {
+      const bool repeat = session_.count(discipline + std::to_string(hash)) != 0;
+      (repeat ? result_.counters.steps_repeated : result_.counters.steps_recorded)++;
+      entry["source"] = repeat ? "repeat of iteration " + std::to_string(recorded->iteration)
+                               : "study record (iteration " + std::to_string(recorded->iteration) + ")";
+      entry["served_by"] = recorded->served_by;
+      entry["wall_time_s"] = recorded->wall_time_s;
+      return from_cdr<RepPS>(recorded->reply, discipline + " reply of iteration " + std::to_string(recorded->iteration));
+    }
+    const Clock clock;
+    typename RepPS::type reply = call(request);
+    const double seconds = clock.elapsed_s();
+    entry["source"] = "computed";
+    entry["served_by"] = served_by(reply.header());
+    entry["wall_time_s"] = seconds;
+    ++result_.counters.steps_computed;
+    const auto code = reply.status().code();
+    if (code == REPLY_OK || code == REPLY_INFEASIBLE) {
+      RecordedStep r;
+      r.discipline = discipline;
+      r.concept = concept;
+      r.iteration = iteration;
+      r.request_hash = hash;
+      r.reply = to_cdr<RepPS>(reply);
+      r.served_by = served_by(reply.header());
+      r.wall_time_s = seconds;
+      record_.add(r);
+      session_.insert(discipline + std::to_string(hash));
+    }
+    return reply;
+  }
+
+  void say(const std::string& concept, int iteration, const std::string& discipline, const std::string& text,
+           int sections_done = 0) {
+    if (settings_.print) {
+      std::printf("[%7.1f s] %-9s it %d  %-13s %s\n", clock_.elapsed_s(), concept.c_str(), iteration + 1,
+                  discipline.c_str(), text.c_str());
+      std::fflush(stdout);
+    }
+    flexmdo::StudyProgress p;
+    p.study_id(result_.study_id);
+    p.outer_iteration(iteration);
+    p.discipline(discipline);
+    p.phase(concept + ": " + text);
+    p.sections_done(sections_done);
+    p.sections_total(-1);
+    p.elapsed_s(clock_.elapsed_s());
+    p.finished(false);
+    p.time_stamp_unix_ns(unix_time_ns());
+    disciplines_.progress(p);
+  }
+
+  flexmdo::Header header(int iteration) const {
+    flexmdo::Header h;
+    h.study_id(result_.study_id);
+    h.outer_iteration(iteration);
+    return h;
+  }
+
+  const StudyCase& case_;
+  const StudySettings& settings_;
+  Disciplines& disciplines_;
+  StudyRecord& record_;
+  StudyResult& result_;
+  std::set<std::string> session_;
+  Clock clock_;
+};
+
+ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
+  ConceptStudy out;
+  out.concept = section::concept_name(run.concept);
+  const std::string& concept = out.concept;
+  // The aft fuselage as the beam model has it: the first loads call, and the
+  // non-structural mass the condensed structure is added to.
+  const loads::MatrixOverride own = loads::LinearModel(case_.aircraft).aft_fuselage_matrices();
+  std::vector<int> heave_rows;
+  for (std::size_t i = 0; i < own.labels.size(); ++i) {
+    if (own.labels[i].kind == loads::DofKind::TranslationZ) heave_rows.push_back(static_cast<int>(i));
+  }
+  // The static stiffness the loads reuse watches: the tip's TY, TZ and RX.
+  std::vector<int> tip_rows;
+  for (std::size_t i = 0; i < own.labels.size(); ++i) {
+    const auto& l = own.labels[i];
+    if (l.station_id == own.labels.back().station_id &&
+        (l.kind == loads::DofKind::TranslationY || l.kind == loads::DofKind::TranslationZ ||
+         l.kind == loads::DofKind::RotationX)) {
+      tip_rows.push_back(static_cast<int>(i));
+    }
+  }
+  loads::Aircraft aircraft = case_.aircraft;   // the aircraft the next loads call gets
+  Eigen::MatrixXd used_stiffness = own.stiffness;
+  std::vector<double> used_frequencies = elastic_frequencies_hz(aircraft);
+  flexmdo::LoadsReply loads;
+  int loads_iteration = -1;
+  bool reuse_loads = false;
+  std::optional<IterationState> previous;
+  const auto fail = [&](Verdict v, const std::string& message) {
+    out.verdict = v;
+    out.message = message;
+    say(concept, std::max(0, static_cast<int>(out.iterations.size()) - 1), "orchestrator",
+        std::string(verdict_name(v)) + ": " + message);
+    return out;
+  };
+
+  for (int k = 0; k < case_.options.max_iterations; ++k) {
+    const Clock iteration_clock;
+    nlohmann::json it = {{"iteration", k + 1}};
+    // ---- loads
+    if (!reuse_loads) {
+      flexmdo::LoadsRequest request = loads::to_request(aircraft);
+      request.header(header(k));
+      say(concept, k, "loads", "analysing (aft fuselage: " +
+                                   (aircraft.aft_fuselage_override ? aircraft.aft_fuselage_override->source
+                                                                   : std::string("beam sections")) + ")");
+      loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
+          "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
+      ++result_.counters.loads_calls;
+      loads_iteration = k;
+      if (loads.status().code() != REPLY_OK) {
+        out.iterations.push_back(it);
+        return fail(Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
+                                         loads.status().message());
+      }
+      it["loads"]["reused"] = false;
+    } else {
+      ++result_.counters.loads_reused;
+      it["loads"] = {{"reused", true}, {"reused_from_iteration", loads_iteration + 1}};
+      say(concept, k, "loads", "reused from iteration " + std::to_string(loads_iteration + 1) +
+                                   " (the structure changed less than study.loads_reuse_tolerance)");
+    }
+    const auto& set = loads.load_set();
+    const RootLoads root = design_root_loads(set);
+    it["loads"]["stable"] = set.stable();
+    it["loads"]["max_real_eigenvalue_per_s"] = set.max_real_eigenvalue_per_s();
+    it["loads"]["aft_fuselage_matrices_source"] = set.aft_fuselage_matrices_source();
+    it["loads"]["frequencies_hz"] = std::vector<double>(
+        set.frequencies_hz().begin(), set.frequencies_hz().begin() + std::min<std::size_t>(8, set.frequencies_hz().size()));
+    it["loads"]["design_root_loads"] = loads_json(root);
+    {
+      char line[200];
+      std::snprintf(line, sizeof line, "%s, root My %.4g N m, Fz %.4g N, Mx %.4g N m", set.stable() ? "stable" : "UNSTABLE",
+                    root[3], root[2], root[5]);
+      say(concept, k, "loads", line);
+    }
+
+    // ---- sections
+    section::SectionJob job{case_.sections.outline,
+                            section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)),
+                            run, case_.sections.safety_factor};
+    flexmdo::SectionRequest srequest = section::to_request(job);
+    srequest.header(header(k));
+    disciplines_.on_section([&](int done, const std::string& phase) { say(concept, k, "section-sizer", phase, done); });
+    const flexmdo::SectionDesign design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
+        "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
+    disciplines_.on_section({});
+    if (design.status().code() != REPLY_OK && design.status().code() != REPLY_INFEASIBLE) {
+      out.iterations.push_back(it);
+      return fail(Verdict::Failed, "the section sizer answered " + code_name(design.status().code()) + ": " +
+                                       design.status().message());
+    }
+    if (it["sections"]["source"] == "computed") result_.counters.panels_sized += design.panels_sized();
+    IterationState state;
+    state.structural_mass_kg = design.total_mass_kg();
+    state.root_loads = root;
+    for (const auto& s : design.sections()) state.section_lengths_m.push_back(s.frame_pitch_m());
+    it["sections"]["count"] = design.sections().size();
+    it["sections"]["lengths_m"] = state.section_lengths_m;
+    it["sections"]["total_mass_kg"] = design.total_mass_kg();
+    it["sections"]["feasible"] = design.feasible();
+    it["sections"]["panels_sized"] = design.panels_sized();
+    out.section_request = srequest;
+    out.design = design;
+    out.has_design = true;
+    out.loads = loads;
+    {
+      char line[160];
+      std::snprintf(line, sizeof line, "%zu sections, %.2f kg%s", design.sections().size(), design.total_mass_kg(),
+                    design.feasible() ? "" : " (NOT FEASIBLE)");
+      say(concept, k, "section-sizer", line, static_cast<int>(design.sections().size()));
+    }
+    if (!design.feasible()) {
+      out.iterations.push_back(it);
+      return fail(Verdict::Infeasible, design.message());
+    }
+
+    // ---- condensation
+    flexmdo::CondensationRequest crequest = case_.condensation;
+    condensation::set_sections(crequest, section::to_json(srequest, design),
+                               "the section design of iteration " + std::to_string(k + 1));
+    crequest.header(header(k));
+    say(concept, k, "condensation", "condensing " + std::to_string(design.sections().size()) + " sections");
+    const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(
+        "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
+        it["condensation"]);
+    if (cond.status().code() != REPLY_OK) {
+      out.iterations.push_back(it);
+      return fail(Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
+                                       cond.status().message());
+    }
+    const auto& mats = cond.matrices();
+    const std::size_t n = mats.dof_count();
+    if (n != own.labels.size()) {
+      out.iterations.push_back(it);
+      return fail(Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
+                                   "fuselage has " + std::to_string(own.labels.size()));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& l = mats.dof_labels()[i];
+      if (l.station_id() != own.labels[i].station_id ||
+          static_cast<int>(l.kind()) != static_cast<int>(own.labels[i].kind)) {
+        out.iterations.push_back(it);
+        return fail(Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
+                                         std::to_string(own.labels[i].station_id) + ")");
+      }
+    }
+    const Eigen::MatrixXd kc = dense(mats.stiffness_si(), n), mc = dense(mats.mass_si(), n);
+    const Eigen::MatrixXd mass_for_loads =
+        combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
+    const MatrixCheck mcheck = check_matrices(kc, mass_for_loads);
+    out.condensation_request = crequest;
+    out.condensation = cond;
+    out.mass_for_loads = mass_for_loads;
+    out.has_condensation = true;
+    it["condensation"]["implementation"] = mats.implementation();
+    it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
+    it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
+    it["condensation"]["checks_passed"] = cond.checks_passed();
+    it["condensation"]["checks"] = cond.checks_report();
+    it["condensation"]["full_dofs"] = cond.full_dofs();
+    it["condensation"]["aft_fuselage_mass_for_loads_kg"] = heave_mass_kg(mass_for_loads, heave_rows);
+    const bool stable = set.stable() && mcheck.stiffness_ok && mcheck.mass_ok;
+    it["stability"] = {{"closed_loop_stable", set.stable()},
+                       {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
+                       {"stiffness_positive_semidefinite", mcheck.stiffness_ok},
+                       {"mass_positive_definite", mcheck.mass_ok},
+                       {"matrices", mcheck.message},
+                       {"stable", stable}};
+    say(concept, k, "condensation",
+        std::string(mats.implementation()) + ": first frequency " +
+            (cond.frequencies_hz().empty() ? std::string("?") : format_value(std::round(cond.frequencies_hz()[0] * 100) / 100)) +
+            " Hz; " + mcheck.message);
+
+    // ---- convergence
+    bool converged = false;
+    if (previous) {
+      const ConvergenceCheck c = check_convergence(*previous, state, case_.options);
+      it["convergence"] = {{"mass_change", c.mass_change},
+                           {"root_load_change", c.root_load_change},
+                           {"layout_change_m", std::isinf(c.layout_change_m) ? -1.0 : c.layout_change_m},
+                           {"layout_stable", c.layout_stable},
+                           {"converged", c.converged},
+                           {"summary", c.summary}};
+      converged = c.converged;
+      say(concept, k, "orchestrator", std::string(c.converged ? "converged: " : "not converged: ") + c.summary);
+    }
+    it["wall_time_s"] = iteration_clock.elapsed_s();
+    previous = state;
+    if (converged) {
+      out.iterations.push_back(it);
+      out.verdict = stable ? Verdict::Converged : Verdict::Unstable;
+      out.message = stable ? "converged in " + std::to_string(k + 1) + " iterations"
+                           : "converged but NOT stable: " + mcheck.message +
+                                 (set.stable() ? "" : "; closed loop has an eigenvalue with a positive real part");
+      return out;
+    }
+    // ---- the next loads: only when the structure changed enough
+    loads::Aircraft candidate = case_.aircraft;
+    loads::MatrixOverride ov;
+    ov.labels = own.labels;
+    ov.stiffness = kc;
+    ov.mass = mass_for_loads;
+    ov.source = mats.implementation();
+    candidate.aft_fuselage_override = ov;
+    const std::vector<double> candidate_frequencies = elastic_frequencies_hz(candidate);
+    const StructureChange change = structure_change(used_frequencies, candidate_frequencies, used_stiffness, kc,
+                                                    case_.options.frequency_count, tip_rows);
+    reuse_loads = change.change() < case_.options.loads_reuse_tolerance;
+    it["structure_change"] = {{"frequency_change", change.frequency_change},
+                              {"stiffness_change", change.stiffness_change},
+                              {"frequencies_before_hz", change.frequencies_before_hz},
+                              {"frequencies_after_hz", change.frequencies_after_hz},
+                              {"next_loads", reuse_loads ? "reused" : "called"}};
+    if (!reuse_loads) {
+      aircraft = candidate;
+      used_stiffness = kc;
+      used_frequencies = candidate_frequencies;
+    }
+    out.iterations.push_back(it);
+    if (k + 1 == case_.options.max_iterations) {
+      out.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
+      out.message = "not converged after study.max_iterations = " + std::to_string(k + 1) + " iterations" +
+                    (stable ? "" : "; and NOT stable: " + mcheck.message);
+    }
+  }
+  say(concept, static_cast<int>(out.iterations.size()) - 1, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+  return out;
+}
+
+}  // namespace
+
+RootLoads design_root_loads(const flexmdo::LoadSet& set) {
+  RootLoads r{};
+  for (const auto& c : set.components()) {
+    if (c.role() != BEAM_AFT_FUSELAGE) continue;
+    auto take = [&](const flexmdo::StationLoads& l) {
+      const double v[6] = {l.shear_x_N(), l.shear_y_N(), l.shear_z_N(), l.bending_moment_y_N_m(),
+                           l.bending_moment_z_N_m(), l.torsion_N_m()};
+      for (int i = 0; i < 6; ++i) r[i] = std::max(r[i], std::abs(v[i]));
+    };
+    if (!c.static_loads().empty()) take(c.static_loads()[0]);
+    const double root = c.static_loads().empty() ? 0.0 : c.static_loads()[0].station_m();
+    for (const auto& e : c.envelope()) if (e.station_m() == root) take(e.correlated());
+  }
+  return r;
+}
+
+Verdict StudyResult::verdict() const {
+  Verdict worst = Verdict::Converged;
+  const auto rank = [](Verdict v) {
+    switch (v) {
+      case Verdict::Converged: return 0;
+      case Verdict::NotConverged: return 1;
+      case Verdict::Infeasible: return 2;
+      case Verdict::Unstable: return 3;
+      case Verdict::Running: return 4;
+      case Verdict::Failed: return 5;
+    }
+    return 5;
+  };
+  for (const auto& c : concepts) if (rank(c.verdict) > rank(worst)) worst = c.verdict;
+  return worst;
+}
+
+StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& disciplines) {
+  const Clock clock;
+  fs::create_directories(s.study_dir);
+  const std::string db_path = s.study_dir + "/study.sqlite";
+  const bool existed = fs::exists(db_path);
+  if (existed && !s.resume) {
+    throw InvalidInput(s.study_dir + " already holds a study (study.sqlite): continue it with "
+                       "`flexmdo-orchestrator resume " + s.study_dir + "`, or give another --out");
+  }
+  if (!existed && s.resume) throw InvalidInput(s.study_dir + ": no study.sqlite here, nothing to resume");
+  StudyRecord record(db_path);
+  StudyResult result;
+  result.transport = disciplines.transport();
+  result.study_id = s.study_id.empty() ? fs::path(s.study_dir).lexically_normal().filename().string() : s.study_id;
+  if (result.study_id.empty()) result.study_id = "study";
+  if (s.resume) {
+    const auto text = record.get("case_text");
+    if (text && *text != c.text) {
+      throw InvalidInput(s.study_dir + ": the case differs from the one the study was started with; resume reads " +
+                         s.study_dir + "/case.yaml");
+    }
+    if (auto id = record.get("study_id")) result.study_id = *id;
+  } else {
+    record.set("case_text", c.text);
+    record.set("case_path", c.path);
+    record.set("study_id", result.study_id);
+    std::ofstream(s.study_dir + "/case.yaml") << c.text;
+  }
+  record.set("transport", disciplines.transport());
+  if (s.print) {
+    std::printf("flexmdo-orchestrator: study '%s' of %s in %s (%s)%s\n", result.study_id.c_str(), c.path.c_str(),
+                s.study_dir.c_str(), disciplines.transport() == "dds" ? "disciplines over DDS" : "disciplines in-process",
+                s.resume ? ", resumed from its study record" : "");
+    std::fflush(stdout);
+  }
+  Loop loop(c, s, disciplines, record, result);
+  for (const auto& run : c.sections.runs) {
+    try {
+      result.concepts.push_back(loop.run_concept(run));
+    } catch (const dds::ServiceUnavailable& e) {
+      ConceptStudy failed;
+      failed.concept = section::concept_name(run.concept);
+      failed.verdict = Verdict::Failed;
+      failed.message = e.what();
+      result.concepts.push_back(failed);
+      if (s.print) std::printf("  %s: FAILED: %s\n", failed.concept.c_str(), e.what());
+    } catch (const InvalidInput& e) {
+      ConceptStudy failed;
+      failed.concept = section::concept_name(run.concept);
+      failed.verdict = Verdict::Failed;
+      failed.message = e.what();
+      result.concepts.push_back(failed);
+      if (s.print) std::printf("  %s: FAILED: %s\n", failed.concept.c_str(), e.what());
+    }
+  }
+  result.wall_time_s = clock.elapsed_s();
+  // results.json
+  nlohmann::json& j = result.results;
+  j["study_id"] = result.study_id;
+  j["case"] = c.path;
+  j["transport"] = result.transport;
+  j["verdict"] = verdict_name(result.verdict());
+  j["wall_time_s"] = result.wall_time_s;
+  j["options"] = {{"concepts", c.options.concepts},
+                  {"max_iterations", c.options.max_iterations},
+                  {"mass_tolerance", c.options.mass_tolerance},
+                  {"root_load_tolerance", c.options.root_load_tolerance},
+                  {"layout_tolerance_m", c.options.layout_tolerance_m},
+                  {"loads_reuse_tolerance", c.options.loads_reuse_tolerance},
+                  {"structural_mass_in_beam_kg", c.options.structural_mass_in_beam_kg},
+                  {"frequency_count", c.options.frequency_count}};
+  const auto& k = result.counters;
+  j["counters"] = {{"loads_calls", k.loads_calls},       {"loads_reused", k.loads_reused},
+                   {"steps_computed", k.steps_computed}, {"steps_recorded", k.steps_recorded},
+                   {"steps_repeated", k.steps_repeated}, {"panels_sized", k.panels_sized}};
+  for (const auto& cs : result.concepts) {
+    nlohmann::json cj = {{"concept", cs.concept}, {"verdict", verdict_name(cs.verdict)}, {"message", cs.message},
+                         {"iterations", cs.iterations}};
+    if (cs.has_design) {
+      cj["final"] = {{"sections", cs.design.sections().size()}, {"total_mass_kg", cs.design.total_mass_kg()}};
+      nlohmann::json secs = nlohmann::json::array();
+      for (const auto& x : cs.design.sections()) {
+        secs.push_back({{"section", x.section_index()}, {"start_station_m", x.start_station_m()},
+                        {"length_m", x.frame_pitch_m()}, {"mass_per_length_kg_per_m", x.mass_per_length_kg_per_m()},
+                        {"mass_kg", x.mass_kg()}});
+      }
+      cj["final"]["layout"] = secs;
+    }
+    if (cs.has_condensation) {
+      cj["final"]["condensation_implementation"] = cs.condensation.matrices().implementation();
+      cj["final"]["frequencies_hz"] = cs.condensation.frequencies_hz();
+    }
+    j["concepts"].push_back(cj);
+  }
+  flexmdo::StudyProgress p;
+  p.study_id(result.study_id);
+  p.outer_iteration(-1);
+  p.discipline("orchestrator");
+  p.phase("finished");
+  p.sections_total(-1);
+  p.elapsed_s(result.wall_time_s);
+  p.finished(true);
+  p.verdict(verdict_name(result.verdict()));
+  p.time_stamp_unix_ns(unix_time_ns());
+  disciplines.progress(p);
+  return result;
+}
+
+}  // namespace flexmdo::orchestrator

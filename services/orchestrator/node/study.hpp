@@ -1,0 +1,93 @@
+#pragma once
+// The study: the case, the closed loop of each concept over the
+// disciplines, the study record, and the study folder's outputs
+// (docs/orchestrator.md).
+#include "disciplines.hpp"
+#include "section_node.hpp"
+#include "study_record.hpp"
+
+#include "flexmdo/loads/model.hpp"
+#include "flexmdo/orchestrator/loop.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace flexmdo::orchestrator {
+
+/// Everything a study reads from its case file, checked.
+struct StudyCase {
+  std::string path;                          ///< where it was read from
+  std::string text;                          ///< its text, copied into the study folder
+  loads::Aircraft aircraft;
+  section::SectionCase sections;             ///< outline, materials, runs of the concepts studied
+  flexmdo::CondensationRequest condensation; ///< outline, mesh and master stations; no sections yet
+  StudyOptions options;
+};
+
+/// Reads the case: aircraft, sections, condensation and `study:` (optional;
+/// the defaults of StudyOptions). Strict: names file, line, key and range.
+StudyCase read_study_case(const std::string& path);
+
+struct StudySettings {
+  std::string study_dir;
+  std::string study_id;  ///< default: the study folder's name
+  bool resume = false;   ///< false: the folder must not hold a study yet
+  bool print = true;     ///< progress lines on stdout
+};
+
+/// One concept's closed loop.
+struct ConceptStudy {
+  std::string concept;
+  Verdict verdict = Verdict::Running;
+  std::string message;
+  nlohmann::json iterations = nlohmann::json::array();  ///< results.json's per-iteration entries
+  // The last iteration's exchanges, for the outputs.
+  flexmdo::LoadsReply loads;
+  flexmdo::SectionRequest section_request;
+  flexmdo::SectionDesign design;
+  flexmdo::CondensationRequest condensation_request;
+  flexmdo::CondensationReply condensation;
+  Eigen::MatrixXd mass_for_loads;  ///< the aft fuselage mass the loads get (own non-structural + condensed)
+  bool has_design = false, has_condensation = false;
+};
+
+struct StudyCounters {
+  int loads_calls = 0;         ///< loads analyses asked of the loads service (or recorded)
+  int loads_reused = 0;        ///< iterations that reused the last loads (structure changed too little)
+  int steps_computed = 0;      ///< calls served in this run
+  int steps_recorded = 0;      ///< steps taken from the study record (resume)
+  int steps_repeated = 0;      ///< requests equal to an earlier one of this study: its reply reused
+  std::uint64_t panels_sized = 0;
+};
+
+struct StudyResult {
+  std::string study_id, transport;
+  std::vector<ConceptStudy> concepts;
+  StudyCounters counters;
+  double wall_time_s = 0;
+  nlohmann::json results;  ///< results.json
+  /// converged when every concept converged stable; else the worst verdict.
+  Verdict verdict() const;
+};
+
+/// Runs the study: for each concept the loop loads -> sections ->
+/// condensation -> loads until converged, unstable, infeasible, failed or
+/// out of iterations. Every completed step is recorded in
+/// STUDY_DIR/study.sqlite before the next starts. Throws InvalidInput for a
+/// study folder that holds another study (or, with resume, none).
+StudyResult run_study(const StudyCase& study_case, const StudySettings& settings, Disciplines& disciplines);
+
+/// The study folder: case.yaml, results.json, sections.json/.csv (every
+/// concept, the paper's Table 3), per concept: sections.csv, loads CSV
+/// (along the aft fuselage, root time histories), condensed matrices (.mtx),
+/// plots (SVG); convergence.svg, layout.svg and report.html.
+void write_study_outputs(const StudyCase& study_case, const StudySettings& settings, const StudyResult& result);
+
+/// The six design root loads of the aft fuselage of a load set (Fx, Fy, Fz,
+/// My, Mz, Mx): the largest magnitudes over 1 g and the gust envelope.
+RootLoads design_root_loads(const flexmdo::LoadSet& set);
+
+}  // namespace flexmdo::orchestrator

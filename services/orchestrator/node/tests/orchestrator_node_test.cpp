@@ -1,0 +1,237 @@
+// The orchestrator's node without DDS: the study record, the plots, and
+// whole studies of the example's sandwich concept in-process: convergence,
+// loads reuse, a resume after lost steps that reaches the same design, and
+// the errors a user meets (a folder holding a study, a changed case, bad
+// study keys).
+#include "orchestrator_node.hpp"
+#include "plots.hpp"
+
+#include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/yaml_reader.hpp"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+
+namespace fs = std::filesystem;
+using namespace flexmdo::orchestrator;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("flexmdo-orch-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+// The example with only the sandwich concept (seconds, not minutes) and the
+// given study keys replacing the example's.
+std::string sandwich_case(const std::string& dir, const std::string& study_keys) {
+  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");
+  const auto at = text.find("\nstudy:");
+  EXPECT_NE(at, std::string::npos);
+  text = text.substr(0, at) + "\nstudy:\n  concepts: [sandwich]\n" + study_keys;
+  const std::string path = dir + "/case.in.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+StudyResult run(const std::string& case_path, const std::string& dir, bool resume = false) {
+  const StudyCase c = read_study_case(case_path);
+  StudySettings s;
+  s.study_dir = dir;
+  s.resume = resume;
+  s.print = false;
+  auto d = in_process_disciplines({2, flexmdo::condensation::Implementation::Shell});
+  StudyResult r = run_study(c, s, *d);
+  write_study_outputs(c, s, r);
+  return r;
+}
+
+// Every number of two results.json, timing and provenance aside.
+void expect_same_design(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
+  static const std::set<std::string> skip = {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
+                                             "checks", "counters"};
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (skip.count(it.key())) continue;
+      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
+      expect_same_design(it.value(), b[it.key()], path + "/" + it.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_design(a[i], b[i], path + "[" + std::to_string(i) + "]");
+  } else if (a.is_number_float()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), 1e-12 * std::max({std::abs(x), std::abs(y), 1e-300})) << path << ": " << x << " vs " << y;
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+}  // namespace
+
+TEST(StudyRecord, StepsSurviveReopeningAndRepeatsAreIgnored) {
+  const std::string dir = temp_dir("record");
+  {
+    StudyRecord r(dir + "/study.sqlite");
+    r.set("case_text", "a: 1");
+    RecordedStep s;
+    s.discipline = "loads";
+    s.concept = "sandwich";
+    s.iteration = 2;
+    s.request_hash = 0xfedcba9876543210ULL;
+    s.reply = {0, 1, 2, 255, 0, 7};
+    s.served_by = "flexmdo-loads (h/1)";
+    s.wall_time_s = 1.5;
+    r.add(s);
+    s.reply = {9};
+    r.add(s);  // the same request again: the first reply stays
+    EXPECT_EQ(r.step_count(), 1);
+  }
+  StudyRecord r(dir + "/study.sqlite");
+  EXPECT_EQ(r.get("case_text").value(), "a: 1");
+  EXPECT_FALSE(r.get("missing"));
+  const auto s = r.find("loads", 0xfedcba9876543210ULL);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->reply, (std::vector<unsigned char>{0, 1, 2, 255, 0, 7}));
+  EXPECT_EQ(s->iteration, 2);
+  EXPECT_EQ(s->served_by, "flexmdo-loads (h/1)");
+  EXPECT_FALSE(r.find("section-sizer", 0xfedcba9876543210ULL));
+  EXPECT_FALSE(r.find("loads", 1));
+}
+
+TEST(Plots, TicksCoverTheDataAndPointsStayInThePlot) {
+  for (auto [lo, hi] : {std::pair{-55786.5, 173310.0}, {0.0, 7.1}, {40.57, 41.43}, {3.0, 3.0}}) {
+    const auto t = nice_ticks(lo, hi, 6);
+    ASSERT_GE(t.size(), 2u);
+    EXPECT_LE(t.front(), lo);
+    EXPECT_GE(t.back(), hi);
+    EXPECT_LE(t.size(), 13u);
+  }
+  const std::string svg = svg_line_plot("t", "x", "y", {{"a", {0, 1, 2}, {-55786.5, 0, 173310}}});
+  // Every polyline point inside the frame [80, 470] x [36, 328].
+  const std::regex point(R"(([0-9.]+),([0-9.]+) )");
+  const auto line = svg.substr(svg.find("points=\""));
+  int n = 0;
+  for (auto it = std::sregex_iterator(line.begin(), line.begin() + line.find("\"/>"), point); it != std::sregex_iterator(); ++it) {
+    const double x = std::stod((*it)[1]), y = std::stod((*it)[2]);
+    EXPECT_GE(x, 80 - 1e-9);
+    EXPECT_LE(x, 470 + 1e-9);
+    EXPECT_GE(y, 36 - 1e-9);
+    EXPECT_LE(y, 328 + 1e-9);
+    ++n;
+  }
+  EXPECT_EQ(n, 3);
+}
+
+TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
+  const std::string dir = temp_dir("converge");
+  const std::string case_path = sandwich_case(dir, "  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n");
+  const StudyResult full = run(case_path, dir + "/full");
+  ASSERT_EQ(full.concepts.size(), 1u);
+  const auto& c = full.concepts[0];
+  EXPECT_EQ(c.verdict, Verdict::Converged) << c.message;
+  ASSERT_GE(c.iterations.size(), 2u);
+  EXPECT_LE(c.iterations.size(), 6u);
+  // The first loads see the beam's own sections, every later one the condensed structure.
+  EXPECT_EQ(c.iterations[0]["loads"]["aft_fuselage_matrices_source"], "beam sections");
+  EXPECT_EQ(c.iterations[1]["loads"]["aft_fuselage_matrices_source"], "flexmdo-condensation");
+  // The mass the loads get: the beam's 1 - 100 kg share plus the condensed structure.
+  const double beam_kg = c.iterations[0]["condensation"]["aft_fuselage_mass_for_loads_kg"].get<double>() -
+                         c.iterations[0]["condensation"]["structural_mass_kg"].get<double>() + 100;
+  EXPECT_GT(beam_kg, 1000);
+  EXPECT_TRUE(c.iterations.back()["stability"]["stable"].get<bool>());
+  EXPECT_TRUE(c.iterations.back()["convergence"]["converged"].get<bool>());
+  EXPECT_EQ(full.counters.loads_calls, static_cast<int>(c.iterations.size()));
+  EXPECT_EQ(full.counters.steps_recorded, 0);
+  for (const char* f : {"results.json", "report.html", "sections.csv", "layout.svg", "convergence_mass.svg",
+                        "sandwich/sections.csv", "sandwich/aft_fuselage_loads.csv", "sandwich/aft_root_histories.csv",
+                        "sandwich/condensation/stiffness.mtx", "sandwich/condensation/mass_for_loads.mtx",
+                        "sandwich/aft_fuselage_bending_moment_y_N_m.svg", "case.yaml", "study.sqlite"}) {
+    EXPECT_TRUE(fs::exists(dir + "/full/" + f)) << f;
+  }
+  // Lose the last two steps as a kill would (each step is its own row), resume.
+  fs::copy(dir + "/full/study.sqlite", dir + "/cut.sqlite");
+  fs::create_directories(dir + "/resumed");
+  fs::copy(dir + "/cut.sqlite", dir + "/resumed/study.sqlite");
+  fs::copy(dir + "/full/case.yaml", dir + "/resumed/case.yaml");
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir + "/resumed/study.sqlite").c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "DELETE FROM steps WHERE id IN (SELECT id FROM steps ORDER BY id DESC LIMIT 2)", nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  const StudyResult resumed = run(dir + "/resumed/case.yaml", dir + "/resumed", true);
+  EXPECT_EQ(resumed.counters.steps_computed, 2);
+  EXPECT_EQ(resumed.counters.steps_recorded, 3 * static_cast<int>(c.iterations.size()) - 2);
+  expect_same_design(full.results, resumed.results);
+  // The folder now holds a study: run refuses it and says how to go on.
+  try {
+    run(case_path, dir + "/full");
+    FAIL();
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("flexmdo-orchestrator resume " + dir + "/full"), std::string::npos) << e.what();
+  }
+  // A resume with another case refuses.
+  std::ofstream(dir + "/changed.yaml") << flexmdo::read_text_file(case_path) << "\n# changed\n";
+  EXPECT_THROW(run(dir + "/changed.yaml", dir + "/full", true), flexmdo::InvalidInput);
+}
+
+TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
+  const std::string dir = temp_dir("reuse");
+  // A 20 % tolerance: after the first condensation the aircraft changes by
+  // more than that (beam sections -> condensed), after the second by less.
+  const StudyResult r = run(sandwich_case(dir, "  loads_reuse_tolerance: 0.2\n  structural_mass_in_beam_kg: 100\n"),
+                            dir + "/study");
+  const auto& c = r.concepts.at(0);
+  EXPECT_EQ(c.verdict, Verdict::Converged) << c.message;
+  EXPECT_GE(r.counters.loads_reused, 1);
+  EXPECT_EQ(r.counters.loads_calls + r.counters.loads_reused, static_cast<int>(c.iterations.size()));
+  const auto& last = c.iterations.back();
+  EXPECT_TRUE(last["loads"]["reused"].get<bool>());
+  // Same loads, same request: the sizing and condensation are repeats, not recomputed.
+  EXPECT_EQ(last["sections"]["source"].get<std::string>().rfind("repeat of iteration", 0), 0u);
+  EXPECT_DOUBLE_EQ(last["convergence"]["mass_change"].get<double>(), 0.0);
+  const auto& before = c.iterations[c.iterations.size() - 2]["structure_change"];
+  EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.2);
+}
+
+TEST(Study, BadStudyKeysAndAnImpossibleStructuralShareAreNamed) {
+  const std::string dir = temp_dir("bad");
+  try {
+    read_study_case(sandwich_case(dir, "  mass_tolerance: 2\n"));
+    FAIL();
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("study.mass_tolerance = 2 is outside (0, 1)"), std::string::npos) << e.what();
+  }
+  try {
+    read_study_case(sandwich_case(dir, "  max_iteration: 3\n"));
+    FAIL();
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown key 'max_iteration' in study"), std::string::npos) << e.what();
+  }
+  std::string text = flexmdo::read_text_file(sandwich_case(dir, ""));
+  text = std::regex_replace(text, std::regex("concepts: \\[sandwich\\]"), "concepts: [sandwich, honeycomb]");
+  std::ofstream(dir + "/two.yaml") << text;
+  try {
+    read_study_case(dir + "/two.yaml");
+    FAIL();
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("study.concepts names 'honeycomb'"), std::string::npos) << e.what();
+  }
+  // More structure than the beam weighs: the concept fails, naming the key; nothing is lost.
+  const StudyResult r = run(sandwich_case(dir, "  structural_mass_in_beam_kg: 1.0e6\n"), dir + "/study");
+  EXPECT_EQ(r.concepts.at(0).verdict, Verdict::Failed);
+  EXPECT_NE(r.concepts[0].message.find("study.structural_mass_in_beam_kg = 1000000 is outside [0, "),
+            std::string::npos)
+      << r.concepts[0].message;
+  EXPECT_TRUE(fs::exists(dir + "/study/results.json"));
+}
