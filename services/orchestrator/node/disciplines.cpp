@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <future>
+#include <thread>
 #include <unistd.h>
 
 namespace flexmdo::orchestrator {
@@ -110,7 +111,10 @@ class OverDds final : public Disciplines {
     // The section sizer publishes a progress sample per section designed.
     auto drain = [&] {
       while (auto p = progress_reader_.take_data(0.0)) {
-        if (listener_ && p->discipline() == "section-sizer" && p->study_id() == request.header().study_id() &&
+        // Only the sizer's own samples (section::progress_phase), not the
+        // orchestrator's (same topic and key).
+        if (listener_ && p->discipline() == "section-sizer" && p->phase().rfind("section ", 0) == 0 &&
+            p->study_id() == request.header().study_id() &&
             p->outer_iteration() == request.header().outer_iteration()) {
           listener_(static_cast<int>(p->sections_done()), p->phase());
         }
@@ -118,9 +122,11 @@ class OverDds final : public Disciplines {
     };
     while (reply.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) drain();
     auto design = reply.get();
-    // The last samples may arrive just after the reply.
-    progress_reader_.take_data(0.05);
-    drain();
+    // The last samples may arrive just after the reply (another writer).
+    for (int i = 0; i < 5; ++i) {
+      drain();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     return design;
   }
 

@@ -16,7 +16,7 @@
 
 namespace flexmdo::orchestrator {
 
-int exit_status(Verdict v) { return v == Verdict::Converged ? 0 : 3; }
+int exit_status(Verdict v) { return v == Verdict::Converged ? 0 : v == Verdict::Failed ? 1 : 3; }
 
 namespace {
 

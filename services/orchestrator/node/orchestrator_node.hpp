@@ -17,7 +17,7 @@ struct RunOptions {
   DdsDisciplineOptions dds;
 };
 
-/// Exit status of a study's verdict: 0 converged, 3 otherwise.
+/// Exit status of a study's verdict: 0 converged, 1 failed (a service missing or failing), 3 otherwise.
 int exit_status(Verdict verdict);
 
 /// Runs (or resumes) the study, writes the study folder, prints where the

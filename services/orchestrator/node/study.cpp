@@ -150,7 +150,8 @@ class Loop {
   Loop(const StudyCase& c, const StudySettings& s, Disciplines& d, StudyRecord& record, StudyResult& result)
       : case_(c), settings_(s), disciplines_(d), record_(record), result_(result) {}
 
-  ConceptStudy run_concept(const section::SectionOptions& run);
+  /// Runs one concept's loop into `out` (what was computed stays there when it throws).
+  void run_concept(const section::SectionOptions& run, ConceptStudy& out);
 
  private:
   // A step: taken from the record when its request was completed before,
@@ -191,13 +192,15 @@ class Loop {
     return reply;
   }
 
+  // A progress line on the terminal and, when `publish`, a StudyProgress sample.
   void say(const std::string& concept, int iteration, const std::string& discipline, const std::string& text,
-           int sections_done = 0) {
+           int sections_done = 0, bool publish = true) {
     if (settings_.print) {
       std::printf("[%7.1f s] %-9s it %d  %-13s %s\n", clock_.elapsed_s(), concept.c_str(), iteration + 1,
                   discipline.c_str(), text.c_str());
       std::fflush(stdout);
     }
+    if (!publish) return;
     flexmdo::StudyProgress p;
     p.study_id(result_.study_id);
     p.outer_iteration(iteration);
@@ -227,8 +230,7 @@ class Loop {
   Clock clock_;
 };
 
-ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
-  ConceptStudy out;
+void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
   out.concept = section::concept_name(run.concept);
   const std::string& concept = out.concept;
   // The aft fuselage as the beam model has it: the first loads call, and the
@@ -260,12 +262,12 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
     out.message = message;
     say(concept, std::max(0, static_cast<int>(out.iterations.size()) - 1), "orchestrator",
         std::string(verdict_name(v)) + ": " + message);
-    return out;
   };
 
   for (int k = 0; k < case_.options.max_iterations; ++k) {
     const Clock iteration_clock;
-    nlohmann::json it = {{"iteration", k + 1}};
+    out.iterations.push_back({{"iteration", k + 1}});
+    nlohmann::json& it = out.iterations.back();  // filled as the steps complete
     // ---- loads
     if (!reuse_loads) {
       flexmdo::LoadsRequest request = loads::to_request(aircraft);
@@ -278,7 +280,6 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
       ++result_.counters.loads_calls;
       loads_iteration = k;
       if (loads.status().code() != REPLY_OK) {
-        out.iterations.push_back(it);
         return fail(Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
                                          loads.status().message());
       }
@@ -310,12 +311,14 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
                             run, case_.sections.safety_factor};
     flexmdo::SectionRequest srequest = section::to_request(job);
     srequest.header(header(k));
-    disciplines_.on_section([&](int done, const std::string& phase) { say(concept, k, "section-sizer", phase, done); });
+    // The sizer's per-section progress (over DDS it is on the topic already).
+    disciplines_.on_section([&](int done, const std::string& phase) {
+      say(concept, k, "section-sizer", phase, done, disciplines_.transport() != "dds");
+    });
     const flexmdo::SectionDesign design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
         "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
     disciplines_.on_section({});
     if (design.status().code() != REPLY_OK && design.status().code() != REPLY_INFEASIBLE) {
-      out.iterations.push_back(it);
       return fail(Verdict::Failed, "the section sizer answered " + code_name(design.status().code()) + ": " +
                                        design.status().message());
     }
@@ -340,7 +343,6 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
       say(concept, k, "section-sizer", line, static_cast<int>(design.sections().size()));
     }
     if (!design.feasible()) {
-      out.iterations.push_back(it);
       return fail(Verdict::Infeasible, design.message());
     }
 
@@ -354,14 +356,12 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
         "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
         it["condensation"]);
     if (cond.status().code() != REPLY_OK) {
-      out.iterations.push_back(it);
       return fail(Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
                                        cond.status().message());
     }
     const auto& mats = cond.matrices();
     const std::size_t n = mats.dof_count();
     if (n != own.labels.size()) {
-      out.iterations.push_back(it);
       return fail(Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
                                    "fuselage has " + std::to_string(own.labels.size()));
     }
@@ -369,7 +369,6 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
       const auto& l = mats.dof_labels()[i];
       if (l.station_id() != own.labels[i].station_id ||
           static_cast<int>(l.kind()) != static_cast<int>(own.labels[i].kind)) {
-        out.iterations.push_back(it);
         return fail(Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
                                          std::to_string(own.labels[i].station_id) + ")");
       }
@@ -417,12 +416,12 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
     it["wall_time_s"] = iteration_clock.elapsed_s();
     previous = state;
     if (converged) {
-      out.iterations.push_back(it);
       out.verdict = stable ? Verdict::Converged : Verdict::Unstable;
       out.message = stable ? "converged in " + std::to_string(k + 1) + " iterations"
                            : "converged but NOT stable: " + mcheck.message +
                                  (set.stable() ? "" : "; closed loop has an eigenvalue with a positive real part");
-      return out;
+      say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+      return;
     }
     // ---- the next loads: only when the structure changed enough
     loads::Aircraft candidate = case_.aircraft;
@@ -446,7 +445,6 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
       used_stiffness = kc;
       used_frequencies = candidate_frequencies;
     }
-    out.iterations.push_back(it);
     if (k + 1 == case_.options.max_iterations) {
       out.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
       out.message = "not converged after study.max_iterations = " + std::to_string(k + 1) + " iterations" +
@@ -454,7 +452,6 @@ ConceptStudy Loop::run_concept(const section::SectionOptions& run) {
     }
   }
   say(concept, static_cast<int>(out.iterations.size()) - 1, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
-  return out;
 }
 
 }  // namespace
@@ -529,22 +526,17 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
   }
   Loop loop(c, s, disciplines, record, result);
   for (const auto& run : c.sections.runs) {
+    result.concepts.emplace_back();
+    ConceptStudy& cs = result.concepts.back();
+    cs.concept = section::concept_name(run.concept);
     try {
-      result.concepts.push_back(loop.run_concept(run));
-    } catch (const dds::ServiceUnavailable& e) {
-      ConceptStudy failed;
-      failed.concept = section::concept_name(run.concept);
-      failed.verdict = Verdict::Failed;
-      failed.message = e.what();
-      result.concepts.push_back(failed);
-      if (s.print) std::printf("  %s: FAILED: %s\n", failed.concept.c_str(), e.what());
-    } catch (const InvalidInput& e) {
-      ConceptStudy failed;
-      failed.concept = section::concept_name(run.concept);
-      failed.verdict = Verdict::Failed;
-      failed.message = e.what();
-      result.concepts.push_back(failed);
-      if (s.print) std::printf("  %s: FAILED: %s\n", failed.concept.c_str(), e.what());
+      loop.run_concept(run, cs);
+    } catch (const std::exception& e) {
+      // A service missing, a bad reply...: this concept fails, naming it;
+      // what it computed stays in results.json and the study record.
+      cs.verdict = Verdict::Failed;
+      cs.message = e.what();
+      if (s.print) std::printf("  %s: FAILED: %s\n", cs.concept.c_str(), e.what());
     }
   }
   result.wall_time_s = clock.elapsed_s();

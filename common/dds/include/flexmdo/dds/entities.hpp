@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <string>
@@ -128,7 +129,8 @@ class Reader {
     }
     return reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK;
   }
-  /// Takes the next sample carrying data within timeout_s (skips disposals).
+  /// Takes the next sample carrying data within timeout_s (skips disposals);
+  /// with timeout_s = 0 only what has already arrived.
   std::optional<T> take_data(double timeout_s) {
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     T sample;
@@ -136,8 +138,9 @@ class Reader {
     while (true) {
       const double left =
           std::chrono::duration<double>(end - std::chrono::steady_clock::now()).count();
-      if (left < 0) return std::nullopt;
-      if (take(sample, info, left) && info.valid_data) return sample;
+      const bool got = take(sample, info, std::max(left, 0.0));
+      if (got && info.valid_data) return sample;
+      if (!got && left <= 0) return std::nullopt;
     }
   }
   int matched() const {

@@ -1,0 +1,8 @@
+flexmdo_test_program(orchestrator_test SOURCES orchestrator_test.cpp
+  LINK flexmdo::test_support flexmdo::util nlohmann_json::nlohmann_json
+  DEPENDS flexmdo_orchestrator flexmdo_loads flexmdo_panel_sizer flexmdo_section_sizer flexmdo_condensation
+          flexmdo_condensation_beam flexmdo_monitor)
+flexmdo_add_test(NAME orchestrator_study_dds AREA orchestrator KIND integration TIMEOUT 900
+  COMMAND $<TARGET_FILE:orchestrator_test> --gtest_filter=StudyOverDds.*)
+flexmdo_add_test(NAME orchestrator_worker_loss AREA orchestrator KIND integration TIMEOUT 600
+  COMMAND $<TARGET_FILE:orchestrator_test> --gtest_filter=StudyWorkerLoss.*)

@@ -1,0 +1,213 @@
+// The closed loop end to end with every service as its own process, over
+// DDS on this host: the example's sandwich study converges within its
+// iteration limit and gives the same design as in-process; a monitor
+// started mid-run shows the current load set at once; an orchestrator
+// killed (SIGKILL) and resumed reaches the same design without redoing the
+// recorded steps; flexmdo-condensation-beam swapped in runs to the end and
+// is named in the results; a panel-sizer worker killed mid-study does not
+// lose the study; a missing service fails the study naming it.
+#include "process.hpp"
+
+#include "flexmdo/util/yaml_reader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <set>
+
+namespace fs = std::filesystem;
+using flexmdo::testing::bin;
+using flexmdo::testing::ChildProcess;
+
+namespace {
+
+std::string temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("flexmdo-it-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p.string();
+}
+
+// The example with the study keys given (its own `study:` replaced).
+std::string write_case(const std::string& dir, const std::string& study, const std::string& edit_from = "",
+                       const std::string& edit_to = "") {
+  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");
+  text = text.substr(0, text.find("\nstudy:")) + "\nstudy:\n" + study;
+  if (!edit_from.empty()) {
+    const auto at = text.find(edit_from);
+    EXPECT_NE(at, std::string::npos) << edit_from;
+    text.replace(at, edit_from.size(), edit_to);
+  }
+  const std::string path = dir + "/case.in.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+const char* kSandwich = "  concepts: [sandwich]\n  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n";
+
+nlohmann::json results(const std::string& dir) {
+  return nlohmann::json::parse(flexmdo::read_text_file(dir + "/results.json"));
+}
+
+void expect_same_design(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
+  static const std::set<std::string> skip = {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
+                                             "checks", "counters", "implementation", "aft_fuselage_matrices_source"};
+  if (a.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (skip.count(it.key())) continue;
+      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
+      expect_same_design(it.value(), b[it.key()], path + "/" + it.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t i = 0; i < a.size(); ++i) expect_same_design(a[i], b[i], path + "[" + std::to_string(i) + "]");
+  } else if (a.is_number_float()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), 1e-12 * std::max({std::abs(x), std::abs(y), 1e-300})) << path << ": " << x << " vs " << y;
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+// The services of a study on this host, stopped when it goes away.
+struct Services {
+  std::vector<std::unique_ptr<ChildProcess>> p;
+  ChildProcess* start(std::vector<std::string> argv) {
+    p.push_back(std::make_unique<ChildProcess>(std::move(argv)));
+    EXPECT_TRUE(p.back()->wait_for_output("serving as", 30)) << p.back()->output();
+    return p.back().get();
+  }
+  explicit Services(const std::string& condensation = "flexmdo-condensation", int panel_sizers = 2) {
+    start({bin("flexmdo-loads"), "serve", "--threads", "2"});
+    for (int i = 0; i < panel_sizers; ++i) start({bin("flexmdo-panel-sizer"), "serve"});
+    start({bin("flexmdo-section-sizer"), "serve"});
+    if (!condensation.empty()) start({bin(condensation), "serve"});
+  }
+};
+
+ChildProcess orchestrator(std::vector<std::string> args) {
+  std::vector<std::string> argv = {bin("flexmdo-orchestrator")};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return ChildProcess(argv);
+}
+
+class StudyOverDds : public ::testing::Test {
+ protected:
+  // The in-process design of the sandwich study: the reference of every test here.
+  static void SetUpTestSuite() {
+    dir_ = temp_dir("reference");
+    case_ = write_case(dir_, kSandwich);
+    ChildProcess o({bin("flexmdo-orchestrator"), "run", case_, "--out", dir_ + "/in-process", "--in-process", "--quiet"});
+    ASSERT_EQ(o.wait(120), 0) << o.output();
+    reference_ = new nlohmann::json(results(dir_ + "/in-process"));
+  }
+  static void TearDownTestSuite() {
+    delete reference_;
+    fs::remove_all(dir_);
+  }
+  static std::string dir_, case_;
+  static nlohmann::json* reference_;
+};
+std::string StudyOverDds::dir_, StudyOverDds::case_;
+nlohmann::json* StudyOverDds::reference_ = nullptr;
+
+TEST_F(StudyOverDds, ConvergesLikeInProcessAndAMonitorStartedMidRunSeesTheLoads) {
+  ASSERT_EQ((*reference_)["verdict"], "converged") << reference_->dump(1);
+  Services services;
+  const std::string out = dir_ + "/dds";
+  ChildProcess o = orchestrator({"run", case_, "--out", out, "--study-id", "mid-run"});
+  ASSERT_TRUE(o.wait_for_output("it 2  loads         analysing", 60)) << o.output();
+  // Started now, the monitor shows the load set of iteration 1 at once.
+  ChildProcess monitor({bin("flexmdo-monitor"), "loads", "--study", "mid-run", "--count", "1", "--timeout", "30"});
+  EXPECT_EQ(monitor.wait(40), 0) << monitor.output();
+  EXPECT_NE(monitor.output().find("mid-run"), std::string::npos) << monitor.output();
+  ASSERT_EQ(o.wait(120), 0) << o.output();
+  EXPECT_NE(o.output().find("section-sizer section 1:"), std::string::npos) << "per-section progress\n" << o.output();
+  const auto r = results(out);
+  EXPECT_EQ(r["transport"], "dds");
+  EXPECT_EQ(r["verdict"], "converged");
+  const auto& it = r["concepts"][0]["iterations"];
+  EXPECT_LE(it.size(), 6u);
+  for (const auto& i : it) {
+    EXPECT_EQ(i["loads"]["served_by"].get<std::string>().rfind("flexmdo-loads (", 0), 0u) << i["loads"];
+    EXPECT_EQ(i["sections"]["served_by"].get<std::string>().rfind("flexmdo-section-sizer (", 0), 0u);
+    EXPECT_EQ(i["condensation"]["implementation"], "flexmdo-condensation");
+  }
+  expect_same_design(*reference_, r);
+  EXPECT_TRUE(fs::exists(out + "/report.html"));
+}
+
+TEST_F(StudyOverDds, KilledOrchestratorResumesToTheSameDesign) {
+  Services services;
+  const std::string out = dir_ + "/killed";
+  {
+    ChildProcess o = orchestrator({"run", case_, "--out", out});
+    ASSERT_TRUE(o.wait_for_output("it 2  section-sizer", 90)) << o.output();
+    o.signal(SIGKILL);
+    EXPECT_EQ(o.wait(10), 128 + SIGKILL);
+  }
+  EXPECT_FALSE(fs::exists(out + "/results.json"));
+  ChildProcess o = orchestrator({"resume", out});
+  ASSERT_EQ(o.wait(120), 0) << o.output();
+  const auto r = results(out);
+  // Iteration 1 (loads, sections, condensation) and the loads of iteration 2 were recorded.
+  EXPECT_GE(r["counters"]["steps_recorded"].get<int>(), 4) << r["counters"];
+  EXPECT_NE(o.output().find("resumed from its study record"), std::string::npos);
+  expect_same_design(*reference_, r);
+}
+
+TEST_F(StudyOverDds, BeamCondensationSwappedInRunsToTheEndAndIsNamed) {
+  Services services("flexmdo-condensation-beam");
+  const std::string out = dir_ + "/beam";
+  ChildProcess o = orchestrator({"run", case_, "--out", out});
+  const int rc = o.wait(120);
+  ASSERT_TRUE(rc == 0 || rc == 3) << o.output();
+  const auto r = results(out);
+  for (const auto& i : r["concepts"][0]["iterations"]) {
+    EXPECT_EQ(i["condensation"]["implementation"], "flexmdo-condensation-beam");
+    EXPECT_EQ(i["condensation"]["served_by"].get<std::string>().rfind("flexmdo-condensation-beam (", 0), 0u);
+  }
+  EXPECT_EQ(r["concepts"][0]["final"]["condensation_implementation"], "flexmdo-condensation-beam");
+  EXPECT_EQ(r["verdict"], "converged") << r.dump(1);
+  EXPECT_NE(flexmdo::read_text_file(out + "/report.html").find("flexmdo-condensation-beam"), std::string::npos);
+}
+
+TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
+  Services services("");  // no condensation service
+  ChildProcess o = orchestrator({"run", case_, "--out", dir_ + "/missing", "--discovery-timeout", "3"});
+  EXPECT_EQ(o.wait(90), 1) << o.output();
+  EXPECT_NE(o.output().find("condensation"), std::string::npos) << o.output();
+  const auto r = results(dir_ + "/missing");
+  EXPECT_EQ(r["verdict"], "failed");
+  // What was computed before is kept: the loads and sections of iteration 1.
+  EXPECT_TRUE(r["concepts"][0]["iterations"][0].contains("sections"));
+}
+
+TEST(StudyWorkerLoss, APanelSizerKilledMidStudyDoesNotLoseTheStudy) {
+  const std::string dir = temp_dir("worker");
+  // The stiffened concept (seconds per section), one iteration.
+  const std::string case_path = write_case(dir, "  concepts: [stiffened]\n  max_iterations: 1\n  structural_mass_in_beam_kg: 100\n",
+                                           "min_frame_pitch_m: 0.1", "min_frame_pitch_m: 1.0");
+  Services services;
+  ChildProcess* worker = services.p[1].get();
+  ChildProcess o = orchestrator({"run", case_path, "--out", dir + "/study"});
+  ASSERT_TRUE(o.wait_for_output("section-sizer section 1:", 120)) << o.output();
+  worker->signal(SIGKILL);
+  EXPECT_EQ(worker->wait(10), 128 + SIGKILL);
+  EXPECT_EQ(o.wait(240), 3) << o.output();  // one iteration: not converged, by design of the case
+  const auto r = results(dir + "/study");
+  const auto& it = r["concepts"][0]["iterations"];
+  ASSERT_EQ(it.size(), 1u);
+  EXPECT_TRUE(it[0]["sections"]["feasible"].get<bool>());
+  EXPECT_GE(it[0]["sections"]["count"].get<int>(), 5);
+  EXPECT_EQ(r["concepts"][0]["verdict"], "not-converged");
+  EXPECT_TRUE(it[0]["condensation"]["checks_passed"].get<bool>());
+  fs::remove_all(dir);
+}
+
+}  // namespace
