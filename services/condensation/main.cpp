@@ -48,15 +48,9 @@ int run_condense(const std::string& case_path, const std::string& sections, cons
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& sections,
                 const std::string& concept, const std::string& out_dir, double timeout_s) {
   const auto request = request_from_files(case_path, sections, concept);
-  dds::Participant participant(popts);
-  dds::StatusTracker tracker(participant);
-  dds::RequestClient<CondensationRequestPubSubType, CondensationReplyPubSubType> client(
-      participant, dds::service_topics("condensation"), dds::make_identity("condensation-client", "flexmdo-condensation"),
-      tracker);
-  dds::CallOptions call;
-  call.timeout_s = timeout_s;
-  call.discovery_timeout_s = std::min(20.0, timeout_s);
-  const CondensationReply reply = client.call(request, call);
+  dds::ServiceClient<CondensationRequestPubSubType, CondensationReplyPubSubType> client(
+      popts, "condensation", "condensation-client", "flexmdo-condensation");
+  const CondensationReply reply = client.call(request, timeout_s, std::min(20.0, timeout_s));
   if (reply.status().code() != REPLY_OK) {
     std::fprintf(stderr, "condensation request: the service answered: %s\n", reply.status().message().c_str());
     return 2;

@@ -76,17 +76,11 @@ int run_serve(const dds::ParticipantOptions& popts, int threads) {
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& out_dir,
                 double timeout_s) {
   const Aircraft aircraft = read_case_file(case_path);
-  dds::Participant participant(popts);
-  dds::StatusTracker tracker(participant);
-  dds::RequestClient<LoadsRequestPubSubType, LoadsReplyPubSubType> client(
-      participant, dds::service_topics("loads"), dds::make_identity("loads-client", "flexmdo-loads"), tracker);
+  dds::ServiceClient<LoadsRequestPubSubType, LoadsReplyPubSubType> client(popts, "loads", "loads-client", "flexmdo-loads");
   LoadsRequest req = to_request(aircraft);
   req.header().study_id("flexmdo-loads-request");
-  dds::CallOptions call;
-  call.timeout_s = timeout_s;
-  call.discovery_timeout_s = std::min(20.0, timeout_s);
   const auto t0 = std::chrono::steady_clock::now();
-  const LoadsReply rep = client.call(req, call);
+  const LoadsReply rep = client.call(req, timeout_s, std::min(20.0, timeout_s));
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (rep.status().code() != REPLY_OK) {
     std::fprintf(stderr, "flexmdo-loads request: the service answered: %s\n", rep.status().message().c_str());

@@ -21,6 +21,6 @@ flexmdo_executable(flexmdo_orchestrator flexmdo-orchestrator SOURCES main.cpp
   LINK flexmdo::orchestrator_node CLI11::CLI11)
 
 flexmdo_test_program(orchestrator_node_test SOURCES node/tests/orchestrator_node_test.cpp
-  LINK flexmdo::orchestrator_node SQLite::SQLite3)
+  LINK flexmdo::orchestrator_node flexmdo::test_support SQLite::SQLite3)
 flexmdo_add_test(NAME orchestrator_node AREA orchestrator KIND unit TIMEOUT 300
   COMMAND $<TARGET_FILE:orchestrator_node_test>)

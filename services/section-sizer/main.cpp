@@ -157,18 +157,12 @@ int run_serve(const dds::ParticipantOptions& popts, double panel_timeout_s) {
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& loads_path,
                 const std::string& out_dir, const Overrides& ov, double timeout_s) {
   const auto jobs = jobs_of(case_path, loads_path, ov);
-  dds::Participant participant(popts);
-  dds::StatusTracker tracker(participant);
-  dds::RequestClient<SectionRequestPubSubType, SectionDesignPubSubType> client(
-      participant, dds::service_topics("section-sizer"), dds::make_identity("section-client", "flexmdo-section-sizer"),
-      tracker);
-  dds::CallOptions call;
-  call.timeout_s = timeout_s;
-  call.discovery_timeout_s = std::min(20.0, timeout_s);
+  dds::ServiceClient<SectionRequestPubSubType, SectionDesignPubSubType> client(popts, "section-sizer", "section-client",
+                                                                              "flexmdo-section-sizer");
   std::vector<nlohmann::json> runs;
   for (const auto& job : jobs) {
     const flexmdo::SectionRequest req = to_request(job);
-    const SectionDesign rep = client.call(req, call);
+    const SectionDesign rep = client.call(req, timeout_s, std::min(20.0, timeout_s));
     if (rep.status().code() != REPLY_OK && rep.status().code() != REPLY_INFEASIBLE) {
       std::fprintf(stderr, "flexmdo-section-sizer request: the service answered: %s\n", rep.status().message().c_str());
       return 2;

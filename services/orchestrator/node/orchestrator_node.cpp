@@ -94,15 +94,9 @@ int submit_study(const RunOptions& o, double timeout_s) {
   req.study_dir(std::filesystem::absolute(o.study_dir).string());
   req.resume(o.resume);
   req.header().study_id(o.study_id);
-  dds::Participant participant(o.dds.participant);
-  dds::StatusTracker tracker(participant);
-  dds::RequestClient<StudyRequestPubSubType, StudyReplyPubSubType> client(
-      participant, dds::service_topics("orchestrator"), dds::make_identity("study-client", "flexmdo-orchestrator"),
-      tracker);
-  dds::CallOptions call;
-  call.timeout_s = timeout_s;
-  call.discovery_timeout_s = o.dds.discovery_timeout_s;
-  const StudyReply rep = client.call(req, call);
+  dds::ServiceClient<StudyRequestPubSubType, StudyReplyPubSubType> client(o.dds.participant, "orchestrator",
+                                                                          "study-client", "flexmdo-orchestrator");
+  const StudyReply rep = client.call(req, timeout_s, o.dds.discovery_timeout_s);
   if (rep.status().code() != REPLY_OK) {
     std::fprintf(stderr, "flexmdo-orchestrator submit: the orchestrator answered: %s\n", rep.status().message().c_str());
     return 2;

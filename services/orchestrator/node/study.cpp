@@ -49,6 +49,7 @@ StudyCase read_study_case(const std::string& path) {
     o.mass_tolerance = r.number("mass_tolerance", o.mass_tolerance);
     o.root_load_tolerance = r.number("root_load_tolerance", o.root_load_tolerance);
     o.layout_tolerance_m = r.number("layout_tolerance_m", o.layout_tolerance_m);
+    o.layout_keep_tolerance = r.number("layout_keep_tolerance", o.layout_keep_tolerance);
     o.loads_reuse_tolerance = r.number("loads_reuse_tolerance", o.loads_reuse_tolerance);
     o.structural_mass_in_beam_kg = r.number("structural_mass_in_beam_kg", o.structural_mass_in_beam_kg);
     o.frequency_count = static_cast<int>(r.number("frequency_count", o.frequency_count));
@@ -277,7 +278,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
                                                                    : std::string("beam sections")) + ")");
       loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
           "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
-      ++result_.counters.loads_calls;
+      if (it["loads"]["source"].get<std::string>().rfind("repeat", 0) != 0) ++result_.counters.loads_calls;
       loads_iteration = k;
       if (loads.status().code() != REPLY_OK) {
         return fail(Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
@@ -306,10 +307,21 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     }
 
     // ---- sections
-    section::SectionJob job{case_.sections.outline,
-                            section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)),
-                            run, case_.sections.safety_factor};
-    flexmdo::SectionRequest srequest = section::to_request(job);
+    // The last layout as the preferred one: kept where it is as good within
+    // the tie tolerance, so the layout settles (docs/orchestrator.md).
+    // With reused loads the request is the last one again (a repeat).
+    flexmdo::SectionRequest srequest;
+    if (reuse_loads && out.has_design) {
+      srequest = out.section_request;
+    } else {
+      section::SectionOptions options = run;
+      if (previous) options.preferred_frame_pitch_m = previous->section_lengths_m;
+      options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
+      srequest = section::to_request(
+          {case_.sections.outline,
+           section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)), options,
+           case_.sections.safety_factor});
+    }
     srequest.header(header(k));
     // The sizer's per-section progress (over DDS it is on the topic already).
     disciplines_.on_section([&](int done, const std::string& phase) {
@@ -329,6 +341,13 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     for (const auto& s : design.sections()) state.section_lengths_m.push_back(s.frame_pitch_m());
     it["sections"]["count"] = design.sections().size();
     it["sections"]["lengths_m"] = state.section_lengths_m;
+    if (previous) {
+      int kept = 0;
+      for (std::size_t i = 0; i < std::min(previous->section_lengths_m.size(), state.section_lengths_m.size()); ++i) {
+        kept += previous->section_lengths_m[i] == state.section_lengths_m[i] ? 1 : 0;
+      }
+      it["sections"]["kept_previous_pitch"] = kept;
+    }
     it["sections"]["total_mass_kg"] = design.total_mass_kg();
     it["sections"]["feasible"] = design.feasible();
     it["sections"]["panels_sized"] = design.panels_sized();
@@ -552,6 +571,7 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
                   {"mass_tolerance", c.options.mass_tolerance},
                   {"root_load_tolerance", c.options.root_load_tolerance},
                   {"layout_tolerance_m", c.options.layout_tolerance_m},
+                  {"layout_keep_tolerance", c.options.layout_keep_tolerance},
                   {"loads_reuse_tolerance", c.options.loads_reuse_tolerance},
                   {"structural_mass_in_beam_kg", c.options.structural_mass_in_beam_kg},
                   {"frequency_count", c.options.frequency_count}};

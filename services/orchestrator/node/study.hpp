@@ -55,11 +55,12 @@ struct ConceptStudy {
 };
 
 struct StudyCounters {
-  int loads_calls = 0;         ///< loads analyses asked of the loads service (or recorded)
+  int loads_calls = 0;         ///< loads analyses asked of the loads service (or taken from the record on resume)
   int loads_reused = 0;        ///< iterations that reused the last loads (structure changed too little)
   int steps_computed = 0;      ///< calls served in this run
   int steps_recorded = 0;      ///< steps taken from the study record (resume)
-  int steps_repeated = 0;      ///< requests equal to an earlier one of this study: its reply reused
+  int steps_repeated = 0;      ///< requests equal to an earlier one of this study (e.g. the first loads of a
+                               ///< second concept): its reply reused, no call
   std::uint64_t panels_sized = 0;
 };
 

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <cstdio>
+#include <initializer_list>
 #include <stdexcept>
 
 namespace flexmdo::orchestrator {
@@ -15,10 +16,15 @@ std::string hex(std::uint64_t v) {
   return b;
 }
 
-// Finalizes a prepared statement on every path.
+// A prepared statement, finalized on every path.
 struct Statement {
   sqlite3_stmt* s = nullptr;
   ~Statement() { sqlite3_finalize(s); }
+  // Binds texts to ?1, ?2, ... in order.
+  void texts(std::initializer_list<std::string> values) {
+    int i = 0;
+    for (const auto& v : values) sqlite3_bind_text(s, ++i, v.c_str(), -1, SQLITE_TRANSIENT);
+  }
 };
 
 }  // namespace
@@ -54,15 +60,14 @@ void StudyRecord::set(const std::string& key, const std::string& value) {
   Statement st;
   if (sqlite3_prepare_v2(db_, "INSERT OR REPLACE INTO study (key, value) VALUES (?, ?)", -1, &st.s, nullptr) != SQLITE_OK)
     fail("prepare");
-  sqlite3_bind_text(st.s, 1, key.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, value.c_str(), -1, SQLITE_TRANSIENT);
+  st.texts({key, value});
   if (sqlite3_step(st.s) != SQLITE_DONE) fail("writing " + key);
 }
 
 std::optional<std::string> StudyRecord::get(const std::string& key) const {
   Statement st;
   if (sqlite3_prepare_v2(db_, "SELECT value FROM study WHERE key = ?", -1, &st.s, nullptr) != SQLITE_OK) fail("prepare");
-  sqlite3_bind_text(st.s, 1, key.c_str(), -1, SQLITE_TRANSIENT);
+  st.texts({key});
   if (sqlite3_step(st.s) != SQLITE_ROW) return std::nullopt;
   return std::string(reinterpret_cast<const char*>(sqlite3_column_text(st.s, 0)));
 }
@@ -74,9 +79,7 @@ std::optional<RecordedStep> StudyRecord::find(const std::string& discipline, std
                          "WHERE discipline = ? AND request_hash = ?",
                          -1, &st.s, nullptr) != SQLITE_OK)
     fail("prepare");
-  const std::string h = hex(hash);
-  sqlite3_bind_text(st.s, 1, discipline.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, h.c_str(), -1, SQLITE_TRANSIENT);
+  st.texts({discipline, hex(hash)});
   if (sqlite3_step(st.s) != SQLITE_ROW) return std::nullopt;
   RecordedStep r;
   r.discipline = discipline;
@@ -97,10 +100,9 @@ void StudyRecord::add(const RecordedStep& step) {
                          "wall_time_s) VALUES (?, ?, ?, ?, ?, ?, ?)",
                          -1, &st.s, nullptr) != SQLITE_OK)
     fail("prepare");
-  const std::string h = hex(step.request_hash);
-  sqlite3_bind_text(st.s, 1, step.discipline.c_str(), -1, SQLITE_TRANSIENT);
-  sqlite3_bind_text(st.s, 2, step.concept.c_str(), -1, SQLITE_TRANSIENT);
+  st.texts({step.discipline, step.concept});
   sqlite3_bind_int(st.s, 3, step.iteration);
+  const std::string h = hex(step.request_hash);
   sqlite3_bind_text(st.s, 4, h.c_str(), -1, SQLITE_TRANSIENT);
   sqlite3_bind_blob(st.s, 5, step.reply.data(), static_cast<int>(step.reply.size()), SQLITE_TRANSIENT);
   sqlite3_bind_text(st.s, 6, step.served_by.c_str(), -1, SQLITE_TRANSIENT);

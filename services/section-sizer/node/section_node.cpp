@@ -337,6 +337,8 @@ flexmdo::SectionRequest to_request(const SectionJob& job) {
   r.tie_tolerance(o.tie_tolerance);
   r.max_stiffness_iterations(o.max_stiffness_iterations);
   r.stiffness_tolerance(o.stiffness_tolerance);
+  r.preferred_frame_pitch_m(o.preferred_frame_pitch_m);
+  r.preferred_pitch_tolerance(o.preferred_pitch_tolerance);
   return r;
 }
 
@@ -387,6 +389,8 @@ SectionJob from_request(const flexmdo::SectionRequest& r) {
     o.tie_tolerance = r.tie_tolerance();
     o.max_stiffness_iterations = r.max_stiffness_iterations();
     o.stiffness_tolerance = r.stiffness_tolerance();
+    o.preferred_frame_pitch_m = r.preferred_frame_pitch_m();
+    o.preferred_pitch_tolerance = r.preferred_pitch_tolerance();
     validate(o);
     validate(job.loads, job.outline.length_m);
   } catch (const InvalidInput& e) {

@@ -5,10 +5,13 @@
 // killed (SIGKILL) and resumed reaches the same design without redoing the
 // recorded steps; flexmdo-condensation-beam swapped in runs to the end and
 // is named in the results; a panel-sizer worker killed mid-study does not
-// lose the study; a missing service fails the study naming it.
+// lose the study; a missing service fails the study naming it; a study
+// submitted to `flexmdo-orchestrator serve` runs like `run`.
 #include "process.hpp"
 
 #include "flexmdo/util/yaml_reader.hpp"
+
+#include "same_numbers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -54,24 +57,10 @@ nlohmann::json results(const std::string& dir) {
   return nlohmann::json::parse(flexmdo::read_text_file(dir + "/results.json"));
 }
 
-void expect_same_design(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
-  static const std::set<std::string> skip = {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
-                                             "checks", "counters", "implementation", "aft_fuselage_matrices_source"};
-  if (a.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      if (skip.count(it.key())) continue;
-      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
-      expect_same_design(it.value(), b[it.key()], path + "/" + it.key());
-    }
-  } else if (a.is_array()) {
-    ASSERT_EQ(a.size(), b.size()) << path;
-    for (std::size_t i = 0; i < a.size(); ++i) expect_same_design(a[i], b[i], path + "[" + std::to_string(i) + "]");
-  } else if (a.is_number_float()) {
-    const double x = a.get<double>(), y = b.get<double>();
-    EXPECT_LE(std::abs(x - y), 1e-12 * std::max({std::abs(x), std::abs(y), 1e-300})) << path << ": " << x << " vs " << y;
-  } else {
-    EXPECT_EQ(a, b) << path;
-  }
+// Every number of two results.json, timing and provenance aside.
+void expect_same_design(const nlohmann::json& a, const nlohmann::json& b) {
+  flexmdo::testing::expect_same_numbers(a, b, {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
+                                             "checks", "counters", "implementation", "aft_fuselage_matrices_source"});
 }
 
 // The services of a study on this host, stopped when it goes away.
@@ -175,6 +164,22 @@ TEST_F(StudyOverDds, BeamCondensationSwappedInRunsToTheEndAndIsNamed) {
   EXPECT_EQ(r["concepts"][0]["final"]["condensation_implementation"], "flexmdo-condensation-beam");
   EXPECT_EQ(r["verdict"], "converged") << r.dump(1);
   EXPECT_NE(flexmdo::read_text_file(out + "/report.html").find("flexmdo-condensation-beam"), std::string::npos);
+}
+
+TEST_F(StudyOverDds, ServeRunsASubmittedStudy) {
+  Services services;
+  ChildProcess serve = orchestrator({"serve"});
+  ASSERT_TRUE(serve.wait_for_output("serving as", 30)) << serve.output();
+  const std::string out = dir_ + "/served";
+  ChildProcess submit = orchestrator({"submit", case_, "--out", out, "--study-id", "submitted"});
+  ASSERT_EQ(submit.wait(120), 0) << submit.output() << serve.output();
+  EXPECT_NE(submit.output().find("study 'submitted' converged"), std::string::npos) << submit.output();
+  expect_same_design(*reference_, results(out));
+  // A second submit to the same folder is refused, and the serve goes on.
+  ChildProcess again = orchestrator({"submit", case_, "--out", out});
+  EXPECT_EQ(again.wait(60), 2) << again.output();
+  EXPECT_NE(again.output().find("already holds a study"), std::string::npos) << again.output();
+  EXPECT_TRUE(serve.running());
 }
 
 TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {

@@ -9,6 +9,8 @@
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
+#include "same_numbers.hpp"
+
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
@@ -54,24 +56,9 @@ StudyResult run(const std::string& case_path, const std::string& dir, bool resum
 }
 
 // Every number of two results.json, timing and provenance aside.
-void expect_same_design(const nlohmann::json& a, const nlohmann::json& b, const std::string& path = "") {
-  static const std::set<std::string> skip = {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
-                                             "checks", "counters"};
-  if (a.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      if (skip.count(it.key())) continue;
-      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
-      expect_same_design(it.value(), b[it.key()], path + "/" + it.key());
-    }
-  } else if (a.is_array()) {
-    ASSERT_EQ(a.size(), b.size()) << path;
-    for (std::size_t i = 0; i < a.size(); ++i) expect_same_design(a[i], b[i], path + "[" + std::to_string(i) + "]");
-  } else if (a.is_number_float()) {
-    const double x = a.get<double>(), y = b.get<double>();
-    EXPECT_LE(std::abs(x - y), 1e-12 * std::max({std::abs(x), std::abs(y), 1e-300})) << path << ": " << x << " vs " << y;
-  } else {
-    EXPECT_EQ(a, b) << path;
-  }
+void expect_same_design(const nlohmann::json& a, const nlohmann::json& b) {
+  flexmdo::testing::expect_same_numbers(a, b, {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
+                                             "checks", "counters"});
 }
 
 }  // namespace

@@ -228,6 +228,10 @@ void validate(const SectionOptions& o) {
   require_in_range(who, "tie_tolerance", o.tie_tolerance, 0.0, 0.1);
   require_in_range(who, "max_stiffness_iterations", o.max_stiffness_iterations, 1, 20);
   require_positive(who, "stiffness_tolerance", o.stiffness_tolerance);
+  require_in_range(who, "preferred_pitch_tolerance", o.preferred_pitch_tolerance, 0.0, 0.05);
+  for (std::size_t i = 0; i < o.preferred_frame_pitch_m.size(); ++i) {
+    require_in_range(who, "preferred_frame_pitch_m[" + std::to_string(i) + "]", o.preferred_frame_pitch_m[i], 1e-9, 1000);
+  }
   const auto& f = o.frame;
   if (f.model == FrameModel::FixedMass) require_positive(who + ".frame", "mass_kg", f.fixed_mass_kg);
   if (f.model == FrameModel::Shanley) {
@@ -286,6 +290,51 @@ std::vector<NamedRootLoads> distinct(std::vector<NamedRootLoads> cases) {
   return out;
 }
 
+// The mirror image of each panel about the plane y = 0: the panel whose
+// ends are this one's ends with y negated (in the other order). A panel
+// crossing y = 0 is its own mirror.
+std::vector<int> mirror_panels(const std::vector<PanelGeometry>& panels) {
+  std::vector<int> mirror(panels.size());
+  double scale = 0;
+  for (const auto& p : panels) scale = std::max({scale, p.start_m.norm(), p.end_m.norm()});
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const Eigen::Vector2d a(-panels[i].end_m.x(), panels[i].end_m.y()), b(-panels[i].start_m.x(), panels[i].start_m.y());
+    mirror[i] = -1;
+    for (std::size_t j = 0; j < panels.size(); ++j) {
+      if ((panels[j].start_m - a).norm() <= 1e-9 * scale && (panels[j].end_m - b).norm() <= 1e-9 * scale) {
+        mirror[i] = static_cast<int>(j);
+      }
+    }
+    if (mirror[i] < 0) {
+      throw std::logic_error("section outline: panel " + std::to_string(i + 1) + " has no mirror image about y = 0");
+    }
+  }
+  return mirror;
+}
+
+// A panel's load cases with those of its mirror image, seen from this panel
+// (the shear flow changes sign under the mirror: the numbering runs the
+// other way round); a mirror case equal to one of the panel's own is left out.
+std::vector<panel::LoadCase> symmetric_cases(const std::vector<panel::LoadCase>& own,
+                                             const std::vector<panel::LoadCase>& mirror, int mirror_panel) {
+  std::vector<panel::LoadCase> out = own;
+  double scale = 0;
+  for (const auto& c : own) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
+  for (const auto& c : mirror) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
+  for (panel::LoadCase c : mirror) {
+    c.nxy_N_per_m = -c.nxy_N_per_m;
+    const bool known = std::any_of(out.begin(), out.end(), [&](const panel::LoadCase& o) {
+      return std::abs(o.nx_N_per_m - c.nx_N_per_m) <= 1e-9 * scale &&
+             std::abs(o.ny_N_per_m - c.ny_N_per_m) <= 1e-9 * scale &&
+             std::abs(o.nxy_N_per_m - c.nxy_N_per_m) <= 1e-9 * scale;
+    });
+    if (known) continue;
+    c.name += " (mirror, panel " + std::to_string(mirror_panel) + ")";
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
 class SectionProblem {
  public:
   SectionProblem(const FuselageOutline& outline, const SectionOptions& o, const PanelBatchSizer& sizer,
@@ -316,6 +365,11 @@ class SectionProblem {
       const auto pl = panel_loads(panels, c.loads);
       for (std::size_t i = 0; i < pl.size(); ++i) cases_[i].push_back(panel_load_case(c.name, pl[i]));
     }
+    mirror_ = mirror_panels(panels);
+    sized_cases_.assign(panels.size(), {});
+    for (std::size_t i = 0; i < panels.size(); ++i) {
+      sized_cases_[i] = symmetric_cases(cases_[i], cases_[static_cast<std::size_t>(mirror_[i])], mirror_[i] + 1);
+    }
   }
   const std::vector<double>& stiffness() const { return k_; }
 
@@ -343,14 +397,24 @@ class SectionProblem {
       if (!cache_.count(p) && std::find(todo.begin(), todo.end(), p) == todo.end()) todo.push_back(p);
     }
     if (todo.empty()) return;
+    // The structure is mirror-symmetric about the aircraft's plane of
+    // symmetry: each panel of a mirror pair is sized once, for its own load
+    // cases and its mirror's (shear flow reversed), and the mirror gets the
+    // same design (ply angles mirrored). A symmetric aircraft in a vertical
+    // gust then keeps a symmetric structure, instead of one whose mirror
+    // panels differ by the optimizer's choice between near-equal designs.
+    std::vector<std::size_t> sized_panels;  // the representative of each pair: the lower index
+    for (std::size_t i = 0; i < widths_.size(); ++i) {
+      if (static_cast<std::size_t>(mirror_[i]) >= i) sized_panels.push_back(i);
+    }
     std::vector<panel::PanelSpec> specs;
     for (double p : todo) {
-      for (std::size_t i = 0; i < widths_.size(); ++i) {
+      for (std::size_t i : sized_panels) {
         panel::PanelSpec s;
         s.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
         s.width_m = widths_[i];
         s.frame_pitch_m = p;
-        s.load_cases = cases_[i];
+        s.load_cases = sized_cases_[i];
         s.ply = o_.ply;
         s.core = o_.core;
         specs.push_back(std::move(s));
@@ -371,7 +435,12 @@ class SectionProblem {
     }
     totals_.panels_sized += static_cast<long>(specs.size());
     totals_.batches++;
-    const std::size_t n = widths_.size();
+    const std::size_t n = widths_.size(), m = sized_panels.size();
+    std::vector<std::size_t> slot(n);  // panel -> its representative's place in a pitch's batch
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t rep = std::min(i, static_cast<std::size_t>(mirror_[i]));
+      slot[i] = static_cast<std::size_t>(std::find(sized_panels.begin(), sized_panels.end(), rep) - sized_panels.begin());
+    }
     for (std::size_t j = 0; j < todo.size(); ++j) {
       Evaluation e;
       e.pitch_m = todo[j];
@@ -385,9 +454,15 @@ class SectionProblem {
         const double mean_width = (widths_[i] + 4 * (mid[i].end_m - mid[i].start_m).norm() +
                                    (end[i].end_m - end[i].start_m).norm()) / 6;
         PanelResult r;
-        r.sized = std::move(sized[j * n + i]);
+        r.sized = sized[j * m + slot[i]];
+        if (static_cast<std::size_t>(mirror_[i]) < i) {
+          // The mirror image of its pair's design: its own name.
+          r.sized.design.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
+          r.sized.design.message += r.sized.design.message.empty() ? "" : "; ";
+          r.sized.design.message += "mirror image of panel " + std::to_string(mirror_[i] + 1) + " (ply angles mirrored)";
+        }
         r.width_m = widths_[i];
-        r.load_cases = cases_[i];
+        r.load_cases = sized_cases_[i];
         const auto& d = r.sized.design;
         if (d.status != panel::SizingStatus::Feasible) {
           feasible = false;
@@ -514,7 +589,9 @@ class SectionProblem {
   std::vector<NamedRootLoads> loads_;
   double half_width_ = 0, half_height_ = 0, moment_ = 0, perimeter_ = 0;
   std::vector<double> k_, widths_;
-  std::vector<std::vector<panel::LoadCase>> cases_;
+  std::vector<std::vector<panel::LoadCase>> cases_;        // per panel, one per root load case
+  std::vector<int> mirror_;                                 // per panel, its mirror image's index
+  std::vector<std::vector<panel::LoadCase>> sized_cases_;   // per panel: its cases and its mirror's
   std::map<double, Evaluation> cache_;
 };
 
@@ -609,6 +686,21 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
         const Evaluation* before = chosen;
         chosen = problem.best(allowed);
         if (chosen != before) measure(*chosen);
+      }
+    }
+    // The previous design's pitch, when it is as good within its tolerance.
+    if (chosen && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
+      const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
+      if (allowed(preferred) && std::abs(preferred - chosen->pitch_m) > eps) {
+        const double best_objective = chosen->objective;
+        const Evaluation& e = problem.at(preferred);
+        if (e.objective <= best_objective * (1 + o.preferred_pitch_tolerance)) {
+          chosen = &e;
+          measure(*chosen);
+          s.kept_preferred_pitch = true;
+        }
+      } else if (allowed(preferred)) {
+        s.kept_preferred_pitch = true;
       }
     }
     s.pitch_evaluations = evaluations + problem.evaluations();

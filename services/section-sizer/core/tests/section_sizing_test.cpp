@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cmath>
 #include <numeric>
 
@@ -104,6 +106,37 @@ TEST(SectionLoop, PlateauIsLeftTowardsTheLongestPitch) {
   ASSERT_TRUE(r.feasible) << r.message;
   const double tie = std::sqrt(options().tie_tolerance / 10);  // where f exceeds 1 + tie
   EXPECT_NEAR(r.sections[0].frame_pitch_m, 1.5 + tie / 2, tie / 2 + 2 * options().pitch_tolerance_m);
+}
+
+TEST(SectionLoop, APreferredPitchIsKeptOnlyWithinTheTieTolerance) {
+  // Prismatic, no frames: the mass per length is exactly flat up to the knee.
+  SectionOptions o = options();
+  o.preferred_frame_pitch_m = {1.2, 1.2};
+  const auto kept = size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9));
+  ASSERT_TRUE(kept.feasible) << kept.message;
+  EXPECT_DOUBLE_EQ(kept.sections[0].frame_pitch_m, 1.2);
+  EXPECT_TRUE(kept.sections[0].kept_preferred_pitch);
+  EXPECT_DOUBLE_EQ(kept.sections[1].frame_pitch_m, 1.2);
+  // Past the knee the preferred pitch weighs 10 x 0.5^2 = 2.5 times more: the optimum wins.
+  o.preferred_frame_pitch_m = {2.0};
+  const auto moved = size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9));
+  EXPECT_FALSE(moved.sections[0].kept_preferred_pitch);
+  EXPECT_NEAR(moved.sections[0].frame_pitch_m, 1.5, 0.02);
+  // A 3 % tolerance keeps 1.55 m (1 + 10 x 0.05^2 = 1.025 of the least), 1 % does not.
+  o.preferred_frame_pitch_m = {1.55};
+  o.preferred_pitch_tolerance = 0.03;
+  EXPECT_DOUBLE_EQ(
+      size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9)).sections[0].frame_pitch_m,
+      1.55);
+  o.preferred_pitch_tolerance = 0.01;
+  EXPECT_FALSE(size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9))
+                   .sections[0]
+                   .kept_preferred_pitch);
+  o.preferred_frame_pitch_m = {-1};
+  EXPECT_THROW(validate(o), InvalidInput);
+  o.preferred_frame_pitch_m = {};
+  o.preferred_pitch_tolerance = 0.1;
+  EXPECT_THROW(validate(o), InvalidInput);
 }
 
 TEST(SectionLoop, OptimumWithFramesMatchesBruteForce) {
@@ -284,7 +317,10 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
     for (const auto& p : s.panels) {
       EXPECT_EQ(p.sized.design.status, panel::SizingStatus::Feasible) << p.sized.design.message;
       for (const auto& rf : p.sized.design.reserve_factors) EXPECT_GE(rf.value, 1.0 - 1e-9) << rf.constraint;
-      EXPECT_EQ(p.load_cases.size(), 3u);
+      // Its own 3 cases, and those of its mirror image that differ (the
+      // shear flow of the crown and keel, the tension edge of a side panel).
+      EXPECT_GE(p.load_cases.size(), 3u);
+      EXPECT_LE(p.load_cases.size(), 6u);
       k.push_back(p.axial_stiffness_N_per_m);
     }
     EXPECT_GT(s.frame_mass_kg, 0);
@@ -304,6 +340,36 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
   }
   EXPECT_NEAR(sum, 7.1, 1e-12);
   EXPECT_GT(r.panels_sized, 12);
+  // A mirror-symmetric structure: panel i (numbered from the crown, y > 0
+  // first) and its mirror image 14 - i have the same design.
+  for (const auto& s : r.sections) {
+    for (int i = 2; i <= 6; ++i) {
+      const auto& a = s.panels[i - 1].sized.design;
+      const auto& b = s.panels[13 - i].sized.design;
+      EXPECT_EQ(a.mass_per_area_kg_per_m2, b.mass_per_area_kg_per_m2) << "panels " << i << " and " << 14 - i;
+      EXPECT_EQ(a.equivalent.skin_e1_Pa, b.equivalent.skin_e1_Pa);
+      EXPECT_EQ(s.panels[i - 1].axial_stiffness_N_per_m, s.panels[13 - i].axial_stiffness_N_per_m);
+    }
+  }
+}
+
+TEST(SectionLoop, EachMirrorPairOfPanelsIsSizedOnce) {
+  // 12 panels: the crown and keel are their own mirrors, five pairs: 7 sized per pitch.
+  std::vector<std::size_t> batch_sizes;
+  std::size_t pitches = 0;
+  const PanelBatchSizer counting = [&](const std::vector<panel::PanelSpec>& specs) {
+    batch_sizes.push_back(specs.size());
+    std::set<double> p;
+    for (const auto& s : specs) p.insert(s.frame_pitch_m);
+    pitches += p.size();
+    return in_process_sizer(Concept::Sandwich, 1.5, 1)(specs);
+  };
+  SectionOptions o = options();
+  o.max_stiffness_iterations = 1;
+  size_sections(outline(), cantilever_loads(7.1, 1.5e5), o, counting);
+  std::size_t total = 0;
+  for (auto n : batch_sizes) total += n;
+  EXPECT_EQ(total, 7 * pitches);
 }
 
 }  // namespace

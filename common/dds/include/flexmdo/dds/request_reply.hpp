@@ -478,4 +478,30 @@ class ServiceServer {
   std::atomic<std::uint64_t> served_{0};
 };
 
+/// The client side of a command such as `flexmdo-loads request`: its own
+/// participant, status tracker and request client of one service kind.
+template <class ReqPS, class RepPS>
+class ServiceClient {
+ public:
+  ServiceClient(const ParticipantOptions& options, const std::string& service_kind, const std::string& client_kind,
+                const std::string& implementation)
+      : participant_(options),
+        tracker_(participant_),
+        client_(participant_, service_topics(service_kind), make_identity(client_kind, implementation), tracker_) {}
+
+  /// One call: every attempt within timeout_s; no worker of the service
+  /// within discovery_timeout_s is ServiceUnavailable.
+  typename RepPS::type call(typename ReqPS::type request, double timeout_s, double discovery_timeout_s) {
+    CallOptions options;
+    options.timeout_s = timeout_s;
+    options.discovery_timeout_s = discovery_timeout_s;
+    return client_.call(std::move(request), options);
+  }
+
+ private:
+  Participant participant_;
+  StatusTracker tracker_;
+  RequestClient<ReqPS, RepPS> client_;
+};
+
 }  // namespace flexmdo::dds

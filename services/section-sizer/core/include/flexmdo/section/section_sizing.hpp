@@ -118,6 +118,12 @@ struct SectionOptions {
   double tie_tolerance = 1e-3;           ///< relative: masses per length this close count as equal
   int max_stiffness_iterations = 4;      ///< panel stiffness updates per section, [1, 20]
   double stiffness_tolerance = 0.03;     ///< on the running loads: |change| / peak |N| (see load_mismatch)
+  /// A previous design's pitches, root first (empty: none): section i keeps
+  /// pitch i when it is allowed and its mass per length is within
+  /// preferred_pitch_tolerance of the best found, so a closed loop's layout
+  /// settles instead of wandering along a flat optimum. Each in (0, 1000] m.
+  std::vector<double> preferred_frame_pitch_m;
+  double preferred_pitch_tolerance = 1e-3;  ///< relative, [0, 0.05]
 };
 
 void validate(const SectionOptions& options);
@@ -143,6 +149,7 @@ struct SectionResult {
   std::vector<NamedRootLoads> root_loads;  ///< distinct cases at the root (identical ones merged, names joined)
   std::vector<PanelResult> panels;
   int pitch_evaluations = 0;           ///< distinct Ls tried
+  bool kept_preferred_pitch = false;   ///< the pitch is the preferred one (SectionOptions::preferred_frame_pitch_m)
   int stiffness_iterations = 0;
   double stiffness_mismatch = 0;       ///< the design's own load distribution vs the one sized for (relative)
   bool stiffness_converged = false;    ///< stiffness_mismatch <= stiffness_tolerance
