@@ -240,5 +240,6 @@ study:
   mass_tolerance: 0.01
   root_load_tolerance: 0.02
   layout_tolerance_m: 0.02
+  layout_keep_tolerance: 0.02     # keep last iteration's pitch if at most 2 % heavier per length
   loads_reuse_tolerance: 0.005
   structural_mass_in_beam_kg: 100

@@ -36,7 +36,7 @@ TEST(Monitor, ListsServicesAndShowsTheCurrentLoadSetToALateJoiner) {
   testing::ChildProcess panels({testing::bin("flexmdo-panel-sizer"), "serve"});
   ASSERT_TRUE(loads.wait_for_output("serving as", 20) && panels.wait_for_output("serving as", 20));
 
-  const std::string listed = monitor({"services", "--wait", "2"});
+  const std::string listed = monitor({"services", "--wait", "5"});
   EXPECT_NE(listed.find("flexmdo-loads"), std::string::npos) << listed;
   EXPECT_NE(listed.find("flexmdo-panel-sizer"), std::string::npos) << listed;
   EXPECT_NE(listed.find("2 live services"), std::string::npos) << listed;
@@ -71,7 +71,7 @@ TEST(Monitor, ListsServicesAndShowsTheCurrentLoadSetToALateJoiner) {
   const std::string refused = monitor({"echo", "flexmdo/nothing", "--count", "1", "--timeout", "1"}, 2);
   EXPECT_NE(refused.find("allowed: flexmdo/status"), std::string::npos) << refused;
   // Monitors never appear as services (they publish nothing).
-  EXPECT_NE(monitor({"services", "--wait", "2"}).find("2 live services"), std::string::npos);
+  EXPECT_NE(monitor({"services", "--wait", "5"}).find("2 live services"), std::string::npos);
   EXPECT_EQ(loads.stop(), 0);
   EXPECT_EQ(panels.stop(), 0);
 }

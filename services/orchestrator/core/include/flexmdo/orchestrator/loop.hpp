@@ -20,7 +20,7 @@ struct StudyOptions {
   double layout_tolerance_m = 0.02;      ///< largest change of a section length [m], (0, 1]
   /// A section keeps the last iteration's pitch when that costs at most
   /// this much mass per length (relative), [0, 0.05].
-  double layout_keep_tolerance = 0.005;
+  double layout_keep_tolerance = 0.02;
   double loads_reuse_tolerance = 0.005;  ///< frequencies and static stiffness change below this: reuse the loads, [0, 1)
   /// Structure already inside the aft fuselage beam's section masses [kg],
   /// replaced by the condensed structure; [0, the beam's mass).
