@@ -109,7 +109,7 @@ const PaperRow kPaper[] = {
     {"stiffened", 5, "1.2237, 1.6119, 1.8059, 2.000, 0.465", "115.13, 66.46, 62.79, 62.56, 32.31", 339.25},
 };
 
-void write_concept(const std::string& dir, const StudyCase& c, const ConceptStudy& cs, std::vector<std::string>& plots) {
+void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<std::string>& plots) {
   fs::create_directories(dir);
   if (cs.has_design) section::write_outputs(dir, {section::to_json(cs.section_request, cs.design)});
   const auto* aft = aft_component(cs.loads.load_set());
@@ -181,7 +181,6 @@ void write_concept(const std::string& dir, const StudyCase& c, const ConceptStud
                         "aft fuselage mass the loads model gets: the beam's non-structural share + the condensed "
                         "structure (labels: dof_labels.csv)");
   }
-  (void)c;
 }
 
 std::string report_html(const StudyCase& c, const StudyResult& r, const std::vector<std::string>& plots) {
@@ -254,8 +253,8 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
   }
   const auto& k = r.counters;
   o << "</table>\n<p>Loads analyses: " << k.loads_calls << " called, " << k.loads_reused
-    << " reused (structure changed less than study.loads_reuse_tolerance = " << c.options.loads_reuse_tolerance
-    << "). Steps: " << k.steps_computed << " computed, " << k.steps_recorded << " from the study record, "
+    << " reused (they are reused when the structure changes by less than study.loads_reuse_tolerance = "
+    << c.options.loads_reuse_tolerance << "). Steps: " << k.steps_computed << " computed, " << k.steps_recorded << " from the study record, "
     << k.steps_repeated << " repeats of an earlier request. Panels sized: " << k.panels_sized << ".</p>\n";
   o << "<h2>Plots</h2>\n";
   for (const auto& p : plots) o << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
@@ -278,7 +277,7 @@ void write_study_outputs(const StudyCase& c, const StudySettings& s, const Study
   std::vector<LayoutRow> rows;
   for (const auto& cs : r.concepts) {
     if (cs.has_design) runs.push_back(section::to_json(cs.section_request, cs.design));
-    write_concept(dir + "/" + cs.concept, c, cs, plots);
+    write_concept(dir + "/" + cs.concept, cs, plots);
     Series m{cs.concept, {}, {}, false, true}, my{cs.concept + " My", {}, {}, false, true};
     for (const auto& it : cs.iterations) {
       const double k = it.value("iteration", 0);

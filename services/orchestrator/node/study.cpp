@@ -164,11 +164,11 @@ class Loop {
     if (auto recorded = record_.find(discipline, hash)) {
       const bool repeat = session_.count(discipline + std::to_string(hash)) != 0;
       (repeat ? result_.counters.steps_repeated : result_.counters.steps_recorded)++;
-      entry["source"] = repeat ? "repeat of iteration " + std::to_string(recorded->iteration)
-                               : "study record (iteration " + std::to_string(recorded->iteration) + ")";
+      const std::string of = recorded->concept + " iteration " + std::to_string(recorded->iteration + 1);
+      entry["source"] = repeat ? "repeat of " + of : "study record (" + of + ")";
       entry["served_by"] = recorded->served_by;
       entry["wall_time_s"] = recorded->wall_time_s;
-      return from_cdr<RepPS>(recorded->reply, discipline + " reply of iteration " + std::to_string(recorded->iteration));
+      return from_cdr<RepPS>(recorded->reply, discipline + " reply of " + of);
     }
     const Clock clock;
     typename RepPS::type reply = call(request);

@@ -185,7 +185,7 @@ TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   const auto& last = c.iterations.back();
   EXPECT_TRUE(last["loads"]["reused"].get<bool>());
   // Same loads, same request: the sizing and condensation are repeats, not recomputed.
-  EXPECT_EQ(last["sections"]["source"].get<std::string>().rfind("repeat of iteration", 0), 0u);
+  EXPECT_EQ(last["sections"]["source"].get<std::string>().rfind("repeat of sandwich iteration", 0), 0u);
   EXPECT_DOUBLE_EQ(last["convergence"]["mass_change"].get<double>(), 0.0);
   const auto& before = c.iterations[c.iterations.size() - 2]["structure_change"];
   EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.2);
