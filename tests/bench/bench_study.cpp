@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
     o.in_process = workers == 0;
     o.in_process_options.threads = static_cast<int>(threads);
     if (workers > 0) {
-      auto start = [&](std::vector<std::string> argv) {
-        services.push_back(std::make_unique<testing::ChildProcess>(std::move(argv)));
+      auto start = [&](std::vector<std::string> command) {
+        services.push_back(std::make_unique<testing::ChildProcess>(std::move(command)));
         if (!services.back()->wait_for_output("serving as", 30)) {
           std::fprintf(stderr, "a service did not start:\n%s\n", services.back()->output().c_str());
           std::exit(1);

@@ -19,24 +19,12 @@ namespace flexmdo::orchestrator {
 
 namespace {
 
-// The same answer a ServiceServer gives: the handler's payload, the status
-// from the exception it threw, and a header naming who served it.
+// The answer a ServiceServer gives (dds::answer), with a header naming
+// who served it.
 template <class Req, class Rep, class Handler>
 Rep serve_in_process(const Req& request, const char* service, const std::string& implementation, Handler&& handler) {
   Rep reply;
-  try {
-    handler(request, reply);
-    reply.status().code(REPLY_OK);
-  } catch (const InvalidInput& e) {
-    reply.status().code(REPLY_INVALID_REQUEST);
-    reply.status().message(e.what());
-  } catch (const Infeasible& e) {
-    reply.status().code(REPLY_INFEASIBLE);
-    reply.status().message(e.what());
-  } catch (const std::exception& e) {
-    reply.status().code(REPLY_FAILED);
-    reply.status().message(std::string("the service failed: ") + e.what());
-  }
+  dds::answer(handler, request, reply);
   auto& h = reply.header();
   h.study_id(request.header().study_id());
   h.outer_iteration(request.header().outer_iteration());

@@ -19,20 +19,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kQuantity[6] = {"shear_x_N", "shear_y_N", "shear_z_N", "bending_moment_y_N_m", "bending_moment_z_N_m",
-                            "torsion_N_m"};
-
-double quantity(const flexmdo::StationLoads& l, int q) {
-  switch (q) {
-    case 0: return l.shear_x_N();
-    case 1: return l.shear_y_N();
-    case 2: return l.shear_z_N();
-    case 3: return l.bending_moment_y_N_m();
-    case 4: return l.bending_moment_z_N_m();
-    default: return l.torsion_N_m();
-  }
-}
-
 int quantity_of(flexmdo::LoadQuantity q) {
   switch (q) {
     case LOAD_SHEAR_X: return 0;
@@ -61,7 +47,7 @@ AlongFuselage along(const flexmdo::ComponentLoads& c) {
   for (const auto& s : c.static_loads()) {
     a.station_m.push_back(s.station_m());
     std::array<double, 6> v{};
-    for (int q = 0; q < 6; ++q) v[q] = quantity(s, q);
+    for (int q = 0; q < 6; ++q) v[q] = load_component(s, q);
     a.static_loads.push_back(v);
     a.maximum.push_back(v);
     a.minimum.push_back(v);
@@ -70,7 +56,7 @@ AlongFuselage along(const flexmdo::ComponentLoads& c) {
     for (std::size_t i = 0; i < a.station_m.size(); ++i) {
       if (a.station_m[i] != e.station_m()) continue;
       const int q = quantity_of(e.quantity());
-      const double v = quantity(e.correlated(), q);
+      const double v = load_component(e.correlated(), q);
       if (e.is_maximum()) a.maximum[i][q] = std::max(a.maximum[i][q], v);
       else a.minimum[i][q] = std::min(a.minimum[i][q], v);
     }
@@ -88,12 +74,6 @@ std::string fixed(double v, int digits) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(digits) << v;
   return o.str();
-}
-
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : std::string(1, c);
-  return out;
 }
 
 // The paper's Table 3 (Baluch & van Tooren; frames not included in its masses).
@@ -117,7 +97,7 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
     const AlongFuselage a = along(*aft);
     std::ofstream f(dir + "/aft_fuselage_loads.csv");
     f << "station_m";
-    for (const char* q : kQuantity) f << ",static_" << q << ",max_" << q << ",min_" << q;
+    for (const char* q : kLoadNames) f << ",static_" << q << ",max_" << q << ",min_" << q;
     f << "\n" << std::setprecision(10);
     for (std::size_t i = 0; i < a.station_m.size(); ++i) {
       f << a.station_m[i];
@@ -143,7 +123,7 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
         mx.y.push_back(a.maximum[i][q]);
         mn.y.push_back(a.minimum[i][q]);
       }
-      const std::string name = std::string("aft_fuselage_") + kQuantity[q] + ".svg";
+      const std::string name = std::string("aft_fuselage_") + kLoadNames[q] + ".svg";
       write_text(dir + "/" + name, svg_line_plot(cs.concept + ": " + titles[q] + " along the aft fuselage",
                                                  "station from the aft fuselage root [m]",
                                                  std::string(titles[q]) + " [" + units[q] + "]", {st, mx, mn}));
@@ -152,7 +132,7 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
     // Root time histories: static + dynamic increment.
     std::ofstream h(dir + "/aft_root_histories.csv");
     h << "gust_gradient_m,gust_sign,time_s";
-    for (const char* q : kQuantity) h << "," << q;
+    for (const char* q : kLoadNames) h << "," << q;
     h << "\n" << std::setprecision(10);
     std::vector<Series> my;
     const auto& root = aft->static_loads().front();
@@ -160,7 +140,7 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
       Series s{"H " + fixed(r.gust_gradient_m(), 1) + " m " + (r.gust_sign() > 0 ? "up" : "down"), r.time_s(), {}};
       for (std::size_t t = 0; t < r.time_s().size(); ++t) {
         h << r.gust_gradient_m() << "," << r.gust_sign() << "," << r.time_s()[t];
-        for (int q = 0; q < 6; ++q) h << "," << quantity(root, q) + quantity(r.increments()[t], q);
+        for (int q = 0; q < 6; ++q) h << "," << load_component(root, q) + load_component(r.increments()[t], q);
         h << "\n";
         s.y.push_back(root.bending_moment_y_N_m() + r.increments()[t].bending_moment_y_N_m());
       }
@@ -187,17 +167,17 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
   std::ostringstream o;
   const Verdict v = r.verdict();
   const char* color = v == Verdict::Converged ? "#2a7" : "#c33";
-  o << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>flexmdo study " << html_escape(r.study_id)
+  o << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>flexmdo study " << xml_escape(r.study_id)
     << "</title><style>body{font-family:sans-serif;max-width:1100px;margin:2em auto;color:#222}"
        "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 8px;text-align:right}"
        "th{background:#eee}td.l{text-align:left}.v{font-size:1.3em;font-weight:bold}img{max-width:100%}</style>"
        "</head><body>\n";
-  o << "<h1>flexmdo study <code>" << html_escape(r.study_id) << "</code></h1>\n<p>Case <code>"
-    << html_escape(c.path) << "</code> (" << html_escape(c.aircraft.name) << "), disciplines "
+  o << "<h1>flexmdo study <code>" << xml_escape(r.study_id) << "</code></h1>\n<p>Case <code>"
+    << xml_escape(c.path) << "</code> (" << xml_escape(c.aircraft.name) << "), disciplines "
     << (r.transport == "dds" ? "over DDS" : "in-process") << ", " << fixed(r.wall_time_s, 1) << " s.</p>\n";
   o << "<p class=\"v\" style=\"color:" << color << "\">Verdict: " << verdict_name(v) << "</p><ul>\n";
   for (const auto& cs : r.concepts) {
-    o << "<li><b>" << cs.concept << "</b>: " << verdict_name(cs.verdict) << " &mdash; " << html_escape(cs.message)
+    o << "<li><b>" << cs.concept << "</b>: " << verdict_name(cs.verdict) << " &mdash; " << xml_escape(cs.message)
       << "</li>\n";
   }
   o << "</ul>\n<h2>Section layout against the paper's Table 3</h2>\n<table><tr><th>concept</th><th>source</th>"
@@ -240,7 +220,7 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
                                                    : l.value("source", "") + " (" + l.value("aft_fuselage_matrices_source", "") + ")";
       const auto f = cd.value("frequencies_hz", std::vector<double>{});
       o << "<tr><td class=l>" << cs.concept << "</td><td>" << it.value("iteration", 0) << "</td><td class=l>"
-        << html_escape(loads) << "</td><td>"
+        << xml_escape(loads) << "</td><td>"
         << (l.contains("design_root_loads") ? fixed(l["design_root_loads"].value("bending_moment_y_N_m", 0.0), 0) : "")
         << "</td><td>" << s.value("count", 0) << "</td><td>" << num(s, "total_mass_kg", 2) << "</td><td>"
         << (f.empty() ? std::string("&ndash;") : fixed(f[0], 2)) << "</td><td>"
@@ -248,7 +228,7 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
         << "</td><td>" << (cv.contains("mass_change") ? fixed(cv["mass_change"].get<double>() * 100, 3) + " %" : "&ndash;")
         << "</td><td>"
         << (cv.contains("root_load_change") ? fixed(cv["root_load_change"].get<double>() * 100, 3) + " %" : "&ndash;")
-        << "</td><td class=l>" << html_escape(served) << "</td></tr>\n";
+        << "</td><td class=l>" << xml_escape(served) << "</td></tr>\n";
     }
   }
   const auto& k = r.counters;

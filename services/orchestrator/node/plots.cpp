@@ -12,17 +12,6 @@ namespace {
 
 const char* kColors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
-std::string escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else out += c;
-  }
-  return out;
-}
-
 std::string tick_label(double v) {
   char b[32];
   if (v == 0) return "0";
@@ -33,6 +22,17 @@ std::string tick_label(double v) {
 }
 
 }  // namespace
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
 
 std::vector<double> nice_ticks(double lo, double hi, int count) {
   if (!(hi > lo)) {
@@ -78,7 +78,7 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << escape(title) << "</text>\n";
+  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(title) << "</text>\n";
   for (double t : xt) {
     o << "<line x1=\"" << px(t) << "\" y1=\"" << top << "\" x2=\"" << px(t) << "\" y2=\"" << top + ph
       << "\" stroke=\"#ddd\"/><text x=\"" << px(t) << "\" y=\"" << top + ph + 16 << "\" text-anchor=\"middle\">"
@@ -91,9 +91,9 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
   }
   o << "<rect x=\"" << left << "\" y=\"" << top << "\" width=\"" << pw << "\" height=\"" << ph
     << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 12 << "\" text-anchor=\"middle\">" << escape(x_label)
+  o << "<text x=\"" << left + pw / 2 << "\" y=\"" << height - 12 << "\" text-anchor=\"middle\">" << xml_escape(x_label)
     << "</text>\n<text transform=\"translate(16," << top + ph / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << escape(y_label) << "</text>\n";
+    << xml_escape(y_label) << "</text>\n";
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
     const char* color = kColors[k % (sizeof kColors / sizeof *kColors)];
@@ -111,7 +111,7 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
     const double ly = top + 14 + 18.0 * static_cast<double>(k);
     o << "<line x1=\"" << left + pw + 10 << "\" y1=\"" << ly << "\" x2=\"" << left + pw + 34 << "\" y2=\"" << ly
       << "\" stroke=\"" << color << "\" stroke-width=\"2\"" << (s.dashed ? " stroke-dasharray=\"6,4\"" : "")
-      << "/><text x=\"" << left + pw + 40 << "\" y=\"" << ly + 4 << "\">" << escape(s.name) << "</text>\n";
+      << "/><text x=\"" << left + pw + 40 << "\" y=\"" << ly + 4 << "\">" << xml_escape(s.name) << "</text>\n";
   }
   o << "</svg>\n";
   return o.str();
@@ -130,11 +130,11 @@ std::string svg_layout(const std::string& title, const std::vector<double>& stat
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height
     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << escape(title) << "</text>\n";
+  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << xml_escape(title) << "</text>\n";
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double mid = top + row_h * (static_cast<double>(r) + 0.5);
     const double scale = 0.38 * row_h / hmax;
-    o << "<text x=\"8\" y=\"" << mid + 4 << "\">" << escape(rows[r].name) << "</text>\n<polygon fill=\"#eef\" "
+    o << "<text x=\"8\" y=\"" << mid + 4 << "\">" << xml_escape(rows[r].name) << "</text>\n<polygon fill=\"#eef\" "
       << "stroke=\"#446\" points=\"";
     for (std::size_t i = 0; i < stations.size(); ++i) o << px(stations[i]) << "," << mid - scale * half_height[i] << " ";
     for (std::size_t i = stations.size(); i-- > 0;) o << px(stations[i]) << "," << mid + scale * half_height[i] << " ";

@@ -17,6 +17,9 @@ struct Series {
 std::string svg_line_plot(const std::string& title, const std::string& x_label, const std::string& y_label,
                           const std::vector<Series>& series, int width = 640, int height = 380);
 
+/// Text for XML and HTML: <, > and & escaped.
+std::string xml_escape(const std::string& text);
+
 /// "Nice" tick values covering [lo, hi], about `count` of them (1, 2, 5 x 10^k steps).
 std::vector<double> nice_ticks(double lo, double hi, int count);
 

@@ -117,14 +117,6 @@ std::string code_name(flexmdo::ReplyCode c) {
   return "?";
 }
 
-// One labelled square matrix of the wire, column-major.
-Eigen::MatrixXd dense(const std::vector<double>& v, std::size_t n) {
-  Eigen::MatrixXd m(n, n);
-  for (std::size_t j = 0; j < n; ++j)
-    for (std::size_t i = 0; i < n; ++i) m(i, j) = v[i + j * n];
-  return m;
-}
-
 std::vector<double> elastic_frequencies_hz(const loads::Aircraft& aircraft) {
   const loads::LinearModel model(aircraft);
   std::vector<double> f;
@@ -133,8 +125,9 @@ std::vector<double> elastic_frequencies_hz(const loads::Aircraft& aircraft) {
 }
 
 nlohmann::json loads_json(const RootLoads& r) {
-  return {{"shear_x_N", r[0]}, {"shear_y_N", r[1]}, {"shear_z_N", r[2]},
-          {"bending_moment_y_N_m", r[3]}, {"bending_moment_z_N_m", r[4]}, {"torsion_N_m", r[5]}};
+  nlohmann::json j;
+  for (int q = 0; q < 6; ++q) j[kLoadNames[q]] = r[q];
+  return j;
 }
 
 class Clock {
@@ -392,7 +385,9 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
                                          std::to_string(own.labels[i].station_id) + ")");
       }
     }
-    const Eigen::MatrixXd kc = dense(mats.stiffness_si(), n), mc = dense(mats.mass_si(), n);
+    const auto size = static_cast<Eigen::Index>(n);  // the wire's matrices are column-major
+    const Eigen::MatrixXd kc = Eigen::Map<const Eigen::MatrixXd>(mats.stiffness_si().data(), size, size);
+    const Eigen::MatrixXd mc = Eigen::Map<const Eigen::MatrixXd>(mats.mass_si().data(), size, size);
     const Eigen::MatrixXd mass_for_loads =
         combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
     const MatrixCheck mcheck = check_matrices(kc, mass_for_loads);
@@ -475,14 +470,23 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
 
 }  // namespace
 
+double load_component(const flexmdo::StationLoads& l, int q) {
+  switch (q) {
+    case 0: return l.shear_x_N();
+    case 1: return l.shear_y_N();
+    case 2: return l.shear_z_N();
+    case 3: return l.bending_moment_y_N_m();
+    case 4: return l.bending_moment_z_N_m();
+    default: return l.torsion_N_m();
+  }
+}
+
 RootLoads design_root_loads(const flexmdo::LoadSet& set) {
   RootLoads r{};
   for (const auto& c : set.components()) {
     if (c.role() != BEAM_AFT_FUSELAGE) continue;
     auto take = [&](const flexmdo::StationLoads& l) {
-      const double v[6] = {l.shear_x_N(), l.shear_y_N(), l.shear_z_N(), l.bending_moment_y_N_m(),
-                           l.bending_moment_z_N_m(), l.torsion_N_m()};
-      for (int i = 0; i < 6; ++i) r[i] = std::max(r[i], std::abs(v[i]));
+      for (int i = 0; i < 6; ++i) r[i] = std::max(r[i], std::abs(load_component(l, i)));
     };
     if (!c.static_loads().empty()) take(c.static_loads()[0]);
     const double root = c.static_loads().empty() ? 0.0 : c.static_loads()[0].station_m();

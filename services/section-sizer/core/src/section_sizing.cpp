@@ -347,6 +347,20 @@ class SectionProblem {
     for (const auto& c : loads_) {
       moment_ = std::max(moment_, std::hypot(c.loads.bending_moment_y_N_m, c.loads.bending_moment_z_N_m));
     }
+    // The structure is mirror-symmetric about the aircraft's plane of
+    // symmetry: each panel of a mirror pair is sized once, for its own load
+    // cases and its mirror's (shear flow reversed), and the mirror gets the
+    // same design (ply angles mirrored). A symmetric aircraft in a vertical
+    // gust then keeps a symmetric structure, instead of one whose mirror
+    // panels differ by the optimizer's choice between near-equal designs.
+    // The pairing depends on the outline only.
+    mirror_ = mirror_panels(panels_at(outline_, start_, std::vector<double>(outline_.panel_count, 1.0)));
+    slot_.resize(mirror_.size());
+    for (std::size_t i = 0; i < mirror_.size(); ++i) {
+      const std::size_t rep = std::min(i, static_cast<std::size_t>(mirror_[i]));
+      if (rep == i) sized_panels_.push_back(i);
+      slot_[i] = static_cast<std::size_t>(std::find(sized_panels_.begin(), sized_panels_.end(), rep) - sized_panels_.begin());
+    }
   }
 
   void set_stiffness(std::vector<double> k) {
@@ -365,7 +379,6 @@ class SectionProblem {
       const auto pl = panel_loads(panels, c.loads);
       for (std::size_t i = 0; i < pl.size(); ++i) cases_[i].push_back(panel_load_case(c.name, pl[i]));
     }
-    mirror_ = mirror_panels(panels);
     sized_cases_.assign(panels.size(), {});
     for (std::size_t i = 0; i < panels.size(); ++i) {
       sized_cases_[i] = symmetric_cases(cases_[i], cases_[static_cast<std::size_t>(mirror_[i])], mirror_[i] + 1);
@@ -397,19 +410,9 @@ class SectionProblem {
       if (!cache_.count(p) && std::find(todo.begin(), todo.end(), p) == todo.end()) todo.push_back(p);
     }
     if (todo.empty()) return;
-    // The structure is mirror-symmetric about the aircraft's plane of
-    // symmetry: each panel of a mirror pair is sized once, for its own load
-    // cases and its mirror's (shear flow reversed), and the mirror gets the
-    // same design (ply angles mirrored). A symmetric aircraft in a vertical
-    // gust then keeps a symmetric structure, instead of one whose mirror
-    // panels differ by the optimizer's choice between near-equal designs.
-    std::vector<std::size_t> sized_panels;  // the representative of each pair: the lower index
-    for (std::size_t i = 0; i < widths_.size(); ++i) {
-      if (static_cast<std::size_t>(mirror_[i]) >= i) sized_panels.push_back(i);
-    }
-    std::vector<panel::PanelSpec> specs;
+    std::vector<panel::PanelSpec> specs;  // one per mirror pair and pitch
     for (double p : todo) {
-      for (std::size_t i : sized_panels) {
+      for (std::size_t i : sized_panels_) {
         panel::PanelSpec s;
         s.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
         s.width_m = widths_[i];
@@ -435,12 +438,7 @@ class SectionProblem {
     }
     totals_.panels_sized += static_cast<long>(specs.size());
     totals_.batches++;
-    const std::size_t n = widths_.size(), m = sized_panels.size();
-    std::vector<std::size_t> slot(n);  // panel -> its representative's place in a pitch's batch
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t rep = std::min(i, static_cast<std::size_t>(mirror_[i]));
-      slot[i] = static_cast<std::size_t>(std::find(sized_panels.begin(), sized_panels.end(), rep) - sized_panels.begin());
-    }
+    const std::size_t n = widths_.size(), m = sized_panels_.size();
     for (std::size_t j = 0; j < todo.size(); ++j) {
       Evaluation e;
       e.pitch_m = todo[j];
@@ -454,7 +452,7 @@ class SectionProblem {
         const double mean_width = (widths_[i] + 4 * (mid[i].end_m - mid[i].start_m).norm() +
                                    (end[i].end_m - end[i].start_m).norm()) / 6;
         PanelResult r;
-        r.sized = sized[j * m + slot[i]];
+        r.sized = sized[j * m + slot_[i]];
         if (static_cast<std::size_t>(mirror_[i]) < i) {
           // The mirror image of its pair's design: its own name.
           r.sized.design.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
@@ -591,6 +589,8 @@ class SectionProblem {
   std::vector<double> k_, widths_;
   std::vector<std::vector<panel::LoadCase>> cases_;        // per panel, one per root load case
   std::vector<int> mirror_;                                 // per panel, its mirror image's index
+  std::vector<std::size_t> sized_panels_;                   // the panel sized for each pair: the lower index
+  std::vector<std::size_t> slot_;                           // per panel, its pair's place in a pitch's batch
   std::vector<std::vector<panel::LoadCase>> sized_cases_;   // per panel: its cases and its mirror's
   std::map<double, Evaluation> cache_;
 };

@@ -314,6 +314,30 @@ struct ServerOptions {
 /// meant for this instance, answers REPLY_ACCEPTED at once and queues it; the
 /// serving thread (the caller of serve) computes replies in arrival order.
 /// Every request gets an answer, errors included, and serving goes on.
+/// Runs a handler and sets the reply's status from how it ended: REPLY_OK;
+/// InvalidInput -> REPLY_INVALID_REQUEST, Infeasible -> REPLY_INFEASIBLE
+/// (the handler's payload kept: the feasible part of a design is the
+/// evidence the caller needs), any other exception -> REPLY_FAILED (payload
+/// cleared). What a ServiceServer does, and an in-process caller too.
+template <class Handler, class Req, class Rep>
+void answer(const Handler& handler, const Req& request, Rep& reply) {
+  try {
+    handler(request, reply);
+    reply.status().code(flexmdo::REPLY_OK);
+  } catch (const InvalidInput& e) {
+    reply = Rep();
+    reply.status().code(flexmdo::REPLY_INVALID_REQUEST);
+    reply.status().message(e.what());
+  } catch (const Infeasible& e) {
+    reply.status().code(flexmdo::REPLY_INFEASIBLE);
+    reply.status().message(e.what());
+  } catch (const std::exception& e) {
+    reply = Rep();
+    reply.status().code(flexmdo::REPLY_FAILED);
+    reply.status().message(std::string("the service failed: ") + e.what());
+  }
+}
+
 template <class ReqPS, class RepPS>
 class ServiceServer {
  public:
@@ -404,23 +428,7 @@ class ServiceServer {
 
   Rep compute(const Handler& handler, const Req& request) {
     Rep reply;
-    try {
-      handler(request, reply);
-      reply.status().code(flexmdo::REPLY_OK);
-    } catch (const InvalidInput& e) {
-      reply = Rep();
-      reply.status().code(flexmdo::REPLY_INVALID_REQUEST);
-      reply.status().message(e.what());
-    } catch (const Infeasible& e) {
-      // Keep what the handler filled in: the part of a design that was
-      // feasible is the evidence the caller needs.
-      reply.status().code(flexmdo::REPLY_INFEASIBLE);
-      reply.status().message(e.what());
-    } catch (const std::exception& e) {
-      reply = Rep();
-      reply.status().code(flexmdo::REPLY_FAILED);
-      reply.status().message(std::string("the service failed: ") + e.what());
-    }
+    answer(handler, request, reply);
     fill_header(request, reply);
     if (reply.status().code() != flexmdo::REPLY_OK) {
       std::cerr << "[" << status_.identity().implementation << "] request "
