@@ -25,7 +25,8 @@
 #     ratio), zero-lift drag carried by the wing strips (aircraft CD0 about 0.04
 #     with the fuselage), elastic axis at 40 % chord, c.g. at 45 % chord.
 #     Elevator, aileron and rudder effectiveness 0.5 (d alpha / d delta).
-#     Downwash gradient at the tail 0.35.
+#     Downwash gradient at the tail 0.35 (d epsilon / d alpha of the wing's
+#     lift, rigid, elastic and gust, convected to the tail: docs/loads.md).
 #   - Flight condition: V_C-like cruise at 4000 m, 160 m/s TAS (131 m/s EAS).
 #   - Gust: CS-25.341 with the flight-profile alleviation factor from
 #     MLW 6370 kg, MTOW 6700 kg, MZFW 5000 kg, Zmo 13100 m; the CS-25 range of
@@ -193,6 +194,14 @@ gust:
   max_zero_fuel_mass_kg: 5000
   max_operating_altitude_m: 13100
 
+# Monitoring stations: named cuts reported with histories, envelope and
+# correlated loads (loads.json "monitoring_stations", monitoring_histories.csv),
+# in the beam's own axes or, with axes: body, in body axes.
+monitoring_stations:
+  - {name: wing_root_right, beam: right_wing, station_m: 0.0}
+  - {name: wing_mid_right, beam: right_wing, station_m: 3.575}
+  - {name: aft_fuselage_engines, beam: aft_fuselage, station_m: 3.55, axes: body}
+
 loads_options:
   time_span_s: 10
   output_rate_hz: 200
@@ -202,7 +211,10 @@ loads_options:
   control_law: lqr
   lqr_state_weight: 1.0
   lqr_control_weight: 10.0
+  # 30 modes (up to 120 Hz here); left out, every mode up to
+  # mode_cutoff_frequency_hz (default 50 Hz) is kept.
   elastic_mode_count: 30
+  fixed_control_loads: false      # true: every gust also with the controls held at trim
 
 # Materials of the aft fuselage panels: the paper's Table 2 moduli and
 # densities, with ASSUMED ply thickness and strengths (the paper gives none):

@@ -43,7 +43,20 @@ int run_analyze(const std::string& case_path, const std::string& out_dir, bool e
     if (m.frequency_hz < 0.05 || shown++ >= 8) continue;
     std::printf("    %7.2f Hz  %s\n", m.frequency_hz, m.description.c_str());
   }
+  std::printf("  dynamic model: %s aerodynamics, elastic modes: %s, highest %.1f Hz\n",
+              r.state_space.aerodynamics.c_str(), r.state_space.mode_selection.c_str(),
+              r.state_space.highest_retained_hz);
   std::printf("  stability: %s (max real part %.3g 1/s)\n", r.stability.message.c_str(), r.stability.max_real_part_per_s);
+  if (!r.motions.empty()) {
+    std::size_t up = 0, down = 0;
+    for (std::size_t g = 0; g < r.motions.size(); ++g) {
+      if (r.motions[g].load_factor_max > r.motions[up].load_factor_max) up = g;
+      if (r.motions[g].load_factor_min < r.motions[down].load_factor_min) down = g;
+    }
+    std::printf("  load factor n_z at the c.g.: %.3f (H = %g m, %s gust) to %.3f (H = %g m, %s gust)\n",
+                r.motions[up].load_factor_max, r.gusts[up].gradient_m, r.gusts[up].sign > 0 ? "up" : "down",
+                r.motions[down].load_factor_min, r.gusts[down].gradient_m, r.gusts[down].sign > 0 ? "up" : "down");
+  }
   long steps = 0;
   for (const auto& c : r.cvode) steps += c.steps;
   std::printf("  %zu gust cases, CVODE %ld steps in all; wall time %.2f s\n", r.gusts.size(), steps, r.wall_time_s);
@@ -52,8 +65,9 @@ int run_analyze(const std::string& case_path, const std::string& out_dir, bool e
                 aircraft.beams[b].name.c_str(), r.force_summation_difference[b]);
   }
   write_outputs(out_dir, aircraft, r, export_ss);
-  std::printf("  wrote %s/loads.json, static_loads.csv, envelope.csv, root_histories.csv%s\n", out_dir.c_str(),
-              export_ss ? ", state space (*.mtx)" : "");
+  std::printf("  wrote %s/loads.json, static_loads.csv, envelope.csv, root_histories.csv, motions.csv%s%s%s\n",
+              out_dir.c_str(), r.monitoring.empty() ? "" : ", monitoring_histories.csv",
+              r.fixed_controls ? ", motions_fixed_controls.csv" : "", export_ss ? ", state space (*.mtx)" : "");
   return r.stability.stable ? 0 : 3;
 }
 

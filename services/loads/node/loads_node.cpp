@@ -49,6 +49,21 @@ flexmdo::StationLoads station_loads(double station, const LoadVector& l) {
   return s;
 }
 
+flexmdo::EnvelopePoint envelope_point(double station, const EnvelopePoint& p, const std::vector<GustCase>& gusts) {
+  flexmdo::EnvelopePoint e;
+  e.station_m(station);
+  e.quantity(to_idl_quantity(p.quantity));
+  e.is_maximum(p.maximum);
+  e.correlated(station_loads(station, p.correlated));
+  e.gust_gradient_m(gusts[p.gust].gradient_m);
+  e.gust_sign(gusts[p.gust].sign);
+  e.time_s(p.time_s);
+  e.after_gust(p.after_gust);
+  e.load_factor(p.load_factor);
+  e.elevator_rad(p.elevator_rad);
+  return e;
+}
+
 }  // namespace
 
 flexmdo::StructuralMatrices to_structural_matrices(const MatrixOverride& ov) {
@@ -122,10 +137,16 @@ Aircraft from_request(const flexmdo::LoadsRequest& r) {
   a.options.penetration_delay = o.penetration_delay();
   if (o.elastic_mode_count() < 0) {
     throw InvalidInput("LoadsRequest: options.elastic_mode_count = " + std::to_string(o.elastic_mode_count()) +
-                       " must be >= 0 (0: all modes)");
+                       " must be >= 0 (0: every mode up to options.mode_cutoff_frequency_hz)");
   }
   a.options.elastic_mode_count = o.elastic_mode_count();
   a.options.force_summation_check = o.force_summation_check();
+  a.options.mode_cutoff_frequency_hz = o.mode_cutoff_frequency_hz();
+  a.options.stability_tolerance_per_s = o.stability_tolerance_per_s();
+  a.options.fixed_control_loads = o.fixed_control_loads();
+  for (const auto& m : r.monitoring_stations()) {
+    a.monitoring_stations.push_back({m.name(), m.beam_name(), m.station_m(), m.body_axes()});
+  }
   if (!r.aft_fuselage_override().empty()) {
     const auto& m = r.aft_fuselage_override()[0];
     dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
@@ -218,6 +239,17 @@ flexmdo::LoadsRequest to_request(const Aircraft& a) {
   o.penetration_delay(a.options.penetration_delay);
   o.elastic_mode_count(a.options.elastic_mode_count);
   o.force_summation_check(a.options.force_summation_check);
+  o.mode_cutoff_frequency_hz(a.options.mode_cutoff_frequency_hz);
+  o.stability_tolerance_per_s(a.options.stability_tolerance_per_s);
+  o.fixed_control_loads(a.options.fixed_control_loads);
+  for (const auto& m : a.monitoring_stations) {
+    flexmdo::MonitoringStationSpec x;
+    x.name(m.name);
+    x.beam_name(m.beam);
+    x.station_m(m.station_m);
+    x.body_axes(m.body_axes);
+    r.monitoring_stations().push_back(x);
+  }
   if (a.aft_fuselage_override) r.aft_fuselage_override().push_back(to_structural_matrices(*a.aft_fuselage_override));
   return r;
 }
@@ -245,19 +277,33 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
       const double station = a.beams[b].sections[i].station_m;
       c.static_loads().push_back(station_loads(station, r.trim.loads[st]));
       for (const auto& p : r.envelope[st].points) {
-        if (p.gust < 0) continue;
-        flexmdo::EnvelopePoint e;
-        e.station_m(station);
-        e.quantity(to_idl_quantity(p.quantity));
-        e.is_maximum(p.maximum);
-        e.correlated(station_loads(station, p.correlated));
-        e.gust_gradient_m(r.gusts[p.gust].gradient_m);
-        e.gust_sign(r.gusts[p.gust].sign);
-        e.time_s(p.time_s);
-        c.envelope().push_back(e);
+        if (p.gust >= 0) c.envelope().push_back(envelope_point(station, p, r.gusts));
       }
     }
     s.components().push_back(c);
+  }
+  for (std::size_t g = 0; g < r.gusts.size(); ++g) {
+    flexmdo::GustSummary x;
+    x.gust_gradient_m(r.gusts[g].gradient_m);
+    x.gust_sign(r.gusts[g].sign);
+    x.amplitude_tas_m_per_s(r.gusts[g].amplitude_tas_m_per_s);
+    x.load_factor_max(r.motions[g].load_factor_max);
+    x.load_factor_min(r.motions[g].load_factor_min);
+    x.elevator_max_rad(r.motions[g].elevator_max_rad);
+    x.elevator_min_rad(r.motions[g].elevator_min_rad);
+    s.gusts().push_back(x);
+  }
+  for (const auto& m : r.monitoring) {
+    flexmdo::MonitoringLoads x;
+    x.name(m.station.name);
+    x.beam_name(m.station.beam);
+    x.station_m(m.station.station_m);
+    x.body_axes(m.station.body_axes);
+    x.static_loads(station_loads(m.station.station_m, m.static_loads));
+    for (const auto& p : m.envelope.points) {
+      if (p.gust >= 0) x.envelope().push_back(envelope_point(m.station.station_m, p, r.gusts));
+    }
+    s.monitoring().push_back(x);
   }
   return s;
 }
@@ -324,6 +370,30 @@ nlohmann::json to_json(const flexmdo::LoadSet& set) {
   return j;
 }
 
+namespace {
+
+nlohmann::json envelope_json(const EnvelopePoint& p, const std::vector<GustCase>& gusts) {
+  nlohmann::json e = {{"value", p.value},          {"gust_gradient_m", gusts[p.gust].gradient_m},
+                      {"gust_sign", gusts[p.gust].sign}, {"time_s", p.time_s},
+                      {"after_gust", p.after_gust}, {"load_factor", p.load_factor},
+                      {"elevator_deg", p.elevator_rad * 180 / M_PI}};
+  for (int q = 0; q < 6; ++q) e["correlated"][kQuantity[q]] = p.correlated(q);
+  return e;
+}
+
+void put_envelope(nlohmann::json& s, const StationEnvelope& env, const std::vector<GustCase>& gusts) {
+  for (const auto& p : env.points) {
+    if (p.gust >= 0) s[p.maximum ? "max" : "min"][kQuantity[p.quantity]] = envelope_json(p, gusts);
+  }
+}
+
+std::string axes_name(const Eigen::Matrix3d& axes) {
+  if (axes.isIdentity(1e-12)) return "body (x aft, y starboard, z up)";
+  return "beam (x span, y chord aft, z normal)";
+}
+
+}  // namespace
+
 nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
   nlohmann::json j;
   j["aircraft"] = a.name;
@@ -334,21 +404,46 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
                {"weight_N", r.trim.weight_N},
                {"residual_norm", r.trim.residual_norm},
                {"root_equilibrium_error", r.max_trim_equilibrium_error}};
+  const auto& ss = r.state_space;
+  int above = 0;
+  double highest = 0;
   for (const auto& m : r.free_modes) {
-    if (m.frequency_hz > 0.05) j["modes"].push_back({{"frequency_hz", m.frequency_hz}, {"description", m.description}});
+    if (m.frequency_hz <= 0.05) continue;
+    const bool kept = ss.retained_modes > 0 && m.frequency_hz <= ss.highest_retained_hz * (1 + 1e-12);
+    if (!kept) ++above;
+    highest = std::max(highest, m.frequency_hz);
+    j["modes"].push_back({{"frequency_hz", m.frequency_hz}, {"description", m.description}, {"retained", kept}});
   }
+  j["mode_selection"] = {{"rule", ss.mode_selection},
+                         {"retained", ss.retained_modes},
+                         {"highest_retained_hz", ss.highest_retained_hz},
+                         {"mode_cutoff_frequency_hz", a.options.mode_cutoff_frequency_hz},
+                         {"elastic_mode_count", a.options.elastic_mode_count},
+                         {"left_out", above},
+                         {"highest_model_hz", highest}};
+  j["aerodynamics"] = {{"method", ss.aerodynamics},
+                       {"tail_downwash", "from the wing's whole lift (rigid, elastic, gust), convected to the tail"}};
   j["first_wing_bending_hz"] = r.first_wing_bending_hz;
   j["first_fuselage_bending_hz"] = r.first_fuselage_bending_hz;
   j["stability"] = {{"stable", r.stability.stable},
                     {"max_real_part_per_s", r.stability.max_real_part_per_s},
                     {"message", r.stability.message},
+                    {"tolerance_per_s", r.stability.tolerance_per_s},
+                    {"neutral_eigenvalues", r.stability.neutral_count},
                     {"lqr", r.state_space.lqr},
                     {"riccati_residual", r.state_space.care.residual}};
   for (std::size_t g = 0; g < r.gusts.size(); ++g) {
     const auto& c = r.cvode[g];
+    const auto& m = r.motions[g];
     j["gusts"].push_back({{"gradient_m", r.gusts[g].gradient_m},
                           {"sign", r.gusts[g].sign},
                           {"amplitude_tas_m_per_s", r.gusts[g].amplitude_tas_m_per_s},
+                          {"load_factor_max", m.load_factor_max},
+                          {"load_factor_max_time_s", m.load_factor_max_time_s},
+                          {"load_factor_min", m.load_factor_min},
+                          {"load_factor_min_time_s", m.load_factor_min_time_s},
+                          {"elevator_max_deg", m.elevator_max_rad * 180 / M_PI},
+                          {"elevator_min_deg", m.elevator_min_rad * 180 / M_PI},
                           {"cvode", {{"steps", c.steps}, {"rhs_evaluations", c.rhs_evaluations},
                                      {"jacobian_evaluations", c.jacobian_evaluations},
                                      {"error_test_failures", c.error_test_failures},
@@ -364,16 +459,30 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
       nlohmann::json s;
       s["station_m"] = beam.sections[i].station_m;
       for (int q = 0; q < 6; ++q) s["static"][kQuantity[q]] = r.trim.loads[st](q);
-      for (const auto& p : r.envelope[st].points) {
-        if (p.gust < 0) continue;
-        nlohmann::json e = {{"value", p.value}, {"gust_gradient_m", r.gusts[p.gust].gradient_m},
-                            {"gust_sign", r.gusts[p.gust].sign}, {"time_s", p.time_s}};
-        for (int q = 0; q < 6; ++q) e["correlated"][kQuantity[q]] = p.correlated(q);
-        s[p.maximum ? "max" : "min"][kQuantity[p.quantity]] = e;
+      put_envelope(s, r.envelope[st], r.gusts);
+      if (r.fixed_controls && i == 0) {
+        nlohmann::json f;
+        put_envelope(f, r.fixed_controls->stations[st], r.gusts);
+        s["fixed_controls"] = f;
       }
       c["stations"].push_back(s);
     }
     j["components"].push_back(c);
+  }
+  if (r.fixed_controls) {
+    for (std::size_t g = 0; g < r.gusts.size(); ++g) {
+      const auto& m = r.fixed_controls->motions[g];
+      j["fixed_controls"]["gusts"].push_back({{"gradient_m", r.gusts[g].gradient_m}, {"sign", r.gusts[g].sign},
+                                              {"load_factor_max", m.load_factor_max},
+                                              {"load_factor_min", m.load_factor_min}});
+    }
+  }
+  for (const auto& m : r.monitoring) {
+    nlohmann::json s = {{"name", m.station.name}, {"beam", m.station.beam}, {"station_m", m.station.station_m},
+                        {"axes", axes_name(m.axes)}};
+    for (int q = 0; q < 6; ++q) s["static"][kQuantity[q]] = m.static_loads(q);
+    put_envelope(s, m.envelope, r.gusts);
+    j["monitoring_stations"].push_back(s);
   }
   for (std::size_t b = 0; b < r.force_summation_difference.size(); ++b) {
     j["force_summation_difference"][a.beams[b].name] = r.force_summation_difference[b];
@@ -383,13 +492,32 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
   return j;
 }
 
+namespace {
+
+void write_motions(const std::string& path, const std::vector<GustCase>& gusts, const std::vector<double>& time_s,
+                   const std::vector<GustMotion>& motions) {
+  std::ofstream m(path);
+  m << "gust_gradient_m,gust_sign,time_s";
+  for (const char* name : kMotionNames) m << "," << name;
+  m << "\n" << std::setprecision(8);
+  for (std::size_t g = 0; g < gusts.size(); ++g) {
+    for (std::size_t t = 0; t < time_s.size(); ++t) {
+      m << gusts[g].gradient_m << "," << gusts[g].sign << "," << time_s[t];
+      for (int c = 0; c < kMotionCount; ++c) m << "," << motions[g].history(static_cast<Eigen::Index>(t), c);
+      m << "\n";
+    }
+  }
+}
+
+}  // namespace
+
 void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResult& r, bool export_ss) {
   std::filesystem::create_directories(dir);
   std::ofstream(dir + "/loads.json") << to_json(a, r).dump(1) << "\n";
   std::ofstream st(dir + "/static_loads.csv");
   std::ofstream env(dir + "/envelope.csv");
   st << "beam,station_m";
-  env << "beam,station_m,quantity,extreme,value,gust_gradient_m,gust_sign,time_s";
+  env << "beam,station_m,quantity,extreme,value,gust_gradient_m,gust_sign,time_s,after_gust,load_factor,elevator_rad";
   for (const char* q : kQuantity) {
     st << "," << q;
     env << ",correlated_" << q;
@@ -406,7 +534,8 @@ void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResu
         if (p.gust < 0) continue;
         env << beam.name << "," << beam.sections[i].station_m << "," << kQuantity[p.quantity] << ","
             << (p.maximum ? "max" : "min") << "," << p.value << "," << r.gusts[p.gust].gradient_m << ","
-            << r.gusts[p.gust].sign << "," << p.time_s;
+            << r.gusts[p.gust].sign << "," << p.time_s << "," << (p.after_gust ? 1 : 0) << "," << p.load_factor << ","
+            << p.elevator_rad;
         for (int q = 0; q < 6; ++q) env << "," << p.correlated(q);
         env << "\n";
       }
@@ -425,14 +554,34 @@ void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResu
       h << "\n";
     }
   }
+  write_motions(dir + "/motions.csv", r.gusts, r.time_s, r.motions);
+  if (r.fixed_controls) write_motions(dir + "/motions_fixed_controls.csv", r.gusts, r.time_s, r.fixed_controls->motions);
+  if (!r.monitoring.empty()) {
+    std::ofstream m(dir + "/monitoring_histories.csv");
+    m << "gust_gradient_m,gust_sign,time_s";
+    for (const auto& s : r.monitoring)
+      for (const char* q : kQuantity) m << "," << s.station.name << "_d" << q;
+    m << "\n" << std::setprecision(8);
+    for (std::size_t g = 0; g < r.gusts.size(); ++g) {
+      for (std::size_t t = 0; t < r.time_s.size(); ++t) {
+        m << r.gusts[g].gradient_m << "," << r.gusts[g].sign << "," << r.time_s[t];
+        for (const auto& s : r.monitoring)
+          for (int q = 0; q < 6; ++q) m << "," << s.histories[g](t, q);
+        m << "\n";
+      }
+    }
+  }
   if (export_ss) {
     const auto& ss = r.state_space;
-    write_matrix_market(dir + "/A.mtx", ss.a, "open-loop state matrix, x' = A x + B_control u + B_gust w");
+    write_matrix_market(dir + "/A.mtx", ss.a, "open-loop state matrix, x' = A x + B_control u + B_gust w; aerodynamics: " +
+                                                  ss.aerodynamics);
     write_matrix_market(dir + "/A_closed.mtx", ss.a_closed, "closed loop A - B_control G");
     write_matrix_market(dir + "/B_control.mtx", ss.b_control, "controls: elevator, aileron, rudder [rad], thrust [N]");
     write_matrix_market(dir + "/B_gust.mtx", ss.b_gust, "one column per strip, per m/s of gust (delays in strip_delays.csv)");
     write_matrix_market(dir + "/C_loads.mtx", ss.load_output, "internal-load increments, 6 rows per station");
     write_matrix_market(dir + "/G.mtx", ss.gain, "closed-loop gain, u = -G x");
+    write_matrix_market(dir + "/C_load_factor.mtx", Eigen::MatrixXd(ss.nz_acceleration),
+                        "n_z - 1 = C_load_factor * (the velocity part of x'); aerodynamics: " + ss.aerodynamics);
     std::ofstream labels(dir + "/state_labels.txt");
     for (const auto& l : ss.state_labels) labels << l << "\n";
     std::ofstream delays(dir + "/strip_delays.csv");

@@ -128,6 +128,40 @@ std::vector<Mode> free_modes(const LinearModel& model) {
   return modes_of(model, all);
 }
 
+namespace {
+
+// A trim outside the range where the linear model means anything is an
+// input error: say which attitude it needed and what usually causes it.
+void check_trim(const LinearModel& model, const TrimResult& t) {
+  constexpr double kMaxAlphaDeg = 20, kMaxElevatorDeg = 30;
+  const double alpha_deg = t.angle_of_attack_rad * 180 / M_PI;
+  const double elevator_deg = t.elevator_rad * 180 / M_PI;
+  if (std::isfinite(alpha_deg) && std::abs(alpha_deg) <= kMaxAlphaDeg && std::isfinite(elevator_deg) &&
+      std::abs(elevator_deg) <= kMaxElevatorDeg) {
+    return;
+  }
+  double area = 0, slope = 0;
+  for (const auto& s : model.strips()) {
+    if (std::abs(s.normal.z()) < 0.5) continue;
+    area += s.area_m2 * std::abs(s.normal.z());
+    slope += s.area_m2 * s.lift_slope;
+  }
+  const double q = 0.5 * model.density_kg_per_m3() * model.airspeed_m_per_s() * model.airspeed_m_per_s();
+  const std::string cl = area > 0 ? format_value(model.weight_N() / (q * area)) : std::string("infinite (no lifting area)");
+  throw InvalidInput("trim: level flight needs an angle of attack of " + format_value(alpha_deg) + " deg and an elevator of " +
+                     format_value(elevator_deg) + " deg; the linear model holds for |alpha| <= " +
+                     format_value(kMaxAlphaDeg) + " deg and |elevator| <= " + format_value(kMaxElevatorDeg) +
+                     " deg. The weight " + format_value(model.weight_N()) + " N at dynamic pressure " + format_value(q) +
+                     " Pa (density " + format_value(model.density_kg_per_m3()) + " kg/m^3, airspeed " +
+                     format_value(model.airspeed_m_per_s()) + " m/s) over " + format_value(area) +
+                     " m^2 of lifting surface asks C_L = " + cl + " (mean lift slope " +
+                     format_value(area > 0 ? slope / area : 0.0) +
+                     " /rad): check flight.air_density_kg_per_m3, flight.true_airspeed_m_per_s, the masses, the "
+                     "strips' lift slopes and the tail's control effectiveness");
+}
+
+}  // namespace
+
 TrimResult trim(const LinearModel& model) {
   TrimResult t;
   const int n = model.size();
@@ -178,13 +212,15 @@ TrimResult trim(const LinearModel& model) {
   const VectorXd spring = model.load_recovery() * t.q;
   const auto summed = model.force_summation(t.q, t.controls);
   t.loads.resize(model.stations().size());
+  const bool springs = model.aircraft().options.include_elastic;  // a rigid aircraft has none
   for (std::size_t s = 0; s < t.loads.size(); ++s) {
     const bool fus = is_fuselage(model.aircraft().beams[model.stations()[s].beam].role);
     const LoadVector stiff = LinearModel::stiff_components(fus);
     for (int c = 0; c < 6; ++c) {
-      t.loads[s](c) = stiff(c) > 0 ? spring(6 * static_cast<int>(s) + c) : summed[s](c);
+      t.loads[s](c) = (springs && stiff(c) > 0) ? spring(6 * static_cast<int>(s) + c) : summed[s](c);
     }
   }
+  check_trim(model, t);
   return t;
 }
 
@@ -204,9 +240,19 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
   std::vector<Mode> modes =
       (free != nullptr && rigid.size() == 5) ? *free : modes_of(model, active_dofs);
   modes.erase(modes.begin(), modes.begin() + std::min<std::size_t>(rigid.size(), modes.size()));
-  if (opt.elastic_mode_count > 0 && static_cast<int>(modes.size()) > opt.elastic_mode_count) {
-    modes.resize(opt.elastic_mode_count);
+  if (opt.elastic_mode_count > 0) {
+    if (static_cast<int>(modes.size()) > opt.elastic_mode_count) modes.resize(opt.elastic_mode_count);
+    ss.mode_selection = "the lowest " + std::to_string(modes.size()) + " (elastic_mode_count = " +
+                        std::to_string(opt.elastic_mode_count) + ")";
+  } else {
+    std::size_t keep = 0;
+    while (keep < modes.size() && modes[keep].frequency_hz <= opt.mode_cutoff_frequency_hz) ++keep;
+    modes.resize(keep);
+    ss.mode_selection = "every mode up to mode_cutoff_frequency_hz = " + format_value(opt.mode_cutoff_frequency_hz) +
+                        " Hz (" + std::to_string(keep) + " modes)";
   }
+  ss.retained_modes = static_cast<int>(modes.size());
+  ss.highest_retained_hz = modes.empty() ? 0.0 : modes.back().frequency_hz;
   const int nr = static_cast<int>(rigid.size()), nm = static_cast<int>(modes.size());
   const int nxi = nr + nm;
   MatrixXd t = MatrixXd::Zero(n, nxi);
@@ -259,6 +305,13 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
   for (int i = 0; i < nr; ++i) if (rigid[i] == 1) ss.plunge_velocity_state = nd + i;
   ss.load_output = MatrixXd::Zero(model.load_recovery().rows(), nx);
   ss.load_output.leftCols(nd) = model.load_recovery() * t * s.transpose();
+  // n_z - 1 = a_z(c.g.) / g: the plunge row of M q'' is the total mass times
+  // the vertical acceleration of the centre of mass.
+  ss.nz_acceleration = model.mass().row(1) * t / (model.mass()(1, 1) * kGravity_m_per_s2);
+  for (int i = 0; i < nd; ++i) {
+    if (disp[i] < nr && rigid[disp[i]] == 3) ss.pitch_state = i;
+  }
+  for (int i = 0; i < nr; ++i) if (rigid[i] == 3) ss.pitch_rate_state = nd + i;
   for (const auto& strip : model.strips()) ss.strip_delays_s.push_back(strip.penetration_delay_s);
 
   // Closed-loop gain: LQR on the rigid aircraft (elastic coordinates held),
@@ -300,19 +353,29 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
   return ss;
 }
 
-Stability stability(const StateSpace& ss) {
+Stability stability(const StateSpace& ss, double tolerance) {
   Stability out;
+  out.tolerance_per_s = tolerance;
   Eigen::EigenSolver<MatrixXd> cl(ss.a_closed, false), ol(ss.a, false);
   out.max_real_part_per_s = -std::numeric_limits<double>::infinity();
   for (int i = 0; i < cl.eigenvalues().size(); ++i) {
-    out.eigenvalues.push_back(cl.eigenvalues()(i));
-    out.max_real_part_per_s = std::max(out.max_real_part_per_s, cl.eigenvalues()(i).real());
+    const std::complex<double> e = cl.eigenvalues()(i);
+    out.eigenvalues.push_back(e);
+    if (std::abs(e) <= tolerance) {
+      ++out.neutral_count;  // a neutral rigid-body mode (heading, say): neither growing nor decaying
+      continue;
+    }
+    out.max_real_part_per_s = std::max(out.max_real_part_per_s, e.real());
   }
   for (int i = 0; i < ol.eigenvalues().size(); ++i) out.open_loop.push_back(ol.eigenvalues()(i));
-  out.stable = out.max_real_part_per_s < -1e-9;
-  out.message = out.stable ? "every closed-loop eigenvalue has a negative real part"
+  out.stable = out.max_real_part_per_s <= tolerance;
+  const std::string neutral =
+      out.neutral_count == 0 ? ""
+                             : "; " + std::to_string(out.neutral_count) + " neutral eigenvalue(s) within " +
+                                   format_value(tolerance) + " 1/s of zero";
+  out.message = out.stable ? "no closed-loop eigenvalue has a real part above " + format_value(tolerance) + " 1/s" + neutral
                            : "UNSTABLE: a closed-loop eigenvalue has real part " +
-                                 format_value(out.max_real_part_per_s) + " 1/s >= 0";
+                                 format_value(out.max_real_part_per_s) + " 1/s > " + format_value(tolerance) + neutral;
   return out;
 }
 
@@ -503,6 +566,199 @@ Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double v
   return r;
 }
 
+namespace {
+
+std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<GustCase>& gusts, double v,
+                                    const IntegrationOptions& io, int threads) {
+  std::vector<Response> responses(gusts.size());
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(std::max(1, threads));
+  auto work = [&](int w) {
+    try {
+      for (std::size_t g = next++; g < gusts.size(); g = next++) responses[g] = integrate_gust(ss, gusts[g], v, io);
+    } catch (...) {
+      errors[w] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
+  work(0);
+  for (auto& t : pool) t.join();
+  for (auto& e : errors) if (e) std::rethrow_exception(e);
+  return responses;
+}
+
+// The model's coordinates, their rates and accelerations, the controls and
+// the strip gust velocities at one output time of a response.
+struct Instant {
+  VectorXd q, qd, qdd, dx, w;
+  Eigen::Vector4d u = Eigen::Vector4d::Zero();
+};
+
+Instant instant_of(const StateSpace& ss, const TrimResult& trim, const VectorXd& x, const VectorXd& w, bool closed_loop) {
+  Instant in;
+  const int nd = ss.displacement_states;
+  const int nxi = static_cast<int>(ss.coordinates.cols());
+  in.w = w;
+  in.dx = (closed_loop ? ss.a_closed : ss.a) * x + ss.b_gust * w;
+  VectorXd xi = VectorXd::Zero(nxi);
+  for (int i = 0; i < nd; ++i) xi(ss.displacement_coordinates[i]) = x(i);
+  in.q = trim.q + ss.coordinates * xi;
+  in.qd = ss.coordinates * x.segment(nd, nxi);
+  in.qdd = ss.coordinates * in.dx.segment(nd, nxi);
+  in.u = trim.controls;
+  if (closed_loop) in.u -= ss.gain * x;
+  return in;
+}
+
+// Dynamic load increments of one response, 6 rows per station x times:
+// spring forces of the modal coordinates, or, for a rigid aircraft (no
+// springs), force summation of external and inertial loads outboard.
+MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
+                       const Response& r, bool closed_loop) {
+  if (model.aircraft().options.include_elastic) return ss.load_output * r.states;
+  const auto nst = static_cast<int>(model.stations().size());
+  MatrixXd dyn(6 * nst, r.states.cols());
+  const auto fixed = model.force_summation(trim.q, trim.controls);
+  for (int k = 0; k < r.states.cols(); ++k) {
+    const VectorXd w = gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
+    const Instant in = instant_of(ss, trim, r.states.col(k), w, closed_loop);
+    const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w);
+    for (int st = 0; st < nst; ++st) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
+  }
+  return dyn;
+}
+
+StationEnvelope empty_envelope() {
+  StationEnvelope e;
+  for (int c = 0; c < 6; ++c) {
+    EnvelopePoint mx, mn;
+    mx.quantity = mn.quantity = c;
+    mx.maximum = true;
+    mn.maximum = false;
+    mx.value = -std::numeric_limits<double>::infinity();
+    mn.value = std::numeric_limits<double>::infinity();
+    e.points.push_back(mx);
+    e.points.push_back(mn);
+  }
+  return e;
+}
+
+void reduce(StationEnvelope& e, const LoadVector& total, int gust, double t, double gust_end_s, const GustMotion& m,
+            int k) {
+  for (auto& p : e.points) {
+    const double v = total(p.quantity);
+    if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
+      p.value = v;
+      p.correlated = total;
+      p.gust = gust;
+      p.time_s = t;
+      p.after_gust = t > gust_end_s;
+      p.load_factor = m.history(k, kLoadFactor);
+      p.elevator_rad = m.history(k, kElevatorDeflection);
+    }
+  }
+}
+
+GustMotion motion_of(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
+                     const Response& r, bool closed_loop) {
+  GustMotion m;
+  const int nt = static_cast<int>(r.time_s.size());
+  const int nd = ss.displacement_states;
+  const int nxi = static_cast<int>(ss.coordinates.cols());
+  m.history = MatrixXd::Zero(nt, kMotionCount);
+  const MatrixXd& a = closed_loop ? ss.a_closed : ss.a;
+  for (int k = 0; k < nt; ++k) {
+    const VectorXd x = r.states.col(k);
+    const VectorXd dx = a * x + ss.b_gust * gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
+    m.history(k, kLoadFactor) = 1 + ss.nz_acceleration.dot(dx.segment(nd, nxi));
+    if (ss.plunge_velocity_state >= 0) m.history(k, kPlungeVelocity) = x(ss.plunge_velocity_state);
+    m.history(k, kPitch) = trim.q(3) + (ss.pitch_state >= 0 ? x(ss.pitch_state) : 0.0);
+    if (ss.pitch_rate_state >= 0) m.history(k, kPitchRate) = x(ss.pitch_rate_state);
+    m.history(k, kElevatorDeflection) = trim.controls(kElevator) - (closed_loop ? ss.gain.row(kElevator).dot(x) : 0.0);
+  }
+  Eigen::Index imax = 0, imin = 0;
+  m.load_factor_max = m.history.col(kLoadFactor).maxCoeff(&imax);
+  m.load_factor_min = m.history.col(kLoadFactor).minCoeff(&imin);
+  m.load_factor_max_time_s = r.time_s[imax];
+  m.load_factor_min_time_s = r.time_s[imin];
+  m.elevator_max_rad = m.history.col(kElevatorDeflection).maxCoeff();
+  m.elevator_min_rad = m.history.col(kElevatorDeflection).minCoeff();
+  return m;
+}
+
+// A monitoring station's loads from the cut just outboard of node i of its
+// beam: no load acts between two nodes, so the force is the same along the
+// element and the moment about the cut moves with it, M(s) = M_i - (s - s_i) d x F;
+// then, when asked, turned into body axes.
+struct MonitoringMap {
+  int station = 0;
+  Eigen::Matrix<double, 6, 6> transfer = Eigen::Matrix<double, 6, 6>::Identity();
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+};
+
+MonitoringMap monitoring_map(const LinearModel& model, const MonitoringStation& m) {
+  const auto& beams = model.aircraft().beams;
+  std::size_t b = 0;
+  while (beams[b].name != m.beam) ++b;  // validated: the beam exists
+  const auto& stations = model.stations();
+  int best = -1;
+  for (std::size_t s = 0; s < stations.size(); ++s) {
+    if (stations[s].beam == static_cast<int>(b) && stations[s].station_m <= m.station_m + 1e-12) best = static_cast<int>(s);
+  }
+  MonitoringMap map;
+  map.station = best;
+  const LoadStation& st = stations[best];
+  const auto& next = stations[best + 1];  // validated: the cut lies before the tip
+  const Eigen::Vector3d d_body = (next.position_m - st.position_m).normalized();
+  const Eigen::Vector3d d = st.axes.transpose() * d_body;
+  const double delta = m.station_m - st.station_m;
+  Eigen::Matrix3d skew;
+  skew << 0, -d.z(), d.y(), d.z(), 0, -d.x(), -d.y(), d.x(), 0;
+  Eigen::Matrix<double, 6, 6> t = Eigen::Matrix<double, 6, 6>::Identity();
+  t.block<3, 3>(3, 0) = -delta * skew;
+  map.axes = m.body_axes ? Eigen::Matrix3d::Identity() : st.axes;
+  Eigen::Matrix<double, 6, 6> rot = Eigen::Matrix<double, 6, 6>::Zero();
+  const Eigen::Matrix3d r = m.body_axes ? st.axes : Eigen::Matrix3d::Identity();
+  rot.block<3, 3>(0, 0) = r;
+  rot.block<3, 3>(3, 3) = r;
+  map.transfer = rot * t;
+  return map;
+}
+
+double gust_end_s(const StateSpace& ss, const GustCase& g, double v) {
+  double delay = 0;
+  for (double d : ss.strip_delays_s) delay = std::max(delay, d);
+  return delay + 2 * g.gradient_m / v;
+}
+
+// Every gust's loads reduced to envelopes (static + dynamic), with the
+// motions; `each` sees every gust's dynamic loads before they are dropped.
+template <typename Each>
+SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimResult& trim,
+                    const std::vector<GustCase>& gusts, const std::vector<Response>& responses, bool closed_loop,
+                    Each&& each) {
+  SweepEnvelope out;
+  const std::size_t nst = model.stations().size();
+  out.stations.assign(nst, empty_envelope());
+  for (std::size_t g = 0; g < gusts.size(); ++g) {
+    const Response& r = responses[g];
+    const MatrixXd dyn = dynamic_loads(model, ss, trim, gusts[g], r, closed_loop);
+    out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
+    const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
+    for (std::size_t s = 0; s < nst; ++s) {
+      for (int k = 0; k < dyn.cols(); ++k) {
+        const LoadVector total = trim.loads[s] + dyn.block<6, 1>(6 * s, k);
+        reduce(out.stations[s], total, static_cast<int>(g), r.time_s[k], end, out.motions.back(), k);
+      }
+    }
+    each(g, dyn, out.motions.back());
+  }
+  return out;
+}
+
+}  // namespace
+
 AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   AnalysisResult out;
@@ -521,7 +777,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   // Equilibrium: spring forces at every beam root against force summation.
   const auto summed = model.force_summation(out.trim.q, out.trim.controls);
   const VectorXd spring = model.load_recovery() * out.trim.q;
-  for (std::size_t s = 0; s < model.stations().size(); ++s) {
+  for (std::size_t s = 0; s < model.stations().size() && aircraft.options.include_elastic; ++s) {
     if (model.stations()[s].node != 0) continue;
     const bool fus = is_fuselage(aircraft.beams[model.stations()[s].beam].role);
     const LoadVector stiff = LinearModel::stiff_components(fus);
@@ -533,7 +789,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     }
   }
   const StateSpace ss = state_space(model, out.trim, &out.free_modes);
-  out.stability = stability(ss);
+  out.stability = stability(ss, aircraft.options.stability_tolerance_per_s);
   out.gusts = gust_cases(aircraft);
   IntegrationOptions io;
   io.time_span_s = aircraft.options.time_span_s;
@@ -541,97 +797,69 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   io.relative_tolerance = aircraft.options.cvode_relative_tolerance;
   io.absolute_tolerance = aircraft.options.cvode_absolute_tolerance;
   const std::size_t nst = model.stations().size();
-  out.envelope.assign(nst, {});
-  for (auto& e : out.envelope) {
-    for (int c = 0; c < 6; ++c) {
-      EnvelopePoint mx, mn;
-      mx.quantity = mn.quantity = c;
-      mx.maximum = true;
-      mn.maximum = false;
-      mx.value = -std::numeric_limits<double>::infinity();
-      mn.value = std::numeric_limits<double>::infinity();
-      e.points.push_back(mx);
-      e.points.push_back(mn);
-    }
-  }
   std::vector<int> roots;
   for (std::size_t s = 0; s < nst; ++s) if (model.stations()[s].node == 0) roots.push_back(static_cast<int>(s));
-  // Integrate the gusts (in parallel when asked), then reduce in order.
-  std::vector<Response> responses(out.gusts.size());
-  {
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(std::max(1, threads));
-    auto work = [&](int w) {
-      try {
-        for (std::size_t g = next++; g < out.gusts.size(); g = next++) {
-          responses[g] = integrate_gust(ss, out.gusts[g], model.airspeed_m_per_s(), io);
-        }
-      } catch (...) {
-        errors[w] = std::current_exception();
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int w = 1; w < threads; ++w) pool.emplace_back(work, w);
-    work(0);
-    for (auto& t : pool) t.join();
-    for (auto& e : errors) if (e) std::rethrow_exception(e);
+  std::vector<MonitoringMap> maps;
+  for (const auto& m : aircraft.monitoring_stations) {
+    maps.push_back(monitoring_map(model, m));
+    MonitoringResult res;
+    res.station = m;
+    res.axes = maps.back().axes;
+    res.static_loads = maps.back().transfer * out.trim.loads[maps.back().station];
+    res.envelope = empty_envelope();
+    out.monitoring.push_back(std::move(res));
   }
-  for (std::size_t g = 0; g < out.gusts.size(); ++g) {
+  const std::vector<Response> responses = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), io, threads);
+  SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true,
+                               [&](std::size_t g, const MatrixXd& dyn, const GustMotion& motion) {
     const Response& r = responses[g];
     out.cvode.push_back(r.stats);
     if (out.time_s.empty()) out.time_s = r.time_s;
-    const MatrixXd dyn = ss.load_output * r.states;  // 6 nst x times
-    for (std::size_t s = 0; s < nst; ++s) {
-      for (int k = 0; k < dyn.cols(); ++k) {
-        const LoadVector total = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
-        for (auto& p : out.envelope[s].points) {
-          const double v = total(p.quantity);
-          if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
-            p.value = v;
-            p.correlated = total;
-            p.gust = static_cast<int>(g);
-            p.time_s = r.time_s[k];
-          }
-        }
-      }
-    }
     std::vector<MatrixXd> hist;
     for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
     out.root_histories.push_back(std::move(hist));
-    if (aircraft.options.force_summation_check) {
-      // Force summation at the beam roots from q, q', q'' of the response.
-      out.force_summation_difference.resize(roots.size(), 0.0);
-      const int nd = ss.displacement_states;
-      const int nxi = static_cast<int>(ss.coordinates.cols());
-      std::vector<double> scale(roots.size(), 0.0);
-      std::vector<double> worst(roots.size(), 0.0);
-      for (int k = 0; k < dyn.cols(); ++k) {
-        const VectorXd x = r.states.col(k);
-        const VectorXd w = gust_inputs(ss, out.gusts[g], model.airspeed_m_per_s(), r.time_s[k]);
-        const VectorXd dx = ss.a_closed * x + ss.b_gust * w;
-        VectorXd xi = VectorXd::Zero(nxi);
-        for (int i = 0; i < nd; ++i) xi(ss.displacement_coordinates[i]) = x(i);
-        const VectorXd q = out.trim.q + ss.coordinates * xi;
-        const VectorXd qd = ss.coordinates * x.tail(nxi);
-        const VectorXd qdd = ss.coordinates * dx.tail(nxi);
-        const Eigen::Vector4d u = out.trim.controls - ss.gain * x;
-        const auto fs = model.force_summation(q, qd, qdd, u, w, roots);
-        for (std::size_t b = 0; b < roots.size(); ++b) {
-          const int s = roots[b];
-          const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));
-          const LoadVector mdm = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
-          for (int c = 0; c < 6; ++c) {
-            if (stiff(c) == 0) continue;
-            scale[b] = std::max(scale[b], std::abs(mdm(c)));
-            worst[b] = std::max(worst[b], std::abs(mdm(c) - fs[s](c)));
-          }
+    const double end = gust_end_s(ss, out.gusts[g], model.airspeed_m_per_s());
+    for (std::size_t m = 0; m < maps.size(); ++m) {
+      auto& res = out.monitoring[m];
+      const MatrixXd h = (maps[m].transfer * dyn.block(6 * maps[m].station, 0, 6, dyn.cols())).transpose();
+      for (int k = 0; k < h.rows(); ++k) {
+        const LoadVector total = res.static_loads + h.row(k).transpose();
+        reduce(res.envelope, total, static_cast<int>(g), r.time_s[k], end, motion, k);
+      }
+      res.histories.push_back(h);
+    }
+    if (!aircraft.options.force_summation_check || !aircraft.options.include_elastic) return;
+    // Force summation at the beam roots from q, q', q'' of the response.
+    out.force_summation_difference.resize(roots.size(), 0.0);
+    std::vector<double> scale(roots.size(), 0.0);
+    std::vector<double> worst(roots.size(), 0.0);
+    for (int k = 0; k < dyn.cols(); ++k) {
+      const VectorXd w = gust_inputs(ss, out.gusts[g], model.airspeed_m_per_s(), r.time_s[k]);
+      const Instant in = instant_of(ss, out.trim, r.states.col(k), w, true);
+      const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, roots);
+      for (std::size_t b = 0; b < roots.size(); ++b) {
+        const int s = roots[b];
+        const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));
+        const LoadVector mdm = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
+        for (int c = 0; c < 6; ++c) {
+          if (stiff(c) == 0) continue;
+          scale[b] = std::max(scale[b], std::abs(mdm(c)));
+          worst[b] = std::max(worst[b], std::abs(mdm(c) - fs[s](c)));
         }
       }
-      for (std::size_t b = 0; b < roots.size(); ++b) {
-        out.force_summation_difference[b] =
-            std::max(out.force_summation_difference[b], scale[b] > 0 ? worst[b] / scale[b] : 0.0);
-      }
     }
+    for (std::size_t b = 0; b < roots.size(); ++b) {
+      out.force_summation_difference[b] =
+          std::max(out.force_summation_difference[b], scale[b] > 0 ? worst[b] / scale[b] : 0.0);
+    }
+  });
+  out.envelope = std::move(closed.stations);
+  out.motions = std::move(closed.motions);
+  if (aircraft.options.fixed_control_loads && ss.lqr) {
+    IntegrationOptions fixed = io;
+    fixed.closed_loop = false;
+    const auto open = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), fixed, threads);
+    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, const GustMotion&) {});
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();

@@ -212,6 +212,41 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
   return b;
 }
 
+// User-named cuts; the beam and the station are checked against the
+// aircraft here, so the message can point at the line.
+void read_monitoring_stations(const YAML::Node& list, Aircraft& a, const std::string& source) {
+  if (!list.IsSequence()) {
+    throw InvalidInput(source + ":" + std::to_string(list.Mark().line + 1) +
+                       ": monitoring_stations must be a list of {name, beam, station_m, axes}");
+  }
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string path = "monitoring_stations[" + std::to_string(k) + "]";
+    MapReader r(list[k], path, source);
+    MonitoringStation m;
+    m.name = r.text("name");
+    m.beam = r.text("beam");
+    m.station_m = r.number("station_m");
+    const std::string axes = r.text("axes", "beam");
+    if (axes != "beam" && axes != "body") {
+      r.fail(r.child("axes"), r.path("axes") + " = '" + axes + "'; allowed: beam (the beam's own reporting axes), body");
+    }
+    m.body_axes = axes == "body";
+    r.finish();
+    for (std::size_t j = 0; j < a.monitoring_stations.size(); ++j) {
+      if (a.monitoring_stations[j].name == m.name) {
+        r.fail(r.child("name"), r.path("name") + " = '" + m.name + "' is already used by monitoring_stations[" +
+                                    std::to_string(j) + "]; names must be unique");
+      }
+    }
+    try {
+      validate_monitoring_station(a.beams, m, path + " '" + m.name + "'");
+    } catch (const InvalidInput& e) {
+      r.fail(list[k], e.what());
+    }
+    a.monitoring_stations.push_back(m);
+  }
+}
+
 }  // namespace
 
 Aircraft read_case_text(const std::string& yaml, const std::string& source) {
@@ -267,7 +302,19 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
     const double modes = r.number("elastic_mode_count", 0);
     if (modes < 0 || modes != std::floor(modes)) r.fail(r.child("elastic_mode_count"), "loads_options.elastic_mode_count must be a whole number >= 0");
     o.elastic_mode_count = static_cast<int>(modes);
+    o.mode_cutoff_frequency_hz = r.number("mode_cutoff_frequency_hz", o.mode_cutoff_frequency_hz);
+    if (!(o.mode_cutoff_frequency_hz > 0 && o.mode_cutoff_frequency_hz <= 1e12)) {
+      r.fail(r.child("mode_cutoff_frequency_hz"), "loads_options.mode_cutoff_frequency_hz = " +
+                                                      format_value(o.mode_cutoff_frequency_hz) + " must be in (0, 1e12] Hz");
+    }
+    o.stability_tolerance_per_s = r.number("stability_tolerance_per_s", o.stability_tolerance_per_s);
+    if (!(o.stability_tolerance_per_s >= 0 && o.stability_tolerance_per_s <= 1e-2)) {
+      r.fail(r.child("stability_tolerance_per_s"), "loads_options.stability_tolerance_per_s = " +
+                                                       format_value(o.stability_tolerance_per_s) + " must be in [0, 0.01] 1/s");
+    }
+    o.fixed_control_loads = r.boolean("fixed_control_loads", o.fixed_control_loads);
   }
+  if (top.has("monitoring_stations")) read_monitoring_stations(top.child("monitoring_stations"), a, source);
   top.finish();
   try {
     validate(a);

@@ -56,6 +56,21 @@ double air_density(const FlightCondition& f) {
   return f.air_density_kg_per_m3 > 0 ? f.air_density_kg_per_m3 : isa_density_kg_per_m3(f.altitude_m);
 }
 
+void validate_monitoring_station(const std::vector<Beam>& beams, const MonitoringStation& m, const std::string& at) {
+  const Beam* beam = nullptr;
+  std::string known;
+  for (const auto& b : beams) {
+    known += (known.empty() ? "" : ", ") + b.name;
+    if (b.name == m.beam) beam = &b;
+  }
+  if (beam == nullptr) throw InvalidInput(at + ": beam = '" + m.beam + "' is not a beam of the aircraft; beams: " + known);
+  const double length = beam->sections.back().station_m;
+  if (!(m.station_m >= 0 && m.station_m < length)) {
+    throw InvalidInput(at + ": station_m = " + format_value(m.station_m) + " is outside [0, " + format_value(length) +
+                       ") (beam '" + m.beam + "' from its root to before its tip)");
+  }
+}
+
 void validate(const Aircraft& a) {
   if (a.beams.empty()) throw InvalidInput("aircraft '" + a.name + "': beams is empty; give at least one beam");
   std::map<BeamRole, std::string> seen;
@@ -155,6 +170,26 @@ void validate(const Aircraft& a) {
   require_positive("options", "cvode_absolute_tolerance", o.cvode_absolute_tolerance);
   require_positive("options", "lqr_state_weight", o.lqr_state_weight);
   require_positive("options", "lqr_control_weight", o.lqr_control_weight);
+  if (o.elastic_mode_count < 0) {
+    throw InvalidInput("options: elastic_mode_count = " + std::to_string(o.elastic_mode_count) +
+                       " must be >= 0 (0: every mode up to mode_cutoff_frequency_hz)");
+  }
+  require_in_range("options", "mode_cutoff_frequency_hz", o.mode_cutoff_frequency_hz, 1e-3, 1e12);
+  require_in_range("options", "stability_tolerance_per_s", o.stability_tolerance_per_s, 0.0, 1e-2);
+  std::map<std::string, int> names;
+  for (std::size_t k = 0; k < a.monitoring_stations.size(); ++k) {
+    const auto& m = a.monitoring_stations[k];
+    const std::string at = "monitoring_stations[" + std::to_string(k) + "] '" + m.name + "'";
+    if (m.name.empty() || m.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
+                              std::string::npos) {
+      throw InvalidInput(at + ": name must be non-empty letters, digits, '_' or '-'");
+    }
+    if (names.count(m.name) != 0) {
+      throw InvalidInput(at + ": name is already used by monitoring_stations[" + std::to_string(names[m.name]) + "]");
+    }
+    names[m.name] = static_cast<int>(k);
+    validate_monitoring_station(a.beams, m, at);
+  }
 }
 
 }  // namespace flexmdo::loads

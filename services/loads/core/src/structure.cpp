@@ -385,14 +385,20 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   }
   weight_N_ = mass_kg_ * kGravity_m_per_s2;
 
-  // ---- Strips.
+  // ---- Strips: geometry and angle of attack of each strip first, then the
+  // tail's downwash from the wing's lift, then the forces.
   MatrixXd kafull = MatrixXd::Zero(n, n), cafull = MatrixXd::Zero(n, n);
   MatrixXd bufull = MatrixXd::Zero(n, kControlCount);
   std::vector<Eigen::VectorXd> gust_columns;
-  double wing_incidence = 0;
-  for (const auto& beam : beams) {
-    if (beam.role == BeamRole::RightWing || beam.role == BeamRole::LeftWing) wing_incidence = beam.incidence_rad;
-  }
+  struct StripGeometry {
+    MatrixXd js, jac;   // 6 x n kinematics at the reference axis and the aerodynamic centre
+    Vector3d moment_axis = Vector3d::Zero();
+    const Strip* strip = nullptr;
+    int k = 0;          // the strip lies between nodes k and k + 1
+    double xi = 0;
+    double downwash_gradient = 0;
+  };
+  std::vector<StripGeometry> geometry;
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -411,13 +417,19 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
       const double xi = std::clamp((strip.span_station_m - s0) / (s1 - s0), 0.0, 1.0);
       const Vector3d rs = beam.attach_m + strip.span_station_m * f.d;
-      const MatrixXd js = (1 - xi) * jel[b][k] + xi * jel[b][k + 1] + rigid_kinematics(rs, n);
+      StripGeometry g;
+      g.js = (1 - xi) * jel[b][k] + xi * jel[b][k + 1] + rigid_kinematics(rs, n);
+      g.strip = &strip;
+      g.k = static_cast<int>(k);
+      g.xi = xi;
+      g.downwash_gradient = htail ? beam.downwash_gradient : 0.0;
+      g.moment_axis = f.e3.cross(f.e2);
       const double c = strip.chord_m;
       const double fr = strip.ref_axis_chord_fraction;
       const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
       const Vector3d off_34 = (0.75 - fr) * c * f.e2;
-      const MatrixXd jac = shifted(js, off_ac);
-      const MatrixXd j34 = shifted(js, off_34);
+      g.jac = shifted(g.js, off_ac);
+      const MatrixXd j34 = shifted(g.js, off_34);
       StripData sd;
       sd.beam = b;
       sd.dynamic_pressure_Pa = qdyn;
@@ -427,60 +439,107 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       sd.lift_slope = strip.lift_slope_per_rad;
       sd.cl0 = strip.cl0;
       const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
-      sd.alpha_q = aoa_axis.transpose() * js.bottomRows<3>();
+      sd.alpha_q = aoa_axis.transpose() * g.js.bottomRows<3>();
       sd.alpha_qdot = -(f.e3.transpose() * j34.topRows<3>()) / v_;
       sd.alpha0_rad = beam.incidence_rad;
-      if (htail) {
-        const double de = beam.downwash_gradient;
-        sd.alpha_q(3) *= (1 - de);
-        sd.alpha_qdot(1) *= (1 - de);
-        sd.alpha0_rad -= de * wing_incidence;
-      }
       sd.alpha_u.setZero();
       sd.alpha_u(control) = control_sign * strip.control_effectiveness;
       sd.alpha_gust_per_m_per_s = f.e3.z() / v_;
-      sd.force_map = jac.topRows<3>();
-      const double qa = qdyn * sd.area_m2;
-      const double dl = qa * strip.lift_slope_per_rad;
-      const Eigen::VectorXd fn = jac.topRows<3>().transpose() * f.e3;  // per N of normal force
-      q0full += fn * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad);
-      const Vector3d moment_axis = f.e3.cross(f.e2);
-      q0full += js.bottomRows<3>().transpose() * moment_axis * (qa * c * strip.cm0);
-      const double drag = qa * strip.cd0;
-      q0full += jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
-      drag_N_ += drag;
-      kafull += fn * (dl * sd.alpha_q);
-      cafull += fn * (dl * sd.alpha_qdot);
-      // Quasi-steady pitch damping about the quarter chord (thin-airfoil
-      // theory, circulatory part): Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi,
-      // scaled here by a / (2 pi).
-      const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * js.bottomRows<3>();
-      cafull += js.bottomRows<3>().transpose() * moment_axis *
-                (qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_) * pitch_rate;
-      bufull += fn * (dl * sd.alpha_u);
-      gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
-      // Force summation: the strip's loads lumped to its two nodes as the
-      // kinematics above lump them (force at the node, moment of the offset).
-      StripLumping lump;
-      lump.ac_offset = off_ac;
-      lump.moment_axis = moment_axis;
-      lump.pitch_rate = pitch_rate;
-      lump.pitch_damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
-      for (int side = 0; side < 2; ++side) {
-        const double w = side == 0 ? 1 - xi : xi;
-        const int nd = node_id[b][k + side];
-        lump.node[side] = nd;
-        lump.weight[side] = w;
-        if (w == 0) continue;
-        NodalApplication other;
-        other.node = nd;
-        other.force0 = w * drag * Vector3d::UnitX();
-        other.moment0 = off_ac.cross(other.force0) + w * moment_axis * (qa * c * strip.cm0);
-        applications_.push_back(other);
-      }
-      strip_lumping_.push_back(lump);
+      sd.force_map = g.jac.topRows<3>();
       strips_.push_back(sd);
+      geometry.push_back(std::move(g));
     }
+  }
+  // Downwash at the horizontal tails from the wing's whole lift, rigid,
+  // elastic and gust: epsilon_j(t) = (d epsilon/d alpha)_j alpha_w(t - tau_j),
+  // alpha_w the lift-weighted mean effective angle of the wing strips
+  // (alpha + cl0 / a, so epsilon is proportional to the wing's C_L) and tau_j
+  // the convection time from the wing's centre of lift to the tail strip.
+  // The gust part is exact: the wing met the gust tau_j before, which is when
+  // the tail strip meets it itself (frozen gust), so it rides on the strip's
+  // own gust column. The motion part is delayed to first order,
+  // alpha_w(t - tau) = alpha_w - tau d(alpha_w)/dt, with the displacement
+  // rate only (the acceleration part of d(alpha_w)/dt is left out).
+  {
+    Eigen::RowVectorXd wq = Eigen::RowVectorXd::Zero(n), wqd = Eigen::RowVectorXd::Zero(n);
+    Eigen::Matrix<double, 1, kControlCount> wu = Eigen::Matrix<double, 1, kControlCount>::Zero();
+    double w0 = 0, wg = 0, wx = 0, weight = 0;
+    for (const auto& sd : strips_) {
+      const BeamRole role = beams[sd.beam].role;
+      if (role != BeamRole::LeftWing && role != BeamRole::RightWing) continue;
+      weight += sd.area_m2 * sd.lift_slope;
+    }
+    for (const auto& sd : strips_) {
+      const BeamRole role = beams[sd.beam].role;
+      if (weight == 0 || (role != BeamRole::LeftWing && role != BeamRole::RightWing)) continue;
+      const double w = sd.area_m2 * sd.lift_slope / weight;
+      w0 += w * (sd.alpha0_rad + sd.cl0 / sd.lift_slope);
+      wq += w * sd.alpha_q;
+      wqd += w * sd.alpha_qdot;
+      wu += w * sd.alpha_u;
+      wg += w * sd.alpha_gust_per_m_per_s;
+      wx += w * sd.ac_point_m.x();
+    }
+    wing_lift_centre_x_m_ = wx;
+    for (std::size_t s = 0; s < strips_.size(); ++s) {
+      const double de = geometry[s].downwash_gradient;
+      if (de == 0 || weight == 0) continue;
+      StripData& sd = strips_[s];
+      const double tau = std::max(0.0, (sd.ac_point_m.x() - wx) / v_);
+      sd.alpha0_rad -= de * w0;
+      sd.alpha_q -= de * wq;
+      sd.alpha_qdot -= de * (wqd - tau * wq);
+      sd.alpha_u -= de * wu;
+      sd.alpha_gust_per_m_per_s -= de * wg;
+      tail_downwash_delay_s_ = std::max(tail_downwash_delay_s_, tau);
+    }
+  }
+  for (std::size_t s = 0; s < strips_.size(); ++s) {
+    const StripData& sd = strips_[s];
+    const StripGeometry& g = geometry[s];
+    const Strip& strip = *g.strip;
+    const int b = sd.beam;
+    const double c = strip.chord_m;
+    const Vector3d off_ac = sd.ac_point_m - (beams[b].attach_m + strip.span_station_m * frames[b].d);
+    const double qa = qdyn * sd.area_m2;
+    const double dl = qa * strip.lift_slope_per_rad;
+    const Eigen::VectorXd fn = g.jac.topRows<3>().transpose() * sd.normal;  // per N of normal force
+    q0full += fn * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad);
+    q0full += g.js.bottomRows<3>().transpose() * g.moment_axis * (qa * c * strip.cm0);
+    const double drag = qa * strip.cd0;
+    q0full += g.jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
+    drag_N_ += drag;
+    kafull += fn * (dl * sd.alpha_q);
+    cafull += fn * (dl * sd.alpha_qdot);
+    // Quasi-steady pitch damping about the quarter chord (thin-airfoil
+    // theory, circulatory part): Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi,
+    // scaled here by a / (2 pi).
+    const Vector3d aoa_axis = sd.normal.cross(Vector3d::UnitX());
+    const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * g.js.bottomRows<3>();
+    cafull += g.js.bottomRows<3>().transpose() * g.moment_axis *
+              (qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_) * pitch_rate;
+    bufull += fn * (dl * sd.alpha_u);
+    gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
+    // Force summation: the strip's loads lumped to its two nodes as the
+    // kinematics above lump them (force at the node, moment of the offset).
+    StripLumping lump;
+    lump.ac_offset = off_ac;
+    lump.moment_axis = g.moment_axis;
+    lump.pitch_rate = pitch_rate;
+    lump.pitch_damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
+    for (int side = 0; side < 2; ++side) {
+      const double w = side == 0 ? 1 - g.xi : g.xi;
+      const int nd = node_id[b][g.k + side];
+      lump.node[side] = nd;
+      lump.weight[side] = w;
+      if (w == 0) continue;
+      NodalApplication other;
+      other.node = nd;
+      other.force0 = w * drag * Vector3d::UnitX();
+      other.moment0 = off_ac.cross(other.force0) + w * g.moment_axis * (qa * c * strip.cm0);
+      applications_.push_back(other);
+    }
+    strip_lumping_.push_back(lump);
   }
   double min_x = std::numeric_limits<double>::infinity();
   for (const auto& s : strips_) min_x = std::min(min_x, s.ac_point_m.x());

@@ -173,6 +173,53 @@ TEST(PlungeGust, PeakLoadFactorsMatchTheClosedForm) {
   }
 }
 
+TEST(RigidAircraft, LoadsComeFromForceSummationAndScaleWithTheLoadFactor) {
+  // The plunge aircraft held rigid: strips lumped to nodes 0 / 1 / 2 (at 0,
+  // 5, 10 m) take 24 / 52 / 24 % of the lift, the nodes 1/3 of the mass
+  // each. So at load factor n the root cut carries shear (0.76 - 2/3) M g n
+  // and, in beam axes (x span, z up), M_y = -sum s f = 0 (5 * 0.1867 = 10 *
+  // 0.0933); a cut at 2.5 m the same shear and M_y = 0.2333 M g n.
+  Aircraft a = plunge_aircraft(30);
+  a.monitoring_stations = {{"mid_bay", "wing", 2.5, false}, {"root_cut", "wing", 0.0, false}};
+  a.options.output_rate_hz = 2000;
+  const AnalysisResult r = analyze(a);
+  const double mg = 6000 * kGravity_m_per_s2;
+  const LoadVector root = r.trim.loads[0];
+  const double shear = 0.76 - 2.0 / 3.0, mid_moment = -(2.5 * (0.52 - 1.0 / 3.0) + 7.5 * (0.24 - 1.0 / 3.0));
+  EXPECT_NEAR(root(kShearZ), shear * mg, 1e-9 * mg);
+  EXPECT_NEAR(root(kMomentY), 0.0, 1e-9 * mg);
+  ASSERT_EQ(r.motions.size(), 1u);
+  const double n_max = r.motions[0].load_factor_max;
+  EXPECT_NEAR(n_max - 1, 2.5486, 0.005 * 2.5486) << "peak load factor increment, closed form 2.5486";
+  const auto& env = r.envelope[0].points;
+  const auto max_of = [&](const std::vector<EnvelopePoint>& points, int q) {
+    for (const auto& p : points) if (p.quantity == q && p.maximum) return p;
+    return EnvelopePoint{};
+  };
+  EXPECT_NEAR(max_of(env, kShearZ).value, shear * mg * n_max, 1e-6 * mg);
+  EXPECT_NEAR(max_of(env, kShearZ).load_factor, n_max, 1e-9);
+  ASSERT_EQ(r.monitoring.size(), 2u);
+  EXPECT_NEAR(r.monitoring[0].static_loads(kShearZ), shear * mg, 1e-9 * mg);
+  EXPECT_NEAR(r.monitoring[0].static_loads(kMomentY), mid_moment * mg, 1e-9 * mg);
+  EXPECT_NEAR(max_of(r.monitoring[0].envelope.points, kMomentY).value, mid_moment * mg * n_max, 1e-6 * mg);
+  for (int q = 0; q < 6; ++q) EXPECT_DOUBLE_EQ(r.monitoring[1].static_loads(q), root(q)) << "component " << q;
+}
+
+TEST(Stability, NeutralEigenvaluesAreNotInstabilities) {
+  StateSpace ss;
+  ss.a = ss.a_closed = Eigen::Vector3d(1e-10, -1.0, -3.0).asDiagonal();
+  const Stability heading = stability(ss, 1e-6);
+  EXPECT_TRUE(heading.stable) << heading.message;
+  EXPECT_EQ(heading.neutral_count, 1);
+  EXPECT_DOUBLE_EQ(heading.max_real_part_per_s, -1.0);
+  EXPECT_NE(heading.message.find("1 neutral eigenvalue"), std::string::npos) << heading.message;
+  ss.a_closed = Eigen::Vector3d(1e-10, 2e-3, -3.0).asDiagonal();
+  const Stability growing = stability(ss, 1e-6);
+  EXPECT_FALSE(growing.stable);
+  EXPECT_NE(growing.message.find("UNSTABLE: a closed-loop eigenvalue has real part 0.002"), std::string::npos)
+      << growing.message;
+}
+
 TEST(Riccati, ScalarAndDoubleIntegratorMatchClosedForms) {
   Eigen::MatrixXd a(1, 1), b(1, 1), q(1, 1), r(1, 1);
   a << 0.7;
@@ -214,6 +261,103 @@ TEST(Bizjet, TrimBalancesWeightAndPitchingMoment) {
   EXPECT_NEAR(t.thrust_N, model.total_drag_N(), 1e-9 * t.thrust_N);
   EXPECT_GT(std::abs(t.elevator_rad), 0.0);
   EXPECT_LT(std::abs(t.angle_of_attack_rad), 0.2);
+}
+
+TEST(Bizjet, AUniformGustActsAsAnEqualChangeOfAngleOfAttack) {
+  // Quasi-steady, without penetration delay, a vertical gust w is to every
+  // strip, the tail's downwash from the wing included, what a pitch attitude
+  // w / V is (and what a sink rate -w is): the same generalized forces.
+  Aircraft a = read_case_file(example());
+  a.options.penetration_delay = false;
+  const LinearModel m(a);
+  const double v = m.airspeed_m_per_s();
+  const Eigen::VectorXd gust = m.gust_force().rowwise().sum();  // per m/s of gust on every strip
+  const Eigen::VectorXd pitch = m.aero_stiffness().col(3) / v;  // per m/s-equivalent of attitude
+  const Eigen::VectorXd sink = -m.aero_damping().col(1);        // per m/s of upward velocity, sign turned
+  const double scale = gust.cwiseAbs().maxCoeff();
+  EXPECT_LT((gust - pitch).cwiseAbs().maxCoeff(), 1e-12 * scale) << "pitch-moment row: gust " << gust(3)
+                                                                  << ", attitude " << pitch(3);
+  EXPECT_LT((gust - sink).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  // The tail sees the wing's downwash: its share of the gust force is (1 - d eps/d alpha) of the isolated tail's.
+  Aircraft isolated = a;
+  for (auto& b : isolated.beams) b.downwash_gradient = 0;
+  const LinearModel mi(isolated);
+  double tail = 0, tail_isolated = 0;
+  for (std::size_t s = 0; s < m.strips().size(); ++s) {
+    const BeamRole role = a.beams[m.strips()[s].beam].role;
+    if (role != BeamRole::LeftHorizontalTail && role != BeamRole::RightHorizontalTail) continue;
+    tail += m.gust_force()(1, s);
+    tail_isolated += mi.gust_force()(1, s);
+  }
+  // A gust w gives a strip the angle w n_z / V: the wing's mean n_z (by lift
+  // slope x area) over the tail's sets the downwash's share.
+  double wing_nz = 0, wing_weight = 0, tail_nz = 0, tail_weight = 0;
+  for (const auto& st : m.strips()) {
+    const BeamRole role = a.beams[st.beam].role;
+    const double w = st.area_m2 * st.lift_slope;
+    if (role == BeamRole::LeftWing || role == BeamRole::RightWing) {
+      wing_nz += w * st.normal.z();
+      wing_weight += w;
+    } else if (role == BeamRole::LeftHorizontalTail || role == BeamRole::RightHorizontalTail) {
+      tail_nz += w * st.normal.z();
+      tail_weight += w;
+    }
+  }
+  const double expected = 1 - 0.35 * (wing_nz / wing_weight) / (tail_nz / tail_weight);
+  EXPECT_NEAR(tail / tail_isolated, expected, 1e-12);
+  EXPECT_GT(m.tail_downwash_delay_s(), 0.03);
+  EXPECT_LT(m.tail_downwash_delay_s(), 0.06);  // about 6.5 m from the wing to the tail at 160 m/s
+}
+
+TEST(Bizjet, ModesAreCutOffAtTheCutoffFrequencyWhenNoCountIsGiven) {
+  Aircraft a = read_case_file(example());
+  a.options.elastic_mode_count = 0;
+  a.options.mode_cutoff_frequency_hz = 30;
+  const LinearModel m(a);
+  const TrimResult t = trim(m);
+  const auto modes = free_modes(m);
+  const StateSpace ss = state_space(m, t, &modes);
+  int below = 0;
+  for (const auto& mode : modes) if (mode.frequency_hz > 0.05 && mode.frequency_hz <= 30) ++below;
+  EXPECT_EQ(ss.retained_modes, below);
+  EXPECT_GT(below, 5);
+  EXPECT_LE(ss.highest_retained_hz, 30.0);
+  EXPECT_NE(ss.mode_selection.find("every mode up to mode_cutoff_frequency_hz = 30 Hz"), std::string::npos)
+      << ss.mode_selection;
+  EXPECT_EQ(ss.coordinates.cols(), 5 + below);
+}
+
+TEST(Bizjet, ATrimOutsideTheLinearRangeIsAnErrorNamingTheCause) {
+  Aircraft a = read_case_file(example());
+  a.flight.air_density_kg_per_m3 = 1e-7;
+  try {
+    trim(LinearModel(a));
+    FAIL() << "a trim at 1e-7 kg/m^3 was accepted";
+  } catch (const InvalidInput& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("trim: level flight needs an angle of attack of"), std::string::npos) << what;
+    EXPECT_NE(what.find("density 1e-07 kg/m^3"), std::string::npos) << what;
+    EXPECT_NE(what.find("flight.air_density_kg_per_m3"), std::string::npos) << what;
+  }
+}
+
+TEST(Bizjet, FixedControlLoadsKeepTheElevatorAtTrim) {
+  Aircraft a = read_case_file(example());
+  a.gust.gradients_m = {107};
+  a.gust.up_and_down = false;
+  a.options.time_span_s = 4;
+  a.options.output_rate_hz = 100;
+  a.options.fixed_control_loads = true;
+  const AnalysisResult r = analyze(a);
+  ASSERT_TRUE(r.fixed_controls.has_value());
+  const auto& fixed = r.fixed_controls->motions[0];
+  EXPECT_DOUBLE_EQ(fixed.elevator_max_rad, r.trim.elevator_rad);
+  EXPECT_DOUBLE_EQ(fixed.elevator_min_rad, r.trim.elevator_rad);
+  EXPECT_GT(r.motions[0].elevator_max_rad - r.motions[0].elevator_min_rad, 1e-3);  // the control law acts
+  // Both start from the same trim and see the same gust: equal until the control law has moved the elevator.
+  const double closed_increment = r.motions[0].history(1, kLoadFactor) - 1;
+  EXPECT_NEAR(fixed.history(1, kLoadFactor) - 1, closed_increment, 0.05 * closed_increment);
+  EXPECT_GT(r.motions[0].load_factor_max, 1.5);
 }
 
 TEST(Bizjet, RootLoadsBalanceTheOutboardLoads) {
@@ -336,6 +480,29 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   nan.replace(nan.find("gj_N_m2: 1e6"), 12, "gj_N_m2: .nan");
   EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + nan + tail).find("gj_N_m2 = .nan is not finite"),
             std::string::npos);
+  // The new keys: cutoff, stability tolerance, monitoring stations (the texts add lines from line 11).
+  const std::string head = "aircraft:\n  name: a\n  beams:\n" + good_beam + tail;
+  EXPECT_NE(error_of(head + "loads_options: {mode_cutoff_frequency_hz: -5}\n")
+                .find("case.yaml:11: loads_options.mode_cutoff_frequency_hz = -5 must be in (0, 1e12] Hz"),
+            std::string::npos) << error_of(head + "loads_options: {mode_cutoff_frequency_hz: -5}\n");
+  EXPECT_NE(error_of(head + "loads_options: {stability_tolerance_per_s: 1}\n")
+                .find("case.yaml:11: loads_options.stability_tolerance_per_s = 1 must be in [0, 0.01] 1/s"),
+            std::string::npos);
+  const std::string stations = "monitoring_stations:\n  - {name: root, beam: w, station_m: 0}\n";
+  EXPECT_NO_THROW(read_case_text(head + stations, "case.yaml"));
+  EXPECT_EQ(read_case_text(head + stations, "case.yaml").monitoring_stations.at(0).name, "root");
+  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: root, beam: fin, station_m: 0}\n")
+                .find("case.yaml:12: monitoring_stations[0] 'root': beam = 'fin' is not a beam of the aircraft; beams: w"),
+            std::string::npos) << error_of(head + "monitoring_stations:\n  - {name: root, beam: fin, station_m: 0}\n");
+  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: tip, beam: w, station_m: 1}\n")
+                .find("station_m = 1 is outside [0, 1)"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n")
+                .find("case.yaml:13: monitoring_stations[1].name = 'root' is already used by monitoring_stations[0]"),
+            std::string::npos) << error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n");
+  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: r, beam: w, station_m: 0, axes: wind}\n")
+                .find("monitoring_stations[0].axes = 'wind'; allowed: beam"),
+            std::string::npos);
 }
 
 }  // namespace
@@ -448,6 +615,7 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   a.options.output_rate_hz = 50;
   a.options.structural_damping_ratio = 0;
   a.options.elastic_mode_count = 0;
+  a.options.mode_cutoff_frequency_hz = 1e12;  // every mode
   a.options.force_summation_check = true;
   const AnalysisResult all = analyze(a);
   ASSERT_EQ(all.force_summation_difference.size(), a.beams.size());

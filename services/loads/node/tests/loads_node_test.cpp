@@ -28,6 +28,53 @@ TEST(LoadsTranslator, RequestRoundTripKeepsTheAircraft) {
   EXPECT_EQ(a.gust.gradients_m, b.gust.gradients_m);
 }
 
+TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
+  Aircraft a = example();
+  a.options.mode_cutoff_frequency_hz = 37.5;
+  a.options.stability_tolerance_per_s = 2.5e-7;
+  a.options.fixed_control_loads = true;
+  a.options.elastic_mode_count = 0;
+  a.monitoring_stations = {{"wing_cut", "right_wing", 1.25, false}, {"aft_cut", "aft_fuselage", 3.5, true}};
+  const Aircraft b = from_request(to_request(a));
+  EXPECT_DOUBLE_EQ(b.options.mode_cutoff_frequency_hz, 37.5);
+  EXPECT_DOUBLE_EQ(b.options.stability_tolerance_per_s, 2.5e-7);
+  EXPECT_TRUE(b.options.fixed_control_loads);
+  EXPECT_EQ(b.options.elastic_mode_count, 0);
+  ASSERT_EQ(b.monitoring_stations.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(b.monitoring_stations[k].name, a.monitoring_stations[k].name);
+    EXPECT_EQ(b.monitoring_stations[k].beam, a.monitoring_stations[k].beam);
+    EXPECT_DOUBLE_EQ(b.monitoring_stations[k].station_m, a.monitoring_stations[k].station_m);
+    EXPECT_EQ(b.monitoring_stations[k].body_axes, a.monitoring_stations[k].body_axes);
+  }
+  LoadsRequest r = to_request(a);
+  r.monitoring_stations()[1].beam_name("tail_boom");
+  try {
+    from_request(r);
+    FAIL() << "a monitoring station on an unknown beam was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("monitoring_stations[1] 'aft_cut': beam = 'tail_boom' is not a beam"),
+              std::string::npos) << e.what();
+  }
+}
+
+TEST(LoadsTranslator, TheLoadSetCarriesLoadFactorsAndMonitoringStations) {
+  Aircraft a = example();
+  a.gust.gradients_m = {30};
+  a.options.time_span_s = 1.5;
+  a.monitoring_stations = {{"wing_cut", "right_wing", 1.25, false}};
+  const AnalysisResult r = analyze(a);
+  const LoadSet set = to_load_set(a, r, "study", 2);
+  ASSERT_EQ(set.gusts().size(), 2u);
+  EXPECT_DOUBLE_EQ(set.gusts()[0].load_factor_max(), r.motions[0].load_factor_max);
+  EXPECT_DOUBLE_EQ(set.gusts()[1].load_factor_min(), r.motions[1].load_factor_min);
+  EXPECT_GT(set.gusts()[0].load_factor_max(), 1.5);
+  ASSERT_EQ(set.monitoring().size(), 1u);
+  EXPECT_EQ(set.monitoring()[0].name(), "wing_cut");
+  EXPECT_DOUBLE_EQ(set.monitoring()[0].static_loads().bending_moment_y_N_m(), r.monitoring[0].static_loads(kMomentY));
+  EXPECT_EQ(set.monitoring()[0].envelope().size(), 12u);
+}
+
 TEST(LoadsTranslator, BadMembersAreNamed) {
   auto error_of = [](const LoadsRequest& r) {
     try {

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include <complex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,16 @@ struct StateSpace {
   std::vector<double> strip_delays_s;
   CareResult care;
   bool lqr = false;
+  /// Load factor increment at the aircraft's c.g. from the accelerations of
+  /// the coordinates xi: n_z - 1 = nz_acceleration xi'' (vertical c.g.
+  /// acceleration over g; +: up). xi'' is the velocity part of x'.
+  Eigen::RowVectorXd nz_acceleration;
+  int pitch_state = -1;             ///< index in x of the pitch attitude, -1 if absent
+  int pitch_rate_state = -1;        ///< index in x of the pitch rate, -1 if absent
+  int retained_modes = 0;           ///< elastic modes in the model
+  double highest_retained_hz = 0;   ///< frequency of the highest of them
+  std::string mode_selection;       ///< how they were chosen, e.g. "every mode up to 50 Hz (30 modes)"
+  std::string aerodynamics = "strip";  ///< the aerodynamic method that built the matrices
 };
 
 /// `free` (optional): the model's free modes when already computed; used when
@@ -63,13 +74,18 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim,
 
 struct Stability {
   bool stable = false;
-  double max_real_part_per_s = 0;
+  double max_real_part_per_s = 0;   ///< largest real part apart from the neutral eigenvalues
+  double tolerance_per_s = 0;       ///< options.stability_tolerance_per_s
+  int neutral_count = 0;            ///< eigenvalues within the tolerance of zero (heading, ...)
   std::vector<std::complex<double>> eigenvalues;   ///< closed loop
   std::vector<std::complex<double>> open_loop;
   std::string message;
 };
 
-Stability stability(const StateSpace& ss);
+/// Closed-loop verdict: stable when no eigenvalue has a real part above
+/// tolerance_per_s; eigenvalues within the tolerance of the origin are
+/// neutral (a free aircraft's heading) and reported apart.
+Stability stability(const StateSpace& ss, double tolerance_per_s = 1e-6);
 
 struct GustCase {
   double gradient_m = 0;
@@ -120,10 +136,42 @@ struct EnvelopePoint {
   LoadVector correlated = LoadVector::Zero();
   int gust = -1;                    ///< index into the gust cases
   double time_s = 0;
+  bool after_gust = false;          ///< reached after the gust has left the aircraft (the free response)
+  double load_factor = 1;           ///< n_z at the c.g. at that instant
+  double elevator_rad = 0;          ///< elevator deflection at that instant (trim + control law)
 };
 
 struct StationEnvelope {
   std::vector<EnvelopePoint> points;  ///< max and min of each of the 6 quantities
+};
+
+/// Rigid-body motion of the aircraft in one gust.
+struct GustMotion {
+  Eigen::MatrixXd history;          ///< times x kMotionCount
+  double load_factor_max = 1, load_factor_min = 1;   ///< n_z at the c.g., total (1 g + increment)
+  double load_factor_max_time_s = 0, load_factor_min_time_s = 0;
+  double elevator_max_rad = 0, elevator_min_rad = 0;  ///< total deflection (trim + control law)
+};
+/// Columns of GustMotion::history.
+enum MotionIndex { kLoadFactor = 0, kPlungeVelocity = 1, kPitch = 2, kPitchRate = 3, kElevatorDeflection = 4 };
+inline constexpr int kMotionCount = 5;
+inline constexpr const char* kMotionNames[kMotionCount] = {"load_factor", "plunge_velocity_m_per_s", "pitch_rad",
+                                                           "pitch_rate_rad_per_s", "elevator_rad"};
+
+/// Loads at a monitoring station: static, envelope, and per gust the
+/// dynamic increments (times x 6), in the station's reporting axes.
+struct MonitoringResult {
+  MonitoringStation station;
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  ///< columns: the reporting axes in body axes
+  LoadVector static_loads = LoadVector::Zero();
+  StationEnvelope envelope;
+  std::vector<Eigen::MatrixXd> histories;
+};
+
+/// The envelopes of one control configuration over the gust sweep.
+struct SweepEnvelope {
+  std::vector<StationEnvelope> stations;   ///< per model station, static + dynamic
+  std::vector<GustMotion> motions;         ///< per gust
 };
 
 struct AnalysisResult {
@@ -131,6 +179,10 @@ struct AnalysisResult {
   std::vector<Mode> free_modes;
   std::vector<GustCase> gusts;
   std::vector<StationEnvelope> envelope;   ///< per station, static + dynamic
+  std::vector<GustMotion> motions;         ///< per gust: n_z, rigid-body motion, elevator
+  std::vector<MonitoringResult> monitoring;  ///< the case's monitoring stations
+  /// With options.fixed_control_loads: the same sweep with the controls held at trim.
+  std::optional<SweepEnvelope> fixed_controls;
   std::vector<CvodeStats> cvode;           ///< per gust
   StateSpace state_space;                  ///< the linear model the gusts ran on
   /// Dynamic increments at each beam's root station: per gust, times x 6.

@@ -112,7 +112,23 @@ struct LoadsOptions {
   RigidDofs rigid_dofs;
   bool force_summation_check = false;    ///< also recover loads by force summation
   bool penetration_delay = true;         ///< each strip meets the gust at (x - x_first) / V
-  int elastic_mode_count = 0;            ///< elastic modes in the dynamic model; 0: all
+  /// Elastic modes in the dynamic model: > 0 the lowest this many; 0 every
+  /// mode up to mode_cutoff_frequency_hz (the default).
+  int elastic_mode_count = 0;
+  double mode_cutoff_frequency_hz = 50.0;  ///< (0, 1e12]; used when elastic_mode_count = 0
+  /// A closed-loop eigenvalue with real part <= this counts as stable; one
+  /// within +-this of zero (a free aircraft's heading, say) is neutral [1/s], [0, 1e-2].
+  double stability_tolerance_per_s = 1e-6;
+  bool fixed_control_loads = false;      ///< also run every gust with the controls held at trim
+};
+
+/// A user-named cut where loads are reported (histories, envelope,
+/// correlated loads), like the monitoring stations of other loads codes.
+struct MonitoringStation {
+  std::string name;                      ///< unique, [A-Za-z0-9_-]+
+  std::string beam;                      ///< the beam's name
+  double station_m = 0;                  ///< along the beam from its root, [0, beam length)
+  bool body_axes = false;                ///< report in body axes instead of the beam's own axes
 };
 
 /// Kind of a labelled beam DOF, body axes (the wire's DofKind).
@@ -142,12 +158,16 @@ struct Aircraft {
   FlightCondition flight;
   GustDefinition gust;
   LoadsOptions options;
+  std::vector<MonitoringStation> monitoring_stations;
   std::optional<MatrixOverride> aft_fuselage_override;
 };
 
 /// Checks every field; throws flexmdo::InvalidInput naming the beam, section
 /// or strip, the field, its value and the allowed range.
 void validate(const Aircraft& aircraft);
+
+/// Checks that the station's beam exists and the cut lies on it; `at` names it in the message.
+void validate_monitoring_station(const std::vector<Beam>& beams, const MonitoringStation& m, const std::string& at);
 
 /// Standard atmosphere density [kg/m^3] at geopotential altitude h in [-500, 20000] m.
 double isa_density_kg_per_m3(double altitude_m);
