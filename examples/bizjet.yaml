@@ -194,6 +194,12 @@ gust:
   max_zero_fuel_mass_kg: 5000
   max_operating_altitude_m: 13100
 
+# Aerodynamics: strips (the paper's method, the default) or a vortex lattice
+# over every surface together, laid on the strips' planform (4 chordwise
+# panels per strip, carry-through across the fuselage): method: vortex_lattice.
+aerodynamics:
+  method: strip
+
 # Monitoring stations: named cuts reported with histories, envelope and
 # correlated loads (loads.json "monitoring_stations", monitoring_histories.csv),
 # in the beam's own axes or, with axes: body, in body axes.

@@ -31,6 +31,7 @@ struct Case {
   int sections_per_beam = 0;  // 0: as in the file
   int gusts = 1;
   int threads = 1;
+  bool lattice = false;       // aerodynamics: vortex lattice at its defaults
 };
 
 nlohmann::json run_case(const std::string& text, const Case& c) {
@@ -40,6 +41,7 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
                               "element_count: " + std::to_string(c.sections_per_beam));
   }
   Aircraft a = read_case_text(yaml, "bizjet.yaml");
+  if (c.lattice) a.aerodynamics.method = AeroMethod::VortexLattice;
   a.gust.up_and_down = false;
   a.gust.gradients_m.clear();
   for (int g = 0; g < c.gusts; ++g) a.gust.gradients_m.push_back(c.gusts == 1 ? 60.0 : 9.0 + 98.0 * g / (c.gusts - 1));
@@ -48,10 +50,13 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   long steps = 0;
   for (const auto& s : r.cvode) steps += s.steps;
+  const auto b0 = Clock::now();
   const LinearModel model(a);
+  const double build = std::chrono::duration<double>(Clock::now() - b0).count();
   return {{"case", c.name}, {"sections_per_beam", c.sections_per_beam}, {"gusts", c.gusts},
           {"threads", c.threads}, {"model_dofs", model.size()}, {"states", r.state_space.a.rows()},
-          {"wall_s", wall}, {"cvode_steps", steps}, {"stable", r.stability.stable}};
+          {"aerodynamics", r.state_space.aerodynamics}, {"aero_elements", static_cast<int>(model.strips().size())},
+          {"wall_s", wall}, {"model_build_s", build}, {"cvode_steps", steps}, {"stable", r.stability.stable}};
 }
 
 // Runs a case in a child and returns its result with the child's peak RSS.
@@ -98,22 +103,25 @@ int main(int argc, char** argv) {
   const std::vector<Case> cases = {{"one gust (example)", 0, 1, 1},   {"sweep of 10 gusts, 1 thread", 0, 10, 1},
                                    {"sweep of 10 gusts, 2 threads", 0, 10, 2}, {"one gust, 10 sections/beam", 10, 1, 1},
                                    {"one gust, 20 sections/beam", 20, 1, 1},   {"one gust, 40 sections/beam", 40, 1, 1},
-                                   {"one gust, 80 sections/beam", 80, 1, 1}};
+                                   {"one gust, 80 sections/beam", 80, 1, 1},
+                                   {"one gust, vortex lattice", 0, 1, 1, true},
+                                   {"sweep of 10 gusts, 1 thread, lattice", 0, 10, 1, true}};
   nlohmann::json all;
   all["case_file"] = path;
   all["machine"] = {{"cores", std::thread::hardware_concurrency()}};
   std::printf("flexmdo-bench-loads: %s (30 elastic modes in the dynamic model)\n\n", path.c_str());
-  std::printf("%-32s %8s %7s %10s %12s %12s\n", "case", "DOFs", "states", "wall [s]", "CVODE steps", "peak [MiB]");
+  std::printf("%-38s %6s %7s %9s %10s %10s %12s %11s\n", "case", "DOFs", "states", "elements", "wall [s]",
+              "build [s]", "CVODE steps", "peak [MiB]");
   for (const auto& c : cases) {
     const auto j = in_child(text.str(), c);
     all["cases"].push_back(j);
     if (j.contains("error")) {
-      std::printf("%-32s error: %s\n", c.name.c_str(), j["error"].get<std::string>().c_str());
+      std::printf("%-38s error: %s\n", c.name.c_str(), j["error"].get<std::string>().c_str());
       continue;
     }
-    std::printf("%-32s %8d %7d %10.3f %12ld %12.1f\n", c.name.c_str(), j["model_dofs"].get<int>(),
-                j["states"].get<int>(), j["wall_s"].get<double>(), j["cvode_steps"].get<long>(),
-                j["peak_rss_MiB"].get<double>());
+    std::printf("%-38s %6d %7d %9d %10.3f %10.4f %12ld %11.1f\n", c.name.c_str(), j["model_dofs"].get<int>(),
+                j["states"].get<int>(), j["aero_elements"].get<int>(), j["wall_s"].get<double>(),
+                j["model_build_s"].get<double>(), j["cvode_steps"].get<long>(), j["peak_rss_MiB"].get<double>());
   }
   std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
   const std::string out = std::string(FLEXMDO_BENCH_DIR) + "/loads.json";

@@ -4,7 +4,11 @@
 find_package(CycloneDDS QUIET)
 find_program(FLEXMDO_CYCLONE_IDLC idlc)
 if(NOT CycloneDDS_FOUND OR NOT FLEXMDO_CYCLONE_IDLC)
-  message(STATUS "flexmdo: Cyclone DDS not found (apt-get install cyclonedds-dev): interop test left out")
+  # Never left out silently: the test is there and fails, saying what to install.
+  message(WARNING "flexmdo: Cyclone DDS or its idlc not found (deploy/setup installs cyclonedds-dev and "
+                  "cyclonedds-tools): the interop test will fail")
+  flexmdo_add_test(NAME dds_interop_cyclone AREA dds KIND integration TIMEOUT 10
+    COMMAND sh -c "echo 'dds_interop_cyclone: Cyclone DDS (cyclonedds-dev) or its idlc (cyclonedds-tools) is missing: run deploy/setup' >&2; exit 1")
   return()
 endif()
 enable_language(C)

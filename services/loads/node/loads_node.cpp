@@ -147,6 +147,15 @@ Aircraft from_request(const flexmdo::LoadsRequest& r) {
   for (const auto& m : r.monitoring_stations()) {
     a.monitoring_stations.push_back({m.name(), m.beam_name(), m.station_m(), m.body_axes()});
   }
+  const auto& aero = r.aerodynamics();
+  if (aero.method() != flexmdo::AERO_STRIP && aero.method() != flexmdo::AERO_VORTEX_LATTICE) {
+    throw InvalidInput("LoadsRequest: aerodynamics.method = " + std::to_string(static_cast<int>(aero.method())) +
+                       " is neither AERO_STRIP (0) nor AERO_VORTEX_LATTICE (1)");
+  }
+  a.aerodynamics.method = aero.method() == flexmdo::AERO_VORTEX_LATTICE ? AeroMethod::VortexLattice : AeroMethod::Strip;
+  a.aerodynamics.chordwise_panels = aero.chordwise_panels();
+  a.aerodynamics.spanwise_panels_per_strip = aero.spanwise_panels_per_strip();
+  a.aerodynamics.carry_through = aero.carry_through();
   if (!r.aft_fuselage_override().empty()) {
     const auto& m = r.aft_fuselage_override()[0];
     dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
@@ -242,6 +251,11 @@ flexmdo::LoadsRequest to_request(const Aircraft& a) {
   o.mode_cutoff_frequency_hz(a.options.mode_cutoff_frequency_hz);
   o.stability_tolerance_per_s(a.options.stability_tolerance_per_s);
   o.fixed_control_loads(a.options.fixed_control_loads);
+  r.aerodynamics().method(a.aerodynamics.method == AeroMethod::VortexLattice ? flexmdo::AERO_VORTEX_LATTICE
+                                                                             : flexmdo::AERO_STRIP);
+  r.aerodynamics().chordwise_panels(a.aerodynamics.chordwise_panels);
+  r.aerodynamics().spanwise_panels_per_strip(a.aerodynamics.spanwise_panels_per_strip);
+  r.aerodynamics().carry_through(a.aerodynamics.carry_through);
   for (const auto& m : a.monitoring_stations) {
     flexmdo::MonitoringStationSpec x;
     x.name(m.name);
@@ -267,6 +281,7 @@ flexmdo::LoadSet to_load_set(const Aircraft& a, const AnalysisResult& r, const s
   s.stable(r.stability.stable);
   s.max_real_eigenvalue_per_s(r.stability.max_real_part_per_s);
   s.aft_fuselage_matrices_source(r.aft_fuselage_source);
+  s.aerodynamic_method(r.state_space.aerodynamics);
   // Stations in model order: beams one after the other.
   std::size_t st = 0;
   for (std::size_t b = 0; b < a.beams.size(); ++b) {
@@ -355,7 +370,8 @@ nlohmann::json to_json(const flexmdo::LoadSet& set) {
                       {"frequencies_hz", set.frequencies_hz()},
                       {"stable", set.stable()},
                       {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
-                      {"aft_fuselage_matrices_source", set.aft_fuselage_matrices_source()}};
+                      {"aft_fuselage_matrices_source", set.aft_fuselage_matrices_source()},
+                      {"aerodynamic_method", set.aerodynamic_method()}};
   for (const auto& c : set.components()) {
     nlohmann::json comp = {{"beam", c.beam_name()}, {"role", to_string(from_idl(c.role()))}};
     for (const auto& s : c.static_loads()) comp["static"].push_back(loads(s));
@@ -421,8 +437,19 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
                          {"elastic_mode_count", a.options.elastic_mode_count},
                          {"left_out", above},
                          {"highest_model_hz", highest}};
-  j["aerodynamics"] = {{"method", ss.aerodynamics},
-                       {"tail_downwash", "from the wing's whole lift (rigid, elastic, gust), convected to the tail"}};
+  const LinearModel::AeroSummary aero = r.aero;
+  j["aerodynamics"] = {{"method", ss.aerodynamics}, {"elements", aero.elements}};
+  if (ss.aerodynamics == "strip") {
+    j["aerodynamics"]["tail_downwash"] = "from the wing's whole lift (rigid, elastic, gust), convected to the tail";
+    j["aerodynamics"]["tail_downwash_delay_s"] = aero.tail_downwash_delay_s;
+  } else {
+    j["aerodynamics"]["chordwise_panels"] = a.aerodynamics.chordwise_panels;
+    j["aerodynamics"]["spanwise_panels_per_strip"] = a.aerodynamics.spanwise_panels_per_strip;
+    j["aerodynamics"]["carry_through"] = a.aerodynamics.carry_through;
+    j["aerodynamics"]["downwash_gradient"] = "not used: the tail's panels see the wing's vortices";
+  }
+  j["aerodynamics"]["lift_slope_per_rad"] = aero.lift_slope_per_rad;
+  j["aerodynamics"]["reference_area_m2"] = aero.reference_area_m2;
   j["first_wing_bending_hz"] = r.first_wing_bending_hz;
   j["first_fuselage_bending_hz"] = r.first_fuselage_bending_hz;
   j["stability"] = {{"stable", r.stability.stable},

@@ -141,10 +141,12 @@ void check_trim(const LinearModel& model, const TrimResult& t) {
     return;
   }
   double area = 0, slope = 0;
-  for (const auto& s : model.strips()) {
+  const Eigen::VectorXd per_rad = model.aero_influence().rowwise().sum();  // normal force per q per rad, uniform alpha
+  for (std::size_t e = 0; e < model.strips().size(); ++e) {
+    const auto& s = model.strips()[e];
     if (std::abs(s.normal.z()) < 0.5) continue;
     area += s.area_m2 * std::abs(s.normal.z());
-    slope += s.area_m2 * s.lift_slope;
+    slope += per_rad(static_cast<int>(e)) * std::abs(s.normal.z());
   }
   const double q = 0.5 * model.density_kg_per_m3() * model.airspeed_m_per_s() * model.airspeed_m_per_s();
   const std::string cl = area > 0 ? format_value(model.weight_N() / (q * area)) : std::string("infinite (no lifting area)");
@@ -203,10 +205,9 @@ TrimResult trim(const LinearModel& model) {
     worst = std::max(worst, std::abs(residual(r)));
   }
   t.residual_norm = scale > 0 ? worst / scale : worst;
-  for (const auto& s : model.strips()) {
-    const double alpha = s.alpha0_rad + s.alpha_q.dot(t.q) + s.alpha_u.dot(t.controls);
-    t.lift_N += s.dynamic_pressure_Pa * s.area_m2 * (s.cl0 + s.lift_slope * alpha) * s.normal.z();
-  }
+  const VectorXd normal = model.normal_forces_N(t.q, VectorXd::Zero(n), t.controls,
+                                                VectorXd::Zero(static_cast<int>(model.strips().size())));
+  for (std::size_t e = 0; e < model.strips().size(); ++e) t.lift_N += normal(static_cast<int>(e)) * model.strips()[e].normal.z();
   // Static loads: spring forces where the beams have stiffness, force
   // summation for the rest (axial, in-plane).
   const VectorXd spring = model.load_recovery() * t.q;
@@ -252,6 +253,7 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
                         " Hz (" + std::to_string(keep) + " modes)";
   }
   ss.retained_modes = static_cast<int>(modes.size());
+  ss.aerodynamics = to_string(model.aero_method());
   ss.highest_retained_hz = modes.empty() ? 0.0 : modes.back().frequency_hz;
   const int nr = static_cast<int>(rigid.size()), nm = static_cast<int>(modes.size());
   const int nxi = nr + nm;
@@ -863,6 +865,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();
+  out.aero = model.aero_summary();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

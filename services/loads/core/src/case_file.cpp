@@ -314,6 +314,25 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
     }
     o.fixed_control_loads = r.boolean("fixed_control_loads", o.fixed_control_loads);
   }
+  if (top.has("aerodynamics")) {
+    MapReader r(top.child("aerodynamics"), "aerodynamics", source);
+    const std::string method = r.text("method", "strip");
+    if (method == "strip") a.aerodynamics.method = AeroMethod::Strip;
+    else if (method == "vortex_lattice") a.aerodynamics.method = AeroMethod::VortexLattice;
+    else r.fail(r.child("method"), "aerodynamics.method = '" + method + "'; allowed: strip, vortex_lattice");
+    auto count = [&](const char* key, int fallback, int low, int high) {
+      const double v = r.number(key, fallback);
+      if (v < low || v > high || v != std::floor(v)) {
+        r.fail(r.child(key), r.path(key) + " = " + format_value(v) + " must be a whole number in [" +
+                                 std::to_string(low) + ", " + std::to_string(high) + "]");
+      }
+      return static_cast<int>(v);
+    };
+    a.aerodynamics.chordwise_panels = count("chordwise_panels", a.aerodynamics.chordwise_panels, 1, 50);
+    a.aerodynamics.spanwise_panels_per_strip =
+        count("spanwise_panels_per_strip", a.aerodynamics.spanwise_panels_per_strip, 1, 20);
+    a.aerodynamics.carry_through = r.boolean("carry_through", a.aerodynamics.carry_through);
+  }
   if (top.has("monitoring_stations")) read_monitoring_stations(top.child("monitoring_stations"), a, source);
   top.finish();
   try {

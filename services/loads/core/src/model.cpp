@@ -28,6 +28,10 @@ const char* to_string(BeamRole role) {
   return "unknown";
 }
 
+const char* to_string(AeroMethod method) {
+  return method == AeroMethod::VortexLattice ? "vortex_lattice" : "strip";
+}
+
 bool is_fuselage(BeamRole role) {
   return role == BeamRole::ForeFuselage || role == BeamRole::AftFuselage;
 }
@@ -176,6 +180,15 @@ void validate(const Aircraft& a) {
   }
   require_in_range("options", "mode_cutoff_frequency_hz", o.mode_cutoff_frequency_hz, 1e-3, 1e12);
   require_in_range("options", "stability_tolerance_per_s", o.stability_tolerance_per_s, 0.0, 1e-2);
+  const auto& aero = a.aerodynamics;
+  if (aero.chordwise_panels < 1 || aero.chordwise_panels > 50) {
+    throw InvalidInput("aerodynamics: chordwise_panels = " + std::to_string(aero.chordwise_panels) +
+                       " must be a whole number in [1, 50]");
+  }
+  if (aero.spanwise_panels_per_strip < 1 || aero.spanwise_panels_per_strip > 20) {
+    throw InvalidInput("aerodynamics: spanwise_panels_per_strip = " + std::to_string(aero.spanwise_panels_per_strip) +
+                       " must be a whole number in [1, 20]");
+  }
   std::map<std::string, int> names;
   for (std::size_t k = 0; k < a.monitoring_stations.size(); ++k) {
     const auto& m = a.monitoring_stations[k];

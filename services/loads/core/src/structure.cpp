@@ -1,8 +1,10 @@
 #include "flexmdo/loads/structure.hpp"
 
 #include "flexmdo/loads/gust.hpp"
+#include "flexmdo/loads/vortex_lattice.hpp"
 #include "flexmdo/util/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -385,70 +387,154 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   }
   weight_N_ = mass_kg_ * kGravity_m_per_s2;
 
-  // ---- Strips: geometry and angle of attack of each strip first, then the
-  // tail's downwash from the wing's lift, then the forces.
+  // ---- Aerodynamics. The strips' geometry and angles of attack first; then
+  // the aerodynamic elements: the strips themselves (with the tail's
+  // downwash from the wing's lift), or the panels of a vortex lattice over
+  // every surface laid on the strips' planform; then their forces, all
+  // through N = q Q alpha (Q diagonal for strips).
   MatrixXd kafull = MatrixXd::Zero(n, n), cafull = MatrixXd::Zero(n, n);
   MatrixXd bufull = MatrixXd::Zero(n, kControlCount);
-  std::vector<Eigen::VectorXd> gust_columns;
-  struct StripGeometry {
-    MatrixXd js, jac;   // 6 x n kinematics at the reference axis and the aerodynamic centre
-    Vector3d moment_axis = Vector3d::Zero();
-    const Strip* strip = nullptr;
-    int k = 0;          // the strip lies between nodes k and k + 1
+  const bool lattice = aircraft_.aerodynamics.method == AeroMethod::VortexLattice;
+  // Kinematics (6 x n) at span station s of beam b, rigid part included, and
+  // the element between which nodes k, k + 1 it lies, at what fraction xi.
+  struct SpanPoint {
+    MatrixXd js;
+    int k = 0;
+    double xi = 0;
+    Vector3d r = Vector3d::Zero();
+  };
+  auto span_point = [&](int b, double station) {
+    const auto& beam = beams[b];
+    SpanPoint p;
+    std::size_t k = 0;
+    while (k + 2 < beam.sections.size() && beam.sections[k + 1].station_m < station) ++k;
+    const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
+    p.xi = std::clamp((station - s0) / (s1 - s0), 0.0, 1.0);
+    p.k = static_cast<int>(k);
+    p.r = beam.attach_m + station * frames[b].d;
+    p.js = (1 - p.xi) * jel[b][k] + p.xi * jel[b][k + 1] + rigid_kinematics(p.r, n);
+    return p;
+  };
+  auto control_of = [](BeamRole role, int& control, double& sign) {
+    control = kRudder;
+    sign = 1;
+    if (role == BeamRole::LeftHorizontalTail || role == BeamRole::RightHorizontalTail) control = kElevator;
+    if (role == BeamRole::RightWing) control = kAileron;
+    if (role == BeamRole::LeftWing) {
+      control = kAileron;
+      sign = -1;
+    }
+  };
+  // One element from its force point and the point where its angle of attack
+  // is taken (the strip's 3/4 chord, or the panel's control point).
+  struct ElementGeometry {
+    MatrixXd js, jac;
+    int k = 0;
     double xi = 0;
     double downwash_gradient = 0;
   };
-  std::vector<StripGeometry> geometry;
+  std::vector<ElementGeometry> egeo;
+  auto add_element = [&](int b, int strip_index, const SpanPoint& sp, const Vector3d& force_point,
+                         const Vector3d& angle_point, double area, bool carry_through = false) {
+    const auto& beam = beams[b];
+    const Strip& strip = beam.strips[strip_index];
+    const Frame& f = frames[b];
+    ElementGeometry g;
+    g.js = sp.js;
+    g.k = sp.k;
+    g.xi = sp.xi;
+    g.jac = shifted(sp.js, force_point - sp.r);
+    const MatrixXd jangle = shifted(sp.js, angle_point - sp.r);
+    const bool htail = beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
+    g.downwash_gradient = (htail && !lattice) ? beam.downwash_gradient : 0.0;
+    int control = 0;
+    double control_sign = 1;
+    control_of(beam.role, control, control_sign);
+    StripData sd;
+    sd.beam = b;
+    sd.strip = strip_index;
+    sd.carry_through = carry_through;
+    sd.dynamic_pressure_Pa = qdyn;
+    sd.area_m2 = area;
+    sd.normal = f.e3;
+    sd.ac_point_m = force_point;
+    sd.lift_slope = lattice ? 0.0 : strip.lift_slope_per_rad;
+    const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
+    sd.alpha_q = aoa_axis.transpose() * sp.js.bottomRows<3>();
+    sd.alpha_qdot = -(f.e3.transpose() * jangle.topRows<3>()) / v_;
+    sd.alpha0_rad = beam.incidence_rad + strip.cl0 / strip.lift_slope_per_rad;
+    sd.alpha_u.setZero();
+    if (!carry_through) sd.alpha_u(control) = control_sign * strip.control_effectiveness;
+    sd.alpha_gust_per_m_per_s = f.e3.z() / v_;
+    sd.force_map = g.jac.topRows<3>();
+    strips_.push_back(sd);
+    egeo.push_back(std::move(g));
+  };
+  std::vector<LatticePanel> panels;
+  // Lattice panels from leading-edge points (chords along x); sections put
+  // in the order that makes a positive circulation lift along the normal.
+  auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
+                        bool carry_through) {
+    const Frame& f = frames[b];
+    if (Vector3d::UnitX().cross(le.back() - le.front()).dot(f.e3) < 0) std::reverse(le.begin(), le.end());
+    for (LatticePanel p : surface_panels(le, chords, aircraft_.aerodynamics.chordwise_panels)) {
+      p.normal = f.e3;  // the beam's normal, as the kinematics see it
+      const Vector3d force_point = 0.5 * (p.bound_a_m + p.bound_b_m);
+      const double station = carry_through ? 0.0 : (force_point - beams[b].attach_m).dot(f.d);
+      add_element(b, strip_index, span_point(b, station), force_point, p.control_m, p.area_m2, carry_through);
+      panels.push_back(p);
+    }
+  };
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
-    const bool htail = beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
-    int control = kRudder;
-    double control_sign = 1;
-    if (htail) control = kElevator;
-    if (beam.role == BeamRole::RightWing) control = kAileron;
-    if (beam.role == BeamRole::LeftWing) {
-      control = kAileron;
-      control_sign = -1;
+    const bool paired = beam.role == BeamRole::LeftWing || beam.role == BeamRole::RightWing ||
+                        beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
+    if (lattice && paired && aircraft_.aerodynamics.carry_through && !beam.strips.empty() &&
+        std::abs(beam.attach_m.y()) > 1e-9) {
+      // Carry-through: the surface continued across the fuselage to the
+      // plane of symmetry with its first strip's chord, moving with its root.
+      std::size_t first = 0;
+      for (std::size_t si = 1; si < beam.strips.size(); ++si) {
+        if (beam.strips[si].span_station_m < beam.strips[first].span_station_m) first = si;
+      }
+      const Strip& root = beam.strips[first];
+      const Vector3d lead = -root.ref_axis_chord_fraction * root.chord_m * Vector3d::UnitX();
+      const Vector3d plane(beam.attach_m.x(), 0.0, beam.attach_m.z());
+      const int m = std::max(1, static_cast<int>(std::lround(std::abs(beam.attach_m.y()) / root.span_width_m)));
+      std::vector<Vector3d> le;
+      for (int j = 0; j <= m; ++j) le.push_back(plane + (beam.attach_m - plane) * (static_cast<double>(j) / m) + lead);
+      add_panels(b, static_cast<int>(first), le, std::vector<double>(le.size(), root.chord_m), true);
     }
-    for (const auto& strip : beam.strips) {
-      std::size_t k = 0;
-      while (k + 2 < beam.sections.size() && beam.sections[k + 1].station_m < strip.span_station_m) ++k;
-      const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
-      const double xi = std::clamp((strip.span_station_m - s0) / (s1 - s0), 0.0, 1.0);
-      const Vector3d rs = beam.attach_m + strip.span_station_m * f.d;
-      StripGeometry g;
-      g.js = (1 - xi) * jel[b][k] + xi * jel[b][k + 1] + rigid_kinematics(rs, n);
-      g.strip = &strip;
-      g.k = static_cast<int>(k);
-      g.xi = xi;
-      g.downwash_gradient = htail ? beam.downwash_gradient : 0.0;
-      g.moment_axis = f.e3.cross(f.e2);
-      const double c = strip.chord_m;
-      const double fr = strip.ref_axis_chord_fraction;
-      const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
-      const Vector3d off_34 = (0.75 - fr) * c * f.e2;
-      g.jac = shifted(g.js, off_ac);
-      const MatrixXd j34 = shifted(g.js, off_34);
-      StripData sd;
-      sd.beam = b;
-      sd.dynamic_pressure_Pa = qdyn;
-      sd.area_m2 = c * strip.span_width_m;
-      sd.normal = f.e3;
-      sd.ac_point_m = rs + off_ac;
-      sd.lift_slope = strip.lift_slope_per_rad;
-      sd.cl0 = strip.cl0;
-      const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
-      sd.alpha_q = aoa_axis.transpose() * g.js.bottomRows<3>();
-      sd.alpha_qdot = -(f.e3.transpose() * j34.topRows<3>()) / v_;
-      sd.alpha0_rad = beam.incidence_rad;
-      sd.alpha_u.setZero();
-      sd.alpha_u(control) = control_sign * strip.control_effectiveness;
-      sd.alpha_gust_per_m_per_s = f.e3.z() / v_;
-      sd.force_map = g.jac.topRows<3>();
-      strips_.push_back(sd);
-      geometry.push_back(std::move(g));
+    for (std::size_t si = 0; si < beam.strips.size(); ++si) {
+      const Strip& strip = beam.strips[si];
+      const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
+      if (!lattice) {
+        const SpanPoint sp = span_point(b, strip.span_station_m);
+        add_element(b, static_cast<int>(si), sp, sp.r - (fr - 0.25) * c * f.e2, sp.r + (0.75 - fr) * c * f.e2,
+                    c * strip.span_width_m);
+        continue;
+      }
+      // The strip's planform as lattice panels: streamwise chords (the
+      // strip's chord taken along x), leading edge fr c ahead of the axis.
+      // Sections from left to right seen from behind (for the lift's sign).
+      const int m = aircraft_.aerodynamics.spanwise_panels_per_strip;
+      std::vector<Vector3d> le;
+      std::vector<double> chords;
+      for (int j = 0; j <= m; ++j) {
+        const double s = strip.span_station_m + strip.span_width_m * (static_cast<double>(j) / m - 0.5);
+        le.push_back(beam.attach_m + s * f.d - fr * c * Vector3d::UnitX());
+        chords.push_back(c);
+      }
+      add_panels(b, static_cast<int>(si), le, chords, false);
     }
+  }
+  const int ne = static_cast<int>(strips_.size());
+  if (lattice && ne > 0) {
+    aero_q_ = VortexLattice(panels).normal_force_per_pressure();
+  } else {
+    aero_q_ = MatrixXd::Zero(ne, ne);
+    for (int e = 0; e < ne; ++e) aero_q_(e, e) = strips_[e].area_m2 * strips_[e].lift_slope;
   }
   // Downwash at the horizontal tails from the wing's whole lift, rigid,
   // elastic and gust: epsilon_j(t) = (d epsilon/d alpha)_j alpha_w(t - tau_j),
@@ -459,21 +545,20 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   // the tail strip meets it itself (frozen gust), so it rides on the strip's
   // own gust column. The motion part is delayed to first order,
   // alpha_w(t - tau) = alpha_w - tau d(alpha_w)/dt, with the displacement
-  // rate only (the acceleration part of d(alpha_w)/dt is left out).
-  {
+  // rate only (the acceleration part of d(alpha_w)/dt is left out). The
+  // lattice needs none of this: its tail panels see the wing's vortices.
+  if (!lattice) {
     Eigen::RowVectorXd wq = Eigen::RowVectorXd::Zero(n), wqd = Eigen::RowVectorXd::Zero(n);
     Eigen::Matrix<double, 1, kControlCount> wu = Eigen::Matrix<double, 1, kControlCount>::Zero();
     double w0 = 0, wg = 0, wx = 0, weight = 0;
+    auto is_wing = [&](const StripData& sd) {
+      return beams[sd.beam].role == BeamRole::LeftWing || beams[sd.beam].role == BeamRole::RightWing;
+    };
+    for (const auto& sd : strips_) if (is_wing(sd)) weight += sd.area_m2 * sd.lift_slope;
     for (const auto& sd : strips_) {
-      const BeamRole role = beams[sd.beam].role;
-      if (role != BeamRole::LeftWing && role != BeamRole::RightWing) continue;
-      weight += sd.area_m2 * sd.lift_slope;
-    }
-    for (const auto& sd : strips_) {
-      const BeamRole role = beams[sd.beam].role;
-      if (weight == 0 || (role != BeamRole::LeftWing && role != BeamRole::RightWing)) continue;
+      if (weight == 0 || !is_wing(sd)) continue;
       const double w = sd.area_m2 * sd.lift_slope / weight;
-      w0 += w * (sd.alpha0_rad + sd.cl0 / sd.lift_slope);
+      w0 += w * sd.alpha0_rad;
       wq += w * sd.alpha_q;
       wqd += w * sd.alpha_qdot;
       wu += w * sd.alpha_u;
@@ -481,10 +566,10 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       wx += w * sd.ac_point_m.x();
     }
     wing_lift_centre_x_m_ = wx;
-    for (std::size_t s = 0; s < strips_.size(); ++s) {
-      const double de = geometry[s].downwash_gradient;
+    for (int e = 0; e < ne; ++e) {
+      const double de = egeo[e].downwash_gradient;
       if (de == 0 || weight == 0) continue;
-      StripData& sd = strips_[s];
+      StripData& sd = strips_[e];
       const double tau = std::max(0.0, (sd.ac_point_m.x() - wx) / v_);
       sd.alpha0_rad -= de * w0;
       sd.alpha_q -= de * wq;
@@ -494,50 +579,82 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       tail_downwash_delay_s_ = std::max(tail_downwash_delay_s_, tau);
     }
   }
-  for (std::size_t s = 0; s < strips_.size(); ++s) {
-    const StripData& sd = strips_[s];
-    const StripGeometry& g = geometry[s];
-    const Strip& strip = *g.strip;
-    const int b = sd.beam;
-    const double c = strip.chord_m;
-    const Vector3d off_ac = sd.ac_point_m - (beams[b].attach_m + strip.span_station_m * frames[b].d);
-    const double qa = qdyn * sd.area_m2;
-    const double dl = qa * strip.lift_slope_per_rad;
-    const Eigen::VectorXd fn = g.jac.topRows<3>().transpose() * sd.normal;  // per N of normal force
-    q0full += fn * qa * (strip.cl0 + strip.lift_slope_per_rad * sd.alpha0_rad);
-    q0full += g.js.bottomRows<3>().transpose() * g.moment_axis * (qa * c * strip.cm0);
-    const double drag = qa * strip.cd0;
-    q0full += g.jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
-    drag_N_ += drag;
-    kafull += fn * (dl * sd.alpha_q);
-    cafull += fn * (dl * sd.alpha_qdot);
-    // Quasi-steady pitch damping about the quarter chord (thin-airfoil
-    // theory, circulatory part): Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi,
-    // scaled here by a / (2 pi).
-    const Vector3d aoa_axis = sd.normal.cross(Vector3d::UnitX());
-    const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * g.js.bottomRows<3>();
-    cafull += g.js.bottomRows<3>().transpose() * g.moment_axis *
-              (qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_) * pitch_rate;
-    bufull += fn * (dl * sd.alpha_u);
-    gust_columns.push_back(fn * (dl * sd.alpha_gust_per_m_per_s));
-    // Force summation: the strip's loads lumped to its two nodes as the
-    // kinematics above lump them (force at the node, moment of the offset).
+  // Forces of the elements: generalized force per N of normal force (Fn),
+  // and the angle rows; then Q couples them.
+  MatrixXd fnmat(n, ne), aq(ne, n), aqd(ne, n), au(ne, kControlCount);
+  Eigen::VectorXd a0(ne), ag(ne);
+  for (int e = 0; e < ne; ++e) {
+    const StripData& sd = strips_[e];
+    fnmat.col(e) = egeo[e].jac.topRows<3>().transpose() * sd.normal;
+    aq.row(e) = sd.alpha_q;
+    aqd.row(e) = sd.alpha_qdot;
+    au.row(e) = sd.alpha_u;
+    a0(e) = sd.alpha0_rad;
+    ag(e) = sd.alpha_gust_per_m_per_s;
+  }
+  const MatrixXd fq = qdyn * fnmat * aero_q_;  // generalized force per rad of each element's angle
+  kafull += fq * aq;
+  cafull += fq * aqd;
+  bufull += fq * au;
+  q0full += fq * a0;
+  MatrixXd bgfull = fq * ag.asDiagonal();
+  // Per strip: moment CM0 about the quarter chord, profile drag CD0 along x,
+  // and (strips only; the lattice has its chordwise panels) the
+  // quasi-steady pitch damping about the quarter chord, thin-airfoil theory,
+  // circulatory part: Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi, scaled here
+  // by a / (2 pi). Force summation lumps them to the two nodes as the
+  // kinematics do (force at the node, moment of the offset).
+  for (int b = 0; b < nb; ++b) {
+    const auto& beam = beams[b];
+    const Frame& f = frames[b];
+    for (const Strip& strip : beam.strips) {
+      const SpanPoint sp = span_point(b, strip.span_station_m);
+      const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
+      const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
+      const MatrixXd jac = shifted(sp.js, off_ac);
+      const Vector3d moment_axis = f.e3.cross(f.e2);
+      const double qa = qdyn * c * strip.span_width_m;
+      q0full += sp.js.bottomRows<3>().transpose() * moment_axis * (qa * c * strip.cm0);
+      const double drag = qa * strip.cd0;
+      q0full += jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
+      drag_N_ += drag;
+      for (int side = 0; side < 2; ++side) {
+        const double w = side == 0 ? 1 - sp.xi : sp.xi;
+        if (w == 0) continue;
+        NodalApplication other;
+        other.node = node_id[b][sp.k + side];
+        other.force0 = w * drag * Vector3d::UnitX();
+        other.moment0 = off_ac.cross(other.force0) + w * moment_axis * (qa * c * strip.cm0);
+        applications_.push_back(other);
+      }
+      if (lattice) continue;
+      const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
+      const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * sp.js.bottomRows<3>();
+      const double damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
+      cafull += sp.js.bottomRows<3>().transpose() * moment_axis * damping * pitch_rate;
+      StripMoment sm;
+      sm.node[0] = node_id[b][sp.k];
+      sm.node[1] = node_id[b][sp.k + 1];
+      sm.weight[0] = 1 - sp.xi;
+      sm.weight[1] = sp.xi;
+      sm.moment_axis = moment_axis;
+      sm.pitch_rate = pitch_rate;
+      sm.pitch_damping = damping;
+      strip_moments_.push_back(sm);
+    }
+  }
+  for (int e = 0; e < ne; ++e) {
+    const StripData& sd = strips_[e];
+    const ElementGeometry& g = egeo[e];
+    const SpanPoint sp{MatrixXd(), g.k, g.xi, Vector3d::Zero()};
+    const Vector3d ref = beams[sd.beam].attach_m +
+                         ((1 - g.xi) * beams[sd.beam].sections[g.k].station_m + g.xi * beams[sd.beam].sections[g.k + 1].station_m) *
+                             frames[sd.beam].d;
     StripLumping lump;
-    lump.ac_offset = off_ac;
-    lump.moment_axis = g.moment_axis;
-    lump.pitch_rate = pitch_rate;
-    lump.pitch_damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
+    lump.ac_offset = sd.ac_point_m - ref;
     for (int side = 0; side < 2; ++side) {
-      const double w = side == 0 ? 1 - g.xi : g.xi;
-      const int nd = node_id[b][g.k + side];
-      lump.node[side] = nd;
-      lump.weight[side] = w;
-      if (w == 0) continue;
-      NodalApplication other;
-      other.node = nd;
-      other.force0 = w * drag * Vector3d::UnitX();
-      other.moment0 = off_ac.cross(other.force0) + w * g.moment_axis * (qa * c * strip.cm0);
-      applications_.push_back(other);
+      lump.node[side] = node_id[sd.beam][sp.k + side];
+      lump.weight[side] = side == 0 ? 1 - sp.xi : sp.xi;
     }
     strip_lumping_.push_back(lump);
   }
@@ -546,8 +663,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   for (auto& s : strips_) {
     s.penetration_delay_s = aircraft_.options.penetration_delay ? (s.ac_point_m.x() - min_x) / v_ : 0.0;
   }
-  MatrixXd bgfull(n, static_cast<int>(gust_columns.size()));
-  for (std::size_t s = 0; s < gust_columns.size(); ++s) bgfull.col(static_cast<int>(s)) = gust_columns[s];
 
   // Thrust acts on the body frame at the thrust line.
   const Vector3d thrust_point(0, 0, aircraft_.flight.thrust_line_z_m);
@@ -688,11 +803,36 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     s.alpha_qdot = s.alpha_qdot * r;
     s.force_map = s.force_map * r;
   }
-  for (auto& l : strip_lumping_) l.pitch_rate = l.pitch_rate * r;
+  for (auto& l : strip_moments_) l.pitch_rate = l.pitch_rate * r;
   for (auto& in : inertia_) in.kinematics = in.kinematics * r;
   if (override_rows_.size() > 0) override_rows_ = override_rows_ * r;
   k_ = 0.5 * (k_ + k_.transpose());
   m_ = 0.5 * (m_ + m_.transpose());
+}
+
+Eigen::VectorXd LinearModel::normal_forces_N(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
+                                             const Eigen::Vector4d& u, const Eigen::VectorXd& w) const {
+  Eigen::VectorXd alpha(static_cast<int>(strips_.size()));
+  for (std::size_t e = 0; e < strips_.size(); ++e) {
+    const auto& s = strips_[e];
+    alpha(static_cast<int>(e)) = s.alpha0_rad + s.alpha_q.dot(q) + s.alpha_qdot.dot(qd) + s.alpha_u.dot(u) +
+                                 s.alpha_gust_per_m_per_s * w(static_cast<int>(e));
+  }
+  const double qdyn = 0.5 * rho_ * v_ * v_;
+  return qdyn * (aero_q_ * alpha);
+}
+
+LinearModel::AeroSummary LinearModel::aero_summary() const {
+  AeroSummary out;
+  out.elements = static_cast<int>(strips_.size());
+  out.tail_downwash_delay_s = tail_downwash_delay_s_;
+  for (const auto& s : strips_) {
+    const BeamRole role = aircraft_.beams[s.beam].role;
+    if ((role == BeamRole::LeftWing || role == BeamRole::RightWing) && !s.carry_through) out.reference_area_m2 += s.area_m2;
+  }
+  const double qdyn = 0.5 * rho_ * v_ * v_;
+  if (out.reference_area_m2 > 0 && size() > 3) out.lift_slope_per_rad = ka_(1, 3) / (qdyn * out.reference_area_m2);
+  return out;
 }
 
 MatrixOverride LinearModel::aft_fuselage_matrices() const { return own_aft_; }
@@ -712,10 +852,11 @@ Eigen::MatrixXd LinearModel::follower_stiffness(const Eigen::VectorXd& q, const 
   // Lift rotates with roll (about the wind axis x): F = N0 * (roll x n).
   MatrixXd roll = MatrixXd::Zero(3, n);
   roll.row(0) = rigid_rotation_.row(0);
-  for (const auto& s : strips_) {
-    const double alpha = s.alpha0_rad + s.alpha_q.dot(q) + s.alpha_u.dot(u);
-    const double normal = s.dynamic_pressure_Pa * s.area_m2 * (s.cl0 + s.lift_slope * alpha);
-    kf += s.force_map.transpose() * (-normal * skew(s.normal)) * roll;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd normal = normal_forces_N(q, zero, u, Eigen::VectorXd::Zero(static_cast<int>(strips_.size())));
+  for (std::size_t e = 0; e < strips_.size(); ++e) {
+    const auto& s = strips_[e];
+    kf += s.force_map.transpose() * (-normal(static_cast<int>(e)) * skew(s.normal)) * roll;
   }
   // Thrust is body-fixed: rotates with pitch and yaw, F = -T (theta x x).
   MatrixXd pitch_yaw = rigid_rotation_;
@@ -739,20 +880,21 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
     moment[a.node] += a.moment0;
   }
   const double roll = q(2);
+  const Eigen::VectorXd normal = normal_forces_N(q, qd, u, w);
   for (std::size_t s = 0; s < strips_.size(); ++s) {
     const auto& sd = strips_[s];
     const auto& l = strip_lumping_[s];
-    const double alpha = sd.alpha0_rad + sd.alpha_q.dot(q) + sd.alpha_qdot.dot(qd) + sd.alpha_u.dot(u) +
-                         sd.alpha_gust_per_m_per_s * w(static_cast<int>(s));
-    const double normal = sd.dynamic_pressure_Pa * sd.area_m2 * (sd.cl0 + sd.lift_slope * alpha);
     // Lift along the normal, turned with the roll angle (about the wind axis).
-    const Vector3d f = normal * (sd.normal + roll * Vector3d::UnitX().cross(sd.normal));
-    const Vector3d m = l.moment_axis * (l.pitch_damping * l.pitch_rate.dot(qd));
+    const Vector3d f = normal(static_cast<int>(s)) * (sd.normal + roll * Vector3d::UnitX().cross(sd.normal));
     for (int side = 0; side < 2; ++side) {
       if (l.weight[side] == 0) continue;
       force[l.node[side]] += l.weight[side] * f;
-      moment[l.node[side]] += l.weight[side] * (l.ac_offset.cross(f) + m);
+      moment[l.node[side]] += l.weight[side] * l.ac_offset.cross(f);
     }
+  }
+  for (const auto& l : strip_moments_) {
+    const Vector3d m = l.moment_axis * (l.pitch_damping * l.pitch_rate.dot(qd));
+    for (int side = 0; side < 2; ++side) moment[l.node[side]] += l.weight[side] * m;
   }
   for (const auto& in : inertia_) {
     const Eigen::Matrix<double, 6, 1> acc = in.kinematics * qdd;

@@ -309,6 +309,73 @@ TEST(Bizjet, AUniformGustActsAsAnEqualChangeOfAngleOfAttack) {
   EXPECT_LT(m.tail_downwash_delay_s(), 0.06);  // about 6.5 m from the wing to the tail at 160 m/s
 }
 
+TEST(Bizjet, TheVortexLatticeCouplesTheSurfacesAndKeepsTheQuasiSteadyIdentities) {
+  Aircraft a = read_case_file(example());
+  a.aerodynamics.method = AeroMethod::VortexLattice;  // every other key at its default
+  a.options.penetration_delay = false;
+  const LinearModel m(a);
+  EXPECT_EQ(m.aero_method(), AeroMethod::VortexLattice);
+  // 35 strips x 4 chordwise panels, and the carry-through of wings (1.6 m) and tails (0.6 m).
+  EXPECT_GT(static_cast<int>(m.strips().size()), 35 * 4);
+  EXPECT_EQ(m.gust_force().cols(), static_cast<Eigen::Index>(m.strips().size()));
+  const double v = m.airspeed_m_per_s();
+  const Eigen::VectorXd gust = m.gust_force().rowwise().sum();
+  const double scale = gust.cwiseAbs().maxCoeff();
+  EXPECT_LT((gust - m.aero_stiffness().col(3) / v).cwiseAbs().maxCoeff(), 1e-11 * scale);
+  EXPECT_LT((gust + m.aero_damping().col(1)).cwiseAbs().maxCoeff(), 1e-11 * scale);
+  // Left and right lift alike to round-off at trim.
+  const TrimResult t = trim(m);
+  const Eigen::VectorXd n = m.normal_forces_N(t.q, Eigen::VectorXd::Zero(m.size()), t.controls,
+                                              Eigen::VectorXd::Zero(static_cast<int>(m.strips().size())));
+  double worst = 0, largest = 0;
+  int pairs = 0;
+  for (std::size_t i = 0; i < m.strips().size(); ++i) {
+    for (std::size_t j = 0; j < m.strips().size(); ++j) {
+      const Eigen::Vector3d pi = m.strips()[i].ac_point_m, pj = m.strips()[j].ac_point_m;
+      if (pi.y() <= 1e-9 || std::abs(pi.x() - pj.x()) + std::abs(pi.y() + pj.y()) + std::abs(pi.z() - pj.z()) > 1e-9) continue;
+      worst = std::max(worst, std::abs(n(int(i)) - n(int(j))));
+      largest = std::max(largest, std::abs(n(int(i))));
+      ++pairs;
+    }
+  }
+  EXPECT_GT(pairs, 60);
+  EXPECT_LT(worst, 1e-9 * largest);
+  // Wing-tail interference from the lattice itself: the tail's share of a
+  // uniform gust with the wings there, against the tails alone, gives the
+  // downwash gradient; far behind an A = 8.4 wing of C_L_alpha ~ 4.8 it
+  // would be 2 C_L_alpha / (pi A) = 0.36, at the tail somewhat less.
+  Aircraft tails = a;
+  for (auto& b : tails.beams) {
+    if (b.role == BeamRole::LeftWing || b.role == BeamRole::RightWing) b.strips.clear();
+  }
+  const LinearModel mt(tails);
+  auto tail_gust = [](const LinearModel& model) {  // the tails' lift in a uniform gust of 1 m/s
+    const int ne = static_cast<int>(model.strips().size());
+    const Eigen::VectorXd lift = model.normal_forces_N(Eigen::VectorXd::Zero(model.size()), Eigen::VectorXd::Zero(model.size()),
+                                                       Eigen::Vector4d::Zero(), Eigen::VectorXd::Ones(ne)) -
+                                 model.normal_forces_N(Eigen::VectorXd::Zero(model.size()), Eigen::VectorXd::Zero(model.size()),
+                                                       Eigen::Vector4d::Zero(), Eigen::VectorXd::Zero(ne));
+    double sum = 0;
+    for (int e = 0; e < ne; ++e) {
+      const BeamRole role = model.aircraft().beams[model.strips()[e].beam].role;
+      if (role == BeamRole::LeftHorizontalTail || role == BeamRole::RightHorizontalTail) {
+        sum += lift(e) * model.strips()[e].normal.z();
+      }
+    }
+    return sum;
+  };
+  const double gradient = 1 - tail_gust(m) / tail_gust(mt);
+  std::printf("  vortex lattice: downwash gradient at the tail %.3f (the strip model's case value 0.35)\n", gradient);
+  EXPECT_GT(gradient, 0.15);
+  EXPECT_LT(gradient, 0.40);
+  // Trim, state space, LQR and the stability check run on it.
+  const StateSpace ss = state_space(m, t);
+  EXPECT_EQ(ss.aerodynamics, "vortex_lattice");
+  EXPECT_TRUE(ss.lqr);
+  EXPECT_TRUE(stability(ss).stable);
+  EXPECT_LT(t.residual_norm, 1e-8);
+}
+
 TEST(Bizjet, ModesAreCutOffAtTheCutoffFrequencyWhenNoCountIsGiven) {
   Aircraft a = read_case_file(example());
   a.options.elastic_mode_count = 0;
@@ -500,6 +567,16 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n")
                 .find("case.yaml:13: monitoring_stations[1].name = 'root' is already used by monitoring_stations[0]"),
             std::string::npos) << error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n");
+  EXPECT_EQ(read_case_text(head + "aerodynamics: {method: vortex_lattice}\n", "case.yaml").aerodynamics.method,
+            AeroMethod::VortexLattice);
+  EXPECT_NE(error_of(head + "aerodynamics: {method: doublet_lattice}\n")
+                .find("case.yaml:11: aerodynamics.method = 'doublet_lattice'; allowed: strip, vortex_lattice"),
+            std::string::npos) << error_of(head + "aerodynamics: {method: doublet_lattice}\n");
+  EXPECT_NE(error_of(head + "aerodynamics: {method: vortex_lattice, chordwise_panels: 2.5}\n")
+                .find("case.yaml:11: aerodynamics.chordwise_panels = 2.5 must be a whole number in [1, 50]"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "aerodynamics: {method: vortex_lattice, panels: 4}\n").find("unknown key 'panels'"),
+            std::string::npos);
   EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: r, beam: w, station_m: 0, axes: wind}\n")
                 .find("monitoring_stations[0].axes = 'wind'; allowed: beam"),
             std::string::npos);

@@ -35,7 +35,12 @@ TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
   a.options.fixed_control_loads = true;
   a.options.elastic_mode_count = 0;
   a.monitoring_stations = {{"wing_cut", "right_wing", 1.25, false}, {"aft_cut", "aft_fuselage", 3.5, true}};
+  a.aerodynamics = {AeroMethod::VortexLattice, 3, 2, false};
   const Aircraft b = from_request(to_request(a));
+  EXPECT_EQ(b.aerodynamics.method, AeroMethod::VortexLattice);
+  EXPECT_EQ(b.aerodynamics.chordwise_panels, 3);
+  EXPECT_EQ(b.aerodynamics.spanwise_panels_per_strip, 2);
+  EXPECT_FALSE(b.aerodynamics.carry_through);
   EXPECT_DOUBLE_EQ(b.options.mode_cutoff_frequency_hz, 37.5);
   EXPECT_DOUBLE_EQ(b.options.stability_tolerance_per_s, 2.5e-7);
   EXPECT_TRUE(b.options.fixed_control_loads);
@@ -48,6 +53,15 @@ TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
     EXPECT_EQ(b.monitoring_stations[k].body_axes, a.monitoring_stations[k].body_axes);
   }
   LoadsRequest r = to_request(a);
+  r.aerodynamics().chordwise_panels(0);
+  try {
+    from_request(r);
+    FAIL() << "0 chordwise panels were accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("aerodynamics: chordwise_panels = 0 must be a whole number in [1, 50]"),
+              std::string::npos) << e.what();
+  }
+  r = to_request(a);
   r.monitoring_stations()[1].beam_name("tail_boom");
   try {
     from_request(r);
@@ -73,6 +87,7 @@ TEST(LoadsTranslator, TheLoadSetCarriesLoadFactorsAndMonitoringStations) {
   EXPECT_EQ(set.monitoring()[0].name(), "wing_cut");
   EXPECT_DOUBLE_EQ(set.monitoring()[0].static_loads().bending_moment_y_N_m(), r.monitoring[0].static_loads(kMomentY));
   EXPECT_EQ(set.monitoring()[0].envelope().size(), 12u);
+  EXPECT_EQ(set.aerodynamic_method(), "strip");
 }
 
 TEST(LoadsTranslator, BadMembersAreNamed) {

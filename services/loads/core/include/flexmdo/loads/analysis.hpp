@@ -198,6 +198,7 @@ struct AnalysisResult {
   std::vector<double> force_summation_difference;
   double wall_time_s = 0;
   std::string aft_fuselage_source;         ///< "beam sections" or the override's source
+  LinearModel::AeroSummary aero;
 };
 
 /// The whole analysis of one aircraft. Gust cases are independent: with

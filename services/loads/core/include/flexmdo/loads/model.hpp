@@ -122,6 +122,20 @@ struct LoadsOptions {
   bool fixed_control_loads = false;      ///< also run every gust with the controls held at trim
 };
 
+enum class AeroMethod { Strip, VortexLattice };
+const char* to_string(AeroMethod method);
+
+/// How the aerodynamic forces are computed (docs/loads.md, "Aerodynamics").
+struct AerodynamicsOptions {
+  AeroMethod method = AeroMethod::Strip;  ///< strips (the paper's), or a vortex lattice over every surface
+  int chordwise_panels = 4;               ///< vortex lattice: panels along each strip's chord, [1, 50]
+  int spanwise_panels_per_strip = 1;      ///< vortex lattice: panels across each strip's width, [1, 20]
+  /// Vortex lattice: wings and horizontal tails continued across the
+  /// fuselage to the plane of symmetry (their first strip's chord, moving
+  /// with their root), so the lift is not lost at a gap.
+  bool carry_through = true;
+};
+
 /// A user-named cut where loads are reported (histories, envelope,
 /// correlated loads), like the monitoring stations of other loads codes.
 struct MonitoringStation {
@@ -158,6 +172,7 @@ struct Aircraft {
   FlightCondition flight;
   GustDefinition gust;
   LoadsOptions options;
+  AerodynamicsOptions aerodynamics;
   std::vector<MonitoringStation> monitoring_stations;
   std::optional<MatrixOverride> aft_fuselage_override;
 };

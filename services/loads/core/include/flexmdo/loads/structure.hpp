@@ -50,19 +50,26 @@ enum LoadIndex { kShearX = 0, kShearY = 1, kShearZ = 2, kTorsion = 3, kMomentY =
 inline constexpr int kControlCount = 4;
 enum ControlIndex { kElevator = 0, kAileron = 1, kRudder = 2, kThrust = 3 };
 
+/// One aerodynamic element: a strip, or a panel of the vortex lattice. Its
+/// normal force is N = q (Q alpha)_i over all elements together
+/// (LinearModel::aero_influence()), with alpha the effective angle below.
 struct StripData {
   int beam = 0;
+  int strip = 0;                  ///< the strip of the beam it comes from
+  bool carry_through = false;     ///< a lattice panel continuing the surface across the fuselage
   double dynamic_pressure_Pa = 0;
   double area_m2 = 0;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
-  Eigen::Vector3d ac_point_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ac_point_m = Eigen::Vector3d::Zero();   ///< where the normal force acts
   double penetration_delay_s = 0;
-  double alpha0_rad = 0;          ///< angle of attack at q = 0, u = 0
+  /// Effective angle at q = 0, u = 0 [rad]: incidence + cl0 / a (the zero-lift
+  /// angle), minus the tail's static downwash for strips.
+  double alpha0_rad = 0;
   Eigen::RowVectorXd alpha_q;     ///< d(alpha)/dq
   Eigen::RowVectorXd alpha_qdot;  ///< d(alpha)/dq' [s]
   Eigen::Matrix<double, 1, kControlCount> alpha_u;
   double alpha_gust_per_m_per_s = 0;  ///< d(alpha)/d(w_gust)
-  double lift_slope = 0, cl0 = 0;
+  double lift_slope = 0;          ///< the strip's a [1/rad] (0 for a lattice panel: the lattice sets it)
   Eigen::MatrixXd force_map;      ///< 3 x n: dQ/dF for a force at the a.c. point (J^T)
 };
 
@@ -84,7 +91,25 @@ class LinearModel {
   const Eigen::VectorXd& constant_force() const { return q0_; }   ///< aero at q = 0, gravity
   const Eigen::MatrixXd& control_force() const { return bu_; }    ///< n x 4
   const Eigen::MatrixXd& gust_force() const { return bg_; }       ///< n x strips, per m/s of gust
+  /// The aerodynamic elements: the strips, or the vortex lattice's panels.
   const std::vector<StripData>& strips() const { return strips_; }
+  /// Q [m^2 per rad]: normal forces N = q Q alpha of all elements; diagonal
+  /// (area x lift slope) for strips, the lattice's coupling otherwise.
+  const Eigen::MatrixXd& aero_influence() const { return aero_q_; }
+  /// Normal force of every element [N] in a state q, q', controls u and element gust velocities w.
+  Eigen::VectorXd normal_forces_N(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::Vector4d& u,
+                                  const Eigen::VectorXd& w) const;
+  AeroMethod aero_method() const { return aircraft_.aerodynamics.method; }
+  /// What the aerodynamic model amounts to, for reports.
+  struct AeroSummary {
+    int elements = 0;                  ///< strips, or lattice panels
+    double tail_downwash_delay_s = 0;  ///< strips: the longest wing-to-tail convection delay
+    double reference_area_m2 = 0;      ///< the wings' area (their strips; carry-through not counted)
+    /// dC_L/d(attitude) of the rigid aircraft on the wings' area, tails and
+    /// interference included [1/rad].
+    double lift_slope_per_rad = 0;
+  };
+  AeroSummary aero_summary() const;
   double total_drag_N() const { return drag_N_; }
   double total_mass_kg() const { return mass_kg_; }
   double weight_N() const { return weight_N_; }
@@ -133,7 +158,7 @@ class LinearModel {
   double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
   double wing_lift_centre_x_m_ = 0, tail_downwash_delay_s_ = 0;
   std::vector<DofInfo> dofs_;
-  Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_;
+  Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_, aero_q_;
   Eigen::VectorXd q0_;
   std::vector<StripData> strips_;
   std::vector<LoadStation> stations_;
@@ -147,14 +172,19 @@ class LinearModel {
     Eigen::Vector3d moment0 = Eigen::Vector3d::Zero();
   };
   std::vector<NodalApplication> applications_;  // constant loads: gravity, drag, CM0
-  struct StripLumping {
+  struct StripLumping {             // an element's normal force, lumped to its two nodes
     int node[2] = {0, 0};
     double weight[2] = {0, 0};
     Eigen::Vector3d ac_offset = Eigen::Vector3d::Zero();
+  };
+  struct StripMoment {              // a strip's quasi-steady pitch damping moment
+    int node[2] = {0, 0};
+    double weight[2] = {0, 0};
     Eigen::Vector3d moment_axis = Eigen::Vector3d::Zero();
     Eigen::RowVectorXd pitch_rate;      // d(pitch rate)/dq'
     double pitch_damping = 0;           // moment per rad/s of pitch rate [N m s]
   };
+  std::vector<StripMoment> strip_moments_;
   std::vector<StripLumping> strip_lumping_;
   struct Inertia {
     int node = 0;
