@@ -547,39 +547,33 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   nan.replace(nan.find("gj_N_m2: 1e6"), 12, "gj_N_m2: .nan");
   EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + nan + tail).find("gj_N_m2 = .nan is not finite"),
             std::string::npos);
-  // The new keys: cutoff, stability tolerance, monitoring stations (the texts add lines from line 11).
+  // The new keys: cutoff, stability tolerance, aerodynamics, monitoring
+  // stations (the texts add lines from line 11).
   const std::string head = "aircraft:\n  name: a\n  beams:\n" + good_beam + tail;
-  EXPECT_NE(error_of(head + "loads_options: {mode_cutoff_frequency_hz: -5}\n")
-                .find("case.yaml:11: loads_options.mode_cutoff_frequency_hz = -5 must be in (0, 1e12] Hz"),
-            std::string::npos) << error_of(head + "loads_options: {mode_cutoff_frequency_hz: -5}\n");
-  EXPECT_NE(error_of(head + "loads_options: {stability_tolerance_per_s: 1}\n")
-                .find("case.yaml:11: loads_options.stability_tolerance_per_s = 1 must be in [0, 0.01] 1/s"),
-            std::string::npos);
+  auto expect_error = [&](const std::string& added, const std::string& message) {
+    const std::string what = error_of(head + added);
+    EXPECT_NE(what.find(message), std::string::npos) << "expected '" << message << "' in: " << what;
+  };
+  expect_error("loads_options: {mode_cutoff_frequency_hz: -5}\n",
+               "case.yaml:11: loads_options.mode_cutoff_frequency_hz = -5 must be in (0, 1e12] Hz");
+  expect_error("loads_options: {stability_tolerance_per_s: 1}\n",
+               "case.yaml:11: loads_options.stability_tolerance_per_s = 1 must be in [0, 0.01] 1/s");
   const std::string stations = "monitoring_stations:\n  - {name: root, beam: w, station_m: 0}\n";
-  EXPECT_NO_THROW(read_case_text(head + stations, "case.yaml"));
   EXPECT_EQ(read_case_text(head + stations, "case.yaml").monitoring_stations.at(0).name, "root");
-  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: root, beam: fin, station_m: 0}\n")
-                .find("case.yaml:12: monitoring_stations[0] 'root': beam = 'fin' is not a beam of the aircraft; beams: w"),
-            std::string::npos) << error_of(head + "monitoring_stations:\n  - {name: root, beam: fin, station_m: 0}\n");
-  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: tip, beam: w, station_m: 1}\n")
-                .find("station_m = 1 is outside [0, 1)"),
-            std::string::npos);
-  EXPECT_NE(error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n")
-                .find("case.yaml:13: monitoring_stations[1].name = 'root' is already used by monitoring_stations[0]"),
-            std::string::npos) << error_of(head + stations + "  - {name: root, beam: w, station_m: 0.5}\n");
+  expect_error("monitoring_stations:\n  - {name: root, beam: fin, station_m: 0}\n",
+               "case.yaml:12: monitoring_stations[0] 'root': beam = 'fin' is not a beam of the aircraft; beams: w");
+  expect_error("monitoring_stations:\n  - {name: tip, beam: w, station_m: 1}\n", "station_m = 1 is outside [0, 1)");
+  expect_error(stations + "  - {name: root, beam: w, station_m: 0.5}\n",
+               "case.yaml:13: monitoring_stations[1].name = 'root' is already used by monitoring_stations[0]");
+  expect_error("monitoring_stations:\n  - {name: r, beam: w, station_m: 0, axes: wind}\n",
+               "monitoring_stations[0].axes = 'wind'; allowed: beam");
   EXPECT_EQ(read_case_text(head + "aerodynamics: {method: vortex_lattice}\n", "case.yaml").aerodynamics.method,
             AeroMethod::VortexLattice);
-  EXPECT_NE(error_of(head + "aerodynamics: {method: doublet_lattice}\n")
-                .find("case.yaml:11: aerodynamics.method = 'doublet_lattice'; allowed: strip, vortex_lattice"),
-            std::string::npos) << error_of(head + "aerodynamics: {method: doublet_lattice}\n");
-  EXPECT_NE(error_of(head + "aerodynamics: {method: vortex_lattice, chordwise_panels: 2.5}\n")
-                .find("case.yaml:11: aerodynamics.chordwise_panels = 2.5 must be a whole number in [1, 50]"),
-            std::string::npos);
-  EXPECT_NE(error_of(head + "aerodynamics: {method: vortex_lattice, panels: 4}\n").find("unknown key 'panels'"),
-            std::string::npos);
-  EXPECT_NE(error_of(head + "monitoring_stations:\n  - {name: r, beam: w, station_m: 0, axes: wind}\n")
-                .find("monitoring_stations[0].axes = 'wind'; allowed: beam"),
-            std::string::npos);
+  expect_error("aerodynamics: {method: doublet_lattice}\n",
+               "case.yaml:11: aerodynamics.method = 'doublet_lattice'; allowed: strip, vortex_lattice");
+  expect_error("aerodynamics: {method: vortex_lattice, chordwise_panels: 2.5}\n",
+               "case.yaml:11: aerodynamics.chordwise_panels = 2.5 must be a whole number in [1, 50]");
+  expect_error("aerodynamics: {method: vortex_lattice, panels: 4}\n", "unknown key 'panels'");
 }
 
 }  // namespace
