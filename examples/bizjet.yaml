@@ -197,6 +197,7 @@ gust:
 # Aerodynamics: strips (the paper's method, the default) or a vortex lattice
 # over every surface together, laid on the strips' planform (4 chordwise
 # panels per strip, carry-through across the fuselage): method: vortex_lattice.
+# unsteady: true lets the strips' lift lag (Wagner, Kussner; docs/loads.md).
 aerodynamics:
   method: strip
 

@@ -32,6 +32,7 @@ struct Case {
   int gusts = 1;
   int threads = 1;
   bool lattice = false;       // aerodynamics: vortex lattice at its defaults
+  bool unsteady = false;      // aerodynamics: unsteady strips (Wagner lag states, Kussner gust)
 };
 
 nlohmann::json run_case(const std::string& text, const Case& c) {
@@ -42,6 +43,7 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
   }
   Aircraft a = read_case_text(yaml, "bizjet.yaml");
   if (c.lattice) a.aerodynamics.method = AeroMethod::VortexLattice;
+  a.aerodynamics.unsteady = c.unsteady;
   a.gust.up_and_down = false;
   a.gust.gradients_m.clear();
   for (int g = 0; g < c.gusts; ++g) a.gust.gradients_m.push_back(c.gusts == 1 ? 60.0 : 9.0 + 98.0 * g / (c.gusts - 1));
@@ -105,7 +107,9 @@ int main(int argc, char** argv) {
                                    {"one gust, 20 sections/beam", 20, 1, 1},   {"one gust, 40 sections/beam", 40, 1, 1},
                                    {"one gust, 80 sections/beam", 80, 1, 1},
                                    {"one gust, vortex lattice", 0, 1, 1, true},
-                                   {"sweep of 10 gusts, 1 thread, lattice", 0, 10, 1, true}};
+                                   {"sweep of 10 gusts, 1 thread, lattice", 0, 10, 1, true},
+                                   {"one gust, unsteady strips", 0, 1, 1, false, true},
+                                   {"sweep of 10 gusts, 1 thread, unsteady", 0, 10, 1, false, true}};
   nlohmann::json all;
   all["case_file"] = path;
   all["machine"] = {{"cores", std::thread::hardware_concurrency()}};

@@ -156,6 +156,7 @@ Aircraft from_request(const flexmdo::LoadsRequest& r) {
   a.aerodynamics.chordwise_panels = aero.chordwise_panels();
   a.aerodynamics.spanwise_panels_per_strip = aero.spanwise_panels_per_strip();
   a.aerodynamics.carry_through = aero.carry_through();
+  a.aerodynamics.unsteady = aero.unsteady();
   if (!r.aft_fuselage_override().empty()) {
     const auto& m = r.aft_fuselage_override()[0];
     dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
@@ -256,6 +257,7 @@ flexmdo::LoadsRequest to_request(const Aircraft& a) {
   r.aerodynamics().chordwise_panels(a.aerodynamics.chordwise_panels);
   r.aerodynamics().spanwise_panels_per_strip(a.aerodynamics.spanwise_panels_per_strip);
   r.aerodynamics().carry_through(a.aerodynamics.carry_through);
+  r.aerodynamics().unsteady(a.aerodynamics.unsteady);
   for (const auto& m : a.monitoring_stations) {
     flexmdo::MonitoringStationSpec x;
     x.name(m.name);
@@ -448,6 +450,7 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
     j["aerodynamics"]["carry_through"] = a.aerodynamics.carry_through;
     j["aerodynamics"]["downwash_gradient"] = "not used: the tail's panels see the wing's vortices";
   }
+  j["aerodynamics"]["unsteady"] = a.aerodynamics.unsteady;
   j["aerodynamics"]["lift_slope_per_rad"] = aero.lift_slope_per_rad;
   j["aerodynamics"]["reference_area_m2"] = aero.reference_area_m2;
   j["first_wing_bending_hz"] = r.first_wing_bending_hz;

@@ -268,15 +268,28 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
     labels.push_back("mode " + std::to_string(j + 1) + " (" + modes[j].description + ")");
   }
   ss.coordinates = t;
-  const MatrixXd keff = model.stiffness() - model.aero_stiffness() -
+  // Unsteady strips: the circulatory lift answers a change of angle at once
+  // with phi(0) = 1 - A1 - A2 of its steady value, the rest through the lag
+  // states below (Wagner); the pitch-damping term stays quasi-steady.
+  const bool unsteady = model.aircraft().aerodynamics.unsteady;
+  const double phi0 = unsteady ? 1 - kWagner[0].amplitude - kWagner[1].amplitude : 1.0;
+  const MatrixXd keff = model.stiffness() - phi0 * model.aero_stiffness() -
                         model.follower_stiffness(trim.q, trim.controls, trim.thrust_N);
   const MatrixXd mx = t.transpose() * model.mass() * t;
   const MatrixXd kx = t.transpose() * keff * t;
-  MatrixXd cx = -(t.transpose() * model.aero_damping() * t);
+  MatrixXd cx = -(t.transpose() * (phi0 * (model.aero_damping() - model.pitch_damping()) + model.pitch_damping()) * t);
   for (int j = 0; j < nm; ++j) {
     cx(nr + j, nr + j) += 2 * opt.structural_damping_ratio * 2 * M_PI * modes[j].frequency_hz;
   }
-  const MatrixXd bx = t.transpose() * model.control_force();
+  MatrixXd bu_dyn = model.control_force();
+  bu_dyn.leftCols(kThrust) *= phi0;  // the surfaces' controls lag like any angle; thrust does not
+  const MatrixXd bx = t.transpose() * bu_dyn;
+  // The control law is designed on the quasi-steady rigid aircraft whatever
+  // the aerodynamics, so that the unsteady option changes the aircraft only.
+  const double lag = 1 - phi0;
+  const MatrixXd kx_design = kx - lag * (t.transpose() * model.aero_stiffness() * t);
+  const MatrixXd cx_design = cx - lag * (t.transpose() * (model.aero_damping() - model.pitch_damping()) * t);
+  const MatrixXd bx_design = t.transpose() * model.control_force();
   const MatrixXd gx = t.transpose() * model.gust_force();
   // Displacement states: all coordinates but the lateral and vertical translations.
   std::vector<int> disp;
@@ -285,7 +298,9 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
     disp.push_back(i);
   }
   const int nd = static_cast<int>(disp.size());
-  const int nx = nd + nxi;
+  const int ne = static_cast<int>(model.strips().size());
+  const int nlag = unsteady ? 2 * ne : 0;
+  const int nx = nd + nxi + nlag;
   MatrixXd s = MatrixXd::Zero(nd, nxi);
   for (int i = 0; i < nd; ++i) s(i, disp[i]) = 1;
   Eigen::LLT<MatrixXd> llt(mx);
@@ -293,17 +308,55 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
     throw InvalidInput("the generalized mass matrix is not positive definite: a DOF without inertia");
   }
   ss.a = MatrixXd::Zero(nx, nx);
-  ss.a.topRightCorner(nd, nxi) = s;
-  ss.a.bottomLeftCorner(nxi, nd) = -llt.solve(kx * s.transpose());
-  ss.a.bottomRightCorner(nxi, nxi) = -llt.solve(cx);
+  ss.a.block(0, nd, nd, nxi) = s;
+  ss.a.block(nd, 0, nxi, nd) = -llt.solve(kx * s.transpose());
+  ss.a.block(nd, nd, nxi, nxi) = -llt.solve(cx);
   ss.b_control = MatrixXd::Zero(nx, kControlCount);
-  ss.b_control.bottomRows(nxi) = llt.solve(bx);
+  ss.b_control.block(nd, 0, nxi, kControlCount) = llt.solve(bx);
   ss.b_gust = MatrixXd::Zero(nx, gx.cols());
-  ss.b_gust.bottomRows(nxi) = llt.solve(gx);
+  ss.b_gust.block(nd, 0, nxi, gx.cols()) = llt.solve(gx);
+  if (unsteady) {
+    // Wagner lag states per strip and exponential k: z_k' = beta_k (A_k alpha - z_k),
+    // beta_k = b_k 2V/c, alpha the strip's quasi-steady angle change; the
+    // strip's circulatory angle is phi(0) alpha + z_1 + z_2 (R.T. Jones).
+    ss.unsteady = true;
+    ss.lag_state_begin = nd + nxi;
+    const MatrixXd& fq = model.circulatory_force();  // n x ne, per rad of each strip's angle
+    MatrixXd alpha_q(ne, n), alpha_qd(ne, n), alpha_u(ne, kControlCount);
+    for (int e = 0; e < ne; ++e) {
+      alpha_q.row(e) = model.strips()[e].alpha_q;
+      alpha_qd.row(e) = model.strips()[e].alpha_qdot;
+      alpha_u.row(e) = model.strips()[e].alpha_u;
+    }
+    ss.lag_alpha_state = MatrixXd::Zero(ne, nx);
+    ss.lag_alpha_state.leftCols(nd) = alpha_q * t * s.transpose();
+    ss.lag_alpha_state.block(0, nd, ne, nxi) = alpha_qd * t;
+    ss.lag_alpha_control = alpha_u;
+    const MatrixXd lag_force = llt.solve(t.transpose() * fq);  // nxi x ne
+    ss.kussner_rates_per_s = MatrixXd(ne, 2);
+    for (int k = 0; k < 2; ++k) {
+      const int z = ss.lag_state_begin + k * ne;
+      VectorXd beta(ne);
+      for (int e = 0; e < ne; ++e) {
+        const double semichord_time = 0.5 * model.strips()[e].chord_m / model.airspeed_m_per_s();
+        beta(e) = kWagner[k].rate / semichord_time;
+        ss.kussner_rates_per_s(e, k) = kKussner[k].rate / semichord_time;
+      }
+      ss.a.block(nd, z, nxi, ne) = lag_force;
+      ss.a.block(z, 0, ne, nx) += kWagner[k].amplitude * beta.asDiagonal() * ss.lag_alpha_state;
+      ss.a.block(z, z, ne, ne) -= MatrixXd(beta.asDiagonal());
+      ss.b_control.block(z, 0, ne, kControlCount) = kWagner[k].amplitude * beta.asDiagonal() * alpha_u;
+    }
+  }
   ss.displacement_states = nd;
   ss.displacement_coordinates = disp;
   for (int i = 0; i < nd; ++i) ss.state_labels.push_back(labels[disp[i]]);
   for (int i = 0; i < nxi; ++i) ss.state_labels.push_back("d/dt " + labels[i]);
+  for (int k = 0; k < (unsteady ? 2 : 0); ++k) {
+    for (int e = 0; e < ne; ++e) {
+      ss.state_labels.push_back("Wagner lag " + std::to_string(k + 1) + " of element " + std::to_string(e));
+    }
+  }
   for (int i = 0; i < nr; ++i) if (rigid[i] == 1) ss.plunge_velocity_state = nd + i;
   ss.load_output = MatrixXd::Zero(model.load_recovery().rows(), nx);
   ss.load_output.leftCols(nd) = model.load_recovery() * t * s.transpose();
@@ -325,12 +378,12 @@ StateSpace state_space(const LinearModel& model, const TrimResult& trim, const s
     const int nrd = static_cast<int>(rdisp.size());
     std::vector<int> rig(nr);
     for (int i = 0; i < nr; ++i) rig[i] = i;
-    const MatrixXd mr = pick(mx, rig, rig), kr = pick(kx, rig, rig), cr = pick(cx, rig, rig);
+    const MatrixXd mr = pick(mx, rig, rig), kr = pick(kx_design, rig, rig), cr = pick(cx_design, rig, rig);
     MatrixXd sr = MatrixXd::Zero(nrd, nr);
     for (int i = 0; i < nrd; ++i) sr(i, disp[rdisp[i]]) = 1;
     const std::vector<int> controls = {kElevator, kAileron, kRudder};
     MatrixXd br(nr, controls.size());
-    for (std::size_t c = 0; c < controls.size(); ++c) br.col(c) = bx.block(0, controls[c], nr, 1);
+    for (std::size_t c = 0; c < controls.size(); ++c) br.col(c) = bx_design.block(0, controls[c], nr, 1);
     const int nxr = nrd + nr;
     MatrixXd ar = MatrixXd::Zero(nxr, nxr);
     Eigen::LLT<MatrixXd> lr(mr);
@@ -403,10 +456,34 @@ std::vector<GustCase> gust_cases(const Aircraft& a) {
   return out;
 }
 
+double kussner_one_minus_cos(double amplitude, double gradient_m, double v, double t, double rate1, double rate2) {
+  if (t <= 0) return 0;
+  const double period = 2 * gradient_m / v, omega = 2 * M_PI / period;
+  double out = 0;
+  const double rates[2] = {rate1, rate2};
+  for (int k = 0; k < 2; ++k) {
+    const double a = kKussner[k].amplitude, b = rates[k];
+    const double tt = std::min(t, period);
+    // z' = b (a u - z), u = U/2 (1 - cos omega t), z(0) = 0, up to the gust's end ...
+    double z = a * 0.5 * amplitude *
+               ((1 - std::exp(-b * tt)) -
+                b * (b * std::cos(omega * tt) + omega * std::sin(omega * tt) - b * std::exp(-b * tt)) /
+                    (b * b + omega * omega));
+    // ... then the free decay.
+    if (t > period) z *= std::exp(-b * (t - period));
+    out += z;
+  }
+  return out;
+}
+
 VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t) {
   VectorXd w(ss.strip_delays_s.size());
+  const bool lagged = ss.kussner_rates_per_s.rows() == static_cast<Eigen::Index>(ss.strip_delays_s.size());
   for (std::size_t s = 0; s < ss.strip_delays_s.size(); ++s) {
-    w(s) = g.sign * one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v * (t - ss.strip_delays_s[s]));
+    const double local = t - ss.strip_delays_s[s];
+    w(s) = g.sign * (lagged ? kussner_one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v, local,
+                                                    ss.kussner_rates_per_s(s, 0), ss.kussner_rates_per_s(s, 1))
+                            : one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v * local));
   }
   return w;
 }
@@ -594,6 +671,7 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
 // the strip gust velocities at one output time of a response.
 struct Instant {
   VectorXd q, qd, qdd, dx, w;
+  VectorXd alpha_offset;  // unsteady: each element's lagged angle minus its quasi-steady one
   Eigen::Vector4d u = Eigen::Vector4d::Zero();
 };
 
@@ -610,6 +688,12 @@ Instant instant_of(const StateSpace& ss, const TrimResult& trim, const VectorXd&
   in.qdd = ss.coordinates * in.dx.segment(nd, nxi);
   in.u = trim.controls;
   if (closed_loop) in.u -= ss.gain * x;
+  if (ss.unsteady) {
+    const int ne = static_cast<int>(ss.lag_alpha_state.rows());
+    const VectorXd alpha = ss.lag_alpha_state * x + ss.lag_alpha_control * (in.u - trim.controls);
+    in.alpha_offset = -(kWagner[0].amplitude + kWagner[1].amplitude) * alpha + x.segment(ss.lag_state_begin, ne) +
+                      x.segment(ss.lag_state_begin + ne, ne);
+  }
   return in;
 }
 
@@ -625,7 +709,7 @@ MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const Tri
   for (int k = 0; k < r.states.cols(); ++k) {
     const VectorXd w = gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
     const Instant in = instant_of(ss, trim, r.states.col(k), w, closed_loop);
-    const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w);
+    const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, {}, ss.unsteady ? &in.alpha_offset : nullptr);
     for (int st = 0; st < nst; ++st) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
   }
   return dyn;
@@ -838,7 +922,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     for (int k = 0; k < dyn.cols(); ++k) {
       const VectorXd w = gust_inputs(ss, out.gusts[g], model.airspeed_m_per_s(), r.time_s[k]);
       const Instant in = instant_of(ss, out.trim, r.states.col(k), w, true);
-      const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, roots);
+      const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, roots, ss.unsteady ? &in.alpha_offset : nullptr);
       for (std::size_t b = 0; b < roots.size(); ++b) {
         const int s = roots[b];
         const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));

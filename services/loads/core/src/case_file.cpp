@@ -332,6 +332,10 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
     a.aerodynamics.spanwise_panels_per_strip =
         count("spanwise_panels_per_strip", a.aerodynamics.spanwise_panels_per_strip, 1, 20);
     a.aerodynamics.carry_through = r.boolean("carry_through", a.aerodynamics.carry_through);
+    a.aerodynamics.unsteady = r.boolean("unsteady", a.aerodynamics.unsteady);
+    if (a.aerodynamics.unsteady && a.aerodynamics.method == AeroMethod::VortexLattice) {
+      r.fail(r.child("unsteady"), "aerodynamics.unsteady = true needs method: strip (the lattice is quasi-steady)");
+    }
   }
   if (top.has("monitoring_stations")) read_monitoring_stations(top.child("monitoring_stations"), a, source);
   top.finish();

@@ -185,6 +185,9 @@ void validate(const Aircraft& a) {
     throw InvalidInput("aerodynamics: chordwise_panels = " + std::to_string(aero.chordwise_panels) +
                        " must be a whole number in [1, 50]");
   }
+  if (aero.unsteady && aero.method == AeroMethod::VortexLattice) {
+    throw InvalidInput("aerodynamics: unsteady = true needs method = strip (the lattice is quasi-steady)");
+  }
   if (aero.spanwise_panels_per_strip < 1 || aero.spanwise_panels_per_strip > 20) {
     throw InvalidInput("aerodynamics: spanwise_panels_per_strip = " + std::to_string(aero.spanwise_panels_per_strip) +
                        " must be a whole number in [1, 20]");

@@ -459,6 +459,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     sd.normal = f.e3;
     sd.ac_point_m = force_point;
     sd.lift_slope = lattice ? 0.0 : strip.lift_slope_per_rad;
+    sd.chord_m = strip.chord_m;
     const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
     sd.alpha_q = aoa_axis.transpose() * sp.js.bottomRows<3>();
     sd.alpha_qdot = -(f.e3.transpose() * jangle.topRows<3>()) / v_;
@@ -598,6 +599,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   bufull += fq * au;
   q0full += fq * a0;
   MatrixXd bgfull = fq * ag.asDiagonal();
+  MatrixXd pdfull = MatrixXd::Zero(n, n);  // the strips' pitch damping, a part of cafull
   // Per strip: moment CM0 about the quarter chord, profile drag CD0 along x,
   // and (strips only; the lattice has its chordwise panels) the
   // quasi-steady pitch damping about the quarter chord, thin-airfoil theory,
@@ -631,7 +633,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
       const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * sp.js.bottomRows<3>();
       const double damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
-      cafull += sp.js.bottomRows<3>().transpose() * moment_axis * damping * pitch_rate;
+      pdfull += sp.js.bottomRows<3>().transpose() * moment_axis * damping * pitch_rate;
       StripMoment sm;
       sm.node[0] = node_id[b][sp.k];
       sm.node[1] = node_id[b][sp.k + 1];
@@ -643,6 +645,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       strip_moments_.push_back(sm);
     }
   }
+  cafull += pdfull;
   for (int e = 0; e < ne; ++e) {
     const StripData& sd = strips_[e];
     const ElementGeometry& g = egeo[e];
@@ -792,6 +795,8 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   k_ = r.transpose() * kfull * r;
   ka_ = r.transpose() * kafull * r;
   ca_ = r.transpose() * cafull * r;
+  pitch_damping_ = r.transpose() * pdfull * r;
+  circ_force_ = r.transpose() * fq;
   bu_ = r.transpose() * bufull;
   bg_ = r.transpose() * bgfull;
   q0_ = r.transpose() * q0full;
@@ -811,13 +816,15 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
 }
 
 Eigen::VectorXd LinearModel::normal_forces_N(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
-                                             const Eigen::Vector4d& u, const Eigen::VectorXd& w) const {
+                                             const Eigen::Vector4d& u, const Eigen::VectorXd& w,
+                                             const Eigen::VectorXd* alpha_offset) const {
   Eigen::VectorXd alpha(static_cast<int>(strips_.size()));
   for (std::size_t e = 0; e < strips_.size(); ++e) {
     const auto& s = strips_[e];
     alpha(static_cast<int>(e)) = s.alpha0_rad + s.alpha_q.dot(q) + s.alpha_qdot.dot(qd) + s.alpha_u.dot(u) +
                                  s.alpha_gust_per_m_per_s * w(static_cast<int>(e));
   }
+  if (alpha_offset != nullptr) alpha += *alpha_offset;
   const double qdyn = 0.5 * rho_ * v_ * v_;
   return qdyn * (aero_q_ * alpha);
 }
@@ -872,7 +879,8 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
 
 std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                                      const Eigen::VectorXd& qdd, const Eigen::Vector4d& u,
-                                                     const Eigen::VectorXd& w, const std::vector<int>& only) const {
+                                                     const Eigen::VectorXd& w, const std::vector<int>& only,
+                                                     const Eigen::VectorXd* alpha_offset) const {
   std::vector<Vector3d> force(node_position_.size(), Vector3d::Zero());
   std::vector<Vector3d> moment(node_position_.size(), Vector3d::Zero());
   for (const auto& a : applications_) {
@@ -880,7 +888,7 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
     moment[a.node] += a.moment0;
   }
   const double roll = q(2);
-  const Eigen::VectorXd normal = normal_forces_N(q, qd, u, w);
+  const Eigen::VectorXd normal = normal_forces_N(q, qd, u, w, alpha_offset);
   for (std::size_t s = 0; s < strips_.size(); ++s) {
     const auto& sd = strips_[s];
     const auto& l = strip_lumping_[s];

@@ -173,6 +173,55 @@ TEST(PlungeGust, PeakLoadFactorsMatchTheClosedForm) {
   }
 }
 
+TEST(UnsteadyStrips, TheKussnerFilteredGustMatchesItsOdeIntegratedByRk4) {
+  // Closed form against z' = b (a u - z) integrated numerically (RK4,
+  // 1e-5 s), for a 1-cos gust, during and after it.
+  const double u = 10, h = 20, v = 100, rates[2] = {8.7, 66.7};
+  const double period = 2 * h / v, dt = 1e-5;
+  double z[2] = {0, 0}, t = 0, worst = 0;
+  auto input = [&](double time) { return one_minus_cos(u, h, v * time); };
+  for (int step = 1; t < 3 * period; ++step) {
+    for (int k = 0; k < 2; ++k) {
+      const double a = kKussner[k].amplitude, b = rates[k];
+      auto f = [&](double tt, double zz) { return b * (a * input(tt) - zz); };
+      const double k1 = f(t, z[k]), k2 = f(t + dt / 2, z[k] + dt / 2 * k1), k3 = f(t + dt / 2, z[k] + dt / 2 * k2),
+                   k4 = f(t + dt, z[k] + dt * k3);
+      z[k] += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+    }
+    t = step * dt;
+    if (step % 100 == 0) {
+      worst = std::max(worst, std::abs(kussner_one_minus_cos(u, h, v, t, rates[0], rates[1]) - (z[0] + z[1])));
+    }
+  }
+  EXPECT_LT(worst, 1e-6 * u);
+  EXPECT_DOUBLE_EQ(kussner_one_minus_cos(u, h, v, 0.0, rates[0], rates[1]), 0.0);
+  // A very long gust is seen almost unfiltered.
+  EXPECT_NEAR(kussner_one_minus_cos(u, 5000, v, 50.0, rates[0], rates[1]), u, 1e-3 * u);
+}
+
+TEST(UnsteadyStrips, PlungeGustLoadFactorsMatchPrattAndWalkersAlleviationFactor) {
+  // NACA TR 1206 (Pratt and Walker): a rigid aircraft in plunge with
+  // unsteady lift (Wagner, Kussner) in a 1-cos gust of gradient 12.5 mean
+  // chords reaches Delta n = K_g rho U V a S / (2 W), K_g = 0.88 mu / (5.3 + mu),
+  // mu = 2 (W/S) / (rho c a g). Quasi-steady strips reach more.
+  for (double mu : {10.0, 30.0, 100.0}) {
+    Aircraft a = plunge_aircraft(12.5 * 3.0);
+    const double mass = mu * 1.225 * 3.0 * 5.084 * 30.0 / 2;
+    for (auto& s : a.beams[0].sections) s.mass_kg = mass / 3;
+    a.aerodynamics.unsteady = true;
+    a.options.output_rate_hz = 2000;
+    const double kg = 0.88 * mu / (5.3 + mu);
+    const double pratt = kg * 1.225 * 15.24 * 130 * 5.084 * 30 / (2 * mass * kGravity_m_per_s2);
+    const double unsteady = analyze(a).motions[0].load_factor_max - 1;
+    a.aerodynamics.unsteady = false;
+    const double quasi_steady = analyze(a).motions[0].load_factor_max - 1;
+    std::printf("  mu = %5.1f: Delta n unsteady %.4f, Pratt-Walker %.4f (%+.2f %%), quasi-steady %.4f\n", mu, unsteady,
+                pratt, 100 * (unsteady / pratt - 1), quasi_steady);
+    EXPECT_NEAR(unsteady / pratt, 1.0, 0.03) << "mu = " << mu;
+    EXPECT_LT(unsteady, quasi_steady);
+  }
+}
+
 TEST(RigidAircraft, LoadsComeFromForceSummationAndScaleWithTheLoadFactor) {
   // The plunge aircraft held rigid: strips lumped to nodes 0 / 1 / 2 (at 0,
   // 5, 10 m) take 24 / 52 / 24 % of the lift, the nodes 1/3 of the mass
@@ -574,6 +623,8 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   expect_error("aerodynamics: {method: vortex_lattice, chordwise_panels: 2.5}\n",
                "case.yaml:11: aerodynamics.chordwise_panels = 2.5 must be a whole number in [1, 50]");
   expect_error("aerodynamics: {method: vortex_lattice, panels: 4}\n", "unknown key 'panels'");
+  expect_error("aerodynamics: {method: vortex_lattice, unsteady: true}\n",
+               "aerodynamics.unsteady = true needs method: strip");
 }
 
 }  // namespace
@@ -694,6 +745,17 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
     // Lifting surfaces agree to round-off; the aft fuselage, which carries
     // the tails, to 5e-4 (an open point, see docs/loads.md).
     EXPECT_LT(all.force_summation_difference[b], is_fuselage(a.beams[b].role) ? 1e-3 : 1e-5) << a.beams[b].name;
+  }
+  // The same identity with unsteady strips: force summation then takes each
+  // strip's lagged angle from the Wagner states and the Kussner-filtered gust.
+  Aircraft unsteady = a;
+  unsteady.aerodynamics.unsteady = true;
+  unsteady.options.time_span_s = 0.2;  // the gust's rise
+  const AnalysisResult lagged = analyze(unsteady);
+  ASSERT_TRUE(lagged.state_space.unsteady);
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    EXPECT_LT(lagged.force_summation_difference[b], is_fuselage(a.beams[b].role) ? 1e-3 : 1e-5)
+        << "unsteady, " << a.beams[b].name;
   }
   // With 6 modes the mode displacement method is off, force summation is not.
   a.options.elastic_mode_count = 6;

@@ -41,6 +41,10 @@ TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
   EXPECT_EQ(b.aerodynamics.chordwise_panels, 3);
   EXPECT_EQ(b.aerodynamics.spanwise_panels_per_strip, 2);
   EXPECT_FALSE(b.aerodynamics.carry_through);
+  Aircraft lagged = example();
+  lagged.aerodynamics.unsteady = true;
+  EXPECT_TRUE(from_request(to_request(lagged)).aerodynamics.unsteady);
+  EXPECT_FALSE(from_request(to_request(example())).aerodynamics.unsteady);
   EXPECT_DOUBLE_EQ(b.options.mode_cutoff_frequency_hz, 37.5);
   EXPECT_DOUBLE_EQ(b.options.stability_tolerance_per_s, 2.5e-7);
   EXPECT_TRUE(b.options.fixed_control_loads);

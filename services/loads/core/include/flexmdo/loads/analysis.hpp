@@ -65,7 +65,31 @@ struct StateSpace {
   double highest_retained_hz = 0;   ///< frequency of the highest of them
   std::string mode_selection;       ///< how they were chosen, e.g. "every mode up to 50 Hz (30 modes)"
   std::string aerodynamics = "strip";  ///< the aerodynamic method that built the matrices
+  /// Unsteady strips: x = [displacements; velocities; Wagner lags 1; Wagner lags 2].
+  bool unsteady = false;
+  int lag_state_begin = -1;         ///< index in x of the first lag state
+  Eigen::MatrixXd lag_alpha_state;  ///< elements x states: each element's quasi-steady angle change
+  Eigen::MatrixXd lag_alpha_control;  ///< elements x controls
+  /// Elements x 2: the Kussner exponentials' rates [1/s]; the gust inputs
+  /// are then the Kussner-filtered gust (empty: the gust itself).
+  Eigen::MatrixXd kussner_rates_per_s;
 };
+
+/// An indicial-function exponential: 1 - sum amplitude exp(-rate s), s in semichords travelled.
+struct IndicialTerm {
+  double amplitude = 0;
+  double rate = 0;
+};
+/// Wagner function, R.T. Jones: phi(s) = 1 - 0.165 e^(-0.0455 s) - 0.335 e^(-0.3 s).
+inline constexpr IndicialTerm kWagner[2] = {{0.165, 0.0455}, {0.335, 0.3}};
+/// Kussner function, Sears and Sparks: psi(s) = 1 - 0.5 e^(-0.13 s) - 0.5 e^(-s).
+inline constexpr IndicialTerm kKussner[2] = {{0.5, 0.13}, {0.5, 1.0}};
+
+/// The 1-cos gust of amplitude U and gradient H seen through the Kussner
+/// function, at time t after the element meets it (exact: the two first-order
+/// lags of psi integrated in closed form). rate_k = b_k 2V/c [1/s].
+double kussner_one_minus_cos(double amplitude_m_per_s, double gradient_m, double airspeed_m_per_s, double t_s,
+                             double rate1_per_s, double rate2_per_s);
 
 /// `free` (optional): the model's free modes when already computed; used when
 /// every rigid-body DOF is active (they are then the same eigenproblem).

@@ -134,6 +134,10 @@ struct AerodynamicsOptions {
   /// fuselage to the plane of symmetry (their first strip's chord, moving
   /// with their root), so the lift is not lost at a gap.
   bool carry_through = true;
+  /// Strips: the lift lags a change of angle of attack (Wagner, R.T. Jones's
+  /// two exponentials, as 2 augmented states per strip) and a gust (Kussner,
+  /// Sears-Sparks, in closed form on each strip's gust); false: quasi-steady.
+  bool unsteady = false;
 };
 
 /// A user-named cut where loads are reported (histories, envelope,

@@ -70,6 +70,7 @@ struct StripData {
   Eigen::Matrix<double, 1, kControlCount> alpha_u;
   double alpha_gust_per_m_per_s = 0;  ///< d(alpha)/d(w_gust)
   double lift_slope = 0;          ///< the strip's a [1/rad] (0 for a lattice panel: the lattice sets it)
+  double chord_m = 0;             ///< the strip's chord (a panel: its strip's)
   Eigen::MatrixXd force_map;      ///< 3 x n: dQ/dF for a force at the a.c. point (J^T)
 };
 
@@ -96,9 +97,15 @@ class LinearModel {
   /// Q [m^2 per rad]: normal forces N = q Q alpha of all elements; diagonal
   /// (area x lift slope) for strips, the lattice's coupling otherwise.
   const Eigen::MatrixXd& aero_influence() const { return aero_q_; }
-  /// Normal force of every element [N] in a state q, q', controls u and element gust velocities w.
+  /// Normal force of every element [N] in a state q, q', controls u and
+  /// element gust velocities w; `alpha_offset` [rad], when given, is added
+  /// to every element's angle (the unsteady lags' departure from quasi-steady).
   Eigen::VectorXd normal_forces_N(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot, const Eigen::Vector4d& u,
-                                  const Eigen::VectorXd& w) const;
+                                  const Eigen::VectorXd& w, const Eigen::VectorXd* alpha_offset = nullptr) const;
+  /// q Fn Q (n x elements): generalized force per rad of each element's angle.
+  const Eigen::MatrixXd& circulatory_force() const { return circ_force_; }
+  /// The strips' quasi-steady pitch-damping part of aero_damping() (not lagged).
+  const Eigen::MatrixXd& pitch_damping() const { return pitch_damping_; }
   AeroMethod aero_method() const { return aircraft_.aerodynamics.method; }
   /// What the aerodynamic model amounts to, for reports.
   struct AeroSummary {
@@ -134,7 +141,8 @@ class LinearModel {
   /// everything outboard. Only the stations listed (all when empty).
   std::vector<LoadVector> force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                           const Eigen::VectorXd& qddot, const Eigen::Vector4d& u,
-                                          const Eigen::VectorXd& w, const std::vector<int>& stations = {}) const;
+                                          const Eigen::VectorXd& w, const std::vector<int>& stations = {},
+                                          const Eigen::VectorXd* alpha_offset = nullptr) const;
   /// Which load components the spring forces carry (1) or not (0).
   static LoadVector stiff_components(bool fuselage);
 
@@ -158,7 +166,7 @@ class LinearModel {
   double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
   double wing_lift_centre_x_m_ = 0, tail_downwash_delay_s_ = 0;
   std::vector<DofInfo> dofs_;
-  Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_, aero_q_;
+  Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_, aero_q_, circ_force_, pitch_damping_;
   Eigen::VectorXd q0_;
   std::vector<StripData> strips_;
   std::vector<LoadStation> stations_;
