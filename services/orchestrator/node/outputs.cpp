@@ -211,10 +211,14 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
       auto num = [&](const nlohmann::json& j, const char* key, int digits) {
         return j.contains(key) && j[key].is_number() ? fixed(j[key].get<double>(), digits) : std::string("&ndash;");
       };
-      const auto& l = it.value("loads", nlohmann::json::object());
-      const auto& s = it.value("sections", nlohmann::json::object());
-      const auto& cd = it.value("condensation", nlohmann::json::object());
-      const auto& cv = it.value("convergence", nlohmann::json::object());
+      // A member is an object, or missing (a step that failed, or never ran).
+      auto member = [&](const char* key) {
+        return it.contains(key) && it[key].is_object() ? it[key] : nlohmann::json::object();
+      };
+      const auto l = member("loads");
+      const auto s = member("sections");
+      const auto cd = member("condensation");
+      const auto cv = member("convergence");
       std::string served = s.value("served_by", "") + "; " + cd.value("served_by", "");
       std::string loads = l.value("reused", false) ? "reused from it " + std::to_string(l.value("reused_from_iteration", 0))
                                                    : l.value("source", "") + " (" + l.value("aft_fuselage_matrices_source", "") + ")";

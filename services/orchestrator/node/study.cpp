@@ -559,6 +559,11 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
       // what it computed stays in results.json and the study record.
       cs.verdict = Verdict::Failed;
       cs.message = e.what();
+      // The step that failed left its member empty (null): drop it, so the
+      // outputs see only what was computed.
+      for (auto& it : cs.iterations) {
+        for (auto m = it.begin(); m != it.end();) m = m->is_null() ? it.erase(m) : std::next(m);
+      }
       if (s.print) std::printf("  %s: FAILED: %s\n", cs.concept.c_str(), e.what());
     }
   }

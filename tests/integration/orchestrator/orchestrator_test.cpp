@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <chrono>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -191,6 +193,20 @@ TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
   EXPECT_EQ(r["verdict"], "failed");
   // What was computed before is kept: the loads and sections of iteration 1.
   EXPECT_TRUE(r["concepts"][0]["iterations"][0].contains("sections"));
+  // And the failure path writes its report (issue 15: it crashed on a null step).
+  EXPECT_EQ(o.output().find("json.exception"), std::string::npos) << o.output();
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/missing/report.html"));
+  EXPECT_FALSE(r["concepts"][0]["iterations"][0].contains("condensation"));
+  // With the loads service gone too, nothing is computed, and still a report says so.
+  services.p.front()->signal(SIGKILL);
+  services.p.front()->wait(10);
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // its status lease (1 s) runs out
+  ChildProcess none = orchestrator({"run", case_, "--out", dir_ + "/no-loads", "--discovery-timeout", "3"});
+  EXPECT_EQ(none.wait(90), 1) << none.output();
+  EXPECT_NE(none.output().find("no service 'loads'"), std::string::npos) << none.output();
+  EXPECT_EQ(none.output().find("json.exception"), std::string::npos) << none.output();
+  EXPECT_TRUE(std::filesystem::exists(dir_ + "/no-loads/report.html"));
+  EXPECT_EQ(results(dir_ + "/no-loads")["verdict"], "failed");
 }
 
 TEST(StudyWorkerLoss, APanelSizerKilledMidStudyDoesNotLoseTheStudy) {

@@ -94,7 +94,18 @@ void add_point_masses(const YAML::Node& list, const std::string& path, const std
     const double ixx = r.number("inertia_xx_kg_m2", 0);
     const double iyy = r.number("inertia_yy_kg_m2", 0), izz = r.number("inertia_zz_kg_m2", 0);
     r.text("description", "");
-    if (!(m > 0)) r.fail(list[k], r.path("mass_kg") + " must be > 0");
+    if (!(m > 0) || m > 1e7) r.fail(r.child("mass_kg"), r.path("mass_kg") + " = " + format_value(m) + " must be in (0, 1e7] kg");
+    for (const auto& [key, value] : {std::pair<const char*, double>{"inertia_xx_kg_m2", ixx}, {"inertia_yy_kg_m2", iyy},
+                                     {"inertia_zz_kg_m2", izz}}) {
+      if (value < 0 || value > 1e9) {
+        r.fail(r.has(key) ? r.child(key) : list[k], r.path(key) + " = " + format_value(value) + " must be in [0, 1e9] kg m^2");
+      }
+    }
+    const double length = sections.back().station_m;
+    if (station < 0 || station > length) {
+      r.fail(r.child("station_m"), r.path("station_m") + " = " + format_value(station) + " is off the beam: allowed [0, " +
+                                       format_value(length) + "] m");
+    }
     std::size_t best = 0;
     for (std::size_t i = 1; i < sections.size(); ++i) {
       if (std::abs(sections[i].station_m - station) < std::abs(sections[best].station_m - station)) best = i;
@@ -276,10 +287,14 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
     if (r.has("gradients_m")) a.gust.gradients_m = r.numbers("gradients_m");
     a.gust.up_and_down = r.boolean("up_and_down", true);
     a.gust.design_velocity_eas_m_per_s = r.number("design_velocity_eas_m_per_s", 0);
-    a.gust.max_landing_mass_kg = r.number("max_landing_mass_kg", 0);
-    a.gust.max_takeoff_mass_kg = r.number("max_takeoff_mass_kg", 0);
-    a.gust.max_zero_fuel_mass_kg = r.number("max_zero_fuel_mass_kg", 0);
-    a.gust.max_operating_altitude_m = r.number("max_operating_altitude_m", 0);
+    // CS-25's Fg needs all four masses and altitudes: required unless a
+    // design velocity (or the paper's gust duration with one) is given.
+    const bool cs25 = a.gust.design_velocity_eas_m_per_s == 0;
+    auto cs25_key = [&](const char* key) { return cs25 ? r.number(key) : r.number(key, 0); };
+    a.gust.max_landing_mass_kg = cs25_key("max_landing_mass_kg");
+    a.gust.max_takeoff_mass_kg = cs25_key("max_takeoff_mass_kg");
+    a.gust.max_zero_fuel_mass_kg = cs25_key("max_zero_fuel_mass_kg");
+    a.gust.max_operating_altitude_m = cs25_key("max_operating_altitude_m");
     a.gust.duration_s = r.number("duration_s", 0);
   }
   if (top.has("loads_options")) {

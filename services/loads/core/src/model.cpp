@@ -108,9 +108,11 @@ void validate(const Aircraft& a) {
       }
       require_finite(at, "station_m", sec.station_m);
       require_positive(at, "mass_kg", sec.mass_kg);
+      require_in_range(at, "mass_kg", sec.mass_kg, 0.0, 1e7);
       require_finite(at, "cg_offset_y_m", sec.cg_offset_y_m);
       require_finite(at, "cg_offset_z_m", sec.cg_offset_z_m);
       require_positive(at, "inertia_xx_kg_m2", sec.inertia_xx_kg_m2);
+      require_in_range(at, "inertia_xx_kg_m2", sec.inertia_xx_kg_m2, 0.0, 1e9);
       require_in_range(at, "inertia_yy_kg_m2", sec.inertia_yy_kg_m2, 0.0, 1e9);
       require_in_range(at, "inertia_zz_kg_m2", sec.inertia_zz_kg_m2, 0.0, 1e9);
       const double offset2 = sec.cg_offset_y_m * sec.cg_offset_y_m + sec.cg_offset_z_m * sec.cg_offset_z_m;
@@ -120,11 +122,15 @@ void validate(const Aircraft& a) {
                            "; it is about the reference axis, so it includes the c.g. offset");
       }
       require_positive(at, "gj_N_m2", sec.gj_N_m2);
+      require_in_range(at, "gj_N_m2", sec.gj_N_m2, 0.0, 1e15);
       if (fus) {
         require_positive(at, "ei_y_N_m2", sec.ei_y_N_m2);
         require_positive(at, "ei_z_N_m2", sec.ei_z_N_m2);
+        require_in_range(at, "ei_y_N_m2", sec.ei_y_N_m2, 0.0, 1e15);
+        require_in_range(at, "ei_z_N_m2", sec.ei_z_N_m2, 0.0, 1e15);
       } else {
         require_positive(at, "ei_normal_N_m2", sec.ei_normal_N_m2);
+        require_in_range(at, "ei_normal_N_m2", sec.ei_normal_N_m2, 0.0, 1e15);
       }
     }
     if (fus && !beam.strips.empty()) {
@@ -136,8 +142,8 @@ void validate(const Aircraft& a) {
       const Strip& st = beam.strips[s];
       const std::string at = where + " strips[" + std::to_string(s) + "]";
       require_in_range(at, "span_station_m", st.span_station_m, 0.0, length);
-      require_positive(at, "span_width_m", st.span_width_m);
-      require_positive(at, "chord_m", st.chord_m);
+      require_in_range(at, "span_width_m", st.span_width_m, 1e-3, 100.0);
+      require_in_range(at, "chord_m", st.chord_m, 1e-3, 100.0);
       require_in_range(at, "lift_slope_per_rad", st.lift_slope_per_rad, 1e-6, 20.0);
       require_in_range(at, "cl0", st.cl0, -3.0, 3.0);
       require_in_range(at, "cm0", st.cm0, -1.0, 1.0);

@@ -625,6 +625,28 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   expect_error("aerodynamics: {method: vortex_lattice, panels: 4}\n", "unknown key 'panels'");
   expect_error("aerodynamics: {method: vortex_lattice, unsteady: true}\n",
                "aerodynamics.unsteady = true needs method: strip");
+  // Issue 15: a key given twice, a CS-25 key left out, a negative point-mass
+  // inertia and a chord of 1e-300 were accepted.
+  expect_error("loads_options: {time_span_s: 5}\nloads_options: {time_span_s: 1e9}\n",
+               "case.yaml:12: key loads_options is given twice (first at line 11); keep one");
+  expect_error("loads_options: {time_span_s: 5, time_span_s: 6}\n",
+               "case.yaml:11: key loads_options.time_span_s is given twice (first at line 11)");
+  const std::string cs25_gust = "gust: {max_landing_mass_kg: 9, max_takeoff_mass_kg: 10, max_zero_fuel_mass_kg: 8}\n";
+  const std::string no_altitude = "aircraft:\n  name: a\n  beams:\n" + good_beam +
+                                  "flight: {true_airspeed_m_per_s: 100, altitude_m: 0}\n" + cs25_gust;
+  EXPECT_NE(error_of(no_altitude).find("missing key gust.max_operating_altitude_m"), std::string::npos)
+      << error_of(no_altitude);
+  std::string bad_mass = good_beam + "      point_masses:\n        - {station_m: 0.5, mass_kg: 5, inertia_yy_kg_m2: -2}\n";
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + bad_mass + tail)
+                .find("point_masses[0].inertia_yy_kg_m2 = -2 must be in [0, 1e9] kg m^2"),
+            std::string::npos) << error_of("aircraft:\n  name: a\n  beams:\n" + bad_mass + tail);
+  std::string off_beam = good_beam + "      point_masses:\n        - {station_m: 42, mass_kg: 5}\n";
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + off_beam + tail)
+                .find("point_masses[0].station_m = 42 is off the beam: allowed [0, 1] m"),
+            std::string::npos) << error_of("aircraft:\n  name: a\n  beams:\n" + off_beam + tail);
+  std::string thin = good_beam + "      strips: [{span_station_m: 0.5, span_width_m: 1, chord_m: 1.0e-300, lift_slope_per_rad: 5}]\n";
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + thin + tail).find("strips[0]: chord_m = 1e-300 is outside the allowed range [0.001, 100]"),
+            std::string::npos) << error_of("aircraft:\n  name: a\n  beams:\n" + thin + tail);
 }
 
 }  // namespace

@@ -115,7 +115,7 @@ TEST(LoadsTranslator, BadMembersAreNamed) {
   EXPECT_NE(error_of(r).find("has 1 section(s); a beam needs at least 2"), std::string::npos) << error_of(r);
   r = to_request(example());
   r.beams()[3].strips()[0].chord_m(0);
-  EXPECT_NE(error_of(r).find("strips[0]: chord_m = 0 must be greater than 0"), std::string::npos) << error_of(r);
+  EXPECT_NE(error_of(r).find("strips[0]: chord_m = 0 is outside the allowed range [0.001, 100]"), std::string::npos) << error_of(r);
 }
 
 TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {

@@ -3,6 +3,7 @@
 #include "flexmdo/util/errors.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace flexmdo::panel {
 
@@ -119,8 +120,11 @@ std::vector<PlyStress> ply_stresses(const Laminate& l, const Eigen::Matrix<doubl
 double tsai_hill_index(const PlyMaterial& m, const Eigen::Vector3d& s) {
   const double x = s(0) >= 0 ? m.xt_Pa : m.xc_Pa;
   const double y = s(1) >= 0 ? m.yt_Pa : m.yc_Pa;
-  return (s(0) / x) * (s(0) / x) - s(0) * s(1) / (x * x) + (s(1) / y) * (s(1) / y) +
-         (s(2) / m.s12_Pa) * (s(2) / m.s12_Pa);
+  // As ratios (x * x underflows for a strength of 1e-300). An index that is
+  // not a finite number (a stress or strength out of range) is a failure.
+  const double r0 = s(0) / x, r1 = s(1) / y, r01 = s(1) / x, r2 = s(2) / m.s12_Pa;
+  const double index = r0 * r0 - r0 * r01 + r1 * r1 + r2 * r2;
+  return std::isfinite(index) ? index : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace flexmdo::panel

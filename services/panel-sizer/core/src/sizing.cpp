@@ -103,6 +103,7 @@ std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& s, const st
                                       {"crimping_shear", inf, ""},
                                       {"panel_buckling", inf, ""}};
   auto keep = [&](int k, double v, const std::string& c) {
+    if (std::isnan(v)) v = 0;  // a reserve that is not a number is no reserve: never feasible
     if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
   };
   const double ex = 1.0 / (w.facing_abd.a.inverse()(0, 0) * w.tf);  // facing modulus along x
@@ -339,6 +340,7 @@ std::vector<ReserveFactor> reserve_factors(const PanelSpec& s, const StiffenedCh
                                       {"skin_buckling", inf, ""},       {"web_local_buckling", inf, ""},
                                       {"column_buckling", inf, ""},     {"panel_shear_buckling", inf, ""}};
   auto keep = [&](int k, double v, const std::string& c) {
+    if (std::isnan(v)) v = 0;  // a reserve that is not a number is no reserve: never feasible
     if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
   };
   const double clear = g.spacing_m - g.flange_width_m;

@@ -246,6 +246,29 @@ TEST(SandwichSizing, AnOverloadedPanelIsInfeasibleWithItsLimit) {
   EXPECT_LT(min_rf(d.reserve_factors), 1.0);
 }
 
+TEST(Sizing, AStrengthOf1e300thOrLoadsOf1e300AreNeverFeasible) {
+  // Issue 15: xt = 1e-300 squared to 0, the Tsai-Hill index became NaN and
+  // max() dropped it: the panel passed, lighter than with the real material.
+  PanelSpec weak = sandwich_panel(-150e3, 40e3, 1.5);
+  weak.ply.xt_Pa = weak.ply.xc_Pa = 1e-300;
+  EXPECT_TRUE(std::isinf(tsai_hill_index(weak.ply, Eigen::Vector3d(-1e6, 0, 0))));
+  const PanelDesign d = size_sandwich(weak);
+  EXPECT_EQ(d.status, SizingStatus::Infeasible) << d.message;
+  EXPECT_NE(d.message.find("cannot be carried within the bounds"), std::string::npos) << d.message;
+  const StiffenedDesign st = size_stiffened(weak);
+  EXPECT_EQ(st.design.status, SizingStatus::Infeasible) << st.design.message;
+  for (double load : {1e154, 1e300}) {
+    const PanelSpec huge = sandwich_panel(-load, load, 1.5);
+    const PanelDesign h = size_sandwich(huge);
+    EXPECT_EQ(h.status, SizingStatus::Infeasible) << load << ": " << h.message;
+    for (const auto& rf : sandwich_reserve_factors(huge, {0, 45, -45, 90}, 0.02, {})) {
+      EXPECT_FALSE(std::isnan(rf.value)) << rf.constraint;
+      EXPECT_LT(rf.value, 1.0) << rf.constraint << " at " << load << " N/m";
+    }
+    EXPECT_EQ(size_stiffened(huge).design.status, SizingStatus::Infeasible) << load;
+  }
+}
+
 TEST(SandwichSizing, BadInputIsNamed) {
   PanelSpec p = sandwich_panel(-150e3, 40e3, 1.5);
   p.load_cases[1].nxy_N_per_m = std::nan("");
