@@ -53,11 +53,15 @@ int main(int argc, char** argv) {
   double submit_timeout_s = 3600;
   auto* submit = app.add_subcommand("submit", "send a case to a running serve and wait for its study");
   submit->add_option("case", o.case_path, "case file (YAML)")->required();
-  submit->add_option("--out", o.study_dir, "study folder on the serve's host")->required();
+  submit->add_option("--out", o.study_dir,
+                     "study folder on the serve's host: relative to its --studies-root, or absolute below it")
+      ->required();
   submit->add_option("--study-id", o.study_id, "study id (default: the folder's name)");
   submit->add_option("--timeout", submit_timeout_s, "seconds to wait for the study")->check(CLI::Range(1.0, 604800.0));
   auto* serve = app.add_subcommand("serve", "run the studies asked for on flexmdo/orchestrator/request until SIGINT/SIGTERM");
   add_transport(serve);
+  serve->add_option("--studies-root", o.studies_root,
+                    "the folder every study of this serve goes below (default: ./studies); others are refused");
   CLI11_PARSE(app, argc, argv);
   o.in_process_options.condensation =
       condensation == "beam" ? flexmdo::condensation::Implementation::Beam : flexmdo::condensation::Implementation::Shell;

@@ -57,6 +57,19 @@ int run_study_command(const RunOptions& o) {
   return exit_status(r.verdict());
 }
 
+std::string study_dir_below(const std::string& studies_root, const std::string& requested) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::weakly_canonical(fs::absolute(studies_root));
+  const fs::path asked(requested);
+  const fs::path dir = fs::weakly_canonical(asked.is_absolute() ? asked : root / asked);
+  const fs::path inside = dir.lexically_relative(root);
+  if (requested.empty() || inside.empty() || inside == "." || *inside.begin() == "..") {
+    throw InvalidInput("StudyRequest.study_dir = '" + requested + "' is not a folder below this serve's studies root " +
+                       root.string() + " (flexmdo-orchestrator serve --studies-root); give a folder name below it");
+  }
+  return dir.string();
+}
+
 int serve_studies(const RunOptions& o) {
   return dds::run_service<StudyRequestPubSubType, StudyReplyPubSubType>(
       o.dds.participant, "orchestrator", "flexmdo-orchestrator",
@@ -66,7 +79,7 @@ int serve_studies(const RunOptions& o) {
           if (req.study_dir().empty()) throw InvalidInput("StudyRequest.study_dir is empty; give the study folder");
           if (req.case_yaml().empty()) throw InvalidInput("StudyRequest.case_yaml is empty; give the case's text");
           RunOptions run = o;
-          run.study_dir = req.study_dir();
+          run.study_dir = study_dir_below(o.studies_root, req.study_dir());  // before anything is written
           run.resume = req.resume();
           run.study_id = req.header().study_id();
           std::filesystem::create_directories(run.study_dir);
@@ -91,7 +104,7 @@ int submit_study(const RunOptions& o, double timeout_s) {
   StudyRequest req;
   req.case_yaml(read_text_file(o.case_path));
   req.case_name(o.case_path);
-  req.study_dir(std::filesystem::absolute(o.study_dir).string());
+  req.study_dir(o.study_dir);  // the serve takes a relative folder below its studies root
   req.resume(o.resume);
   req.header().study_id(o.study_id);
   dds::ServiceClient<StudyRequestPubSubType, StudyReplyPubSubType> client(o.dds.participant, "orchestrator",

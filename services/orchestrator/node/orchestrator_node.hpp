@@ -10,6 +10,8 @@ namespace flexmdo::orchestrator {
 
 struct RunOptions {
   std::string case_path, study_dir, study_id;
+  /// serve: every study folder lies below this one (relative study_dir: below it).
+  std::string studies_root = "studies";
   bool resume = false;
   bool in_process = false;
   bool quiet = false;
@@ -24,7 +26,13 @@ int exit_status(Verdict verdict);
 /// report is. Returns exit_status of the verdict.
 int run_study_command(const RunOptions& options);
 
-/// Serves StudyRequest on flexmdo/orchestrator/request until SIGINT/SIGTERM.
+/// The folder a StudyRequest names, inside `studies_root`: a relative path
+/// is taken below it, an absolute one must lie below it. Throws InvalidInput
+/// (naming both) for a folder outside it, before anything is written.
+std::string study_dir_below(const std::string& studies_root, const std::string& requested);
+
+/// Serves StudyRequest on flexmdo/orchestrator/request until SIGINT/SIGTERM;
+/// writes only below options.studies_root.
 int serve_studies(const RunOptions& options);
 
 /// Sends a case to a serve and waits for its reply.

@@ -18,9 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include <csignal>
-#include <chrono>
 #include <filesystem>
-#include <thread>
 #include <fstream>
 #include <memory>
 #include <set>
@@ -170,10 +168,18 @@ TEST_F(StudyOverDds, BeamCondensationSwappedInRunsToTheEndAndIsNamed) {
 
 TEST_F(StudyOverDds, ServeRunsASubmittedStudy) {
   Services services;
-  ChildProcess serve = orchestrator({"serve"});
+  ChildProcess serve = orchestrator({"serve", "--studies-root", dir_});
   ASSERT_TRUE(serve.wait_for_output("serving as", 30)) << serve.output();
   const std::string out = dir_ + "/served";
-  ChildProcess submit = orchestrator({"submit", case_, "--out", out, "--study-id", "submitted"});
+  // Issue 15: a folder outside the serve's root is refused before anything is written.
+  const std::string outside = temp_dir("outside") + "/planted";
+  ChildProcess planted = orchestrator({"submit", case_, "--out", outside});
+  EXPECT_EQ(planted.wait(60), 2) << planted.output();
+  EXPECT_NE(planted.output().find("is not a folder below this serve's studies root"), std::string::npos) << planted.output();
+  EXPECT_FALSE(std::filesystem::exists(outside));
+  ChildProcess climbing = orchestrator({"submit", case_, "--out", "../escape"});
+  EXPECT_EQ(climbing.wait(60), 2) << climbing.output();
+  ChildProcess submit = orchestrator({"submit", case_, "--out", "served", "--study-id", "submitted"});
   ASSERT_EQ(submit.wait(120), 0) << submit.output() << serve.output();
   EXPECT_NE(submit.output().find("study 'submitted' converged"), std::string::npos) << submit.output();
   expect_same_design(*reference_, results(out));
@@ -197,11 +203,10 @@ TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
   EXPECT_EQ(o.output().find("json.exception"), std::string::npos) << o.output();
   EXPECT_TRUE(std::filesystem::exists(dir_ + "/missing/report.html"));
   EXPECT_FALSE(r["concepts"][0]["iterations"][0].contains("condensation"));
-  // With the loads service gone too, nothing is computed, and still a report says so.
-  services.p.front()->signal(SIGKILL);
-  services.p.front()->wait(10);
-  std::this_thread::sleep_for(std::chrono::seconds(2));  // its status lease (1 s) runs out
-  ChildProcess none = orchestrator({"run", case_, "--out", dir_ + "/no-loads", "--discovery-timeout", "3"});
+  // With no service at all (a domain nobody else uses), nothing is
+  // computed, and still a report says so.
+  ChildProcess none({bin("flexmdo-orchestrator"), "run", case_, "--out", dir_ + "/no-loads", "--discovery-timeout", "3"},
+                    {"FLEXMDO_DOMAIN_ID=231"});
   EXPECT_EQ(none.wait(90), 1) << none.output();
   EXPECT_NE(none.output().find("no service 'loads'"), std::string::npos) << none.output();
   EXPECT_EQ(none.output().find("json.exception"), std::string::npos) << none.output();

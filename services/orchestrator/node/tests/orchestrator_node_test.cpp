@@ -63,6 +63,24 @@ void expect_same_design(const nlohmann::json& a, const nlohmann::json& b) {
 
 }  // namespace
 
+TEST(Serve, StudyFoldersStayBelowTheStudiesRoot) {
+  const fs::path root = fs::temp_directory_path() / ("flexmdo-root-" + std::to_string(::getpid()));
+  fs::create_directories(root);
+  const std::string r = fs::weakly_canonical(root).string();
+  EXPECT_EQ(study_dir_below(root.string(), "a/b"), r + "/a/b");
+  EXPECT_EQ(study_dir_below(root.string(), r + "/c"), r + "/c");
+  for (const std::string& bad : std::vector<std::string>{"/etc/flexmdo", "../escape", "a/../../escape", "", ".", r}) {
+    try {
+      study_dir_below(root.string(), bad);
+      ADD_FAILURE() << "'" << bad << "' was accepted";
+    } catch (const flexmdo::InvalidInput& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a folder below this serve's studies root " + r), std::string::npos)
+          << e.what();
+    }
+  }
+  fs::remove_all(root);
+}
+
 TEST(StudyRecord, StepsSurviveReopeningAndRepeatsAreIgnored) {
   const std::string dir = temp_dir("record");
   {
