@@ -432,6 +432,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     int k = 0;
     double xi = 0;
     double downwash_gradient = 0;
+    Vector3d force_offset = Vector3d::Zero();  // force point from the axis point the kinematics ride on
   };
   std::vector<ElementGeometry> egeo;
   auto add_element = [&](int b, int strip_index, const SpanPoint& sp, const Vector3d& force_point,
@@ -443,7 +444,8 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     g.js = sp.js;
     g.k = sp.k;
     g.xi = sp.xi;
-    g.jac = shifted(sp.js, force_point - sp.r);
+    g.force_offset = force_point - sp.r;
+    g.jac = shifted(sp.js, g.force_offset);
     const MatrixXd jangle = shifted(sp.js, angle_point - sp.r);
     const bool htail = beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
     g.downwash_gradient = (htail && !lattice) ? beam.downwash_gradient : 0.0;
@@ -649,15 +651,11 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   for (int e = 0; e < ne; ++e) {
     const StripData& sd = strips_[e];
     const ElementGeometry& g = egeo[e];
-    const SpanPoint sp{MatrixXd(), g.k, g.xi, Vector3d::Zero()};
-    const Vector3d ref = beams[sd.beam].attach_m +
-                         ((1 - g.xi) * beams[sd.beam].sections[g.k].station_m + g.xi * beams[sd.beam].sections[g.k + 1].station_m) *
-                             frames[sd.beam].d;
     StripLumping lump;
-    lump.ac_offset = sd.ac_point_m - ref;
+    lump.ac_offset = g.force_offset;  // as the kinematics lump the force: at the nodes, with its moment
     for (int side = 0; side < 2; ++side) {
-      lump.node[side] = node_id[sd.beam][sp.k + side];
-      lump.weight[side] = side == 0 ? 1 - sp.xi : sp.xi;
+      lump.node[side] = node_id[sd.beam][g.k + side];
+      lump.weight[side] = side == 0 ? 1 - g.xi : g.xi;
     }
     strip_lumping_.push_back(lump);
   }
