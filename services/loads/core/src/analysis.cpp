@@ -819,7 +819,8 @@ double gust_end_s(const StateSpace& ss, const GustCase& g, double v) {
 }
 
 // Every gust's loads reduced to envelopes (static + dynamic), with the
-// motions; `each` sees every gust's dynamic loads before they are dropped.
+// motions; `each` sees every gust's dynamic loads, motion and end time
+// before they are dropped.
 template <typename Each>
 SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimResult& trim,
                     const std::vector<GustCase>& gusts, const std::vector<Response>& responses, bool closed_loop,
@@ -838,7 +839,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
         reduce(out.stations[s], total, static_cast<int>(g), r.time_s[k], end, out.motions.back(), k);
       }
     }
-    each(g, dyn, out.motions.back());
+    each(g, dyn, out.motions.back(), end);
   }
   return out;
 }
@@ -897,14 +898,13 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   }
   const std::vector<Response> responses = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), io, threads);
   SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true,
-                               [&](std::size_t g, const MatrixXd& dyn, const GustMotion& motion) {
+                               [&](std::size_t g, const MatrixXd& dyn, const GustMotion& motion, double end) {
     const Response& r = responses[g];
     out.cvode.push_back(r.stats);
     if (out.time_s.empty()) out.time_s = r.time_s;
     std::vector<MatrixXd> hist;
     for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
     out.root_histories.push_back(std::move(hist));
-    const double end = gust_end_s(ss, out.gusts[g], model.airspeed_m_per_s());
     for (std::size_t m = 0; m < maps.size(); ++m) {
       auto& res = out.monitoring[m];
       const MatrixXd h = (maps[m].transfer * dyn.block(6 * maps[m].station, 0, 6, dyn.cols())).transpose();
@@ -945,7 +945,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     IntegrationOptions fixed = io;
     fixed.closed_loop = false;
     const auto open = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), fixed, threads);
-    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, const GustMotion&) {});
+    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, const GustMotion&, double) {});
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();

@@ -568,7 +568,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       wg += w * sd.alpha_gust_per_m_per_s;
       wx += w * sd.ac_point_m.x();
     }
-    wing_lift_centre_x_m_ = wx;
     for (int e = 0; e < ne; ++e) {
       const double de = egeo[e].downwash_gradient;
       if (de == 0 || weight == 0) continue;

@@ -155,8 +155,6 @@ class LinearModel {
   /// "beam sections", or the source of the override in use.
   std::string aft_fuselage_source() const;
   double airspeed_m_per_s() const { return v_; }
-  /// x of the wing's centre of lift (lift-slope weighted strip a.c.s) [m], body axes.
-  double wing_lift_centre_x_m() const { return wing_lift_centre_x_m_; }
   /// The longest wing-to-tail convection delay of the tail's downwash [s].
   double tail_downwash_delay_s() const { return tail_downwash_delay_s_; }
   double density_kg_per_m3() const { return rho_; }
@@ -164,7 +162,7 @@ class LinearModel {
  private:
   Aircraft aircraft_;
   double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
-  double wing_lift_centre_x_m_ = 0, tail_downwash_delay_s_ = 0;
+  double tail_downwash_delay_s_ = 0;
   std::vector<DofInfo> dofs_;
   Eigen::MatrixXd m_, k_, ka_, ca_, bu_, bg_, lr_, aero_q_, circ_force_, pitch_damping_;
   Eigen::VectorXd q0_;
