@@ -52,8 +52,13 @@ set_property(GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN 10)
 # flexmdo_add_test(NAME <n> AREA <area> KIND <unit|integration> COMMAND ... [TIMEOUT s] [ENV ...])
 # AREA is one of dds loads panel section condensation orchestrator monitor.
 function(flexmdo_add_test)
-  cmake_parse_arguments(ARG "" "NAME;AREA;KIND;TIMEOUT" "COMMAND;ENV" ${ARGN})
-  set(areas dds loads panel section condensation orchestrator monitor)
+  cmake_parse_arguments(ARG "" "NAME;AREA;KIND;TIMEOUT" "COMMAND;ENV;LABELS" ${ARGN})
+  set(areas dds loads panel section condensation orchestrator monitor dashboard)
+  foreach(label IN LISTS ARG_LABELS)
+    if(NOT label MATCHES "^(security|reliability)$")
+      message(FATAL_ERROR "flexmdo_add_test(${ARG_NAME}): LABELS '${label}' must be security or reliability")
+    endif()
+  endforeach()
   if(NOT ARG_AREA IN_LIST areas)
     message(FATAL_ERROR "flexmdo_add_test(${ARG_NAME}): AREA '${ARG_AREA}' is not one of ${areas}")
   endif()
@@ -68,7 +73,7 @@ function(flexmdo_add_test)
   set_property(GLOBAL PROPERTY FLEXMDO_NEXT_DOMAIN ${next})
   add_test(NAME ${ARG_NAME} COMMAND ${ARG_COMMAND})
   set_tests_properties(${ARG_NAME} PROPERTIES
-    LABELS "${ARG_AREA};${ARG_KIND}"
+    LABELS "${ARG_AREA};${ARG_KIND};${ARG_LABELS}"
     TIMEOUT ${ARG_TIMEOUT}
     ENVIRONMENT "FLEXMDO_DOMAIN_ID=${domain};FLEXMDO_BIN_DIR=${PROJECT_BINARY_DIR}/bin;FLEXMDO_SOURCE_DIR=${PROJECT_SOURCE_DIR};${ARG_ENV}")
 endfunction()

@@ -66,11 +66,12 @@ int run_request(const dds::ParticipantOptions& popts, const std::string& case_pa
   return reply.checks_passed() ? 0 : 3;
 }
 
-int run_serve(const dds::ParticipantOptions& popts) {
+int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts) {
   return dds::run_service<CondensationRequestPubSubType, CondensationReplyPubSubType>(
       popts, "condensation", implementation_name(kImplementation), [](dds::Participant&, dds::StatusPublisher&) {
         return [](const CondensationRequest& req, CondensationReply& rep) { condense(req, kImplementation, rep); };
-      });
+      },
+      "", sopts);
 }
 
 }  // namespace flexmdo::condensation
@@ -91,6 +92,8 @@ int main(int argc, char** argv) {
   condense->add_option("--concept", concept, "which run of sections.json (default: the first)");
   condense->add_option("--out", out_dir, "output folder");
   auto* serve = app.add_subcommand("serve", "serve condensation requests over DDS until SIGINT/SIGTERM");
+  flexmdo::dds::ServerOptions sopts;
+  flexmdo::dds::add_server_options(*serve, sopts);
   double timeout_s = 300;
   auto* request = app.add_subcommand("request", "send a case's sections to a running condensation service");
   request->add_option("case", case_path, "case file (YAML)")->required();
@@ -101,7 +104,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors(name, [&] {
     if (*condense) return flexmdo::condensation::run_condense(case_path, sections, concept, out_dir);
-    if (*serve) return flexmdo::condensation::run_serve(popts);
+    if (*serve) return flexmdo::condensation::run_serve(popts, sopts);
     if (*request) return flexmdo::condensation::run_request(popts, case_path, sections, concept, out_dir, timeout_s);
     return 0;
   });

@@ -6,6 +6,11 @@
 //   flexmdo-echo publish-matrices --dofs 1024   publish a large state sample (late joiners get it)
 //   flexmdo-echo subscribe-matrices          receive it and check its checksum
 //   flexmdo-echo self-test                   the handler in-process, no DDS
+//   flexmdo-echo fault hang|forge            a misbehaving worker, for tests:
+//       hang:  announces itself, accepts every request meant for it, never answers;
+//       forge: answers every request first, in the name of the worker it was
+//              sent to (its instance id copied from the open request), with
+//              a wrong payload, and announces itself under that id too
 #include "echo_node.hpp"
 
 #include "flexmdo/dds/cli.hpp"
@@ -18,6 +23,7 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <thread>
 
 namespace flexmdo {
@@ -26,7 +32,7 @@ using EchoClient = dds::RequestClient<EchoRequestPubSubType, EchoReplyPubSubType
 using EchoServer = dds::ServiceServer<EchoRequestPubSubType, EchoReplyPubSubType>;
 
 int serve(const dds::ParticipantOptions& popts, const std::string& implementation,
-          double lease_s) {
+          double lease_s, const dds::ServerOptions& sopts) {
   dds::install_shutdown_handlers();
   dds::Participant participant([&] {
     auto o = popts;
@@ -39,7 +45,7 @@ int serve(const dds::ParticipantOptions& popts, const std::string& implementatio
   status_options.period_s = std::min(0.5, lease_s / 4);
   dds::StatusPublisher status(participant, dds::make_identity("echo", implementation),
                               topics.request_topic, status_options);
-  EchoServer server(participant, topics, status);
+  EchoServer server(participant, topics, status, sopts);
   std::cout << implementation << ": serving as " << status.identity().instance_id << " on '"
             << topics.request_topic << "' (domain " << participant.options().domain_id << ")"
             << std::endl;
@@ -50,7 +56,8 @@ int serve(const dds::ParticipantOptions& popts, const std::string& implementatio
   return 0;
 }
 
-int ping(const dds::ParticipantOptions& popts, int count, unsigned doubles, double timeout_s) {
+int ping(const dds::ParticipantOptions& popts, int count, unsigned doubles, double timeout_s,
+         double work_time_s, double stall_s) {
   dds::install_shutdown_handlers();
   dds::Participant participant(popts);
   dds::StatusTracker tracker(participant);
@@ -59,11 +66,13 @@ int ping(const dds::ParticipantOptions& popts, int count, unsigned doubles, doub
   dds::CallOptions call;
   call.timeout_s = timeout_s;
   call.discovery_timeout_s = timeout_s;
+  call.stall_s = stall_s;
   int failures = 0;
   for (int i = 0; i < count && !dds::shutdown_requested(); ++i) {
     EchoRequest req;
     req.payload().resize(doubles);
     for (unsigned k = 0; k < doubles; ++k) req.payload()[k] = i + 0.5 * k;
+    req.work_time_s(work_time_s);
     const auto t0 = std::chrono::steady_clock::now();
     try {
       const EchoReply rep = client.call(req, call);
@@ -79,8 +88,73 @@ int ping(const dds::ParticipantOptions& popts, int count, unsigned doubles, doub
       ++failures;
     }
   }
+  const auto st = client.stats();
+  std::printf("client: %llu sent, %llu resent, %llu accepted, %llu progress, %llu stalls, %llu rejected replies, "
+              "%llu ignored impersonations\n",
+              static_cast<unsigned long long>(st.sent), static_cast<unsigned long long>(st.resent),
+              static_cast<unsigned long long>(st.accepted), static_cast<unsigned long long>(st.progress),
+              static_cast<unsigned long long>(st.stalls), static_cast<unsigned long long>(st.rejected_replies),
+              static_cast<unsigned long long>(tracker.impersonations()));
   std::fflush(stdout);
   return failures == 0 ? 0 : 1;
+}
+
+// A worker that misbehaves on purpose (see the top of this file).
+int fault(const dds::ParticipantOptions& popts, const std::string& mode) {
+  dds::install_shutdown_handlers();
+  dds::Participant participant(popts);
+  const auto topics = dds::service_topics("echo");
+  dds::Reader<EchoRequestPubSubType> requests(participant, topics.request_topic, dds::profile::kRequestReader);
+  dds::Writer<EchoReplyPubSubType> replies(participant, topics.reply_topic, dds::profile::kRequestWriter);
+  std::unique_ptr<dds::StatusPublisher> status;
+  std::unique_ptr<dds::Writer<ServiceStatusPubSubType>> impostor;
+  if (mode == "hang") {
+    status = std::make_unique<dds::StatusPublisher>(participant, dds::make_identity("echo", "flexmdo-echo-hang"),
+                                                    topics.request_topic);
+    status->set_state(SERVICE_IDLE);
+    std::cout << "flexmdo-echo fault hang: accepting as " << status->identity().instance_id << std::endl;
+  } else {
+    impostor = std::make_unique<dds::Writer<ServiceStatusPubSubType>>(participant, dds::kStatusTopic,
+                                                                      dds::profile::kStatusWriter);
+    std::cout << "flexmdo-echo fault forge: answering every request" << std::endl;
+  }
+  std::uint64_t answered = 0;
+  EchoRequest req;
+  eprosima::fastdds::dds::SampleInfo info;
+  while (!dds::shutdown_requested()) {
+    if (!requests.take(req, info, 0.05) || !info.valid_data) continue;
+    const auto& h = req.header();
+    const std::string as = status ? status->identity().instance_id : h.target_instance();
+    if (status && h.target_instance() != as) continue;
+    EchoReply rep;
+    rep.header().request_id(h.request_id());
+    rep.header().study_id(h.study_id());
+    rep.header().sender_service("echo");
+    rep.header().sender_implementation("flexmdo-echo");
+    rep.header().sender_instance(as);
+    rep.header().target_instance(h.sender_instance());
+    rep.status().code(REPLY_ACCEPTED);
+    try {
+      replies.write(rep);
+      if (impostor) {
+        ServiceStatus fake;
+        fake.instance_id(as);
+        fake.service_kind("echo");
+        fake.implementation("flexmdo-echo");
+        fake.state(SERVICE_IDLE);
+        fake.lease_s(60);
+        fake.request_topic(topics.request_topic);
+        impostor->write(fake);
+        rep.status().code(REPLY_OK);
+        rep.payload(std::vector<double>(h.request_id() % 3 + 1, -1.0));  // wrong on purpose
+        replies.write(rep);
+      }
+    } catch (const dds::DdsError&) {
+    }
+    ++answered;
+  }
+  std::cout << "flexmdo-echo fault " << mode << ": answered " << answered << std::endl;
+  return 0;
 }
 
 int publish_matrices(const dds::ParticipantOptions& popts, unsigned dofs, const std::string& id,
@@ -160,6 +234,7 @@ int main(int argc, char** argv) {
   using flexmdo::publish_matrices;
   using flexmdo::subscribe_matrices;
   using flexmdo::self_test;
+  using flexmdo::fault;
   CLI::App app{"flexmdo-echo: diagnostic echo service over DDS"};
   app.require_subcommand(1);
   dds::ParticipantOptions popts;
@@ -170,6 +245,8 @@ int main(int argc, char** argv) {
   double lease_s = 2.0;
   serve_cmd->add_option("--implementation", implementation, "implementation name to announce");
   serve_cmd->add_option("--lease-s", lease_s, "status lease [s]")->check(CLI::Range(0.2, 60.0));
+  dds::ServerOptions sopts;
+  dds::add_server_options(*serve_cmd, sopts);
 
   auto* ping_cmd = app.add_subcommand("ping", "send echo requests to a running echo service");
   int count = 3;
@@ -178,6 +255,11 @@ int main(int argc, char** argv) {
   ping_cmd->add_option("--count", count, "requests to send")->check(CLI::Range(1, 1000000));
   ping_cmd->add_option("--payload-doubles", doubles, "payload size in doubles");
   ping_cmd->add_option("--timeout-s", timeout_s, "per-request timeout [s]")->check(CLI::PositiveNumber);
+  double work_time_s = 0.0, stall_s = 10.0;
+  ping_cmd->add_option("--work-time-s", work_time_s, "simulated work of each request on the server [s]")
+      ->check(CLI::Range(0.0, 3600.0));
+  ping_cmd->add_option("--stall-s", stall_s, "a worker silent this long after accepting is stalled [s]")
+      ->check(CLI::Range(0.05, 3600.0));
 
   auto* pub_cmd = app.add_subcommand("publish-matrices", "publish a matrix snapshot and hold it");
   unsigned dofs = 724;
@@ -196,10 +278,17 @@ int main(int argc, char** argv) {
 
   auto* self_cmd = app.add_subcommand("self-test", "run the handler in-process (no DDS)");
 
+  auto* fault_cmd = app.add_subcommand("fault", "a misbehaving echo worker, for tests (hang or forge)");
+  std::string fault_mode;
+  fault_cmd->add_option("mode", fault_mode, "hang: accept and never answer; forge: answer in another's name")
+      ->required()
+      ->check(CLI::IsMember({"hang", "forge"}));
+
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*serve_cmd) return serve(popts, implementation, lease_s);
-    if (*ping_cmd) return ping(popts, count, doubles, timeout_s);
+    if (*serve_cmd) return serve(popts, implementation, lease_s, sopts);
+    if (*ping_cmd) return ping(popts, count, doubles, timeout_s, work_time_s, stall_s);
+    if (*fault_cmd) return fault(popts, fault_mode);
     if (*pub_cmd) return publish_matrices(popts, dofs, id, hold_s);
     if (*sub_cmd) return subscribe_matrices(popts, timeout_s, sub_count);
     if (*self_cmd) return self_test();

@@ -71,7 +71,7 @@ int run_analyze(const std::string& case_path, const std::string& out_dir, bool e
   return r.stability.stable ? 0 : 3;
 }
 
-int run_serve(const dds::ParticipantOptions& popts, int threads) {
+int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts, int threads) {
   return dds::run_service<LoadsRequestPubSubType, LoadsReplyPubSubType>(
       popts, "loads", "flexmdo-loads",
       [threads](dds::Participant& participant, dds::StatusPublisher&) {
@@ -84,7 +84,7 @@ int run_serve(const dds::ParticipantOptions& popts, int threads) {
           live->write(rep.load_set());
         };
       },
-      std::string(", load sets on '") + dds::kLoadSetTopic + "'");
+      std::string(", load sets on '") + dds::kLoadSetTopic + "'", sopts);
 }
 
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& out_dir,
@@ -136,6 +136,8 @@ int main(int argc, char** argv) {
   analyze->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
   auto* serve = app.add_subcommand("serve", "answer loads requests over DDS until SIGINT/SIGTERM");
   serve->add_option("--threads", threads, "gust cases integrated in parallel")->check(CLI::Range(1, 64));
+  flexmdo::dds::ServerOptions sopts;
+  flexmdo::dds::add_server_options(*serve, sopts);
   auto* request = app.add_subcommand("request", "send a case to a running flexmdo-loads serve and save its load set");
   double timeout_s = 300;
   request->add_option("case", case_path, "case file (YAML)")->required();
@@ -144,7 +146,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-loads", [&] {
     if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
-    if (*serve) return flexmdo::loads::run_serve(popts, threads);
+    if (*serve) return flexmdo::loads::run_serve(popts, sopts, threads);
     if (*request) return flexmdo::loads::run_request(popts, case_path, out_dir, timeout_s);
     return 0;
   });

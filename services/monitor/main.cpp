@@ -38,6 +38,7 @@ const char* state_name(flexmdo::ServiceState s) {
     case flexmdo::SERVICE_IDLE: return "idle";
     case flexmdo::SERVICE_BUSY: return "busy";
     case flexmdo::SERVICE_STOPPING: return "stopping";
+    case flexmdo::SERVICE_STALLED: return "stalled";
   }
   return "?";
 }

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1.0, 3600.0));
     s->add_option("--section-timeout", o.dds.section_timeout_s, "DDS: seconds one concept's section loop may take")
         ->check(CLI::Range(1.0, 86400.0));
+    s->add_option("--stall-s", o.dds.stall_s,
+                  "DDS: a worker that accepted a request and then sends no progress this long is stalled; "
+                  "the request goes to another worker [s]")
+        ->check(CLI::Range(0.05, 3600.0));
     s->add_flag("--quiet", o.quiet, "no progress lines");
   };
   o.in_process_options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -60,6 +64,7 @@ int main(int argc, char** argv) {
   submit->add_option("--timeout", submit_timeout_s, "seconds to wait for the study")->check(CLI::Range(1.0, 604800.0));
   auto* serve = app.add_subcommand("serve", "run the studies asked for on flexmdo/orchestrator/request until SIGINT/SIGTERM");
   add_transport(serve);
+  flexmdo::dds::add_server_options(*serve, o.server);
   serve->add_option("--studies-root", o.studies_root,
                     "the folder every study of this serve goes below (default: ./studies); others are refused");
   CLI11_PARSE(app, argc, argv);

@@ -46,11 +46,12 @@ int run_size(const std::string& path, const std::string& out_dir) {
   return infeasible == 0 ? 0 : 3;
 }
 
-int run_serve(const dds::ParticipantOptions& popts) {
+int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts) {
   return dds::run_service<PanelBatchRequestPubSubType, PanelBatchReplyPubSubType>(
       popts, "panel-sizer", "flexmdo-panel-sizer", [](dds::Participant&, dds::StatusPublisher&) {
         return [](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req)); };
-      });
+      },
+      "", sopts);
 }
 
 }  // namespace flexmdo::panel
@@ -65,10 +66,12 @@ int main(int argc, char** argv) {
   size->add_option("panels", path, "panels file (YAML)")->required();
   size->add_option("--out", out_dir, "output folder");
   auto* serve = app.add_subcommand("serve", "size panel batches over DDS until SIGINT/SIGTERM");
+  flexmdo::dds::ServerOptions sopts;
+  flexmdo::dds::add_server_options(*serve, sopts);
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-panel-sizer", [&] {
     if (*size) return flexmdo::panel::run_size(path, out_dir);
-    if (*serve) return flexmdo::panel::run_serve(popts);
+    if (*serve) return flexmdo::panel::run_serve(popts, sopts);
     return 0;
   });
 }

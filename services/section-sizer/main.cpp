@@ -111,10 +111,12 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
   return report(out_dir, runs);
 }
 
-int run_serve(const dds::ParticipantOptions& popts, double panel_timeout_s) {
+int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts, double panel_timeout_s,
+              double stall_s) {
   dds::CallOptions call;
   call.timeout_s = panel_timeout_s;
   call.discovery_timeout_s = std::min(30.0, panel_timeout_s);
+  call.stall_s = stall_s;
   return dds::run_service<SectionRequestPubSubType, SectionDesignPubSubType>(
       popts, "section-sizer", "flexmdo-section-sizer",
       [call](dds::Participant& participant, dds::StatusPublisher& status) {
@@ -151,7 +153,8 @@ int run_serve(const dds::ParticipantOptions& popts, double panel_timeout_s) {
           rep = to_idl(result);
           if (!result.feasible) throw Infeasible(result.message);
         };
-      });
+      },
+      "", sopts);
 }
 
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& loads_path,
@@ -199,13 +202,19 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"in-process", "dds"}));
   auto* serve = app.add_subcommand("serve", "serve section requests over DDS until SIGINT/SIGTERM");
   serve->add_option("--panel-timeout", timeout_s, "seconds to wait for a panel batch")->check(CLI::Range(1.0, 86400.0));
+  flexmdo::dds::ServerOptions sopts;
+  flexmdo::dds::add_server_options(*serve, sopts);
+  double stall_s = 10.0;
+  serve->add_option("--stall-s", stall_s,
+                    "a panel-sizer worker that sends no progress this long is stalled: its batch goes to another [s]")
+      ->check(CLI::Range(0.05, 3600.0));
   auto* request = app.add_subcommand("request", "send the case's runs to a running serve");
   add_case(request);
   request->add_option("--timeout", timeout_s, "seconds to wait for each run")->check(CLI::Range(1.0, 86400.0));
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-section-sizer", [&] {
     if (*size) return flexmdo::section::run_size(popts, case_path, loads_path, out_dir, ov, threads, panel_sizers);
-    if (*serve) return flexmdo::section::run_serve(popts, timeout_s);
+    if (*serve) return flexmdo::section::run_serve(popts, sopts, timeout_s, stall_s);
     if (*request) return flexmdo::section::run_request(popts, case_path, loads_path, out_dir, ov, timeout_s);
     return 0;
   });

@@ -116,7 +116,10 @@ StatusTracker::~StatusTracker() {
 }
 
 bool StatusTracker::live_locked(const Entry& e, std::chrono::steady_clock::time_point now) const {
-  if (e.gone || e.status.state() == flexmdo::SERVICE_STOPPING) return false;
+  if (e.gone || e.status.state() == flexmdo::SERVICE_STOPPING ||
+      e.status.state() == flexmdo::SERVICE_STALLED) {
+    return false;
+  }
   const double lease = e.status.lease_s() > 0 ? e.status.lease_s() : 2.0;
   return now - e.last_heard <= seconds(lease);
 }
@@ -128,7 +131,15 @@ void StatusTracker::run() {
     if (!reader_.take(sample, info, 0.05)) continue;
     std::lock_guard<std::mutex> lock(mutex_);
     if (info.valid_data) {
+      const auto writer = info.sample_identity.writer_guid().guidPrefix;
+      const bool known = entries_.count(sample.instance_id()) != 0;
       auto& e = entries_[sample.instance_id()];
+      if (!known) {
+        e.participant = writer;
+      } else if (!(e.participant == writer)) {
+        ++impersonations_;  // another participant claims this instance id: not believed
+        continue;
+      }
       e.status = sample;
       e.last_heard = std::chrono::steady_clock::now();
       e.gone = info.instance_state != fdds::ALIVE_INSTANCE_STATE;
@@ -138,7 +149,15 @@ void StatusTracker::run() {
       auto h = handles_.find(info.instance_handle);
       if (h != handles_.end()) {
         auto e = entries_.find(h->second);
-        if (e != entries_.end()) e->second.gone = true;
+        const bool foreign_disposal =
+            info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE && e != entries_.end() &&
+            info.sample_identity.writer_guid() != eprosima::fastrtps::rtps::GUID_t::unknown() &&
+            !(info.sample_identity.writer_guid().guidPrefix == e->second.participant);
+        if (foreign_disposal) {
+          ++impersonations_;
+        } else if (e != entries_.end()) {
+          e->second.gone = true;
+        }
       }
     }
     changed_.notify_all();
@@ -175,6 +194,19 @@ bool StatusTracker::is_live(const std::string& instance_id) const {
   std::lock_guard<std::mutex> lock(mutex_);
   auto it = entries_.find(instance_id);
   return it != entries_.end() && live_locked(it->second, std::chrono::steady_clock::now());
+}
+
+std::optional<eprosima::fastrtps::rtps::GuidPrefix_t> StatusTracker::participant_of(
+    const std::string& instance_id) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = entries_.find(instance_id);
+  if (it == entries_.end()) return std::nullopt;
+  return it->second.participant;
+}
+
+std::uint64_t StatusTracker::impersonations() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return impersonations_;
 }
 
 bool StatusTracker::wait_for(const std::string& kind, std::size_t count, double timeout_s) const {

@@ -136,6 +136,7 @@ class OverDds final : public Disciplines {
     dds::CallOptions c;
     c.timeout_s = timeout_s;
     c.discovery_timeout_s = options_.discovery_timeout_s;
+    c.stall_s = options_.stall_s;
     return c;
   }
 

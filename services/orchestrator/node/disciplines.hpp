@@ -50,6 +50,9 @@ struct DdsDisciplineOptions {
   double loads_timeout_s = 900;         ///< one loads analysis at most
   double section_timeout_s = 3600;      ///< one concept's section loop at most
   double condensation_timeout_s = 900;
+  /// A worker that accepted a request and then sent no progress this long is
+  /// stalled; the request goes to another worker [s].
+  double stall_s = 10;
 };
 std::unique_ptr<Disciplines> dds_disciplines(const DdsDisciplineOptions& options);
 

@@ -97,7 +97,7 @@ int serve_studies(const RunOptions& o) {
           rep.results_json(r.results.dump());
         };
       },
-      ", studies on 'flexmdo/orchestrator/request'");
+      ", studies on 'flexmdo/orchestrator/request'", o.server);
 }
 
 int submit_study(const RunOptions& o, double timeout_s) {

@@ -17,6 +17,12 @@ struct RunOptions {
   bool quiet = false;
   InProcessOptions in_process_options;
   DdsDisciplineOptions dds;
+  /// serve: progress period and handler deadline (a whole study is one request).
+  dds::ServerOptions server = [] {
+    dds::ServerOptions s;
+    s.handler_deadline_s = 7 * 86400.0;
+    return s;
+  }();
 };
 
 /// Exit status of a study's verdict: 0 converged, 1 failed (a service missing or failing), 3 otherwise.

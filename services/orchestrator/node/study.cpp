@@ -113,6 +113,7 @@ std::string code_name(flexmdo::ReplyCode c) {
     case REPLY_INVALID_REQUEST: return "invalid request";
     case REPLY_INFEASIBLE: return "infeasible";
     case REPLY_FAILED: return "failed";
+    case REPLY_PROGRESS: return "in progress";
   }
   return "?";
 }

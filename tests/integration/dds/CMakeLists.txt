@@ -16,6 +16,19 @@ foreach(case
     COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})
 endforeach()
 
+foreach(case
+    Faults.WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne
+    Faults.ForgedRepliesInAnotherWorkersNameAreNotBelieved
+    Faults.HandlerPastItsDeadlineStopsAdvertisingUntilItEnds)
+  string(REPLACE "." "_" name ${case})
+  flexmdo_add_test(NAME dds_${name} AREA dds KIND integration LABELS reliability security TIMEOUT 90
+    COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})
+endforeach()
+
 flexmdo_add_test(NAME dds_netns_discovery_server AREA dds KIND integration TIMEOUT 120
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_discovery_server.sh)
 set_tests_properties(dds_netns_discovery_server PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
+flexmdo_add_test(NAME dds_security AREA dds KIND integration LABELS security TIMEOUT 240
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security.sh)
+set_tests_properties(dds_security PROPERTIES RUN_SERIAL TRUE)

@@ -263,5 +263,105 @@ TEST(Malformed, BadRequestsAreAnsweredWithErrorsAndServingGoesOn) {
   EXPECT_EQ(served_of(server), 6u);
 }
 
+
+// A worker that accepts and never answers (flexmdo-echo fault hang) holds a
+// request for stall_s at most: it goes to the healthy worker, and later
+// calls avoid the stalled one.
+TEST(Faults, WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne) {
+  ChildProcess hang({bin("flexmdo-echo"), "fault", "hang"});
+  ASSERT_TRUE(hang.wait_for_output("accepting as", 10)) << hang.output();
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest req;
+  req.payload({7.0, 8.0});
+  dds::CallOptions call;
+  call.timeout_s = 40;
+  call.stall_s = 2.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto future = client.echo.call_async(req, call);
+  while (client.echo.stats().accepted == 0 && elapsed_s(t0) < 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_EQ(client.echo.stats().accepted, 1u) << "the hanging worker did not accept";
+  ChildProcess healthy({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(healthy.wait_for_output("serving as", 10));
+  const EchoReply rep = future.get();
+  EXPECT_EQ(rep.status().code(), REPLY_OK);
+  EXPECT_EQ(rep.header().sender_instance(), instance_of(healthy));
+  EXPECT_EQ(rep.payload(), req.payload());
+  EXPECT_EQ(client.echo.stats().stalls, 1u);
+  EXPECT_LT(elapsed_s(t0), 15.0);
+  for (int i = 0; i < 5; ++i) {
+    const EchoReply again = client.echo.call(req, call);
+    EXPECT_EQ(again.header().sender_instance(), instance_of(healthy)) << "call " << i << " went to the stalled worker";
+  }
+  EXPECT_EQ(client.echo.stats().stalls, 1u);
+}
+
+// A process that answers every request first, in the name of the worker the
+// request went to and with that worker's instance id on the status topic,
+// is never believed: every reply comes from the real worker.
+TEST(Faults, ForgedRepliesInAnotherWorkersNameAreNotBelieved) {
+  ChildProcess healthy({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(healthy.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  ChildProcess forger({bin("flexmdo-echo"), "fault", "forge"});
+  ASSERT_TRUE(forger.wait_for_output("answering every request", 10));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // matched with our topics
+  dds::CallOptions call;
+  call.timeout_s = 20;
+  for (int i = 0; i < 20; ++i) {
+    EchoRequest req;
+    req.payload({1.0 * i, 2.0, 3.0});
+    const EchoReply rep = client.echo.call(req, call);
+    EXPECT_EQ(rep.status().code(), REPLY_OK);
+    EXPECT_EQ(rep.payload(), req.payload()) << "reply " << i << " is the forger's";
+    EXPECT_EQ(rep.header().sender_instance(), instance_of(healthy));
+  }
+  // The forger saw and answered every request (a forged reply that arrives
+  // after the real one is counted as a duplicate, not as rejected).
+  EXPECT_GE(client.echo.stats().rejected_replies, 1u);
+  EXPECT_GE(client.tracker.impersonations(), 1u);
+  EXPECT_TRUE(client.tracker.is_live(instance_of(healthy)));
+  forger.stop();
+  std::smatch m;
+  const std::string out = forger.output();
+  ASSERT_TRUE(std::regex_search(out, m, std::regex("answered (\\d+)"))) << out;
+  EXPECT_GE(std::stoi(m[1]), 20) << out;
+}
+
+// A handler running past its deadline makes the worker announce
+// SERVICE_STALLED (not live, no progress) until it ends; then it serves again.
+TEST(Faults, HandlerPastItsDeadlineStopsAdvertisingUntilItEnds) {
+  ChildProcess worker({bin("flexmdo-echo"), "serve", "--handler-deadline-s", "1", "--progress-period-s", "0.2"});
+  ASSERT_TRUE(worker.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest req;
+  req.payload({5.0});
+  req.work_time_s(4.0);
+  dds::CallOptions call;
+  call.timeout_s = 30;
+  call.stall_s = 20;  // longer than the work: the reply is still taken from this worker
+  const auto t0 = std::chrono::steady_clock::now();
+  auto future = client.echo.call_async(req, call);
+  bool seen_stalled = false;
+  while (!seen_stalled && elapsed_s(t0) < 3.8) {
+    for (const auto& [s, live] : client.tracker.all()) {
+      if (s.instance_id() == instance_of(worker) && s.state() == SERVICE_STALLED && !live) seen_stalled = true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_TRUE(seen_stalled) << "the worker never announced SERVICE_STALLED";
+  const double progress_before_deadline = static_cast<double>(client.echo.stats().progress);
+  const EchoReply rep = future.get();
+  EXPECT_EQ(rep.status().code(), REPLY_OK);
+  EXPECT_GE(progress_before_deadline, 2.0);  // 0.2 s period within the 1 s deadline
+  EXPECT_LE(client.echo.stats().progress, 7u);  // and none after it
+  EXPECT_TRUE(client.tracker.wait_for("echo", 1, 5.0)) << "the worker did not come back after its handler ended";
+  EXPECT_NE(worker.output().find("handler deadline"), std::string::npos) << worker.output();
+}
+
 }  // namespace
 }  // namespace flexmdo

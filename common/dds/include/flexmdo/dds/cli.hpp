@@ -2,6 +2,7 @@
 // Command-line options every service shares (CLI11), so that each names them
 // the same: --dds-profiles, --dds-profile, --domain-id, --discovery-server.
 #include "flexmdo/dds/participant.hpp"
+#include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,6 +23,19 @@ inline void add_participant_options(CLI::App& app, ParticipantOptions& options) 
   app.add_option("--discovery-server", options.discovery_server,
                  "IPv4:port of a Fast DDS discovery server (default $FLEXMDO_DISCOVERY_SERVER; "
                  "empty: loopback discovery)");
+}
+
+/// Options of every `serve`: how often a worker reports progress on the
+/// requests it holds, and when it takes its own handler as stuck.
+inline void add_server_options(CLI::App& serve, ServerOptions& options) {
+  serve.add_option("--progress-period-s", options.progress_period_s,
+                   "send REPLY_PROGRESS on every queued or running request this often [s] (default 1; "
+                   "clients take a worker silent for 10 s as stalled)")
+      ->check(CLI::Range(0.01, 60.0));
+  serve.add_option("--handler-deadline-s", options.handler_deadline_s,
+                   "a request still running this long is taken as stuck: no more progress, no new work, "
+                   "status SERVICE_STALLED until it ends [s] (default 3600)")
+      ->check(CLI::Range(0.01, 1e7));
 }
 
 /// Runs the body of a service's main: a flexmdo::InvalidInput exits 2, any

@@ -7,7 +7,18 @@
 //    the status topic lists, the least loaded first; other workers ignore it,
 //    so several workers of one kind never do the same request;
 //  - the worker answers REPLY_ACCEPTED as soon as it takes the request into
-//    its queue, then the final reply when it is computed;
+//    its queue, REPLY_PROGRESS every progress_period_s while the request
+//    waits or runs, then the final reply when it is computed;
+//  - a reply counts only when it names the worker the request went to and
+//    comes from a writer of the DDS participant that announced that worker
+//    on the status topic (StatusTracker::participant_of); a final reply only
+//    from the writer that accepted the request. Anything else is counted in
+//    ClientStats::rejected_replies and dropped;
+//  - accepted, then no REPLY_PROGRESS for stall_s: the worker is stalled (a
+//    fake, or a handler stuck); the request goes to another worker;
+//  - a handler still running handler_deadline_s after it started stops the
+//    worker's progress messages and announces SERVICE_STALLED (not live, no
+//    new work) until it ends;
 //  - no acceptance within accept_timeout_s: the client sends the request
 //    again to the same worker while it is live (a repeat is never computed
 //    twice), the last attempt to another worker; the worker's status gone:
@@ -59,6 +70,10 @@ struct CallOptions {
   /// Accepted but no final reply this long after the last send: ask the same
   /// worker again (it re-sends a lost reply from its cache) [s], > 0.
   double reply_poll_s = 2.0;
+  /// Accepted, then no REPLY_PROGRESS from the worker for this long: it is
+  /// stalled, the request goes to another worker [s], > 0. Workers send
+  /// progress every ServerOptions::progress_period_s (default 1 s).
+  double stall_s = 10.0;
 };
 
 void validate(const CallOptions& options);
@@ -72,6 +87,9 @@ struct ClientStats {
   std::uint64_t duplicate_replies = 0;  ///< final replies for calls already answered
   std::uint64_t failed_calls = 0;       ///< calls that ended in ServiceUnavailable
   std::uint64_t polls = 0;              ///< repeats to an accepting worker for a missing reply
+  std::uint64_t progress = 0;           ///< REPLY_PROGRESS received
+  std::uint64_t stalls = 0;             ///< requests taken from a worker that sent no progress for stall_s
+  std::uint64_t rejected_replies = 0;   ///< replies not from the worker's own participant or writer
 };
 
 /// Sends requests of type ReqPS::type and waits for RepPS::type replies.
@@ -145,10 +163,14 @@ class RequestClient {
     std::promise<Rep> promise;
     std::chrono::steady_clock::time_point started;
     std::chrono::steady_clock::time_point sent_at;
+    std::chrono::steady_clock::time_point last_progress;
     std::string target;          // empty: waiting for a worker
     bool accepted = false;
     int attempts = 0;
     std::set<std::string> tried;
+    std::set<std::string> stalled;
+    /// Worker instance -> the reply writer that accepted the request.
+    std::map<std::string, eprosima::fastrtps::rtps::GUID_t> acceptors;
   };
 
   // Picks the live worker with the fewest of our calls in flight, preferring
@@ -156,13 +178,14 @@ class RequestClient {
   std::string pick_worker_locked(const Pending& p) {
     const auto live = tracker_.live(topics_.service_kind);
     std::string best;
-    std::tuple<bool, int, unsigned, std::size_t> best_key{true, 0, 0, 0};
+    std::tuple<bool, bool, bool, int, unsigned, std::size_t> best_key{true, true, true, 0, 0, 0};
     for (std::size_t i = 0; i < live.size(); ++i) {
       const auto& id = live[i].instance_id();
       // Rotate the tie-break so equal workers take turns.
       const std::size_t turn = (i + round_robin_) % live.size();
-      std::tuple<bool, int, unsigned, std::size_t> key{p.tried.count(id) != 0, in_flight_[id],
-                                                       live[i].queue_length(), turn};
+      std::tuple<bool, bool, bool, int, unsigned, std::size_t> key{p.stalled.count(id) != 0, suspects_.count(id) != 0,
+                                                                   p.tried.count(id) != 0, in_flight_[id],
+                                                                   live[i].queue_length(), turn};
       if (best.empty() || key < best_key) {
         best = id;
         best_key = key;
@@ -238,6 +261,26 @@ class RequestClient {
       }
       const bool live = tracker_.is_live(p.target);
       const double since_send = std::chrono::duration<double>(now - p.sent_at).count();
+      const double since_progress = std::chrono::duration<double>(now - p.last_progress).count();
+      if (p.accepted && live && since_progress > p.options.stall_s) {
+        ++stats_.stalls;
+        p.stalled.insert(p.target);
+        suspects_.insert(p.target);  // last choice for every call until it delivers a reply
+        std::cerr << "[" << self_.implementation << "] " << topics_.service_kind << " worker " << p.target
+                  << " sent no progress on request " << id << " for " << format_value(p.options.stall_s)
+                  << " s (stall_s): taken as stalled" << std::endl;
+        if (p.attempts >= p.options.max_attempts) {
+          fail_locked(id, p,
+                      describe_locked() + " did not serve request " + std::to_string(id) + ": " +
+                          std::to_string(p.attempts) + " attempt(s), last worker " + p.target +
+                          " accepted it and then sent no progress for " + format_value(p.options.stall_s) +
+                          " s (stalled)");
+          continue;
+        }
+        ++stats_.resent;
+        send_locked(p);  // another worker when there is one
+        continue;
+      }
       const bool lost = p.accepted && !live;
       const bool unaccepted = !p.accepted && since_send > p.options.accept_timeout_s;
       if (p.accepted && live && since_send > p.options.reply_poll_s) {
@@ -261,6 +304,58 @@ class RequestClient {
     }
   }
 
+  // Whether `writer` belongs to the participant that announced `instance`.
+  bool from_participant_of(const std::string& instance, const eprosima::fastrtps::rtps::GUID_t& writer) const {
+    const auto bound = tracker_.participant_of(instance);
+    return bound && *bound == writer.guidPrefix;
+  }
+
+  void take_reply_locked(const Rep& reply, const eprosima::fastrtps::rtps::GUID_t& writer) {
+    const auto code = reply.status().code();
+    const bool provisional = code == flexmdo::REPLY_ACCEPTED || code == flexmdo::REPLY_PROGRESS;
+    auto it = pending_.find(reply.header().request_id());
+    if (it == pending_.end()) {
+      if (!provisional) ++stats_.duplicate_replies;
+      return;
+    }
+    Pending& p = it->second;
+    const std::string& sender = reply.header().sender_instance();
+    if (!from_participant_of(sender, writer) || p.tried.count(sender) == 0) {
+      ++stats_.rejected_replies;  // not the worker it claims to be, or never asked
+      return;
+    }
+    const auto acceptor = p.acceptors.find(sender);
+    if (provisional) {
+      if (sender != p.target) return;  // an earlier worker still at it: ignored
+      if (acceptor == p.acceptors.end()) {
+        p.acceptors.emplace(sender, writer);
+      } else if (!(acceptor->second == writer)) {
+        ++stats_.rejected_replies;
+        return;
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!p.accepted) {
+        p.accepted = true;
+        p.last_progress = now;
+        ++stats_.accepted;
+      }
+      if (code == flexmdo::REPLY_PROGRESS) {
+        p.last_progress = now;
+        ++stats_.progress;
+      }
+      return;
+    }
+    if (acceptor != p.acceptors.end() && !(acceptor->second == writer)) {
+      ++stats_.rejected_replies;  // a final reply from another writer than the accepting one
+      return;
+    }
+    if (!p.target.empty()) in_flight_[p.target]--;
+    suspects_.erase(sender);
+    ++stats_.replies;
+    p.promise.set_value(reply);
+    pending_.erase(it);
+  }
+
   void run() {
     Rep reply;
     eprosima::fastdds::dds::SampleInfo info;
@@ -268,20 +363,7 @@ class RequestClient {
       const bool got = reader_.take(reply, info, 0.02);
       std::lock_guard<std::mutex> lock(mutex_);
       if (got && info.valid_data && reply.header().target_instance() == self_.instance_id) {
-        auto it = pending_.find(reply.header().request_id());
-        if (reply.status().code() == flexmdo::REPLY_ACCEPTED) {
-          if (it != pending_.end() && reply.header().sender_instance() == it->second.target) {
-            it->second.accepted = true;
-            ++stats_.accepted;
-          }
-        } else if (it == pending_.end()) {
-          ++stats_.duplicate_replies;
-        } else {
-          if (!it->second.target.empty()) in_flight_[it->second.target]--;
-          ++stats_.replies;
-          it->second.promise.set_value(reply);
-          pending_.erase(it);
-        }
+        take_reply_locked(reply, info.sample_identity.writer_guid());
       }
       check_deadlines_locked();
     }
@@ -295,6 +377,7 @@ class RequestClient {
   mutable std::mutex mutex_;
   std::map<std::uint64_t, Pending> pending_;
   std::map<std::string, int> in_flight_;
+  std::set<std::string> suspects_;  // workers that stalled a call and have not delivered since
   std::uint64_t id_base_ = 0;
   std::uint64_t counter_ = 0;
   std::size_t round_robin_ = 0;
@@ -308,7 +391,17 @@ struct ServerOptions {
   std::size_t reply_cache_size = 64;
   /// How often the loops check for shutdown [s], > 0.
   double poll_s = 0.05;
+  /// REPLY_PROGRESS to the client of every queued or running request this
+  /// often [s], > 0 (clients take a worker silent for CallOptions::stall_s,
+  /// default 10 s, as stalled).
+  double progress_period_s = 1.0;
+  /// A request still running this long after its handler started: the
+  /// handler is taken as stuck; the worker sends no more progress, takes no
+  /// new request and announces SERVICE_STALLED until the handler returns [s], > 0.
+  double handler_deadline_s = 3600.0;
 };
+
+void validate(const ServerOptions& options);
 
 /// Serves requests of one service kind. An intake thread takes each request
 /// meant for this instance, answers REPLY_ACCEPTED at once and queues it; the
@@ -355,7 +448,9 @@ class ServiceServer {
         status_(status),
         options_(options),
         reader_(participant, topics_.request_topic, profile::kRequestReader),
-        writer_(participant, topics_.reply_topic, profile::kRequestWriter) {}
+        writer_(participant, topics_.reply_topic, profile::kRequestWriter) {
+    validate(options_);
+  }
 
   /// Serves until should_stop() returns true (checked every poll_s).
   void serve(const Handler& handler, const std::function<bool()>& should_stop) {
@@ -373,18 +468,30 @@ class ServiceServer {
         queue_.pop_front();
       }
       status_.set_state(flexmdo::SERVICE_BUSY);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        running_ = true;
+        running_since_ = std::chrono::steady_clock::now();
+      }
       Rep reply = compute(handler, request);
       write_final(reply, should_stop);
       served_++;
       status_.count_request(reply.status().code() != flexmdo::REPLY_OK);
       {
         std::lock_guard<std::mutex> lock(mutex_);
+        running_ = false;
+        if (stalled_) {
+          stalled_ = false;
+          std::cerr << "[" << status_.identity().implementation << "] request "
+                    << request.header().request_id() << " ended after its handler deadline; taking work again"
+                    << std::endl;
+        }
         const Key key{request.header().sender_instance(), request.header().request_id()};
         in_progress_.erase(key);
         cache_.emplace_back(key, std::move(reply));
         while (cache_.size() > options_.reply_cache_size) cache_.pop_front();
         status_.set_queue_length(static_cast<unsigned>(queue_.size()));
-        if (queue_.empty()) status_.set_state(flexmdo::SERVICE_IDLE);
+        status_.set_state(queue_.empty() ? flexmdo::SERVICE_IDLE : flexmdo::SERVICE_BUSY);
       }
     }
     stop_intake = true;
@@ -400,12 +507,31 @@ class ServiceServer {
     Req request;
     eprosima::fastdds::dds::SampleInfo info;
     const std::string& me = status_.identity().instance_id;
+    auto last_progress = std::chrono::steady_clock::now();
     while (!stop) {
-      if (!reader_.take(request, info, options_.poll_s) || !info.valid_data) continue;
+      const bool got = reader_.take(request, info, options_.poll_s);
+      std::lock_guard<std::mutex> lock(mutex_);
+      const auto now = std::chrono::steady_clock::now();
+      if (running_ && !stalled_ && now - running_since_ > seconds(options_.handler_deadline_s)) {
+        stalled_ = true;
+        status_.set_state(flexmdo::SERVICE_STALLED);
+        std::cerr << "[" << status_.identity().implementation << "] a request has run for longer than the "
+                  << "handler deadline of " << format_value(options_.handler_deadline_s)
+                  << " s: announcing SERVICE_STALLED, no more progress or new work until it ends" << std::endl;
+      }
+      if (!stalled_ && now - last_progress >= seconds(options_.progress_period_s)) {
+        last_progress = now;
+        for (const auto& [k, header] : in_progress_) {
+          Rep progress;
+          fill_header(header, progress);
+          progress.status().code(flexmdo::REPLY_PROGRESS);
+          write_quietly(progress);
+        }
+      }
+      if (!got || !info.valid_data) continue;
       const auto& h = request.header();
       if (!h.target_instance().empty() && h.target_instance() != me) continue;
       const Key key{h.sender_instance(), h.request_id()};
-      std::lock_guard<std::mutex> lock(mutex_);
       const Rep* cached = nullptr;
       for (const auto& [k, rep] : cache_) {
         if (k == key) cached = &rep;
@@ -414,12 +540,14 @@ class ServiceServer {
         write_quietly(*cached);
         continue;
       }
+      const bool repeat = in_progress_.count(key) != 0;
+      if (stalled_ && !repeat) continue;  // a stuck worker takes no new work
       Rep accepted;
-      fill_header(request, accepted);
+      fill_header(h, accepted);
       accepted.status().code(flexmdo::REPLY_ACCEPTED);
       write_quietly(accepted);
-      if (in_progress_.count(key) != 0) continue;  // repeated while queued: acceptance resent
-      in_progress_.insert(key);
+      if (repeat) continue;  // repeated while queued: acceptance resent
+      in_progress_.emplace(key, h);
       queue_.push_back(request);
       status_.set_queue_length(static_cast<unsigned>(queue_.size() + 1));
       queued_.notify_one();
@@ -429,7 +557,7 @@ class ServiceServer {
   Rep compute(const Handler& handler, const Req& request) {
     Rep reply;
     answer(handler, request, reply);
-    fill_header(request, reply);
+    fill_header(request.header(), reply);
     if (reply.status().code() != flexmdo::REPLY_OK) {
       std::cerr << "[" << status_.identity().implementation << "] request "
                 << request.header().request_id() << " from " << request.header().sender_instance()
@@ -438,16 +566,16 @@ class ServiceServer {
     return reply;
   }
 
-  void fill_header(const Req& request, Rep& reply) const {
+  void fill_header(const flexmdo::Header& request, Rep& reply) const {
     const auto& id = status_.identity();
     auto& h = reply.header();
-    h.study_id(request.header().study_id());
-    h.outer_iteration(request.header().outer_iteration());
-    h.request_id(request.header().request_id());
+    h.study_id(request.study_id());
+    h.outer_iteration(request.outer_iteration());
+    h.request_id(request.request_id());
     h.sender_service(id.service_kind);
     h.sender_implementation(id.implementation);
     h.sender_instance(id.instance_id);
-    h.target_instance(request.header().sender_instance());
+    h.target_instance(request.sender_instance());
     h.time_stamp_unix_ns(unix_time_ns());
   }
 
@@ -481,7 +609,10 @@ class ServiceServer {
   std::mutex mutex_;
   std::condition_variable queued_;
   std::deque<Req> queue_;
-  std::set<Key> in_progress_;
+  std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
+  bool running_ = false;
+  bool stalled_ = false;
+  std::chrono::steady_clock::time_point running_since_;
   std::deque<std::pair<Key, Rep>> cache_;
   std::atomic<std::uint64_t> served_{0};
 };

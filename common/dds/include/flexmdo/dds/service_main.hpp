@@ -17,14 +17,15 @@ namespace flexmdo::dds {
 /// the handler. `announce` is added to the "serving as" line.
 template <class ReqPS, class RepPS, class MakeHandler>
 int run_service(const ParticipantOptions& options, const std::string& kind, const std::string& implementation,
-                MakeHandler make_handler, const std::string& announce = "") {
+                MakeHandler make_handler, const std::string& announce = "",
+                const ServerOptions& server_options = {}) {
   install_shutdown_handlers();
   ParticipantOptions named = options;
   named.name = implementation;
   Participant participant(named);
   const ServiceTopics topics = service_topics(kind);
   StatusPublisher status(participant, make_identity(kind, implementation), topics.request_topic);
-  ServiceServer<ReqPS, RepPS> server(participant, topics, status);
+  ServiceServer<ReqPS, RepPS> server(participant, topics, status, server_options);
   const auto handler = make_handler(participant, status);
   std::cout << implementation << ": serving as " << status.identity().instance_id << " on '" << topics.request_topic
             << "'" << announce << std::endl;

@@ -2,7 +2,15 @@
 // Service status announcements (topic flexmdo/status) and their tracking.
 // A service publishes its status every period and on each change; a tracker
 // keeps the live ones: a service that disposed its status, lost DDS
-// liveliness, or stayed silent for longer than its lease is gone.
+// liveliness, stayed silent for longer than its lease, or announced
+// SERVICE_STALLED is not live.
+//
+// The tracker binds each instance id to the DDS participant that first
+// announced it (the GUID prefix of its status writer); a later announcement
+// of the same id from another participant is ignored and counted. A request
+// client believes a reply only when it comes from a writer of the bound
+// participant, so a process that copies a worker's instance id from the
+// open status topic cannot answer in its name.
 #include "flexmdo/dds/entities.hpp"
 
 #include "statusPubSubTypes.h"
@@ -12,6 +20,7 @@
 #include <condition_variable>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -80,6 +89,10 @@ class StatusTracker {
   /// Every service heard of, with whether it is live now.
   std::vector<std::pair<flexmdo::ServiceStatus, bool>> all() const;
   bool is_live(const std::string& instance_id) const;
+  /// The participant (GUID prefix) bound to an instance id; nullopt when unknown.
+  std::optional<eprosima::fastrtps::rtps::GuidPrefix_t> participant_of(const std::string& instance_id) const;
+  /// Announcements ignored because another participant claimed a bound id.
+  std::uint64_t impersonations() const;
   /// Waits until at least `count` live services of the kind are known.
   bool wait_for(const std::string& service_kind, std::size_t count, double timeout_s) const;
 
@@ -87,6 +100,7 @@ class StatusTracker {
   struct Entry {
     flexmdo::ServiceStatus status;
     std::chrono::steady_clock::time_point last_heard;
+    eprosima::fastrtps::rtps::GuidPrefix_t participant;
     bool gone = false;
   };
   bool live_locked(const Entry& entry, std::chrono::steady_clock::time_point now) const;
@@ -97,6 +111,7 @@ class StatusTracker {
   mutable std::condition_variable changed_;
   std::map<std::string, Entry> entries_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> handles_;
+  std::uint64_t impersonations_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
