@@ -35,8 +35,9 @@ int run_condense(const std::string& case_path, const std::string& sections, cons
   std::printf("%s condense %s (%s): %u DOFs of the aft fuselage, root held, from a %u-DOF model\n",
               implementation_name(kImplementation), case_path.c_str(), sections.c_str(), reply.matrices().dof_count(),
               reply.full_dofs());
-  std::printf("  checks: %s\n  structural mass %.2f kg; first frequencies (root held):", reply.checks_report().c_str(),
-              reply.structural_mass_kg());
+  std::printf("  checks: %s\n  structural mass %.2f kg (%.2f kg of it on the held root ring, carried by the joint, "
+              "not in the condensed M); first frequencies (root held):",
+              reply.checks_report().c_str(), reply.structural_mass_kg(), reply.held_root_mass_kg());
   for (std::size_t i = 0; i < std::min<std::size_t>(4, reply.frequencies_hz().size()); ++i) {
     std::printf(" %.2f", reply.frequencies_hz()[i]);
   }

@@ -7,6 +7,8 @@
 //   flexmdo-orchestrator resume STUDY_DIR                     continue a stopped study from its record
 //   flexmdo-orchestrator serve                                run studies asked for on flexmdo/orchestrator/request
 //   flexmdo-orchestrator submit CASE.yaml --out STUDY_DIR     a client of serve
+//   flexmdo-orchestrator check CASE.yaml                      read and check every part of a case, build
+//                                                             its loads model; compute nothing else
 //
 // Exit status: 0 every concept converged and stable; 3 a concept did not
 // converge, is unstable or infeasible; 2 bad input; 1 a failure (e.g. a
@@ -54,6 +56,9 @@ int main(int argc, char** argv) {
   auto* resume = app.add_subcommand("resume", "continue a stopped study from its study record (STUDY_DIR/study.sqlite)");
   resume->add_option("study_dir", o.study_dir, "study folder")->required();
   add_transport(resume);
+  auto* check = app.add_subcommand("check", "read and check every part of a case (aircraft, sections, condensation, "
+                                            "study) and build its loads model, without running anything");
+  check->add_option("case", o.case_path, "case file (YAML)")->required();
   double submit_timeout_s = 3600;
   auto* submit = app.add_subcommand("submit", "send a case to a running serve and wait for its study");
   submit->add_option("case", o.case_path, "case file (YAML)")->required();
@@ -79,6 +84,7 @@ int main(int argc, char** argv) {
     }
     if (*serve) return serve_studies(o);
     if (*submit) return submit_study(o, submit_timeout_s);
+    if (*check) return check_case(o.case_path);
     return 0;
   });
 }

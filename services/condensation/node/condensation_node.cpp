@@ -210,6 +210,7 @@ void condense(const flexmdo::CondensationRequest& request, Implementation impl, 
                 c.size.full_dofs, c.size.retained_dofs, c.assembly_s + c.factorisation_s + c.condensation_s);
   reply.checks_report(report);
   reply.structural_mass_kg(c.checks.structural_mass_kg);
+  reply.held_root_mass_kg(c.checks.held_root_mass_kg);
   reply.full_dofs(static_cast<unsigned>(c.size.full_dofs));
   reply.solve_time_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 }
@@ -310,6 +311,7 @@ nlohmann::json to_json(const flexmdo::CondensationReply& r) {
           {"checks_passed", r.checks_passed()},
           {"checks", r.checks_report()},
           {"structural_mass_kg", r.structural_mass_kg()},
+          {"held_root_mass_kg", r.held_root_mass_kg()},
           {"solve_time_s", r.solve_time_s()}};
 }
 

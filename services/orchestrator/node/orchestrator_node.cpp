@@ -4,6 +4,7 @@
 #include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
+#include "flexmdo/loads/structure.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
@@ -98,6 +99,16 @@ int serve_studies(const RunOptions& o) {
         };
       },
       ", studies on 'flexmdo/orchestrator/request'", o.server);
+}
+
+int check_case(const std::string& case_path) {
+  const StudyCase c = read_study_case(case_path);
+  const loads::LinearModel model(c.aircraft);
+  std::printf("flexmdo-orchestrator check: %s is a valid case: aircraft '%s', %zu beams, %d model DOFs, "
+              "%zu concept(s), %zu condensation master stations\n",
+              case_path.c_str(), c.aircraft.name.c_str(), c.aircraft.beams.size(), model.size(),
+              c.sections.runs.size(), c.condensation.master_station_m().size());
+  return 0;
 }
 
 int submit_study(const RunOptions& o, double timeout_s) {

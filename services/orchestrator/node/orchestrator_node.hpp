@@ -44,4 +44,9 @@ int serve_studies(const RunOptions& options);
 /// Sends a case to a serve and waits for its reply.
 int submit_study(const RunOptions& options, double timeout_s);
 
+/// Reads every part of a case as a study would and builds its loads model
+/// (structure, modes, aerodynamics); prints a summary. Bad input throws
+/// InvalidInput naming file, line and key (exit 2). Returns 0.
+int check_case(const std::string& case_path);
+
 }  // namespace flexmdo::orchestrator

@@ -54,7 +54,11 @@ StudyCase read_study_case(const std::string& path) {
     o.structural_mass_in_beam_kg = r.number("structural_mass_in_beam_kg", o.structural_mass_in_beam_kg);
     o.frequency_count = static_cast<int>(r.number("frequency_count", o.frequency_count));
   }
-  validate(c.options, path);
+  try {
+    validate(c.options, "");
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(locate_message(root["study"] ? root["study"] : root, path, e.what()));
+  }
   if (!c.options.concepts.empty()) {
     std::vector<section::SectionOptions> runs;
     for (const auto& name : c.options.concepts) {
@@ -399,6 +403,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     it["condensation"]["implementation"] = mats.implementation();
     it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
     it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
+    it["condensation"]["held_root_mass_kg"] = cond.held_root_mass_kg();
     it["condensation"]["checks_passed"] = cond.checks_passed();
     it["condensation"]["checks"] = cond.checks_report();
     it["condensation"]["full_dofs"] = cond.full_dofs();

@@ -103,6 +103,19 @@ PanelBatch read_panels_file(const std::string& path) {
     p.core = core;
     batch.panels.push_back(std::move(p));
   }
+  top.finish();
+  try {
+    validate(batch.options);
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(locate_message(root["options"] ? root["options"] : root, path, e.what()));
+  }
+  for (std::size_t i = 0; i < batch.panels.size(); ++i) {
+    try {
+      validate(batch.panels[i]);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(locate_message(root, path, "panels[" + std::to_string(i) + "] " + e.what()));
+    }
+  }
   return batch;
 }
 

@@ -104,12 +104,14 @@ SectionCase read_section_case(const std::string& path) {
   const loads::Aircraft aircraft = loads::read_case_file(path);
   const auto aft = std::find_if(aircraft.beams.begin(), aircraft.beams.end(),
                                 [](const auto& b) { return b.role == loads::BeamRole::AftFuselage; });
-  if (aft == aircraft.beams.end()) throw InvalidInput(path + ": the aircraft has no beam with role aft_fuselage to size");
+  const YAML::Node root = load_yaml(read_text_file(path), path);
+  if (aft == aircraft.beams.end()) {
+    throw InvalidInput(locate_message(root, path, "aircraft.beams: the aircraft has no beam with role aft_fuselage to size"));
+  }
   c.outline.length_m = aft->sections.back().station_m;
 
-  const YAML::Node root = load_yaml(read_text_file(path), path);
-  if (!root["materials"]) throw InvalidInput(path + ": missing top-level key materials (ply and core, docs/section.md)");
-  if (!root["sections"]) throw InvalidInput(path + ": missing top-level key sections (docs/section.md)");
+  if (!root["materials"]) throw InvalidInput(path + ":1: missing top-level key materials (ply and core, docs/section.md)");
+  if (!root["sections"]) throw InvalidInput(path + ":1: missing top-level key sections (docs/section.md)");
   panel::PlyMaterial ply;
   panel::CoreMaterial core;
   {
@@ -130,7 +132,7 @@ SectionCase read_section_case(const std::string& path) {
   try {
     validate(c.outline);
   } catch (const InvalidInput& e) {
-    throw InvalidInput(path + ": " + e.what());
+    throw InvalidInput(locate_message(root["sections"], path, e.what()));
   }
   SectionOptions base;
   base.ply = ply;
@@ -167,7 +169,7 @@ SectionCase read_section_case(const std::string& path) {
     try {
       validate(o);
     } catch (const InvalidInput& e) {
-      throw InvalidInput(path + ": " + e.what());
+      throw InvalidInput(locate_message(runs[i], path, e.what()));
     }
     c.runs.push_back(o);
   }

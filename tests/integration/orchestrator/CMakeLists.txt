@@ -6,3 +6,11 @@ flexmdo_add_test(NAME orchestrator_study_dds AREA orchestrator KIND integration 
   COMMAND $<TARGET_FILE:orchestrator_test> --gtest_filter=StudyOverDds.*)
 flexmdo_add_test(NAME orchestrator_worker_loss AREA orchestrator KIND integration TIMEOUT 600
   COMMAND $<TARGET_FILE:orchestrator_test> --gtest_filter=StudyWorkerLoss.*)
+
+flexmdo_test_program(mutation_test SOURCES mutation_test.cpp
+  LINK flexmdo::test_support flexmdo::util
+  DEPENDS flexmdo_orchestrator flexmdo_panel_sizer)
+flexmdo_add_test(NAME orchestrator_input_mutations AREA orchestrator KIND integration LABELS reliability security
+  TIMEOUT 600 COMMAND $<TARGET_FILE:mutation_test> --gtest_filter=Mutations.CaseFile*)
+flexmdo_add_test(NAME panel_input_mutations AREA panel KIND integration LABELS reliability security
+  TIMEOUT 300 COMMAND $<TARGET_FILE:mutation_test> --gtest_filter=Mutations.PanelsFile*)

@@ -232,8 +232,19 @@ void validate(const ShellModelSpec& s) {
     throw InvalidInput(who + ": the outline needs station_m, half_width_m, half_height_m of one length");
   }
   for (std::size_t i = 0; i < n; ++i) {
-    require_positive(who, "half_width_m[" + std::to_string(i) + "]", s.half_width_m[i]);
-    require_positive(who, "half_height_m[" + std::to_string(i) + "]", s.half_height_m[i]);
+    const std::string at = "[" + std::to_string(i) + "]";
+    require_finite(who, "outline.station_m" + at, s.profile_station_m[i]);
+    require_in_range(who, "outline.half_width_m" + at, s.half_width_m[i], 1e-3, 50.0);
+    require_in_range(who, "outline.half_height_m" + at, s.half_height_m[i], 1e-3, 50.0);
+    if (i > 0 && !(s.profile_station_m[i] > s.profile_station_m[i - 1])) {
+      throw InvalidInput(who + ": outline.station_m must increase; station_m" + at + " = " +
+                         format_value(s.profile_station_m[i]) + " follows " + format_value(s.profile_station_m[i - 1]));
+    }
+  }
+  if (s.profile_station_m.front() > 1e-9 || s.profile_station_m.back() < s.length_m - 1e-9) {
+    throw InvalidInput(who + ": outline.station_m spans [" + format_value(s.profile_station_m.front()) + ", " +
+                       format_value(s.profile_station_m.back()) + "] m but must cover the aft fuselage [0, " +
+                       format_value(s.length_m) + "] m");
   }
   const auto& ms = s.master_station_m;
   if (ms.size() < 2 || std::abs(ms.front()) > 1e-9 || std::abs(ms.back() - s.length_m) > 1e-6 * s.length_m) {
@@ -352,6 +363,10 @@ CondensedMatrices condense_shell(const ShellModelSpec& s) {
   out.size.condensed_dofs = static_cast<int>(r.condensed.size());
   out.size.retained_dofs = static_cast<int>(r.retained.size());
   out.checks.structural_mass_kg = model.mass_kg;
+  // The root ring follows the held root master: what is lumped there (half
+  // the first bay's panels, a frame at station 0) is carried by the joint
+  // with the fore fuselage and is not in the condensed M.
+  out.checks.held_root_mass_kg = r.m.coeff(0, 0);
 
   t0 = std::chrono::steady_clock::now();
   const Sparse kss = select(r.k, r.condensed, r.condensed);

@@ -6,7 +6,9 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -260,6 +262,41 @@ void read_monitoring_stations(const YAML::Node& list, Aircraft& a, const std::st
 
 }  // namespace
 
+namespace {
+
+// A surface hangs on its nearest fuselage node by a rigid arm; an arm
+// longer than half the fuselage (2 m at least) is a misplaced attach_m,
+// not a design (a T-tail's arm is a fraction of the fuselage length).
+void check_attachments(const std::vector<Beam>& beams, const YAML::Node& nodes, MapReader& r) {
+  double fuselage_length_m = 0;
+  for (const auto& b : beams) {
+    if (is_fuselage(b.role) && !b.sections.empty()) fuselage_length_m += b.sections.back().station_m;
+  }
+  if (fuselage_length_m <= 0) return;
+  const double allowed_m = std::max(2.0, 0.5 * fuselage_length_m);
+  for (std::size_t i = 0; i < beams.size(); ++i) {
+    const Beam& b = beams[i];
+    if (is_fuselage(b.role)) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (const auto& f : beams) {
+      if (!is_fuselage(f.role)) continue;
+      const double dir = f.role == BeamRole::ForeFuselage ? -1.0 : 1.0;
+      for (const auto& sec : f.sections) {
+        best = std::min(best, (f.attach_m + dir * sec.station_m * Eigen::Vector3d::UnitX() - b.attach_m).norm());
+      }
+    }
+    if (best > allowed_m) {
+      const YAML::Node at = nodes[i]["attach_m"] ? nodes[i]["attach_m"] : nodes[i];
+      r.fail(at, "aircraft.beams[" + std::to_string(i) + "].attach_m = [" + format_value(b.attach_m.x()) + ", " +
+                     format_value(b.attach_m.y()) + ", " + format_value(b.attach_m.z()) + "] m of beam '" + b.name +
+                     "' is " + format_value(best) + " m from the nearest fuselage node; allowed: at most " +
+                     format_value(allowed_m) + " m (half the fuselage length, 2 m at least)");
+    }
+  }
+}
+
+}  // namespace
+
 Aircraft read_case_text(const std::string& yaml, const std::string& source) {
   const YAML::Node root = load_yaml(yaml, source);
   MapReader top(root, "case", source);
@@ -274,6 +311,7 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
     for (std::size_t i = 0; i < beams.size(); ++i) {
       a.beams.push_back(read_beam(beams[i], "aircraft.beams[" + std::to_string(i) + "]", source));
     }
+    check_attachments(a.beams, beams, r);
   }
   {
     MapReader r(top.child("flight"), "flight", source);
@@ -357,7 +395,7 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
   try {
     validate(a);
   } catch (const InvalidInput& e) {
-    throw InvalidInput(source + ": " + e.what());
+    throw InvalidInput(locate_message(root["aircraft"], source, e.what()));
   }
   return a;
 }

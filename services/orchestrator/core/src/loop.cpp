@@ -10,7 +10,7 @@
 namespace flexmdo::orchestrator {
 
 void validate(const StudyOptions& o, const std::string& source) {
-  const std::string where = source + ": study";
+  const std::string where = source.empty() ? std::string("study") : source + ": study";
   require_in_range(where, "max_iterations", o.max_iterations, 1, 50);
   auto open_unit = [&](const char* field, double v) {
     if (!(v > 0 && v < 1)) {

@@ -39,7 +39,9 @@ double min_rf(const std::vector<ReserveFactor>& rf);
 std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s);
 double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads);
 
-void validate_spec(const PanelSpec& s) {
+}  // namespace
+
+void validate(const PanelSpec& s) {
   const std::string where = "panel '" + s.id + "'";
   require_positive(where, "width_m", s.width_m);
   require_positive(where, "frame_pitch_m", s.frame_pitch_m);
@@ -58,6 +60,8 @@ void validate_spec(const PanelSpec& s) {
     throw InvalidInput(where + ": " + e.what());
   }
 }
+
+namespace {
 
 // Balanced symmetric facing of k fabric plies with n45 +-45 plies outside.
 std::vector<double> facing_layup(int k, int n45) {
@@ -187,7 +191,7 @@ double constraint(unsigned, const double* x, double*, void* data) {
 }  // namespace
 
 PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
-  validate_spec(spec);
+  validate(spec);
   validate(o);
   PanelDesign best;
   best.id = spec.id;
@@ -427,7 +431,7 @@ double flange_limit(unsigned, const double* x, double*, void*) { return x[2] - 0
 }  // namespace
 
 StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
-  validate_spec(spec);
+  validate(spec);
   validate(o);
   StiffenedDesign best;
   best.design.id = spec.id;

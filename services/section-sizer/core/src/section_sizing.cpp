@@ -45,8 +45,9 @@ void validate(const FuselageOutline& o) {
   for (std::size_t i = 0; i < n; ++i) {
     const std::string at = "[" + std::to_string(i) + "]";
     require_finite(who, "station_m" + at, o.profile_station_m[i]);
-    require_positive(who, "half_width_m" + at, o.half_width_m[i]);
-    require_positive(who, "half_height_m" + at, o.half_height_m[i]);
+    // 1 mm to 50 m: a fuselage's half axes (the widest transport's are under 4 m).
+    require_in_range(who, "half_width_m" + at, o.half_width_m[i], 1e-3, 50.0);
+    require_in_range(who, "half_height_m" + at, o.half_height_m[i], 1e-3, 50.0);
     if (i > 0 && !(o.profile_station_m[i] > o.profile_station_m[i - 1])) {
       throw InvalidInput(who + ": station_m must increase; station_m" + at + " = " + format_value(o.profile_station_m[i]) +
                          " follows " + format_value(o.profile_station_m[i - 1]));

@@ -15,6 +15,9 @@
 
 namespace flexmdo {
 
+/// Whether `s` is valid UTF-8 without control characters (tab allowed).
+bool is_utf8_text(const std::string& s);
+
 // One YAML map read strictly: every key must be asked for; leftovers are errors.
 /// One YAML map read strictly; unknown keys fail when it goes out of scope
 /// (or at finish()).
@@ -60,7 +63,9 @@ class MapReader {
   std::string text(const std::string& key) {
     const YAML::Node c = child(key);
     if (!c.IsScalar()) fail(c, path(key) + " must be a text value");
-    return c.as<std::string>();
+    const std::string value = c.as<std::string>();
+    if (!is_utf8_text(value)) fail(c, path(key) + " is not UTF-8 text (control or invalid bytes)");
+    return value;
   }
   std::string text(const std::string& key, const std::string& fallback) { return has(key) ? text(key) : fallback; }
   std::vector<double> numbers(const std::string& key) {
@@ -117,6 +122,12 @@ class MapReader {
   std::set<std::string> used_;
   bool finished_ = false;
 };
+
+/// A validator's message ("beams[2] 'right_wing' strips[6]: cd0 = ... ") made
+/// "source:line: message": the line of the key it names, looked up below
+/// the list entries it names (beams[i], sections[j], strips[j], panels[j]),
+/// else of the innermost of those entries, else of the document's start.
+std::string locate_message(const YAML::Node& root, const std::string& source, const std::string& message);
 
 /// Parses YAML text; a syntax error becomes InvalidInput "source:line: ...".
 YAML::Node load_yaml(const std::string& text, const std::string& source);

@@ -78,6 +78,9 @@ struct CondensationChecks {
   std::vector<double> frequencies_hz;  ///< of the condensed model, lowest first
   bool frequencies_real = false;    ///< every eig(K - lambda M) real and >= 0
   double structural_mass_kg = 0;    ///< of the shell model (panels and frames)
+  /// Of structural_mass_kg, what sits on the held root ring (half the first
+  /// bay's panels, a frame at station 0): carried by the joint, not in the condensed M.
+  double held_root_mass_kg = 0;
 };
 
 struct CondensedMatrices {

@@ -45,6 +45,8 @@ struct SizingOptions {
 };
 
 void validate(const SizingOptions& o);
+/// Widths, pitch, load cases finite and given, materials valid; InvalidInput naming the panel and field.
+void validate(const PanelSpec& s);
 
 struct ReserveFactor {
   std::string constraint;    ///< tsai_hill, face_wrinkling, crimping_compression, crimping_shear, panel_buckling
