@@ -2,7 +2,8 @@
 # Not tests: ctest does not run them.
 flexmdo_executable(flexmdo_bench_dds flexmdo-bench-dds SOURCES bench_dds.cpp
   LINK flexmdo::echo_node flexmdo::test_support nlohmann_json::nlohmann_json)
-target_compile_definitions(flexmdo_bench_dds PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}")
+target_compile_definitions(flexmdo_bench_dds PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
+  FLEXMDO_SOURCE_TREE="${PROJECT_SOURCE_DIR}")
 add_dependencies(flexmdo_bench_dds flexmdo_echo)
 
 flexmdo_executable(flexmdo_bench_loads flexmdo-bench-loads SOURCES bench_loads.cpp

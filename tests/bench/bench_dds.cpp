@@ -2,8 +2,9 @@
 //  - request/reply round trip of a 1 KB payload to a flexmdo-echo process (p50, p99);
 //  - one-way throughput of 1 MB and 8 MB samples (write + acknowledgement by a
 //    reader in another process);
-//  over SHM (+UDP) and over UDP on 127.0.0.1, beside memcpy of the same bytes
-//  in one process (the physical limit). Prints a table, writes
+//  over SHM (+UDP) and over UDP on 127.0.0.1, open and with DDS Security
+//  (deploy/security init: authentication, access control, everything
+//  encrypted), beside memcpy of the same bytes in one process (the physical limit). Prints a table, writes
 //  build/bench/dds.json. Not a test: nothing here passes or fails on time.
 #include "echo_node.hpp"
 #include "process.hpp"
@@ -19,6 +20,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -123,8 +125,19 @@ int main() {
   gethostname(host, sizeof(host) - 1);
   nlohmann::json result;
   result["machine"] = {{"host", host}, {"kernel", u.release}, {"cores", std::thread::hardware_concurrency()}};
-  const std::vector<std::pair<std::string, std::string>> profiles = {
+  // Secure profiles of a throw-away study CA (deploy/security init).
+  const std::string sec = (std::filesystem::temp_directory_path() / ("flexmdo-bench-sec-" + std::to_string(getpid()))).string();
+  const std::string init = std::string(FLEXMDO_SOURCE_TREE) + "/deploy/security init " + sec + " >/dev/null";
+  std::vector<std::pair<std::string, std::string>> profiles = {
       {"SHM+UDP", "flexmdo_loopback"}, {"UDP 127.0.0.1", "flexmdo_loopback_udp"}};
+  if (std::system(init.c_str()) == 0) {
+    const std::string files = std::string(FLEXMDO_SOURCE_TREE) + "/deploy/profiles/qos.xml:" + FLEXMDO_SOURCE_TREE +
+                              "/deploy/profiles/loopback.xml:" + sec + "/profiles.xml";
+    setenv("FLEXMDO_DDS_PROFILES", files.c_str(), 1);
+    profiles.push_back({"secure SHM+UDP", "flexmdo_secure_echo"});
+  } else {
+    std::printf("deploy/security init failed: the secure rows are left out\n");
+  }
   std::printf("flexmdo-bench-dds (%s, %u cores)\n\n", u.release, std::thread::hardware_concurrency());
   std::printf("%-16s %-22s %12s %12s %14s\n", "transport", "measurement", "p50 / median", "p99",
               "throughput");
@@ -146,6 +159,7 @@ int main() {
     std::printf("%-16s %-22s %12s %12s %9.0f MB/s\n", "in-process", name, "", "",
                 m["throughput_MB_per_s"].get<double>());
   }
+  std::filesystem::remove_all(sec);
   std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
   const std::string path = std::string(FLEXMDO_BENCH_DIR) + "/dds.json";
   std::ofstream(path) << result.dump(2) << "\n";

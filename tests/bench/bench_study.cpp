@@ -1,6 +1,7 @@
 // flexmdo-bench-study: the example study end to end, in-process and over
 // DDS with 1 and 2 panel-sizer workers (each service its own process on
-// this host): wall time, loads calls made and saved, panels sized, and the
+// this host), and with 2 workers under DDS Security (deploy/security init:
+// every process its own certified identity, everything encrypted): wall time, loads calls made and saved, panels sized, and the
 // DDS / in-process time ratio. Prints a table and writes
 // build/bench/study.json. Not a test.
 //
@@ -14,6 +15,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -56,17 +58,32 @@ int main(int argc, char** argv) {
               "panels", "iterations", "vs local", "verdict");
   nlohmann::json runs = nlohmann::json::array();
   double local_s = 0;
-  for (int workers : {0, 1, 2}) {
+  const std::string sec = work + "/security";
+  const bool have_security =
+      std::system((std::string(FLEXMDO_SOURCE_DIR) + "/deploy/security init " + sec + " >/dev/null").c_str()) == 0;
+  const std::string secure_files = std::string(FLEXMDO_SOURCE_DIR) + "/deploy/profiles/qos.xml:" + sec + "/profiles.xml";
+  std::vector<std::pair<int, bool>> plan = {{0, false}, {1, false}, {2, false}};
+  if (have_security) plan.push_back({2, true});
+  for (const auto& [workers, secure] : plan) {
     std::vector<std::unique_ptr<testing::ChildProcess>> services;
     RunOptions o;
     o.case_path = bench_case;
-    o.study_dir = work + "/study-" + std::to_string(workers);
+    o.study_dir = work + "/study-" + std::to_string(workers) + (secure ? "-secure" : "");
+    if (secure) {
+      o.dds.participant.profiles_file = secure_files;
+      o.dds.participant.participant_profile = "flexmdo_secure_orchestrator";
+    }
     o.quiet = true;
     o.in_process = workers == 0;
     o.in_process_options.threads = static_cast<int>(threads);
     if (workers > 0) {
       auto start = [&](std::vector<std::string> command) {
-        services.push_back(std::make_unique<testing::ChildProcess>(std::move(command)));
+        std::vector<std::string> env;
+        if (secure) {
+          const std::string who = fs::path(command[0]).filename().string().substr(std::strlen("flexmdo-"));
+          env = {"FLEXMDO_DDS_PROFILES=" + secure_files, "FLEXMDO_DDS_PROFILE=flexmdo_secure_" + who};
+        }
+        services.push_back(std::make_unique<testing::ChildProcess>(std::move(command), env));
         if (!services.back()->wait_for_output("serving as", 30)) {
           std::fprintf(stderr, "a service did not start:\n%s\n", services.back()->output().c_str());
           std::exit(1);
@@ -92,13 +109,14 @@ int main(int argc, char** argv) {
       verdicts += (verdicts.empty() ? "" : ", ") + cs.concept + " " + verdict_name(cs.verdict);
     }
     const auto& k = r.counters;
-    const std::string name = workers == 0 ? "in-process" : "DDS, " + std::to_string(workers) + " panel sizer" +
-                                                               (workers > 1 ? "s" : "");
+    const std::string name = workers == 0 ? "in-process"
+                                          : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
+                                                " panel sizer" + (workers > 1 ? "s" : "");
     std::printf("%-22s %9.2f %8d %8d %7d %10llu %10s %9.3f  %s\n", name.c_str(), wall, k.loads_calls, k.loads_reused,
                 k.steps_computed, static_cast<unsigned long long>(k.panels_sized), iterations.c_str(),
                 wall / local_s, verdicts.c_str());
     std::fflush(stdout);
-    runs.push_back({{"disciplines", name}, {"panel_sizer_workers", workers}, {"wall_time_s", wall},
+    runs.push_back({{"disciplines", name}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"wall_time_s", wall},
                     {"loads_calls", k.loads_calls}, {"loads_reused", k.loads_reused},
                     {"steps_computed", k.steps_computed}, {"panels_sized", k.panels_sized},
                     {"ratio_to_in_process", wall / local_s}, {"verdict", verdict_name(r.verdict())},

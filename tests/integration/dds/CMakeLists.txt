@@ -27,7 +27,7 @@ endforeach()
 
 flexmdo_add_test(NAME dds_netns_discovery_server AREA dds KIND integration TIMEOUT 120
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_discovery_server.sh)
-set_tests_properties(dds_netns_discovery_server PROPERTIES SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(dds_netns_discovery_server PROPERTIES RUN_SERIAL TRUE)
 
 flexmdo_add_test(NAME dds_security AREA dds KIND integration LABELS security TIMEOUT 240
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security.sh)

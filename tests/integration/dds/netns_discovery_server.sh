@@ -4,7 +4,7 @@
 # two namespaces). A runs the Fast DDS discovery server and flexmdo-echo
 # serve; B runs flexmdo-echo ping. Discovery goes only through the server
 # (no multicast), data over UDP (no SHM, which namespaces share).
-# Exit 77 (skipped) only where the kernel refuses namespaces.
+# A kernel that refuses namespaces fails the test (it is never skipped).
 set -u
 BIN=${FLEXMDO_BIN_DIR:?FLEXMDO_BIN_DIR must point at build/bin}
 SRC=${FLEXMDO_SOURCE_DIR:?FLEXMDO_SOURCE_DIR must point at the source tree}
@@ -26,10 +26,10 @@ cleanup() {
 trap cleanup EXIT
 
 if ! ip netns add "$nsa" 2>"$work/err"; then
-  echo "SKIP: the kernel refused a network namespace: $(cat "$work/err")"; exit 77
+  echo "FAIL: the kernel refused a network namespace (run as root; deploy/test does): $(cat "$work/err")"; exit 1
 fi
-ip netns add "$nsb" || { echo "SKIP: second namespace refused"; exit 77; }
-ip link add "${tag}va" type veth peer name "${tag}vb" || { echo "SKIP: veth refused"; exit 77; }
+ip netns add "$nsb" || { echo "FAIL: second namespace refused"; exit 1; }
+ip link add "${tag}va" type veth peer name "${tag}vb" || { echo "FAIL: veth refused"; exit 1; }
 ip link set "${tag}va" netns "$nsa"
 ip link set "${tag}vb" netns "$nsb"
 ip -n "$nsa" addr add 10.213.0.1/24 dev "${tag}va"
