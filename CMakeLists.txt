@@ -1,6 +1,6 @@
 # flexmdo: distributed MDO of flexible aircraft over DDS.
 cmake_minimum_required(VERSION 3.25)
-project(flexmdo VERSION 0.1.0 LANGUAGES CXX)
+project(flexmdo VERSION 0.5.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

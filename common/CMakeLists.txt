@@ -4,5 +4,7 @@ add_library(flexmdo::util ALIAS flexmdo_util)
 target_include_directories(flexmdo_util PUBLIC util/include)
 target_link_libraries(flexmdo_util PUBLIC Eigen3::Eigen yaml-cpp)
 target_compile_options(flexmdo_util PRIVATE ${FLEXMDO_WARNINGS})
+# One version for every executable and status sample: the CMake project's.
+target_compile_definitions(flexmdo_util PUBLIC FLEXMDO_VERSION="${PROJECT_VERSION}")
 
 add_subdirectory(dds)

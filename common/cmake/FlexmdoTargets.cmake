@@ -25,13 +25,18 @@ function(flexmdo_core_library name)
   target_link_libraries(${name} ${ARG_LINK})
 endfunction()
 
-# flexmdo_executable(<target> <output-name> SOURCES ... LINK ...)
+# flexmdo_executable(<target> <output-name> SOURCES ... LINK ... [INSTALL])
+# INSTALL: `cmake --install` puts it in <prefix>/bin (services and tools;
+# benchmarks and tests stay in the build tree).
 function(flexmdo_executable target output)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
+  cmake_parse_arguments(ARG "INSTALL" "" "SOURCES;LINK" ${ARGN})
   add_executable(${target} ${ARG_SOURCES})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${output})
   target_compile_options(${target} PRIVATE ${FLEXMDO_WARNINGS})
   target_link_libraries(${target} PRIVATE ${ARG_LINK})
+  if(ARG_INSTALL)
+    install(TARGETS ${target} RUNTIME DESTINATION bin)
+  endif()
 endfunction()
 
 # flexmdo_test_program(<target> SOURCES ... LINK ... [DEPENDS targets...]):

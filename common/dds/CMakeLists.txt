@@ -7,8 +7,15 @@ add_library(flexmdo::dds ALIAS flexmdo_dds)
 target_include_directories(flexmdo_dds PUBLIC include)
 target_link_libraries(flexmdo_dds PUBLIC flexmdo::idl flexmdo::util fastrtps fastcdr Threads::Threads)
 target_compile_options(flexmdo_dds PRIVATE ${FLEXMDO_WARNINGS})
-target_compile_definitions(flexmdo_dds PRIVATE
-  FLEXMDO_DEFAULT_PROFILES_FILES="${PROJECT_SOURCE_DIR}/deploy/profiles/qos.xml:${PROJECT_SOURCE_DIR}/deploy/profiles/loopback.xml")
+# The default profiles travel with the executables: build/share/flexmdo/profiles
+# beside build/bin (and build/tests), <prefix>/share/flexmdo/profiles when
+# installed; found relative to the running executable, so a build or an
+# installed tree can be moved (no absolute path is compiled in).
+foreach(profile qos.xml loopback.xml network.xml)
+  configure_file(${PROJECT_SOURCE_DIR}/deploy/profiles/${profile}
+                 ${PROJECT_BINARY_DIR}/share/flexmdo/profiles/${profile} COPYONLY)
+  install(FILES ${PROJECT_SOURCE_DIR}/deploy/profiles/${profile} DESTINATION share/flexmdo/profiles)
+endforeach()
 
 flexmdo_test_program(dds_unit_test SOURCES tests/dds_unit_test.cpp
   LINK flexmdo::dds)

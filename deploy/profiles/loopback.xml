@@ -3,7 +3,8 @@
   flexmdo participant profiles for one host: all DDS traffic stays on this
   machine. Builtin transports are off; SHM (32 MiB segment, for MB samples)
   plus UDPv4 restricted to 127.0.0.1; discovery by unicast to 127.0.0.1.
-  maxInitialPeersRange 32: up to 32 participants per domain on this host.
+  maxInitialPeersRange 120: every participant id of a domain on this host
+  (flexmdo picks them at random, see common/dds/src/participant.cpp).
   The default for local runs and every test.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -18,7 +19,7 @@
         <transport_id>flexmdo_udp_loopback</transport_id>
         <type>UDPv4</type>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
-        <maxInitialPeersRange>32</maxInitialPeersRange>
+        <maxInitialPeersRange>120</maxInitialPeersRange>
       </transport_descriptor>
     </transport_descriptors>
 

@@ -17,9 +17,9 @@ target_link_libraries(flexmdo_condensation_node PUBLIC flexmdo::condensation_cor
   flexmdo::loads_core flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_condensation_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_condensation flexmdo-condensation SOURCES main.cpp
+flexmdo_executable(flexmdo_condensation flexmdo-condensation INSTALL SOURCES main.cpp
   LINK flexmdo::condensation_node CLI11::CLI11)
 # The alternate implementation: same topics and types, thin-walled beam theory.
-flexmdo_executable(flexmdo_condensation_beam flexmdo-condensation-beam SOURCES main.cpp
+flexmdo_executable(flexmdo_condensation_beam flexmdo-condensation-beam INSTALL SOURCES main.cpp
   LINK flexmdo::condensation_node CLI11::CLI11)
 target_compile_definitions(flexmdo_condensation_beam PRIVATE FLEXMDO_CONDENSATION_BEAM=1)

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
   request->add_option("--sections", sections, "sections.json of flexmdo-section-sizer")->required();
   request->add_option("--concept", concept, "which run of sections.json (default: the first)");
   request->add_option("--out", out_dir, "output folder");
-  request->add_option("--timeout", timeout_s, "seconds to wait")->check(CLI::Range(1.0, 86400.0));
+  request->add_option("--timeout-s", timeout_s, "how long to wait [s]")->check(CLI::Range(1.0, 86400.0));
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors(name, [&] {
     if (*condense) return flexmdo::condensation::run_condense(case_path, sections, concept, out_dir);

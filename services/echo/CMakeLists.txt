@@ -6,5 +6,5 @@ target_include_directories(flexmdo_echo_node PUBLIC node)
 target_link_libraries(flexmdo_echo_node PUBLIC flexmdo::dds)
 target_compile_options(flexmdo_echo_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_echo flexmdo-echo SOURCES main.cpp
+flexmdo_executable(flexmdo_echo flexmdo-echo INSTALL SOURCES main.cpp
   LINK flexmdo::echo_node CLI11::CLI11)

@@ -11,7 +11,7 @@ target_include_directories(flexmdo_loads_node PUBLIC node)
 target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_loads_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_loads flexmdo-loads SOURCES main.cpp LINK flexmdo::loads_node CLI11::CLI11)
+flexmdo_executable(flexmdo_loads flexmdo-loads INSTALL SOURCES main.cpp LINK flexmdo::loads_node CLI11::CLI11)
 
 add_subdirectory(core/tests)
 add_subdirectory(node/tests)

@@ -190,10 +190,10 @@ int main(int argc, char** argv) {
   std::string study, topic;
   bool json = false;
   auto* services = app.add_subcommand("services", "list the live services");
-  services->add_option("--wait", wait_s, "seconds to listen before listing")->check(CLI::Range(0.1, 600.0));
+  services->add_option("--wait-s", wait_s, "seconds to listen before listing")->check(CLI::Range(0.1, 600.0));
   auto add_follow = [&](CLI::App* s) {
     s->add_option("--count", count, "stop after this many samples (0: no limit)")->check(CLI::Range(0, 1000000));
-    s->add_option("--timeout", timeout_s, "stop after this many seconds (0: until SIGINT)")->check(CLI::Range(0.0, 1e6));
+    s->add_option("--timeout-s", timeout_s, "stop after this many seconds (0: until SIGINT)")->check(CLI::Range(0.0, 1e6));
   };
   auto* loads = app.add_subcommand("loads", "print each load set as it is published");
   loads->add_option("--study", study, "only this study");

@@ -17,7 +17,7 @@ target_link_libraries(flexmdo_orchestrator_node PUBLIC flexmdo::orchestrator_cor
   flexmdo::section_node flexmdo::condensation_node flexmdo::dds nlohmann_json::nlohmann_json PRIVATE SQLite::SQLite3)
 target_compile_options(flexmdo_orchestrator_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_orchestrator flexmdo-orchestrator SOURCES main.cpp
+flexmdo_executable(flexmdo_orchestrator flexmdo-orchestrator INSTALL SOURCES main.cpp
   LINK flexmdo::orchestrator_node CLI11::CLI11)
 
 flexmdo_test_program(orchestrator_node_test SOURCES node/tests/orchestrator_node_test.cpp

@@ -36,10 +36,10 @@ int main(int argc, char** argv) {
     s->add_option("--condensation", condensation, "in-process: shell (flexmdo-condensation) or beam "
                                                   "(flexmdo-condensation-beam)")
         ->check(CLI::IsMember({"shell", "beam"}));
-    s->add_option("--discovery-timeout", o.dds.discovery_timeout_s,
+    s->add_option("--discovery-timeout-s", o.dds.discovery_timeout_s,
                   "DDS: seconds to wait for a worker of each service before failing")
         ->check(CLI::Range(1.0, 3600.0));
-    s->add_option("--section-timeout", o.dds.section_timeout_s, "DDS: seconds one concept's section loop may take")
+    s->add_option("--section-timeout-s", o.dds.section_timeout_s, "DDS: seconds one concept's section loop may take")
         ->check(CLI::Range(1.0, 86400.0));
     s->add_option("--stall-s", o.dds.stall_s,
                   "DDS: a worker that accepted a request and then sends no progress this long is stalled; "
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
                      "study folder on the serve's host: relative to its --studies-root, or absolute below it")
       ->required();
   submit->add_option("--study-id", o.study_id, "study id (default: the folder's name)");
-  submit->add_option("--timeout", submit_timeout_s, "seconds to wait for the study")->check(CLI::Range(1.0, 604800.0));
+  submit->add_option("--timeout-s", submit_timeout_s, "how long to wait for the study [s]")->check(CLI::Range(1.0, 604800.0));
   auto* serve = app.add_subcommand("serve", "run the studies asked for on flexmdo/orchestrator/request until SIGINT/SIGTERM");
   add_transport(serve);
   flexmdo::dds::add_server_options(*serve, o.server);

@@ -16,4 +16,4 @@ target_include_directories(flexmdo_panel_node PUBLIC node)
 target_link_libraries(flexmdo_panel_node PUBLIC flexmdo::panel_core flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_panel_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_panel_sizer flexmdo-panel-sizer SOURCES main.cpp LINK flexmdo::panel_node CLI11::CLI11)
+flexmdo_executable(flexmdo_panel_sizer flexmdo-panel-sizer INSTALL SOURCES main.cpp LINK flexmdo::panel_node CLI11::CLI11)

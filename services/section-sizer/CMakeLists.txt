@@ -16,4 +16,4 @@ target_link_libraries(flexmdo_section_node PUBLIC flexmdo::section_core flexmdo:
   flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_section_node PRIVATE ${FLEXMDO_WARNINGS})
 
-flexmdo_executable(flexmdo_section_sizer flexmdo-section-sizer SOURCES main.cpp LINK flexmdo::section_node CLI11::CLI11)
+flexmdo_executable(flexmdo_section_sizer flexmdo-section-sizer INSTALL SOURCES main.cpp LINK flexmdo::section_node CLI11::CLI11)

@@ -201,7 +201,7 @@ int main(int argc, char** argv) {
   size->add_option("--panel-sizers", panel_sizers, "in-process, or dds (flexmdo-panel-sizer workers)")
       ->check(CLI::IsMember({"in-process", "dds"}));
   auto* serve = app.add_subcommand("serve", "serve section requests over DDS until SIGINT/SIGTERM");
-  serve->add_option("--panel-timeout", timeout_s, "seconds to wait for a panel batch")->check(CLI::Range(1.0, 86400.0));
+  serve->add_option("--panel-timeout-s", timeout_s, "how long to wait for a panel batch [s]")->check(CLI::Range(1.0, 86400.0));
   flexmdo::dds::ServerOptions sopts;
   flexmdo::dds::add_server_options(*serve, sopts);
   double stall_s = 10.0;
@@ -210,7 +210,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.05, 3600.0));
   auto* request = app.add_subcommand("request", "send the case's runs to a running serve");
   add_case(request);
-  request->add_option("--timeout", timeout_s, "seconds to wait for each run")->check(CLI::Range(1.0, 86400.0));
+  request->add_option("--timeout-s", timeout_s, "how long to wait for each run [s]")->check(CLI::Range(1.0, 86400.0));
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-section-sizer", [&] {
     if (*size) return flexmdo::section::run_size(popts, case_path, loads_path, out_dir, ov, threads, panel_sizers);

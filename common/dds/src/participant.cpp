@@ -5,6 +5,8 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include <cstdlib>
+#include <random>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -19,6 +21,29 @@ std::string env_or(const char* name, const std::string& fallback) {
   const char* value = std::getenv(name);
   return (value != nullptr && *value != '\0') ? std::string(value) : fallback;
 }
+
+// qos.xml:loopback.xml of share/flexmdo/profiles beside the running
+// executable's folder (build/bin or build/tests -> build/share; <prefix>/bin
+// -> <prefix>/share), so a build or an installed tree can be moved.
+std::string default_profiles_files() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) {
+    throw DdsError("cannot find this executable (/proc/self/exe: " + ec.message() +
+                   ") to locate its DDS profiles; set FLEXMDO_DDS_PROFILES");
+  }
+  const std::filesystem::path dir = exe.parent_path().parent_path() / "share" / "flexmdo" / "profiles";
+  if (!std::filesystem::exists(dir / "qos.xml")) {
+    throw DdsError("the default DDS profiles are not in " + dir.string() +
+                   " (share/flexmdo/profiles beside the executable's folder, made by the build and by "
+                   "cmake --install); set FLEXMDO_DDS_PROFILES to qos.xml:loopback.xml of deploy/profiles");
+  }
+  return (dir / "qos.xml").string() + ":" + (dir / "loopback.xml").string();
+}
+
+// Participant ids of one domain on one host: ports 7410 + 250 domain + 2 id
+// stay below the next domain's for id < 120.
+constexpr std::uint32_t kParticipantIds = 120;
 
 std::mutex g_profiles_mutex;
 std::set<std::string> g_loaded_profiles;
@@ -86,7 +111,8 @@ void apply_discovery_server(fdds::DomainParticipantQos& qos, const std::string& 
 ParticipantOptions resolve(const ParticipantOptions& options) {
   ParticipantOptions r = options;
   if (r.profiles_file.empty()) {
-    r.profiles_file = env_or("FLEXMDO_DDS_PROFILES", FLEXMDO_DEFAULT_PROFILES_FILES);
+    r.profiles_file = env_or("FLEXMDO_DDS_PROFILES", "");
+    if (r.profiles_file.empty()) r.profiles_file = default_profiles_files();
   }
   if (r.participant_profile.empty()) {
     r.participant_profile = env_or("FLEXMDO_DDS_PROFILE", "flexmdo_loopback");
@@ -124,7 +150,23 @@ Participant::Participant(const ParticipantOptions& options) : options_(resolve(o
   if (!options_.discovery_server.empty()) {
     apply_discovery_server(qos, options_.discovery_server, options_.super_client);
   }
-  participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+  // Fast DDS numbers participants from 0 and a new process takes the lowest
+  // free id, so a process started after a SIGKILLed one takes its id and its
+  // SHM port, and in 2.9 the others keep writing to the dead process's port
+  // segment: the new process hears nothing (measured: 6 of 8 restarts deaf
+  // after 6 s). A random id among the 120 a domain has (the profiles'
+  // maxInitialPeersRange covers them all) makes that reuse unlikely; a taken
+  // id fails creation and the next one is tried.
+  const bool profile_fixed_id = qos.wire_protocol().participant_id >= 0;
+  std::random_device rd;
+  std::mt19937 pick(rd());
+  for (int attempt = 0; attempt < 40 && participant_ == nullptr; ++attempt) {
+    if (!profile_fixed_id) {
+      qos.wire_protocol().participant_id = static_cast<int32_t>(attempt < 30 ? pick() % kParticipantIds : attempt - 30);
+    }
+    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+    if (profile_fixed_id) break;
+  }
   if (participant_ == nullptr) {
     throw DdsError("could not create a DDS participant on domain " +
                    std::to_string(options_.domain_id) + " with profile '" +

@@ -1,5 +1,6 @@
 #include "loads_node.hpp"
 
+#include "flexmdo/util/csv.hpp"
 #include "flexmdo/dds/validate.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
@@ -557,12 +558,12 @@ void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResu
   std::size_t k = 0;
   for (const auto& beam : a.beams) {
     for (std::size_t i = 0; i < beam.sections.size(); ++i, ++k) {
-      st << beam.name << "," << beam.sections[i].station_m;
+      st << csv_field(beam.name) << "," << beam.sections[i].station_m;
       for (int q = 0; q < 6; ++q) st << "," << r.trim.loads[k](q);
       st << "\n";
       for (const auto& p : r.envelope[k].points) {
         if (p.gust < 0) continue;
-        env << beam.name << "," << beam.sections[i].station_m << "," << kQuantity[p.quantity] << ","
+        env << csv_field(beam.name) << "," << beam.sections[i].station_m << "," << kQuantity[p.quantity] << ","
             << (p.maximum ? "max" : "min") << "," << p.value << "," << r.gusts[p.gust].gradient_m << ","
             << r.gusts[p.gust].sign << "," << p.time_s << "," << (p.after_gust ? 1 : 0) << "," << p.load_factor << ","
             << p.elevator_rad;
@@ -574,7 +575,7 @@ void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResu
   std::ofstream h(dir + "/root_histories.csv");
   h << "gust_gradient_m,gust_sign,time_s";
   for (const auto& beam : a.beams)
-    for (const char* q : kQuantity) h << "," << beam.name << "_root_d" << q;
+    for (const char* q : kQuantity) h << "," << csv_field(beam.name + "_root_d" + q);
   h << "\n" << std::setprecision(8);
   for (std::size_t g = 0; g < r.root_histories.size(); ++g) {
     for (std::size_t t = 0; t < r.time_s.size(); ++t) {

@@ -580,6 +580,7 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
   j["case"] = c.path;
   j["transport"] = result.transport;
   j["verdict"] = verdict_name(result.verdict());
+  j["flexmdo_version"] = FLEXMDO_VERSION;
   j["wall_time_s"] = result.wall_time_s;
   j["options"] = {{"concepts", c.options.concepts},
                   {"max_iterations", c.options.max_iterations},

@@ -1,5 +1,6 @@
 #include "section_node.hpp"
 
+#include "flexmdo/util/csv.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
@@ -527,17 +528,16 @@ void write_outputs(const std::string& dir, const std::vector<nlohmann::json>& ru
     const std::string concept = r["concept"];
     double length = 0, paper_total = 0;
     for (const auto& s : r.value("sections", nlohmann::json::array())) {
-      std::string limiting = s["limiting"];
-      std::replace(limiting.begin(), limiting.end(), ',', ';');
-      csv << concept << ',' << s["section"].get<int>() << ',' << s["start_station_m"].get<double>() << ','
+      const std::string limiting = s["limiting"];
+      csv << csv_field(concept) << ',' << s["section"].get<int>() << ',' << s["start_station_m"].get<double>() << ','
           << s["length_m"].get<double>() << ',' << s["mass_per_length_kg_per_m"].get<double>() << ','
           << s["mass_kg"].get<double>() << ',' << s["frame"]["mass_kg"].get<double>() << ','
-          << (s["feasible"].get<bool>() ? "yes" : "no") << ',' << limiting << '\n';
+          << (s["feasible"].get<bool>() ? "yes" : "no") << ',' << csv_field(limiting) << '\n';
       length += s["length_m"].get<double>();
       paper_total += s["mass_per_length_kg_per_m"].get<double>();
     }
     // The paper's Table 3 'total' is the sum of the sections' weights per length.
-    csv << concept << ",total,0," << length << ',' << paper_total << ',' << r["total_mass_kg"].get<double>() << ",,"
+    csv << csv_field(concept) << ",total,0," << length << ',' << paper_total << ',' << r["total_mass_kg"].get<double>() << ",,"
         << (r["feasible"].get<bool>() ? "yes" : "no") << ",sum of weights per length as in the paper's Table 3\n";
   }
 }

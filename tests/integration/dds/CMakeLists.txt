@@ -32,3 +32,6 @@ set_tests_properties(dds_netns_discovery_server PROPERTIES RUN_SERIAL TRUE)
 flexmdo_add_test(NAME dds_security AREA dds KIND integration LABELS security TIMEOUT 240
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/security.sh)
 set_tests_properties(dds_security PROPERTIES RUN_SERIAL TRUE)
+
+flexmdo_add_test(NAME dds_installed_tree_is_relocatable AREA dds KIND integration TIMEOUT 120
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/relocatable.sh)

@@ -61,7 +61,7 @@ if [ $rc -ne 0 ]; then echo "FAIL: ping exited $rc"; echo "--- discovery server"
 n=$(grep -c ': ok$' "$work/ping.log")
 [ "$n" -eq 3 ] || { echo "FAIL: $n of 3 replies ok"; exit 1; }
 # A monitor on "workstation" B sees the service on A through the server.
-ip netns exec "$nsb" timeout 30 "$BIN/flexmdo-monitor" services --wait 4 >"$work/monitor.log" 2>&1
+ip netns exec "$nsb" timeout 30 "$BIN/flexmdo-monitor" services --wait-s 4 >"$work/monitor.log" 2>&1
 echo "--- monitor (namespace B)"; cat "$work/monitor.log"
 grep -q "^echo .*flexmdo-echo" "$work/monitor.log" ||
   { echo "FAIL: the monitor in namespace B does not list flexmdo-echo of namespace A"; exit 1; }

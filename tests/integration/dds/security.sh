@@ -56,15 +56,15 @@ grep -q ' 0 rejected replies' "$work/ping.log" || fail "secure ping: a forged re
 timeout 120 env FLEXMDO_DDS_PROFILE=flexmdo_secure_orchestrator "$BIN/flexmdo-loads" request \
   "$SRC/examples/bizjet.yaml" --out "$work/loads-out" --timeout-s 100 >"$work/request.log" 2>&1 ||
   fail "a secure loads request (orchestrator identity) failed"
-timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_secure_monitor "$BIN/flexmdo-monitor" loads --count 1 --timeout 20 \
+timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_secure_monitor "$BIN/flexmdo-monitor" loads --count 1 --timeout-s 20 \
   >"$work/monitor_loads.log" 2>&1
 grep -q 'aft_fuselage' "$work/monitor_loads.log" || fail "the monitor identity did not read the load set"
 echo "ok: secure echo 3/3, secure loads request, monitor identity reads the load set"
 
 # 2. No certificate: no discovery, no reading, no writing.
-timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_loopback "$BIN/flexmdo-monitor" services --wait 3 >"$work/open_services.log" 2>&1
+timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_loopback "$BIN/flexmdo-monitor" services --wait-s 3 >"$work/open_services.log" 2>&1
 grep -q '^0 live services' "$work/open_services.log" || fail "an open participant discovered the secure services"
-timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_loopback "$BIN/flexmdo-monitor" loads --count 1 --timeout 4 >"$work/open_loads.log" 2>&1
+timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_loopback "$BIN/flexmdo-monitor" loads --count 1 --timeout-s 4 >"$work/open_loads.log" 2>&1
 grep -q 'aft_fuselage' "$work/open_loads.log" && fail "an open participant read the load set"
 timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_loopback "$BIN/flexmdo-echo" ping --count 1 --timeout-s 3 >"$work/open_ping.log" 2>&1 &&
   fail "an open participant's request was answered"
@@ -99,11 +99,11 @@ ip netns exec "$nsb" timeout 60 env FLEXMDO_DDS_PROFILE=flexmdo_secure_net_echo 
   --timeout-s 30 >"$work/net_ping.log" 2>&1 || fail "secure ping from namespace B to A failed"
 [ "$(grep -c ': ok$' "$work/net_ping.log")" -eq 3 ] || fail "secure ping B -> A: not 3 of 3 ok"
 ip netns exec "$nsb" timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_secure_net_monitor "$BIN/flexmdo-monitor" services \
-  --wait 4 >"$work/net_monitor.log" 2>&1
+  --wait-s 4 >"$work/net_monitor.log" 2>&1
 grep -q '^echo .*flexmdo-echo' "$work/net_monitor.log" || fail "the secure monitor in B does not list A's echo"
 ip netns exec "$nsb" timeout 30 env FLEXMDO_DDS_PROFILE=flexmdo_network_udp \
   FLEXMDO_DDS_PROFILES="$SRC/deploy/profiles/qos.xml:$SRC/deploy/profiles/network.xml" FLEXMDO_DISCOVERY_SERVER= \
-  "$BIN/flexmdo-monitor" services --wait 3 >"$work/net_open.log" 2>&1
+  "$BIN/flexmdo-monitor" services --wait-s 3 >"$work/net_open.log" 2>&1
 grep -q '^0 live services' "$work/net_open.log" || fail "an open participant in B discovered A's secure echo"
 echo "ok: namespace B reaches A's secure echo through unicast peers (3/3); an open participant in B sees nothing"
 echo "PASS"

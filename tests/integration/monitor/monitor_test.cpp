@@ -36,7 +36,7 @@ TEST(Monitor, ListsServicesAndShowsTheCurrentLoadSetToALateJoiner) {
   testing::ChildProcess panels({testing::bin("flexmdo-panel-sizer"), "serve"});
   ASSERT_TRUE(loads.wait_for_output("serving as", 20) && panels.wait_for_output("serving as", 20));
 
-  const std::string listed = monitor({"services", "--wait", "5"});
+  const std::string listed = monitor({"services", "--wait-s", "5"});
   EXPECT_NE(listed.find("flexmdo-loads"), std::string::npos) << listed;
   EXPECT_NE(listed.find("flexmdo-panel-sizer"), std::string::npos) << listed;
   EXPECT_NE(listed.find("2 live services"), std::string::npos) << listed;
@@ -56,22 +56,22 @@ TEST(Monitor, ListsServicesAndShowsTheCurrentLoadSetToALateJoiner) {
   }
   // Started after the load set was published: it is shown at once.
   const auto t0 = std::chrono::steady_clock::now();
-  const std::string late = monitor({"loads", "--count", "1", "--timeout", "20"});
+  const std::string late = monitor({"loads", "--count", "1", "--timeout-s", "20"});
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 15);
   EXPECT_NE(late.find("study 'monitor-test' iteration 2, aircraft bizjet, stable"), std::string::npos) << late;
   EXPECT_NE(late.find("aft_fuselage"), std::string::npos) << late;
   EXPECT_NE(late.find("envelope"), std::string::npos) << late;
-  const std::string as_json = monitor({"echo", "flexmdo/loads/load_set", "--count", "1", "--timeout", "20"});
+  const std::string as_json = monitor({"echo", "flexmdo/loads/load_set", "--count", "1", "--timeout-s", "20"});
   const auto j = nlohmann::json::parse(as_json.substr(0, as_json.find('\n')));
   EXPECT_EQ(j["study_id"], "monitor-test");
   EXPECT_EQ(j["outer_iteration"], 2);
 
-  const std::string status = monitor({"echo", "flexmdo/status", "--count", "1", "--timeout", "10"});
+  const std::string status = monitor({"echo", "flexmdo/status", "--count", "1", "--timeout-s", "10"});
   EXPECT_NE(status.find("\"service_kind\""), std::string::npos) << status;
-  const std::string refused = monitor({"echo", "flexmdo/nothing", "--count", "1", "--timeout", "1"}, 2);
+  const std::string refused = monitor({"echo", "flexmdo/nothing", "--count", "1", "--timeout-s", "1"}, 2);
   EXPECT_NE(refused.find("allowed: flexmdo/status"), std::string::npos) << refused;
   // Monitors never appear as services (they publish nothing).
-  EXPECT_NE(monitor({"services", "--wait", "5"}).find("2 live services"), std::string::npos);
+  EXPECT_NE(monitor({"services", "--wait-s", "5"}).find("2 live services"), std::string::npos);
   EXPECT_EQ(loads.stop(), 0);
   EXPECT_EQ(panels.stop(), 0);
 }

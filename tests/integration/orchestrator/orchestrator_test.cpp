@@ -66,6 +66,12 @@ void expect_same_design(const nlohmann::json& a, const nlohmann::json& b) {
 // The services of a study on this host, stopped when it goes away.
 struct Services {
   std::vector<std::unique_ptr<ChildProcess>> p;
+  /// Every service's output, for a failure message.
+  std::string outputs() const {
+    std::string all;
+    for (const auto& c : p) all += "--- service pid " + std::to_string(c->pid()) + "\n" + c->output() + "\n";
+    return all;
+  }
   ChildProcess* start(std::vector<std::string> argv) {
     p.push_back(std::make_unique<ChildProcess>(std::move(argv)));
     EXPECT_TRUE(p.back()->wait_for_output("serving as", 30)) << p.back()->output();
@@ -112,7 +118,7 @@ TEST_F(StudyOverDds, ConvergesLikeInProcessAndAMonitorStartedMidRunSeesTheLoads)
   ChildProcess o = orchestrator({"run", case_, "--out", out, "--study-id", "mid-run"});
   ASSERT_TRUE(o.wait_for_output("it 2  loads         analysing", 60)) << o.output();
   // Started now, the monitor shows the load set of iteration 1 at once.
-  ChildProcess monitor({bin("flexmdo-monitor"), "loads", "--study", "mid-run", "--count", "1", "--timeout", "30"});
+  ChildProcess monitor({bin("flexmdo-monitor"), "loads", "--study", "mid-run", "--count", "1", "--timeout-s", "30"});
   EXPECT_EQ(monitor.wait(40), 0) << monitor.output();
   EXPECT_NE(monitor.output().find("mid-run"), std::string::npos) << monitor.output();
   ASSERT_EQ(o.wait(120), 0) << o.output();
@@ -142,7 +148,7 @@ TEST_F(StudyOverDds, KilledOrchestratorResumesToTheSameDesign) {
   }
   EXPECT_FALSE(fs::exists(out + "/results.json"));
   ChildProcess o = orchestrator({"resume", out});
-  ASSERT_EQ(o.wait(120), 0) << o.output();
+  ASSERT_EQ(o.wait(120), 0) << o.output() << services.outputs();
   const auto r = results(out);
   // Iteration 1 (loads, sections, condensation) and the loads of iteration 2 were recorded.
   EXPECT_GE(r["counters"]["steps_recorded"].get<int>(), 4) << r["counters"];
@@ -192,7 +198,7 @@ TEST_F(StudyOverDds, ServeRunsASubmittedStudy) {
 
 TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
   Services services("");  // no condensation service
-  ChildProcess o = orchestrator({"run", case_, "--out", dir_ + "/missing", "--discovery-timeout", "3"});
+  ChildProcess o = orchestrator({"run", case_, "--out", dir_ + "/missing", "--discovery-timeout-s", "3"});
   EXPECT_EQ(o.wait(90), 1) << o.output();
   EXPECT_NE(o.output().find("condensation"), std::string::npos) << o.output();
   const auto r = results(dir_ + "/missing");
@@ -205,7 +211,7 @@ TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
   EXPECT_FALSE(r["concepts"][0]["iterations"][0].contains("condensation"));
   // With no service at all (a domain nobody else uses), nothing is
   // computed, and still a report says so.
-  ChildProcess none({bin("flexmdo-orchestrator"), "run", case_, "--out", dir_ + "/no-loads", "--discovery-timeout", "3"},
+  ChildProcess none({bin("flexmdo-orchestrator"), "run", case_, "--out", dir_ + "/no-loads", "--discovery-timeout-s", "3"},
                     {"FLEXMDO_DOMAIN_ID=231"});
   EXPECT_EQ(none.wait(90), 1) << none.output();
   EXPECT_NE(none.output().find("no service 'loads'"), std::string::npos) << none.output();

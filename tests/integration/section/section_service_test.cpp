@@ -57,7 +57,7 @@ section::SectionJob example_job() {
 TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   testing::ChildProcess p1({testing::bin("flexmdo-panel-sizer"), "serve"});
   testing::ChildProcess p2({testing::bin("flexmdo-panel-sizer"), "serve"});
-  testing::ChildProcess sizer({testing::bin("flexmdo-section-sizer"), "serve", "--panel-timeout", "4"});
+  testing::ChildProcess sizer({testing::bin("flexmdo-section-sizer"), "serve", "--panel-timeout-s", "4"});
   ASSERT_TRUE(p1.wait_for_output("serving as", 20) && p2.wait_for_output("serving as", 20));
   ASSERT_TRUE(sizer.wait_for_output("serving as", 20));
   const section::SectionJob job = example_job();

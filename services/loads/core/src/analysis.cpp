@@ -17,6 +17,8 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <memory>
+#include <type_traits>
 
 namespace flexmdo::loads {
 
@@ -577,46 +579,49 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, co
   const int n = static_cast<int>(a.rows());
   r.states = MatrixXd::Zero(n, r.time_s.size());
   CvodeData data{&a, &ss, gust, v};
-  SUNContext ctx = nullptr;
-  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
-  N_Vector y = N_VNew_Serial(n, ctx);
-  N_VConst(0.0, y);
-  void* mem = CVodeCreate(CV_BDF, ctx);
-  SUNMatrix jm = SUNDenseMatrix(n, n, ctx);
-  SUNLinearSolver ls = make_eigen_lu(ctx);
-  try {
-    check(CVodeInit(mem, cvode_rhs, 0.0, y), "CVodeInit");
-    check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
-    check(CVodeSetUserData(mem, &data), "CVodeSetUserData");
-    check(CVodeSetLinearSolver(mem, ls, jm), "CVodeSetLinearSolver");
-    check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
-    check(CVodeSetMaxNumSteps(mem, 1000000), "CVodeSetMaxNumSteps");
-    check(CVodeSetStabLimDet(mem, SUNTRUE), "CVodeSetStabLimDet");
-    // Steps never jump over the gust: at most a tenth of its shortest rise.
-    check(CVodeSetMaxStep(mem, std::max(1e-4, 0.1 * gust.gradient_m / v)), "CVodeSetMaxStep");
-    sunrealtype t = 0;
-    for (std::size_t k = 1; k < r.time_s.size(); ++k) {
-      check(CVode(mem, r.time_s[k], y, &t, CV_NORMAL), "CVode");
-      r.states.col(k) = Eigen::Map<VectorXd>(N_VGetArrayPointer(y), n);
-    }
-    long v1 = 0;
-    CVodeGetNumSteps(mem, &v1); r.stats.steps = v1;
-    CVodeGetNumRhsEvals(mem, &v1); r.stats.rhs_evaluations = v1;
-    CVodeGetNumJacEvals(mem, &v1); r.stats.jacobian_evaluations = v1;
-    CVodeGetNumErrTestFails(mem, &v1); r.stats.error_test_failures = v1;
-    CVodeGetNumNonlinSolvIters(mem, &v1); r.stats.nonlinear_iterations = v1;
-    sunrealtype h = 0;
-    CVodeGetLastStep(mem, &h);
-    r.stats.last_step_s = h;
-  } catch (...) {
-    SUNLinSolFree(ls); SUNMatDestroy(jm); N_VDestroy(y); CVodeFree(&mem); SUNContext_Free(&ctx);
-    throw;
+  // Every SUNDIALS object freed by its owner, in reverse order, whatever throws.
+  struct Context {
+    SUNContext ctx = nullptr;
+    ~Context() { SUNContext_Free(&ctx); }
+  } context;
+  check(SUNContext_Create(nullptr, &context.ctx), "SUNContext_Create");
+  SUNContext ctx = context.ctx;
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> y(N_VNew_Serial(n, ctx), N_VDestroy);
+  N_VConst(0.0, y.get());
+  struct Memory {
+    void* mem;
+    ~Memory() { CVodeFree(&mem); }
+  } cvode{CVodeCreate(CV_BDF, ctx)};
+  void* mem = cvode.mem;
+  std::unique_ptr<std::remove_pointer_t<SUNMatrix>, void (*)(SUNMatrix)> jm(SUNDenseMatrix(n, n, ctx), SUNMatDestroy);
+  std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, int (*)(SUNLinearSolver)> ls(make_eigen_lu(ctx),
+                                                                                      SUNLinSolFree);
+  if (y == nullptr || mem == nullptr || jm == nullptr || ls == nullptr) {
+    throw std::runtime_error("CVODE: could not allocate the integrator for " + std::to_string(n) + " states");
   }
-  SUNLinSolFree(ls);
-  SUNMatDestroy(jm);
-  N_VDestroy(y);
-  CVodeFree(&mem);
-  SUNContext_Free(&ctx);
+  check(CVodeInit(mem, cvode_rhs, 0.0, y.get()), "CVodeInit");
+  check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+  check(CVodeSetUserData(mem, &data), "CVodeSetUserData");
+  check(CVodeSetLinearSolver(mem, ls.get(), jm.get()), "CVodeSetLinearSolver");
+  check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
+  check(CVodeSetMaxNumSteps(mem, 1000000), "CVodeSetMaxNumSteps");
+  check(CVodeSetStabLimDet(mem, SUNTRUE), "CVodeSetStabLimDet");
+  // Steps never jump over the gust: at most a tenth of its shortest rise.
+  check(CVodeSetMaxStep(mem, std::max(1e-4, 0.1 * gust.gradient_m / v)), "CVodeSetMaxStep");
+  sunrealtype t = 0;
+  for (std::size_t k = 1; k < r.time_s.size(); ++k) {
+    check(CVode(mem, r.time_s[k], y.get(), &t, CV_NORMAL), "CVode");
+    r.states.col(k) = Eigen::Map<VectorXd>(N_VGetArrayPointer(y.get()), n);
+  }
+  long v1 = 0;
+  CVodeGetNumSteps(mem, &v1); r.stats.steps = v1;
+  CVodeGetNumRhsEvals(mem, &v1); r.stats.rhs_evaluations = v1;
+  CVodeGetNumJacEvals(mem, &v1); r.stats.jacobian_evaluations = v1;
+  CVodeGetNumErrTestFails(mem, &v1); r.stats.error_test_failures = v1;
+  CVodeGetNumNonlinSolvIters(mem, &v1); r.stats.nonlinear_iterations = v1;
+  sunrealtype h = 0;
+  CVodeGetLastStep(mem, &h);
+  r.stats.last_step_s = h;
   return r;
 }
 

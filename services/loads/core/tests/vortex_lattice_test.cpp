@@ -65,7 +65,9 @@ TEST(VortexLattice, TheTextbookSweptWingHasTheLiftSlopeOfBertinAndSmith) {
   for (int n : {8, 16, 32, 64}) {
     const double c = lift_slope(swept_wing(5, sweep, n, 4), area);
     std::printf("  %2d x 4 panels per half span: C_L_alpha = %.4f /rad\n", n, c);
-    if (change > 0) EXPECT_LT(std::abs(c - previous), 0.6 * change) << n << " panels per half span";
+    if (change > 0) {
+      EXPECT_LT(std::abs(c - previous), 0.6 * change) << n << " panels per half span";
+    }
     EXPECT_LT(c, previous);
     change = std::abs(c - previous);
     previous = c;

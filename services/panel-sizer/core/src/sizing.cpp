@@ -6,6 +6,7 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <exception>
 #include <cmath>
 #include <limits>
 
@@ -170,6 +171,7 @@ struct CobylaData {
   const std::vector<double>* layup;
   const SizingOptions* options;
   int evaluations = 0;
+  std::exception_ptr error;  ///< what a constraint threw: rethrown after the optimiser stops
 };
 
 double objective(unsigned, const double* x, double* grad, void* data) {
@@ -183,8 +185,13 @@ double constraint(unsigned, const double* x, double*, void* data) {
   d->evaluations++;
   try {
     return 1.0 - min_rf(sandwich_reserve_factors(*d->spec, *d->layup, x[0], *d->options));
+  } catch (const InvalidInput&) {
+    return 1.0;  // a trial point outside where the formulas hold (e.g. a negative width): infeasible
   } catch (...) {
-    return 1.0;  // never throw through NLopt's C callback: report infeasible
+    // Anything else is a failure, not "infeasible": kept, the optimiser
+    // stopped, rethrown by the caller.
+    d->error = std::current_exception();
+    throw nlopt::forced_stop();
   }
 }
 
@@ -217,7 +224,7 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
         }
         continue;
       }
-      CobylaData data{&spec, &layup, &o};
+      CobylaData data{&spec, &layup, &o, 0, nullptr};
       nlopt::opt opt(nlopt::LN_COBYLA, 1);
       opt.set_lower_bounds(o.min_core_thickness_m);
       opt.set_upper_bounds(o.max_core_thickness_m);
@@ -232,6 +239,7 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
       } catch (const std::exception&) {
         x = {o.max_core_thickness_m};
       }
+      if (data.error) std::rethrow_exception(data.error);
       best.evaluations += data.evaluations;
       // COBYLA ends within tolerance of the boundary, possibly a hair
       // infeasible: step back onto the feasible side.
@@ -401,6 +409,7 @@ struct StiffenedData {
   const SizingOptions* options;
   const StiffenedChoice* choice;
   int evaluations = 0;
+  std::exception_ptr error;  ///< what a constraint threw: rethrown after the optimiser stops
 };
 
 StiffenedGeometry with(const StiffenedGeometry& g, const double* x) {
@@ -421,8 +430,11 @@ double stiffened_constraint(unsigned, const double* x, double*, void* data) {
   d->evaluations++;
   try {
     return 1.0 - min_rf(reserve_factors(*d->spec, *d->choice, with(d->geometry, x), *d->options));
+  } catch (const InvalidInput&) {
+    return 1.0;  // COBYLA stepped outside the geometry the formulas hold for (b_m < 0): infeasible there
   } catch (...) {
-    return 1.0;
+    d->error = std::current_exception();
+    throw nlopt::forced_stop();
   }
 }
 
@@ -449,7 +461,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
   };
   auto optimise = [&](const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
                       int maxeval, Found& out) {
-    StiffenedData data{&spec, g, &o, &choice};
+    StiffenedData data{&spec, g, &o, &choice, 0, nullptr};
     nlopt::opt opt(nlopt::LN_COBYLA, 3);
     opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
     opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
@@ -464,7 +476,9 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {
+      // roundoff or maxeval: the end point is checked below
     }
+    if (data.error) std::rethrow_exception(data.error);
     best.design.evaluations += data.evaluations;
     StiffenedGeometry found = with(g, x.data());
     for (int guard = 0; guard < 40 && min_rf(reserve_factors(spec, choice, found, o)) < 1; ++guard) {

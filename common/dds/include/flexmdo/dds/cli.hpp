@@ -14,8 +14,8 @@ namespace flexmdo::dds {
 
 inline void add_participant_options(CLI::App& app, ParticipantOptions& options) {
   app.add_option("--dds-profiles", options.profiles_file,
-                 "XML profiles files, ':'-separated (default $FLEXMDO_DDS_PROFILES, else "
-                 "deploy/profiles/qos.xml:deploy/profiles/loopback.xml)");
+                 "XML profiles files, ':'-separated (default $FLEXMDO_DDS_PROFILES, else qos.xml:loopback.xml "
+                 "of share/flexmdo/profiles beside the executable's folder, copies of deploy/profiles)");
   app.add_option("--dds-profile", options.participant_profile,
                  "participant profile (default $FLEXMDO_DDS_PROFILE, else flexmdo_loopback)");
   app.add_option("--domain-id", options.domain_id,

@@ -21,8 +21,9 @@ namespace flexmdo::dds {
 /// built-in defaults.
 struct ParticipantOptions {
   /// XML profiles files, ':'-separated, all loaded. Default:
-  /// $FLEXMDO_DDS_PROFILES, else deploy/profiles/qos.xml and
-  /// deploy/profiles/loopback.xml of the source tree.
+  /// $FLEXMDO_DDS_PROFILES, else qos.xml and loopback.xml of
+  /// share/flexmdo/profiles beside the executable's folder (build/share, or
+  /// <prefix>/share when installed): copies of deploy/profiles.
   std::string profiles_file;
   /// Participant profile in that file. Default: $FLEXMDO_DDS_PROFILE, else
   /// "flexmdo_loopback" (SHM + UDPv4 on 127.0.0.1).

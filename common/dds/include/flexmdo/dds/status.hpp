@@ -31,7 +31,7 @@ namespace flexmdo::dds {
 struct Identity {
   std::string service_kind;     ///< loads, panel-sizer, ...
   std::string implementation;   ///< executable name, e.g. flexmdo-condensation-beam
-  std::string version = "0.1.0";
+  std::string version = FLEXMDO_VERSION;  ///< the CMake project version
   std::string host;             ///< filled by make_identity
   int pid = 0;                  ///< filled by make_identity
   std::string instance_id;      ///< host/pid/nonce, filled by make_identity
