@@ -78,9 +78,7 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
         auto live = std::make_shared<dds::Writer<LoadSetPubSubType>>(participant, dds::kLoadSetTopic,
                                                                      dds::profile::kStateWriter);
         return [live, threads](const LoadsRequest& req, LoadsReply& rep) {
-          const Aircraft aircraft = from_request(req);
-          const AnalysisResult r = analyze(aircraft, threads);
-          fill_reply(aircraft, r, req.header().study_id(), req.header().outer_iteration(), rep);
+          handle_request(req, rep, threads);
           live->write(rep.load_set());
         };
       },

@@ -17,3 +17,4 @@ target_link_libraries(flexmdo_panel_node PUBLIC flexmdo::panel_core flexmdo::dds
 target_compile_options(flexmdo_panel_node PRIVATE ${FLEXMDO_WARNINGS})
 
 flexmdo_executable(flexmdo_panel_sizer flexmdo-panel-sizer INSTALL SOURCES main.cpp LINK flexmdo::panel_node CLI11::CLI11)
+add_subdirectory(node/tests)

@@ -128,7 +128,6 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
         auto progress = std::make_shared<dds::Writer<StudyProgressPubSubType>>(participant, dds::kStudyProgressTopic,
                                                                              dds::profile::kStateWriter);
         return [tracker, client, call, progress](const SectionRequest& req, SectionDesign& rep) {
-          const SectionJob job = from_request(req);
           const auto t0 = std::chrono::steady_clock::now();
           auto on_section = [&](const SectionResult& s) {
             if (req.header().study_id().empty()) return;
@@ -147,11 +146,12 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
               // progress is for monitors only
             }
           };
-          const auto result = size_sections(job.outline, job.loads, job.options,
-                                            dds_sizer(*client, *tracker, job.options.concept, job.safety_factor, call),
-                                            on_section);
-          rep = to_idl(result);
-          if (!result.feasible) throw Infeasible(result.message);
+          handle_request(
+              req, rep,
+              [&](Concept concept, double safety_factor) {
+                return dds_sizer(*client, *tracker, concept, safety_factor, call);
+              },
+              on_section);
         };
       },
       "", sopts);

@@ -127,6 +127,23 @@ void set_sections(flexmdo::CondensationRequest& r, const nlohmann::json& run, co
   }
 }
 
+void set_sections(flexmdo::CondensationRequest& r, const flexmdo::SectionDesign& design, const std::string& source) {
+  if (!design.feasible()) throw InvalidInput(source + ": the design is not feasible: " + design.message());
+  r.sections().clear();
+  for (const auto& s : design.sections()) {
+    flexmdo::SectionPanels p;
+    p.start_station_m(s.start_station_m());
+    p.frame_pitch_m(s.frame_pitch_m());
+    p.frame_mass_kg(s.frame_mass_kg());
+    for (const auto& panel : s.panels()) {
+      flexmdo::EquivalentPanel q = panel.equivalent();
+      q.panel_id(panel.panel_id());
+      p.panels().push_back(q);
+    }
+    r.sections().push_back(p);
+  }
+}
+
 flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
                                                 const std::string& concept) {
   flexmdo::CondensationRequest r = request_from_case(case_path);

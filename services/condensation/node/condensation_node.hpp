@@ -7,6 +7,7 @@
 #include "flexmdo/condensation/condense.hpp"
 
 #include "condensationPubSubTypes.h"
+#include "sectionPubSubTypes.h"
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,10 @@ flexmdo::CondensationRequest request_from_case(const std::string& case_path);
 /// Sets the request's sections from one run of sections.json (the section
 /// sizer's to_json of a design); `source` names it in errors.
 void set_sections(flexmdo::CondensationRequest& request, const nlohmann::json& run, const std::string& source);
+/// The same from the section sizer's reply itself (what the orchestrator
+/// does: no JSON between the two); `source` names it in errors.
+void set_sections(flexmdo::CondensationRequest& request, const flexmdo::SectionDesign& design,
+                  const std::string& source);
 
 /// Throws InvalidInput prefixed "CondensationRequest: " naming the section,
 /// panel and member.

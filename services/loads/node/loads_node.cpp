@@ -621,4 +621,10 @@ void write_outputs(const std::string& dir, const Aircraft& a, const AnalysisResu
   }
 }
 
+void handle_request(const flexmdo::LoadsRequest& request, flexmdo::LoadsReply& reply, int threads) {
+  const Aircraft aircraft = from_request(request);
+  const AnalysisResult r = analyze(aircraft, threads);
+  fill_reply(aircraft, r, request.header().study_id(), request.header().outer_iteration(), reply);
+}
+
 }  // namespace flexmdo::loads

@@ -31,6 +31,12 @@ flexmdo::LoadSet to_load_set(const Aircraft& aircraft, const AnalysisResult& res
 void fill_reply(const Aircraft& aircraft, const AnalysisResult& result, const std::string& study_id,
                 int outer_iteration, flexmdo::LoadsReply& reply);
 
+/// The one handler of a LoadsRequest, for `flexmdo-loads serve` and the
+/// orchestrator's in-process transport alike: translate, analyse (gust
+/// cases on `threads` threads), fill the reply. Throws InvalidInput naming
+/// the member for a bad request.
+void handle_request(const flexmdo::LoadsRequest& request, flexmdo::LoadsReply& reply, int threads);
+
 /// A load set (as received over DDS) as JSON.
 nlohmann::json to_json(const flexmdo::LoadSet& set);
 

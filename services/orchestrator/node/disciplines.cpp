@@ -42,24 +42,21 @@ class InProcess final : public Disciplines {
 
   LoadsReply loads(const LoadsRequest& request) override {
     return serve_in_process<LoadsRequest, LoadsReply>(request, "loads", "flexmdo-loads", [this](const auto& req, auto& rep) {
-      const loads::Aircraft aircraft = loads::from_request(req);
-      const loads::AnalysisResult r = loads::analyze(aircraft, options_.threads);
-      loads::fill_reply(aircraft, r, req.header().study_id(), req.header().outer_iteration(), rep);
+      loads::handle_request(req, rep, options_.threads);
     });
   }
 
   SectionDesign sections(const SectionRequest& request) override {
     return serve_in_process<SectionRequest, SectionDesign>(
         request, "section-sizer", "flexmdo-section-sizer", [this](const auto& req, auto& rep) {
-          const section::SectionJob job = section::from_request(req);
-          const auto result = section::size_sections(
-              job.outline, job.loads, job.options,
-              section::in_process_sizer(job.options.concept, job.safety_factor, options_.threads),
+          section::handle_request(
+              req, rep,
+              [this](section::Concept concept, double safety_factor) {
+                return section::in_process_sizer(concept, safety_factor, options_.threads);
+              },
               [&](const section::SectionResult& s) {
                 if (listener_) listener_(s.index, section::progress_phase(s));
               });
-          rep = section::to_idl(result);
-          if (!result.feasible) throw Infeasible(result.message);
         });
   }
 

@@ -365,8 +365,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
 
     // ---- condensation
     flexmdo::CondensationRequest crequest = case_.condensation;
-    condensation::set_sections(crequest, section::to_json(srequest, design),
-                               "the section design of iteration " + std::to_string(k + 1));
+    condensation::set_sections(crequest, design, "the section design of iteration " + std::to_string(k + 1));
     crequest.header(header(k));
     say(concept, k, "condensation", "condensing " + std::to_string(design.sections().size()) + " sections");
     const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(

@@ -542,4 +542,14 @@ void write_outputs(const std::string& dir, const std::vector<nlohmann::json>& ru
   }
 }
 
+void handle_request(const flexmdo::SectionRequest& request, flexmdo::SectionDesign& reply,
+                    const std::function<PanelBatchSizer(Concept, double)>& make_sizer,
+                    const std::function<void(const SectionResult&)>& on_section) {
+  const SectionJob job = from_request(request);
+  const auto result = size_sections(job.outline, job.loads, job.options,
+                                    make_sizer(job.options.concept, job.safety_factor), on_section);
+  reply = to_idl(result);
+  if (!result.feasible) throw Infeasible(result.message);
+}
+
 }  // namespace flexmdo::section

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,16 @@ flexmdo::SectionRequest to_request(const SectionJob& job);
 SectionJob from_request(const flexmdo::SectionRequest& request);
 /// The reply of a loop (status left to the caller).
 flexmdo::SectionDesign to_idl(const SectionLoopResult& result);
+
+/// The one handler of a SectionRequest, for `flexmdo-section-sizer serve`
+/// and the orchestrator's in-process transport alike: translate, march
+/// along the aft fuselage with the panel sizer `make_sizer(concept,
+/// safety_factor)` gives (in-process threads or DDS workers), `on_section`
+/// told of each designed section, fill the reply. An infeasible section
+/// throws Infeasible with the feasible part kept in `reply`.
+void handle_request(const flexmdo::SectionRequest& request, flexmdo::SectionDesign& reply,
+                    const std::function<PanelBatchSizer(Concept, double)>& make_sizer,
+                    const std::function<void(const SectionResult&)>& on_section);
 
 /// One line on a designed section, for progress: "section 2: 3.628 to
 /// 7.100 m, Ls 3.472 m, 20.31 kg/m".

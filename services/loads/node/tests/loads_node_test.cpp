@@ -28,6 +28,75 @@ TEST(LoadsTranslator, RequestRoundTripKeepsTheAircraft) {
   EXPECT_EQ(a.gust.gradients_m, b.gust.gradients_m);
 }
 
+// Every member of a section, strip, beam, flight and gust its own value, so
+// any swap of two same-typed members (the translator fills sections and
+// strips positionally) changes a compared value.
+TEST(LoadsTranslator, SectionsStripsFlightAndGustTravelFieldByFieldWithDistinctValues) {
+  Aircraft a = example();
+  Beam& w = a.beams.at(2);
+  w.attach_m = Eigen::Vector3d(1.25, 2.5, 3.75);
+  w.sweep_rad = 0.11;
+  w.dihedral_rad = 0.12;
+  w.incidence_rad = 0.013;
+  w.downwash_gradient = 0.14;
+  Section& sec = w.sections.at(1);
+  sec = {sec.station_m, 21.0, 0.022, 0.023, 24.0, 25.0, 26.0, 2.7e7, 2.8e7, 2.9e7, 3.1e7};
+  Strip& st = w.strips.at(1);
+  st = {st.span_station_m, st.span_width_m, 1.53, 5.04, 0.055, -0.056, 0.0057, 0.38, 0.59};
+  a.flight = {171.0, 7201.0, 0.61, 0.33};
+  a.gust.design_velocity_eas_m_per_s = 0;
+  a.gust.max_landing_mass_kg = 7001;
+  a.gust.max_takeoff_mass_kg = 8002;
+  a.gust.max_zero_fuel_mass_kg = 6003;
+  a.gust.max_operating_altitude_m = 12004;
+  a.gust.duration_s = 0;
+  a.gust.gradients_m = {11, 22, 33};
+  a.gust.up_and_down = false;
+  const Aircraft b = from_request(to_request(a));
+  const Beam& v = b.beams.at(2);
+  EXPECT_EQ(v.name, w.name);
+  EXPECT_EQ(v.role, w.role);
+  EXPECT_EQ(v.attach_m, w.attach_m);
+  EXPECT_EQ(v.sweep_rad, w.sweep_rad);
+  EXPECT_EQ(v.dihedral_rad, w.dihedral_rad);
+  EXPECT_EQ(v.incidence_rad, w.incidence_rad);
+  EXPECT_EQ(v.downwash_gradient, w.downwash_gradient);
+  const Section& s2 = v.sections.at(1);
+  EXPECT_EQ(s2.station_m, sec.station_m);
+  EXPECT_EQ(s2.mass_kg, sec.mass_kg);
+  EXPECT_EQ(s2.cg_offset_y_m, sec.cg_offset_y_m);
+  EXPECT_EQ(s2.cg_offset_z_m, sec.cg_offset_z_m);
+  EXPECT_EQ(s2.inertia_xx_kg_m2, sec.inertia_xx_kg_m2);
+  EXPECT_EQ(s2.inertia_yy_kg_m2, sec.inertia_yy_kg_m2);
+  EXPECT_EQ(s2.inertia_zz_kg_m2, sec.inertia_zz_kg_m2);
+  EXPECT_EQ(s2.ei_y_N_m2, sec.ei_y_N_m2);
+  EXPECT_EQ(s2.ei_z_N_m2, sec.ei_z_N_m2);
+  EXPECT_EQ(s2.ei_normal_N_m2, sec.ei_normal_N_m2);
+  EXPECT_EQ(s2.gj_N_m2, sec.gj_N_m2);
+  const Strip& t2 = v.strips.at(1);
+  EXPECT_EQ(t2.span_station_m, st.span_station_m);
+  EXPECT_EQ(t2.span_width_m, st.span_width_m);
+  EXPECT_EQ(t2.chord_m, st.chord_m);
+  EXPECT_EQ(t2.lift_slope_per_rad, st.lift_slope_per_rad);
+  EXPECT_EQ(t2.cl0, st.cl0);
+  EXPECT_EQ(t2.cm0, st.cm0);
+  EXPECT_EQ(t2.cd0, st.cd0);
+  EXPECT_EQ(t2.ref_axis_chord_fraction, st.ref_axis_chord_fraction);
+  EXPECT_EQ(t2.control_effectiveness, st.control_effectiveness);
+  EXPECT_EQ(b.flight.true_airspeed_m_per_s, a.flight.true_airspeed_m_per_s);
+  EXPECT_EQ(b.flight.altitude_m, a.flight.altitude_m);
+  EXPECT_EQ(b.flight.air_density_kg_per_m3, a.flight.air_density_kg_per_m3);
+  EXPECT_EQ(b.flight.thrust_line_z_m, a.flight.thrust_line_z_m);
+  EXPECT_EQ(b.gust.gradients_m, a.gust.gradients_m);
+  EXPECT_EQ(b.gust.up_and_down, a.gust.up_and_down);
+  EXPECT_EQ(b.gust.max_landing_mass_kg, a.gust.max_landing_mass_kg);
+  EXPECT_EQ(b.gust.max_takeoff_mass_kg, a.gust.max_takeoff_mass_kg);
+  EXPECT_EQ(b.gust.max_zero_fuel_mass_kg, a.gust.max_zero_fuel_mass_kg);
+  EXPECT_EQ(b.gust.max_operating_altitude_m, a.gust.max_operating_altitude_m);
+  EXPECT_EQ(b.gust.design_velocity_eas_m_per_s, a.gust.design_velocity_eas_m_per_s);
+  EXPECT_EQ(b.gust.duration_s, a.gust.duration_s);
+}
+
 TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
   Aircraft a = example();
   a.options.mode_cutoff_frequency_hz = 37.5;
