@@ -4,8 +4,8 @@ include_guard(GLOBAL)
 set(FLEXMDO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
 # flexmdo_core_library(<name> SOURCES ... LINK ...): a physics core. A core
-# knows nothing of DDS: the build fails if one of its sources includes a DDS
-# or generated IDL header.
+# knows nothing of DDS or of files: the build fails if one of its sources
+# includes a DDS, generated IDL or YAML header.
 function(flexmdo_core_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
   file(GLOB_RECURSE headers ${CMAKE_CURRENT_SOURCE_DIR}/core/include/*.hpp)
@@ -16,6 +16,9 @@ function(flexmdo_core_library name)
     file(READ ${src} text)
     if(text MATCHES "#include[ \t]*[<\"](fastdds|fastrtps|fastcdr)/" OR text MATCHES "PubSubTypes\\.h")
       message(FATAL_ERROR "${src}: a core must not include DDS or generated IDL headers; move the DDS code to the node.")
+    endif()
+    if(text MATCHES "#include[ \t]*[<\"](yaml-cpp/|flexmdo/util/yaml_reader)")
+      message(FATAL_ERROR "${src}: a core reads no file: YAML belongs to the case readers (e.g. flexmdo::loads_case).")
     endif()
   endforeach()
   add_library(${name} ${ARG_SOURCES})

@@ -1,14 +1,21 @@
 # flexmdo-loads: flexible-aircraft trim, discrete gust response and internal loads.
 flexmdo_core_library(flexmdo_loads_core
   SOURCES core/src/model.cpp core/src/gust.cpp core/src/structure.cpp core/src/lqr.cpp
-          core/src/analysis.cpp core/src/case_file.cpp core/src/vortex_lattice.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial yaml-cpp)
+          core/src/analysis.cpp core/src/vortex_lattice.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
 target_include_directories(flexmdo_loads_core PUBLIC core/include)
+
+# The loads part of a case file (YAML): outside the core, which reads no file.
+add_library(flexmdo_loads_case case/src/case_file.cpp)
+add_library(flexmdo::loads_case ALIAS flexmdo_loads_case)
+target_include_directories(flexmdo_loads_case PUBLIC case/include)
+target_link_libraries(flexmdo_loads_case PUBLIC flexmdo::loads_core flexmdo::yaml)
+target_compile_options(flexmdo_loads_case PRIVATE ${FLEXMDO_WARNINGS})
 
 add_library(flexmdo_loads_node node/loads_node.cpp)
 add_library(flexmdo::loads_node ALIAS flexmdo_loads_node)
 target_include_directories(flexmdo_loads_node PUBLIC node)
-target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::dds nlohmann_json::nlohmann_json)
+target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::loads_case flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_loads_node PRIVATE ${FLEXMDO_WARNINGS})
 
 flexmdo_executable(flexmdo_loads flexmdo-loads INSTALL SOURCES main.cpp LINK flexmdo::loads_node CLI11::CLI11)

@@ -13,7 +13,7 @@ flexmdo_add_test(NAME panel_core AREA panel KIND unit TIMEOUT 60 COMMAND $<TARGE
 add_library(flexmdo_panel_node node/panel_node.cpp)
 add_library(flexmdo::panel_node ALIAS flexmdo_panel_node)
 target_include_directories(flexmdo_panel_node PUBLIC node)
-target_link_libraries(flexmdo_panel_node PUBLIC flexmdo::panel_core flexmdo::dds nlohmann_json::nlohmann_json)
+target_link_libraries(flexmdo_panel_node PUBLIC flexmdo::panel_core flexmdo::yaml flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_panel_node PRIVATE ${FLEXMDO_WARNINGS})
 
 flexmdo_executable(flexmdo_panel_sizer flexmdo-panel-sizer INSTALL SOURCES main.cpp LINK flexmdo::panel_node CLI11::CLI11)

@@ -7,7 +7,7 @@ target_compile_definitions(flexmdo_bench_dds PRIVATE FLEXMDO_BENCH_DIR="${FLEXMD
 add_dependencies(flexmdo_bench_dds flexmdo_echo)
 
 flexmdo_executable(flexmdo_bench_loads flexmdo-bench-loads SOURCES bench_loads.cpp
-  LINK flexmdo::loads_core nlohmann_json::nlohmann_json)
+  LINK flexmdo::loads_core flexmdo::loads_case nlohmann_json::nlohmann_json)
 target_compile_definitions(flexmdo_bench_loads PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
   FLEXMDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

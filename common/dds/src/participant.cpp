@@ -4,10 +4,13 @@
 
 #include <fastrtps/utils/IPLocator.h>
 
+#include "flexmdo/util/checksum.hpp"
+
 #include <cstdlib>
 #include <random>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <sstream>
 
@@ -47,21 +50,29 @@ constexpr std::uint32_t kParticipantIds = 120;
 
 std::mutex g_profiles_mutex;
 std::set<std::string> g_loaded_profiles;
+std::set<std::uint64_t> g_loaded_contents;
 
 void load_profiles_once(const std::string& file) {
   std::lock_guard<std::mutex> lock(g_profiles_mutex);
   if (g_loaded_profiles.count(file) != 0) return;
-  if (!std::ifstream(file).good()) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in.good()) {
     throw DdsError("DDS profiles file '" + file +
                    "' cannot be read; set FLEXMDO_DDS_PROFILES or --dds-profiles to an XML "
                    "profiles file such as deploy/profiles/loopback.xml");
   }
+  // A copy of a file loaded already (deploy/profiles/qos.xml and the build's
+  // share/flexmdo/profiles/qos.xml) is the same profiles: loading it again
+  // would only make Fast DDS complain of duplicate names.
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::uint64_t content = fnv1a(text.data(), text.size());
+  g_loaded_profiles.insert(file);
+  if (!g_loaded_contents.insert(content).second) return;
   if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
       ReturnCode_t::RETCODE_OK) {
     throw DdsError("DDS profiles file '" + file +
                    "' was rejected by Fast DDS's XML parser; see its log lines above");
   }
-  g_loaded_profiles.insert(file);
 }
 
 }  // namespace

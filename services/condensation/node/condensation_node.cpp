@@ -73,13 +73,17 @@ const char* implementation_name(Implementation i) {
 }
 
 flexmdo::CondensationRequest request_from_case(const std::string& case_path) {
+  const YAML::Node root = load_yaml(read_text_file(case_path), case_path);
+  return request_from_case(root, loads::read_case_file(case_path), case_path);
+}
+
+flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const loads::Aircraft& aircraft,
+                                               const std::string& case_path) {
   flexmdo::CondensationRequest r;
-  const loads::Aircraft aircraft = loads::read_case_file(case_path);
   const auto aft = std::find_if(aircraft.beams.begin(), aircraft.beams.end(),
                                 [](const auto& b) { return b.role == loads::BeamRole::AftFuselage; });
   if (aft == aircraft.beams.end()) throw InvalidInput(case_path + ": the aircraft has no aft_fuselage beam");
   for (const auto& s : aft->sections) r.master_station_m().push_back(s.station_m);
-  const YAML::Node root = load_yaml(read_text_file(case_path), case_path);
   if (!root["sections"]) throw InvalidInput(case_path + ": missing top-level key sections (the outline, docs/section.md)");
   {
     YAML::Node outline = root["sections"]["outline"];

@@ -5,6 +5,9 @@
 //   reads:  flexmdo/condensation/request (CondensationRequest)
 //   writes: flexmdo/condensation/reply (CondensationReply), flexmdo/status
 #include "flexmdo/condensation/condense.hpp"
+#include "flexmdo/loads/model.hpp"
+
+#include <yaml-cpp/yaml.h>
 
 #include "condensationPubSubTypes.h"
 #include "sectionPubSubTypes.h"
@@ -29,6 +32,10 @@ flexmdo::CondensationRequest request_from_files(const std::string& case_path, co
 
 /// The request's case part: outline, mesh options and master stations (no sections yet).
 flexmdo::CondensationRequest request_from_case(const std::string& case_path);
+/// The same from a case already parsed (its YAML root and its aircraft):
+/// what a study does, reading the file once.
+flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const loads::Aircraft& aircraft,
+                                               const std::string& case_path);
 /// Sets the request's sections from one run of sections.json (the section
 /// sizer's to_json of a design); `source` names it in errors.
 void set_sections(flexmdo::CondensationRequest& request, const nlohmann::json& run, const std::string& source);

@@ -33,10 +33,11 @@ StudyCase read_study_case(const std::string& path) {
   StudyCase c;
   c.path = path;
   c.text = read_text_file(path);
-  c.aircraft = loads::read_case_file(path);
-  c.sections = section::read_section_case(path);
-  c.condensation = condensation::request_from_case(path);
+  // Parsed once, the aircraft read once; every discipline gets its part.
   const YAML::Node root = load_yaml(c.text, path);
+  c.aircraft = loads::read_case_yaml(root, path);
+  c.sections = section::read_section_case(root, c.aircraft, path);
+  c.condensation = condensation::request_from_case(root, c.aircraft, path);
   if (root["study"]) {
     MapReader r(root["study"], "study", path);
     StudyOptions& o = c.options;

@@ -100,12 +100,15 @@ class TableBuilder {
 }  // namespace
 
 SectionCase read_section_case(const std::string& path) {
+  const YAML::Node root = load_yaml(read_text_file(path), path);
+  return read_section_case(root, loads::read_case_file(path), path);
+}
+
+SectionCase read_section_case(const YAML::Node& root, const loads::Aircraft& aircraft, const std::string& path) {
   SectionCase c;
   c.path = path;
-  const loads::Aircraft aircraft = loads::read_case_file(path);
   const auto aft = std::find_if(aircraft.beams.begin(), aircraft.beams.end(),
                                 [](const auto& b) { return b.role == loads::BeamRole::AftFuselage; });
-  const YAML::Node root = load_yaml(read_text_file(path), path);
   if (aft == aircraft.beams.end()) {
     throw InvalidInput(locate_message(root, path, "aircraft.beams: the aircraft has no beam with role aft_fuselage to size"));
   }

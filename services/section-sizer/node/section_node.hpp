@@ -5,7 +5,10 @@
 //           flexmdo/panel-sizer/reply (PanelBatchReply), flexmdo/status
 //   writes: flexmdo/section-sizer/reply (SectionDesign),
 //           flexmdo/panel-sizer/request (PanelBatchRequest), flexmdo/status
+#include "flexmdo/loads/model.hpp"
 #include "flexmdo/section/section_sizing.hpp"
+
+#include <yaml-cpp/yaml.h>
 
 #include "flexmdo/dds/request_reply.hpp"
 
@@ -33,6 +36,8 @@ struct SectionCase {
 /// Reads `materials` and `sections` of a case file, and the aft fuselage
 /// length from its aircraft. Strict: names file, line, key and allowed values.
 SectionCase read_section_case(const std::string& path);
+/// The same from a case already parsed (its YAML root and its aircraft).
+SectionCase read_section_case(const YAML::Node& root, const loads::Aircraft& aircraft, const std::string& path);
 
 /// The aft fuselage loads of a loads file: flexmdo-loads' loads.json
 /// (offline) or a load set as JSON (load_set.json, the DDS sample).

@@ -298,7 +298,10 @@ void check_attachments(const std::vector<Beam>& beams, const YAML::Node& nodes, 
 }  // namespace
 
 Aircraft read_case_text(const std::string& yaml, const std::string& source) {
-  const YAML::Node root = load_yaml(yaml, source);
+  return read_case_yaml(load_yaml(yaml, source), source);
+}
+
+Aircraft read_case_yaml(const YAML::Node& root, const std::string& source) {
   MapReader top(root, "case", source);
   for (const char* k : kOtherDisciplineKeys) top.has(k);
   Aircraft a;

@@ -5,6 +5,8 @@
 // docs/case-file.md; examples/bizjet.yaml is a complete example.
 #include "flexmdo/loads/model.hpp"
 
+#include <yaml-cpp/yaml.h>
+
 #include <string>
 
 namespace flexmdo::loads {
@@ -17,5 +19,7 @@ inline constexpr const char* kOtherDisciplineKeys[] = {"structure", "study", "ma
 Aircraft read_case_file(const std::string& path);
 /// The same from YAML text; `source` names it in messages.
 Aircraft read_case_text(const std::string& yaml, const std::string& source);
+/// The same from a parsed document (a study parses its case once).
+Aircraft read_case_yaml(const YAML::Node& root, const std::string& source);
 
 }  // namespace flexmdo::loads
