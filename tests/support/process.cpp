@@ -1,5 +1,7 @@
 #include "process.hpp"
 
+#include <filesystem>
+
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -15,6 +17,14 @@
 extern char** environ;
 
 namespace flexmdo::testing {
+
+std::string fresh_temp_dir(const std::string& name) {
+  const std::filesystem::path p =
+      std::filesystem::temp_directory_path() / ("flexmdo-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  std::filesystem::create_directories(p);
+  return p.string();
+}
 
 std::string bin(const std::string& name) {
   const char* dir = std::getenv("FLEXMDO_BIN_DIR");

@@ -16,6 +16,10 @@ namespace flexmdo::testing {
 /// Path of an executable in build/bin ($FLEXMDO_BIN_DIR).
 std::string bin(const std::string& name);
 
+/// An empty folder of its own for this test process: TMPDIR/flexmdo-<name>-<pid>
+/// (removed first if a previous run left it).
+std::string fresh_temp_dir(const std::string& name);
+
 class ChildProcess {
  public:
   /// Starts argv[0] with argv; `env` entries (NAME=value) are added to this

@@ -11,32 +11,9 @@ SRC=${FLEXMDO_SOURCE_DIR:?FLEXMDO_SOURCE_DIR must point at the source tree}
 command -v fast-discovery-server >/dev/null ||
   { echo "FAIL: fast-discovery-server not found (Debian package fastdds-tools; deploy/setup installs it)"; exit 1; }
 
-tag="fx$$"
-nsa="${tag}a"; nsb="${tag}b"
-work=$(mktemp -d)
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  sleep 0.5
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  ip netns del "$nsa" 2>/dev/null
-  ip netns del "$nsb" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
-
-if ! ip netns add "$nsa" 2>"$work/err"; then
-  echo "FAIL: the kernel refused a network namespace (run as root; deploy/test does): $(cat "$work/err")"; exit 1
-fi
-ip netns add "$nsb" || { echo "FAIL: second namespace refused"; exit 1; }
-ip link add "${tag}va" type veth peer name "${tag}vb" || { echo "FAIL: veth refused"; exit 1; }
-ip link set "${tag}va" netns "$nsa"
-ip link set "${tag}vb" netns "$nsb"
-ip -n "$nsa" addr add 10.213.0.1/24 dev "${tag}va"
-ip -n "$nsb" addr add 10.213.0.2/24 dev "${tag}vb"
-for ns in "$nsa" "$nsb"; do ip -n "$ns" link set lo up; done
-ip -n "$nsa" link set "${tag}va" up
-ip -n "$nsb" link set "${tag}vb" up
+. "$(dirname "$0")/netns.sh"
+netns_begin fx
+netns_link 10.213.0
 
 export FLEXMDO_DDS_PROFILES="$SRC/deploy/profiles/qos.xml:$SRC/deploy/profiles/network.xml"
 export FLEXMDO_DDS_PROFILE=flexmdo_network_udp

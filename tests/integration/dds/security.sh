@@ -17,18 +17,8 @@ SRC=${FLEXMDO_SOURCE_DIR:?FLEXMDO_SOURCE_DIR must point at the source tree}
 command -v openssl >/dev/null || { echo "FAIL: openssl not found (deploy/setup installs it)"; exit 1; }
 command -v ip >/dev/null || { echo "FAIL: ip not found (iproute2; deploy/setup installs it)"; exit 1; }
 
-work=$(mktemp -d)
-tag="fs$$"; nsa="${tag}a"; nsb="${tag}b"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-  sleep 0.5
-  for p in "${pids[@]}"; do kill -KILL "$p" 2>/dev/null; done
-  ip netns del "$nsa" 2>/dev/null
-  ip netns del "$nsb" 2>/dev/null
-  rm -rf "$work"
-}
-trap cleanup EXIT
+. "$(dirname "$0")/netns.sh"
+netns_begin fs
 fail() { echo "FAIL: $*"; for f in "$work"/*.log; do echo "--- $f"; tail -20 "$f"; done; exit 1; }
 
 "$SRC/deploy/security" init "$work/sec" --peers 10.214.0.1,10.214.0.2 --days 2 >"$work/init.log" 2>&1 ||
@@ -86,13 +76,7 @@ echo "ok: monitor identity cannot serve loads; loads identity cannot serve panel
 
 # 4. Two workstations, unicast peers.
 for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done
-ip netns add "$nsa" 2>"$work/ns.err" || fail "the kernel refused a network namespace: $(cat "$work/ns.err")"
-ip netns add "$nsb" || fail "second namespace refused"
-ip link add "${tag}va" type veth peer name "${tag}vb" || fail "veth refused"
-ip link set "${tag}va" netns "$nsa"; ip link set "${tag}vb" netns "$nsb"
-ip -n "$nsa" addr add 10.214.0.1/24 dev "${tag}va"; ip -n "$nsb" addr add 10.214.0.2/24 dev "${tag}vb"
-for ns in "$nsa" "$nsb"; do ip -n "$ns" link set lo up; done
-ip -n "$nsa" link set "${tag}va" up; ip -n "$nsb" link set "${tag}vb" up
+netns_link 10.214.0
 ip netns exec "$nsa" env FLEXMDO_DDS_PROFILE=flexmdo_secure_net_echo "$BIN/flexmdo-echo" serve >"$work/net_echo.log" 2>&1 &
 pids+=($!)
 ip netns exec "$nsb" timeout 60 env FLEXMDO_DDS_PROFILE=flexmdo_secure_net_echo "$BIN/flexmdo-echo" ping --count 3 \

@@ -28,12 +28,7 @@ using flexmdo::testing::ChildProcess;
 
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("flexmdo-fault-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+std::string temp_dir(const std::string& name) { return flexmdo::testing::fresh_temp_dir("fault-" + name); }
 
 std::string write_case(const std::string& dir) {
   std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");

@@ -29,12 +29,7 @@ using flexmdo::testing::ChildProcess;
 
 namespace {
 
-std::string temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("flexmdo-it-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p.string();
-}
+std::string temp_dir(const std::string& name) { return flexmdo::testing::fresh_temp_dir("it-" + name); }
 
 // The example with the study keys given (its own `study:` replaced).
 std::string write_case(const std::string& dir, const std::string& study, const std::string& edit_from = "",
