@@ -1,14 +1,14 @@
 // flexmdo-monitor: watches a running flexmdo system without disturbing it.
 // It only creates readers (no writer, no request), so a study never sees it.
 //
-//   flexmdo-monitor services [--wait S]            live services: kind, implementation, host, state
-//   flexmdo-monitor loads [--study ID] [--count N] [--timeout S]
+//   flexmdo-monitor services [--wait-s S]            live services: kind, implementation, host, state
+//   flexmdo-monitor loads [--study ID] [--count N] [--timeout-s S]
 //                                                   each load set: study, iteration, peak root loads
-//   flexmdo-monitor progress [--study ID] [--count N] [--timeout S]
-//   flexmdo-monitor echo TOPIC [--count N] [--timeout S]   any flexmdo state topic as JSON lines
+//   flexmdo-monitor progress [--study ID] [--count N] [--timeout-s S]
+//   flexmdo-monitor echo TOPIC [--count N] [--timeout-s S]   any flexmdo state topic as JSON lines
 //
 // State topics are durable (TRANSIENT_LOCAL), so a monitor started mid-study
-// prints the current load sets and progress at once. --timeout 0: until
+// prints the current load sets and progress at once. --timeout-s 0: until
 // SIGINT/SIGTERM. Several monitors on other workstations work the same way
 // through the discovery server (FLEXMDO_DISCOVERY_SERVER, docs/deployment.md).
 #include "loads_node.hpp"
