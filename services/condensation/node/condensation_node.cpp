@@ -6,7 +6,7 @@
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
-#include "panel_node.hpp"
+#include "panel_io.hpp"
 
 #include <chrono>
 #include <cstdio>

@@ -4,7 +4,7 @@
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
-#include "panel_node.hpp"
+#include "panel_io.hpp"
 
 #include <algorithm>
 #include <cstdio>

@@ -2,7 +2,7 @@
 // own (1, 2, 3, ...), so a swap of two members, in one direction or in
 // both, changes a compared value and fails (issue 13: the earlier
 // round-trip test compared derived matrices only).
-#include "panel_node.hpp"
+#include "panel_io.hpp"
 
 #include <gtest/gtest.h>
 
