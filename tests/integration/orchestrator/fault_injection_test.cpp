@@ -3,7 +3,7 @@
 // is killed with SIGKILL. The study must still converge to the in-process
 // design, every number of results.json to 1e-12. One test per worker kind.
 #include "process.hpp"
-#include "same_numbers.hpp"
+#include "study_files.hpp"
 
 #include "flexmdo/dds/participant.hpp"
 #include "flexmdo/dds/status.hpp"
@@ -30,22 +30,10 @@ namespace {
 
 std::string temp_dir(const std::string& name) { return flexmdo::testing::fresh_temp_dir("fault-" + name); }
 
-std::string write_case(const std::string& dir) {
-  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");
-  text = text.substr(0, text.find("\nstudy:")) +
-         "\nstudy:\n  concepts: [sandwich]\n  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n";
-  const std::string path = dir + "/case.in.yaml";
-  std::ofstream(path) << text;
-  return path;
-}
-
-nlohmann::json results(const std::string& dir) {
-  return nlohmann::json::parse(flexmdo::read_text_file(dir + "/results.json"));
-}
-
 void kill_busy_worker_and_compare(const std::string& kind) {
   const std::string dir = temp_dir(kind);
-  const std::string case_path = write_case(dir);
+  const std::string case_path = flexmdo::testing::write_example_case(
+      dir, "  concepts: [sandwich]\n  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n");
   ChildProcess reference({bin("flexmdo-orchestrator"), "run", case_path, "--out", dir + "/in-process", "--in-process",
                           "--quiet"});
   ASSERT_EQ(reference.wait(180), 0) << reference.output();
@@ -85,10 +73,8 @@ void kill_busy_worker_and_compare(const std::string& kind) {
   ASSERT_NE(killed_pid, 0) << "no " << kind << " worker was seen busy";
   const int rc = study.wait(300);
   ASSERT_EQ(rc, 0) << study.output();
-  const auto dds = results(dir + "/dds");
-  flexmdo::testing::expect_same_numbers(results(dir + "/in-process"), dds,
-                                        {"served_by", "wall_time_s", "source", "transport", "study_id", "case", "checks",
-                                         "counters", "implementation", "aft_fuselage_matrices_source"});
+  const auto dds = flexmdo::testing::results(dir + "/dds");
+  flexmdo::testing::expect_same_design(flexmdo::testing::results(dir + "/in-process"), dds);
   // Nothing in the record is credited to the killed worker after its death
   // is not asserted: a step it finished before the kill is rightly its own.
   std::printf("%s: killed pid %d mid-study; study converged to the in-process design\n", kind.c_str(), killed_pid);

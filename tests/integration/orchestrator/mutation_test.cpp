@@ -108,8 +108,10 @@ struct Tally {
   int accepted = 0, rejected = 0;
 };
 
+// Runs `command FILE` on each mutant (with `--out DIR` when the command
+// writes outputs).
 Tally run_mutations(const std::string& source, int count, unsigned seed, const std::vector<std::string>& command,
-                    const std::vector<int>& valid_exits) {
+                    bool writes_outputs, const std::vector<int>& valid_exits) {
   const std::string text = read_text_file(source);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("flexmdo-mutation-" + std::to_string(::getpid()) + "-" + std::to_string(seed));
@@ -123,9 +125,10 @@ Tally run_mutations(const std::string& source, int count, unsigned seed, const s
     std::ofstream(file, std::ios::binary) << mutated;
     std::vector<std::string> argv = command;
     argv.push_back(file);
-    argv.push_back("--out");
-    argv.push_back((dir / "out").string());
-    if (command.back() == "check") argv.resize(argv.size() - 2);
+    if (writes_outputs) {
+      argv.push_back("--out");
+      argv.push_back((dir / "out").string());
+    }
     ChildProcess p(argv);
     const int rc = p.wait(30.0);
     const std::string out = p.output();
@@ -151,14 +154,14 @@ Tally run_mutations(const std::string& source, int count, unsigned seed, const s
 
 TEST(Mutations, CaseFileMutantsAreAcceptedOrRejectedWithFileAndLine) {
   const std::string src = std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml";
-  const Tally t = run_mutations(src, 240, 20261214u, {bin("flexmdo-orchestrator"), "check"}, {0});
+  const Tally t = run_mutations(src, 240, 20261214u, {bin("flexmdo-orchestrator"), "check"}, false, {0});
   std::printf("case file: %d mutants rejected (exit 2), %d still valid (exit 0)\n", t.rejected, t.accepted);
   EXPECT_GT(t.rejected, 120);  // most mutations break something
 }
 
 TEST(Mutations, PanelsFileMutantsAreAcceptedOrRejectedWithFileAndLine) {
   const std::string src = std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/panels.yaml";
-  const Tally t = run_mutations(src, 120, 7u, {bin("flexmdo-panel-sizer"), "size"}, {0, 3});
+  const Tally t = run_mutations(src, 120, 7u, {bin("flexmdo-panel-sizer"), "size"}, true, {0, 3});
   std::printf("panels file: %d mutants rejected (exit 2), %d still valid (exit 0 or 3)\n", t.rejected, t.accepted);
   EXPECT_GT(t.rejected, 50);
 }

@@ -11,7 +11,7 @@
 
 #include "flexmdo/util/yaml_reader.hpp"
 
-#include "same_numbers.hpp"
+#include "study_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,37 +26,15 @@
 namespace fs = std::filesystem;
 using flexmdo::testing::bin;
 using flexmdo::testing::ChildProcess;
+using flexmdo::testing::expect_same_design;
+using flexmdo::testing::results;
+using flexmdo::testing::write_example_case;
 
 namespace {
 
 std::string temp_dir(const std::string& name) { return flexmdo::testing::fresh_temp_dir("it-" + name); }
 
-// The example with the study keys given (its own `study:` replaced).
-std::string write_case(const std::string& dir, const std::string& study, const std::string& edit_from = "",
-                       const std::string& edit_to = "") {
-  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");
-  text = text.substr(0, text.find("\nstudy:")) + "\nstudy:\n" + study;
-  if (!edit_from.empty()) {
-    const auto at = text.find(edit_from);
-    EXPECT_NE(at, std::string::npos) << edit_from;
-    text.replace(at, edit_from.size(), edit_to);
-  }
-  const std::string path = dir + "/case.in.yaml";
-  std::ofstream(path) << text;
-  return path;
-}
-
 const char* kSandwich = "  concepts: [sandwich]\n  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n";
-
-nlohmann::json results(const std::string& dir) {
-  return nlohmann::json::parse(flexmdo::read_text_file(dir + "/results.json"));
-}
-
-// Every number of two results.json, timing and provenance aside.
-void expect_same_design(const nlohmann::json& a, const nlohmann::json& b) {
-  flexmdo::testing::expect_same_numbers(a, b, {"served_by", "wall_time_s", "source", "transport", "study_id", "case",
-                                             "checks", "counters", "implementation", "aft_fuselage_matrices_source"});
-}
 
 // The services of a study on this host, stopped when it goes away.
 struct Services {
@@ -91,7 +69,7 @@ class StudyOverDds : public ::testing::Test {
   // The in-process design of the sandwich study: the reference of every test here.
   static void SetUpTestSuite() {
     dir_ = temp_dir("reference");
-    case_ = write_case(dir_, kSandwich);
+    case_ = write_example_case(dir_, kSandwich);
     ChildProcess o({bin("flexmdo-orchestrator"), "run", case_, "--out", dir_ + "/in-process", "--in-process", "--quiet"});
     ASSERT_EQ(o.wait(120), 0) << o.output();
     reference_ = new nlohmann::json(results(dir_ + "/in-process"));
@@ -218,7 +196,7 @@ TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
 TEST(StudyWorkerLoss, APanelSizerKilledMidStudyDoesNotLoseTheStudy) {
   const std::string dir = temp_dir("worker");
   // The stiffened concept (seconds per section), one iteration.
-  const std::string case_path = write_case(dir, "  concepts: [stiffened]\n  max_iterations: 1\n  structural_mass_in_beam_kg: 100\n",
+  const std::string case_path = write_example_case(dir, "  concepts: [stiffened]\n  max_iterations: 1\n  structural_mass_in_beam_kg: 100\n",
                                            "min_frame_pitch_m: 0.1", "min_frame_pitch_m: 1.0");
   Services services;
   ChildProcess* worker = services.p[1].get();
