@@ -14,4 +14,6 @@ add_library(flexmdo::yaml ALIAS flexmdo_yaml)
 target_link_libraries(flexmdo_yaml PUBLIC flexmdo::util yaml-cpp)
 target_compile_options(flexmdo_yaml PRIVATE ${FLEXMDO_WARNINGS})
 
+add_subdirectory(domain)
+add_subdirectory(translate)
 add_subdirectory(dds)

@@ -3,12 +3,20 @@ include_guard(GLOBAL)
 
 set(FLEXMDO_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 
-# flexmdo_core_library(<name> SOURCES ... LINK ...): a physics core. A core
-# knows nothing of DDS or of files: the build fails if one of its sources
-# includes a DDS, generated IDL or YAML header.
+# flexmdo_core_library(<name> SOURCES ... LINK ... [CORE_DIR dir]): a physics
+# core (or the shared domain library). A core knows nothing of DDS, of files
+# or of another discipline's core: the build fails if one of its sources or
+# headers (core/include, or CORE_DIR) includes a DDS, generated IDL or YAML
+# header, or a header of another core (flexmdo/<discipline>/); the shared
+# types are flexmdo/domain/.
 function(flexmdo_core_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LINK" ${ARGN})
-  file(GLOB_RECURSE headers ${CMAKE_CURRENT_SOURCE_DIR}/core/include/*.hpp)
+  cmake_parse_arguments(ARG "" "CORE_DIR" "SOURCES;LINK" ${ARGN})
+  if(NOT ARG_CORE_DIR)
+    set(ARG_CORE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/core/include)
+  endif()
+  string(REGEX REPLACE "^flexmdo_" "" alias ${name})
+  string(REGEX REPLACE "_(core|model)$" "" own ${alias})
+  file(GLOB_RECURSE headers ${ARG_CORE_DIR}/*.hpp)
   foreach(src ${ARG_SOURCES} ${headers})
     if(NOT IS_ABSOLUTE ${src})
       set(src ${CMAKE_CURRENT_SOURCE_DIR}/${src})
@@ -20,9 +28,16 @@ function(flexmdo_core_library name)
     if(text MATCHES "#include[ \t]*[<\"](yaml-cpp/|flexmdo/util/yaml_reader)")
       message(FATAL_ERROR "${src}: a core reads no file: YAML belongs to the case readers (e.g. flexmdo::loads_case).")
     endif()
+    string(REGEX MATCHALL "#include[ \t]*\"flexmdo/[a-z_]+/" included "${text}")
+    foreach(inc ${included})
+      string(REGEX REPLACE ".*flexmdo/([a-z_]+)/$" "\\1" dir "${inc}")
+      if(NOT dir STREQUAL own AND NOT dir STREQUAL "domain" AND NOT dir STREQUAL "util")
+        message(FATAL_ERROR "${src}: the ${own} core includes flexmdo/${dir}/: a core speaks the shared types "
+                            "(flexmdo/domain/) and never includes another discipline's core.")
+      endif()
+    endforeach()
   endforeach()
   add_library(${name} ${ARG_SOURCES})
-  string(REGEX REPLACE "^flexmdo_" "" alias ${name})
   add_library(flexmdo::${alias} ALIAS ${name})
   target_compile_options(${name} PRIVATE ${FLEXMDO_WARNINGS})
   target_link_libraries(${name} ${ARG_LINK})

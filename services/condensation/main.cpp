@@ -9,6 +9,8 @@
 //       answered by whichever implementation serves)
 #include "condensation_node.hpp"
 
+#include "flexmdo/loads/case_file.hpp"
+
 #include "flexmdo/dds/cli.hpp"
 #include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/request_reply.hpp"
@@ -26,9 +28,18 @@ constexpr Implementation kImplementation = Implementation::Beam;
 constexpr Implementation kImplementation = Implementation::Shell;
 #endif
 
+/// The loads model's aft fuselage stations of a case (the master stations).
+std::vector<double> aft_fuselage_stations_m(const std::string& case_path) {
+  try {
+    return loads::aft_fuselage_stations_m(loads::read_case_file(case_path));
+  } catch (const InvalidInput& e) {
+    throw InvalidInput(case_path + ": " + e.what());
+  }
+}
+
 int run_condense(const std::string& case_path, const std::string& sections, const std::string& concept,
                  const std::string& out_dir) {
-  const auto request = request_from_files(case_path, sections, concept);
+  const auto request = request_from_files(case_path, aft_fuselage_stations_m(case_path), sections, concept);
   flexmdo::CondensationReply reply;
   condense(request, kImplementation, reply);
   write_outputs(out_dir, request, reply, kImplementation);
@@ -48,7 +59,7 @@ int run_condense(const std::string& case_path, const std::string& sections, cons
 
 int run_request(const dds::ParticipantOptions& popts, const std::string& case_path, const std::string& sections,
                 const std::string& concept, const std::string& out_dir, double timeout_s) {
-  const auto request = request_from_files(case_path, sections, concept);
+  const auto request = request_from_files(case_path, aft_fuselage_stations_m(case_path), sections, concept);
   dds::ServiceClient<CondensationRequestPubSubType, CondensationReplyPubSubType> client(
       popts, "condensation", "condensation-client", "flexmdo-condensation");
   const CondensationReply reply = client.call(request, timeout_s, std::min(20.0, timeout_s));

@@ -1,15 +1,22 @@
 # flexmdo-loads: flexible-aircraft trim, discrete gust response and internal loads.
+# The aircraft as plain data (model.hpp) and its validation: what a case
+# reader and a discipline that only needs the aircraft's stations link, with
+# no integrator or optimiser.
+flexmdo_core_library(flexmdo_loads_model
+  SOURCES core/src/model.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::domain)
+target_include_directories(flexmdo_loads_model PUBLIC core/include)
+# The analysis: structure, aerodynamics, trim, gusts (CVODE).
 flexmdo_core_library(flexmdo_loads_core
-  SOURCES core/src/model.cpp core/src/gust.cpp core/src/structure.cpp core/src/lqr.cpp
+  SOURCES core/src/gust.cpp core/src/structure.cpp core/src/lqr.cpp
           core/src/analysis.cpp core/src/vortex_lattice.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
-target_include_directories(flexmdo_loads_core PUBLIC core/include)
+  LINK PUBLIC flexmdo::loads_model PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
 
 # The loads part of a case file (YAML): outside the core, which reads no file.
 add_library(flexmdo_loads_case case/src/case_file.cpp)
 add_library(flexmdo::loads_case ALIAS flexmdo_loads_case)
 target_include_directories(flexmdo_loads_case PUBLIC case/include)
-target_link_libraries(flexmdo_loads_case PUBLIC flexmdo::loads_core flexmdo::yaml)
+target_link_libraries(flexmdo_loads_case PUBLIC flexmdo::loads_model flexmdo::yaml)
 target_compile_options(flexmdo_loads_case PRIVATE ${FLEXMDO_WARNINGS})
 
 add_library(flexmdo_loads_node node/loads_node.cpp)

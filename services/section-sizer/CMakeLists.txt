@@ -1,12 +1,12 @@
-# flexmdo-section-sizer (issue 5): the thin-walled section analysis, the
-# frame-pitch loop along the aft fuselage, and the service.
+# flexmdo-section-sizer (issue 5): the frame-pitch loop along the aft
+# fuselage (the thin-walled section analysis is the shared domain's), and the service.
 flexmdo_core_library(flexmdo_section_core
-  SOURCES core/src/section_analysis.cpp core/src/section_sizing.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::panel_core PRIVATE NLopt::nlopt Threads::Threads)
+  SOURCES core/src/section_sizing.cpp
+  LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::domain PRIVATE NLopt::nlopt Threads::Threads)
 target_include_directories(flexmdo_section_core PUBLIC core/include)
 
-flexmdo_test_program(section_core_test SOURCES core/tests/section_core_test.cpp core/tests/section_sizing_test.cpp
-  LINK flexmdo::section_core)
+flexmdo_test_program(section_core_test SOURCES core/tests/section_sizing_test.cpp
+  LINK flexmdo::section_core flexmdo::panel_core)
 flexmdo_add_test(NAME section_core AREA section KIND unit TIMEOUT 120 COMMAND $<TARGET_FILE:section_core_test>)
 
 add_library(flexmdo_section_node node/section_node.cpp)

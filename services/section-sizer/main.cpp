@@ -11,6 +11,8 @@
 //       a client of a running serve (one request per concept)
 #include "section_node.hpp"
 
+#include "flexmdo/panel/batch.hpp"
+
 #include "flexmdo/dds/cli.hpp"
 #include "flexmdo/dds/entities.hpp"
 #include "flexmdo/dds/service_main.hpp"
@@ -104,7 +106,7 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
                                                   : "the length left",
                 frame_model_name(job.options.frame.model));
     const PanelBatchSizer sizer = client ? dds_sizer(*client, *tracker, job.options.concept, job.safety_factor)
-                                         : in_process_sizer(job.options.concept, job.safety_factor, threads);
+                                         : panel::batch_sizer(job.options.concept, job.safety_factor, threads);
     const SectionLoopResult result = size_sections(job.outline, job.loads, job.options, sizer, print_section);
     runs.push_back(to_json(request, to_idl(result)));
   }
@@ -148,7 +150,7 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
           };
           handle_request(
               req, rep,
-              [&](Concept concept, double safety_factor) {
+              [&](PanelConcept concept, double safety_factor) {
                 return dds_sizer(*client, *tracker, concept, safety_factor, call);
               },
               on_section);

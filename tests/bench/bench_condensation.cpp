@@ -26,10 +26,10 @@ static double peak_rss_mb() {
 /// quasi-isotropic 1.5 mm panels.
 static ShellModelSpec example_spec() {
   ShellModelSpec s;
-  s.length_m = 7.1;
-  s.profile_station_m = {0, 2.0, 7.1};
-  s.half_width_m = {0.8, 0.8, 0.35};
-  s.half_height_m = {0.8, 0.8, 0.35};
+  s.outline.length_m = 7.1;
+  s.outline.profile_station_m = {0, 2.0, 7.1};
+  s.outline.half_width_m = {0.8, 0.8, 0.35};
+  s.outline.half_height_m = {0.8, 0.8, 0.35};
   for (int i = 0; i <= 10; ++i) s.master_station_m.push_back(0.71 * i);
   SectionProperties q;
   q.start_m = 0;

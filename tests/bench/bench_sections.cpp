@@ -4,6 +4,7 @@
 // Prints wall time, panels sized, DDS round trips and the DDS overhead ratio;
 // writes build/bench/sections.json. Not a test.
 //   flexmdo-bench-sections [--concept sandwich|stiffened] [--frame none|shanley]
+#include "flexmdo/panel/batch.hpp"
 #include "flexmdo/loads/analysis.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "loads_node.hpp"
@@ -46,7 +47,7 @@ int main(int argc, char** argv) {
       std::unique_ptr<section::PanelClient> client;
       section::PanelBatchSizer sizer;
       if (workers == 0) {
-        sizer = section::in_process_sizer(o.concept, c.safety_factor, 2);
+        sizer = panel::batch_sizer(o.concept, c.safety_factor, 2);
       } else {
         for (int w = 0; w < workers; ++w) {
           procs.push_back(std::make_unique<testing::ChildProcess>(

@@ -1,12 +1,10 @@
 #include "condensation_node.hpp"
 
 #include "flexmdo/condensation/beam.hpp"
-#include "flexmdo/loads/case_file.hpp"
-#include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
-#include "panel_io.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -30,41 +28,38 @@ ShellSection section_of(const flexmdo::EquivalentPanel& q, const std::string& wh
   for (const auto& [name, value] : fields) require_positive(where, name, value);
   require_in_range(where, "skin_nu12", q.skin_nu12(), -0.99, 0.99);
   require_in_range(where, "core_nu12", q.core_nu12(), -0.99, 0.99);
-  const panel::Abd abd = panel::abd_of(panel::from_idl(q));
+  const domain::EquivalentPanel e = translate::from_idl(q);
   ShellSection s;
-  s.a = abd.a;
-  s.d = abd.d;
+  s.a = domain::membrane_stiffness(e);
+  s.d = domain::bending_stiffness(e);
   const double d = q.core_thickness_m() + q.skin_thickness_m();
   s.transverse_shear_N_per_m = q.core_g13_Pa() * d * d / q.core_thickness_m();
   s.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
   return s;
 }
 
-flexmdo::EquivalentPanel equivalent_from_json(const nlohmann::json& j, const std::string& where) {
+domain::EquivalentPanel equivalent_from_json(const nlohmann::json& j, const std::string& where) {
   auto num = [&](const char* key) {
     if (!j.contains(key) || !j[key].is_number()) throw InvalidInput(where + ": equivalent." + key + " missing or not a number");
     return j[key].get<double>();
   };
-  flexmdo::EquivalentPanel q;
-  q.skin_thickness_m(num("skin_thickness_m"));
-  q.core_thickness_m(num("core_thickness_m"));
-  q.skin_e1_Pa(num("skin_e1_Pa"));
-  q.skin_e2_Pa(num("skin_e2_Pa"));
-  q.skin_g12_Pa(num("skin_g12_Pa"));
-  q.skin_nu12(num("skin_nu12"));
-  q.skin_density_kg_per_m3(num("skin_density_kg_per_m3"));
-  q.core_e1_Pa(num("core_e1_Pa"));
-  q.core_e2_Pa(num("core_e2_Pa"));
-  q.core_g12_Pa(num("core_g12_Pa"));
-  q.core_nu12(num("core_nu12"));
-  q.core_g13_Pa(num("core_g13_Pa"));
-  q.core_g23_Pa(num("core_g23_Pa"));
-  q.core_density_kg_per_m3(num("core_density_kg_per_m3"));
-  q.mass_per_area_kg_per_m2(num("mass_per_area_kg_per_m2"));
-  return q;
+  domain::EquivalentPanel e;
+  e.skin_thickness_m = num("skin_thickness_m");
+  e.core_thickness_m = num("core_thickness_m");
+  e.skin_e1_Pa = num("skin_e1_Pa");
+  e.skin_e2_Pa = num("skin_e2_Pa");
+  e.skin_g12_Pa = num("skin_g12_Pa");
+  e.skin_nu12 = num("skin_nu12");
+  e.skin_density_kg_per_m3 = num("skin_density_kg_per_m3");
+  e.core_e1_Pa = num("core_e1_Pa");
+  e.core_e2_Pa = num("core_e2_Pa");
+  e.core_g12_Pa = num("core_g12_Pa");
+  e.core_nu12 = num("core_nu12");
+  e.core_transverse_shear_Pa = num("core_g13_Pa");
+  e.core_density_kg_per_m3 = num("core_density_kg_per_m3");
+  e.mass_per_area_kg_per_m2 = num("mass_per_area_kg_per_m2");
+  return e;
 }
-
-flexmdo::DofKind to_idl(DofKind k) { return static_cast<flexmdo::DofKind>(static_cast<int>(k)); }
 
 }  // namespace
 
@@ -72,25 +67,18 @@ const char* implementation_name(Implementation i) {
   return i == Implementation::Shell ? "flexmdo-condensation" : "flexmdo-condensation-beam";
 }
 
-flexmdo::CondensationRequest request_from_case(const std::string& case_path) {
-  const YAML::Node root = load_yaml(read_text_file(case_path), case_path);
-  return request_from_case(root, loads::read_case_file(case_path), case_path);
-}
-
-flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const loads::Aircraft& aircraft,
+flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const std::vector<double>& master_station_m,
                                                const std::string& case_path) {
   flexmdo::CondensationRequest r;
-  const auto aft = std::find_if(aircraft.beams.begin(), aircraft.beams.end(),
-                                [](const auto& b) { return b.role == loads::BeamRole::AftFuselage; });
-  if (aft == aircraft.beams.end()) throw InvalidInput(case_path + ": the aircraft has no aft_fuselage beam");
-  for (const auto& s : aft->sections) r.master_station_m().push_back(s.station_m);
+  if (master_station_m.size() < 2) throw InvalidInput(case_path + ": the aircraft's aft_fuselage beam has no stations");
+  r.master_station_m(master_station_m);
   if (!root["sections"]) throw InvalidInput(case_path + ": missing top-level key sections (the outline, docs/section.md)");
   {
     YAML::Node outline = root["sections"]["outline"];
     if (!outline) throw InvalidInput(case_path + ": missing sections.outline");
     MapReader o(outline, "sections.outline", case_path);
     auto& g = r.geometry();
-    g.length_m(aft->sections.back().station_m);
+    g.length_m(master_station_m.back());
     g.panel_count(static_cast<int>(o.number("panel_count", 12)));
     g.profile_station_m(o.numbers("station_m"));
     g.half_width_m(o.numbers("half_width_m"));
@@ -123,9 +111,7 @@ void set_sections(flexmdo::CondensationRequest& r, const nlohmann::json& run, co
       ++k;
       const std::string where = source + ": section " + std::to_string(index) + " panel " + std::to_string(k);
       if (!panel.contains("equivalent")) throw InvalidInput(where + ": no equivalent panel");
-      auto q = equivalent_from_json(panel["equivalent"], where);
-      q.panel_id(panel.value("id", ""));
-      p.panels().push_back(q);
+      p.panels().push_back(translate::to_idl(equivalent_from_json(panel["equivalent"], where), panel.value("id", "")));
     }
     r.sections().push_back(p);
   }
@@ -148,9 +134,10 @@ void set_sections(flexmdo::CondensationRequest& r, const flexmdo::SectionDesign&
   }
 }
 
-flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
-                                                const std::string& concept) {
-  flexmdo::CondensationRequest r = request_from_case(case_path);
+flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::vector<double>& master_station_m,
+                                                const std::string& sections_path, const std::string& concept) {
+  flexmdo::CondensationRequest r =
+      request_from_case(load_yaml(read_text_file(case_path), case_path), master_station_m, case_path);
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(read_text_file(sections_path));
@@ -175,11 +162,7 @@ ShellModelSpec from_request(const flexmdo::CondensationRequest& r) {
   ShellModelSpec s;
   try {
     const auto& g = r.geometry();
-    s.length_m = g.length_m();
-    s.panel_count = g.panel_count();
-    s.profile_station_m = g.profile_station_m();
-    s.half_width_m = g.half_width_m();
-    s.half_height_m = g.half_height_m();
+    s.outline = translate::from_idl(g);
     s.master_station_m = r.master_station_m();
     s.elements_per_panel = r.elements_across_panel();
     s.max_element_length_m = r.max_element_length_m();
@@ -206,20 +189,10 @@ void condense(const flexmdo::CondensationRequest& request, Implementation impl, 
   const auto t0 = std::chrono::steady_clock::now();
   const ShellModelSpec spec = from_request(request);
   const CondensedMatrices c = impl == Implementation::Shell ? condense_shell(spec) : condense_beam(spec);
-  auto& m = reply.matrices();
-  m.component_name("aft_fuselage");
-  m.dof_count(static_cast<unsigned>(c.labels.size()));
-  for (const auto& l : c.labels) {
-    flexmdo::DofLabel x;
-    x.station_id(l.station_id);
-    x.station_m(l.station_m);
-    x.kind(to_idl(l.kind));
-    m.dof_labels().push_back(x);
-  }
-  m.stiffness_si(std::vector<double>(c.stiffness.data(), c.stiffness.data() + c.stiffness.size()));
-  m.mass_si(std::vector<double>(c.mass.data(), c.mass.data() + c.mass.size()));
-  m.root_held(true);
-  m.implementation(implementation_name(impl));
+  domain::StructuralMatrices m = c;  // the labels and matrices of the condensed result
+  m.component = "aft_fuselage";
+  m.source = implementation_name(impl);
+  reply.matrices(translate::to_idl(m));
   const std::size_t nf = std::min<std::size_t>(10, c.checks.frequencies_hz.size());
   reply.frequencies_hz(std::vector<double>(c.checks.frequencies_hz.begin(), c.checks.frequencies_hz.begin() + nf));
   reply.checks_passed(c.checks.positive_definite && c.checks.frequencies_real && c.checks.symmetry_error < 1e-8);

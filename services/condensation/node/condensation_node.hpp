@@ -5,7 +5,6 @@
 //   reads:  flexmdo/condensation/request (CondensationRequest)
 //   writes: flexmdo/condensation/reply (CondensationReply), flexmdo/status
 #include "flexmdo/condensation/condense.hpp"
-#include "flexmdo/loads/model.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -15,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <string>
+#include <vector>
 
 namespace flexmdo::condensation {
 
@@ -25,16 +25,14 @@ const char* implementation_name(Implementation implementation);
 /// The request for a case and the section sizer's sections.json (one
 /// concept's run): outline and mesh options from the case (`sections.outline`,
 /// optional `condensation: {elements_across_panel, max_element_length_m}`),
-/// master stations from the aircraft's aft fuselage beam, equivalent panels
-/// and frame masses from the sections.
-flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::string& sections_path,
-                                                const std::string& concept);
+/// the master stations (the loads model's aft fuselage stations, 0 .. Lf),
+/// equivalent panels and frame masses from the sections.
+flexmdo::CondensationRequest request_from_files(const std::string& case_path, const std::vector<double>& master_station_m,
+                                                const std::string& sections_path, const std::string& concept);
 
-/// The request's case part: outline, mesh options and master stations (no sections yet).
-flexmdo::CondensationRequest request_from_case(const std::string& case_path);
-/// The same from a case already parsed (its YAML root and its aircraft):
-/// what a study does, reading the file once.
-flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const loads::Aircraft& aircraft,
+/// The request's case part from a parsed case (its YAML root): outline,
+/// mesh options and the master stations given (no sections yet).
+flexmdo::CondensationRequest request_from_case(const YAML::Node& root, const std::vector<double>& master_station_m,
                                                const std::string& case_path);
 /// Sets the request's sections from one run of sections.json (the section
 /// sizer's to_json of a design); `source` names it in errors.

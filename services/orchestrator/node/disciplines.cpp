@@ -4,6 +4,7 @@
 #include "section_node.hpp"
 
 #include "flexmdo/dds/entities.hpp"
+#include "flexmdo/panel/batch.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
@@ -51,8 +52,8 @@ class InProcess final : public Disciplines {
         request, "section-sizer", "flexmdo-section-sizer", [this](const auto& req, auto& rep) {
           section::handle_request(
               req, rep,
-              [this](section::Concept concept, double safety_factor) {
-                return section::in_process_sizer(concept, safety_factor, options_.threads);
+              [this](domain::PanelConcept concept, double safety_factor) {
+                return panel::batch_sizer(concept, safety_factor, options_.threads);
               },
               [&](const section::SectionResult& s) {
                 if (listener_) listener_(s.index, section::progress_phase(s));

@@ -37,7 +37,7 @@ StudyCase read_study_case(const std::string& path) {
   const YAML::Node root = load_yaml(c.text, path);
   c.aircraft = loads::read_case_yaml(root, path);
   c.sections = section::read_section_case(root, c.aircraft, path);
-  c.condensation = condensation::request_from_case(root, c.aircraft, path);
+  c.condensation = condensation::request_from_case(root, loads::aft_fuselage_stations_m(c.aircraft), path);
   if (root["study"]) {
     MapReader r(root["study"], "study", path);
     StudyOptions& o = c.options;

@@ -35,27 +35,6 @@ CoreMaterial read_core(MapReader& r) {
   return c;
 }
 
-namespace {
-
-flexmdo::PlyMaterial ply_idl(const PlyMaterial& m) {
-  flexmdo::PlyMaterial x;
-  x.material_name(m.name);
-  x.e11_Pa(m.e1_Pa);
-  x.e22_Pa(m.e2_Pa);
-  x.g12_Pa(m.g12_Pa);
-  x.nu12(m.nu12);
-  x.density_kg_per_m3(m.density_kg_per_m3);
-  x.ply_thickness_m(m.ply_thickness_m);
-  x.tensile_strength_1_Pa(m.xt_Pa);
-  x.compressive_strength_1_Pa(m.xc_Pa);
-  x.tensile_strength_2_Pa(m.yt_Pa);
-  x.compressive_strength_2_Pa(m.yc_Pa);
-  x.shear_strength_12_Pa(m.s12_Pa);
-  return x;
-}
-
-}  // namespace
-
 PanelBatch read_panels_file(const std::string& path) {
   const YAML::Node root = load_yaml(read_text_file(path), path);
   MapReader top(root, "panels file", path);
@@ -89,7 +68,7 @@ PanelBatch read_panels_file(const std::string& path) {
     if (concept_name != "sandwich" && concept_name != "stiffened") {
       r.fail(r.child("concept"), r.path("concept") + " = '" + concept_name + "' is not a concept; allowed: sandwich, stiffened");
     }
-    batch.concepts.push_back(concept_name == "sandwich" ? Concept::Sandwich : Concept::Stiffened);
+    batch.concepts.push_back(concept_name == "sandwich" ? PanelConcept::Sandwich : PanelConcept::Stiffened);
     p.width_m = r.number("width_m");
     p.frame_pitch_m = r.number("frame_pitch_m");
     const YAML::Node cases = r.child("load_cases");
@@ -118,148 +97,13 @@ PanelBatch read_panels_file(const std::string& path) {
   return batch;
 }
 
-flexmdo::PanelSpec to_idl(const PanelSpec& p, Concept concept) {
-  flexmdo::PanelSpec x;
-  x.panel_id(p.id);
-  x.concept(concept == Concept::Stiffened ? flexmdo::CONCEPT_FOAM_FILLED_STIFFENED : flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
-  x.width_m(p.width_m);
-  x.frame_pitch_m(p.frame_pitch_m);
-  for (const auto& c : p.load_cases) {
-    flexmdo::PanelLoadCase l;
-    l.load_case_name(c.name);
-    l.nx_N_per_m(c.nx_N_per_m);
-    l.ny_N_per_m(c.ny_N_per_m);
-    l.nxy_N_per_m(c.nxy_N_per_m);
-    x.load_cases().push_back(l);
-  }
-  x.ply(ply_idl(p.ply));
-  x.core().material_name(p.core.name);
-  x.core().e_Pa(p.core.e_Pa);
-  x.core().g_Pa(p.core.g_Pa);
-  x.core().density_kg_per_m3(p.core.density_kg_per_m3);
-  x.core().compressive_strength_Pa(p.core.compressive_strength_Pa);
-  x.core().shear_strength_Pa(p.core.shear_strength_Pa);
-  return x;
-}
-
-PanelSpec from_idl(const flexmdo::PanelSpec& x) {
-  PanelSpec p;
-  p.id = x.panel_id();
-  p.width_m = x.width_m();
-  p.frame_pitch_m = x.frame_pitch_m();
-  for (const auto& c : x.load_cases()) p.load_cases.push_back({c.load_case_name(), c.nx_N_per_m(), c.ny_N_per_m(), c.nxy_N_per_m()});
-  const auto& m = x.ply();
-  p.ply = {m.material_name(), m.e11_Pa(), m.e22_Pa(), m.g12_Pa(), m.nu12(), m.density_kg_per_m3(),
-           m.ply_thickness_m(), m.tensile_strength_1_Pa(), m.compressive_strength_1_Pa(),
-           m.tensile_strength_2_Pa(), m.compressive_strength_2_Pa(), m.shear_strength_12_Pa()};
-  const auto& c = x.core();
-  p.core = {c.material_name(), c.e_Pa(), c.g_Pa(), c.density_kg_per_m3(), c.compressive_strength_Pa(), c.shear_strength_Pa()};
-  return p;
-}
-
-EquivalentPanel from_idl(const flexmdo::EquivalentPanel& q) {
-  EquivalentPanel e;
-  e.skin_thickness_m = q.skin_thickness_m();
-  e.core_thickness_m = q.core_thickness_m();
-  e.skin_e1_Pa = q.skin_e1_Pa();
-  e.skin_e2_Pa = q.skin_e2_Pa();
-  e.skin_g12_Pa = q.skin_g12_Pa();
-  e.skin_nu12 = q.skin_nu12();
-  e.skin_density_kg_per_m3 = q.skin_density_kg_per_m3();
-  e.core_e1_Pa = q.core_e1_Pa();
-  e.core_e2_Pa = q.core_e2_Pa();
-  e.core_g12_Pa = q.core_g12_Pa();
-  e.core_nu12 = q.core_nu12();
-  e.core_density_kg_per_m3 = q.core_density_kg_per_m3();
-  e.core_transverse_shear_Pa = q.core_g13_Pa();
-  e.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
-  return e;
-}
-
-PanelDesign from_idl(const flexmdo::PanelDesign& x, StiffenedGeometry* geometry) {
-  PanelDesign d;
-  d.id = x.panel_id();
-  d.status = x.design_status() == flexmdo::DESIGN_FEASIBLE ? SizingStatus::Feasible : SizingStatus::Infeasible;
-  d.message = x.message();
-  d.facing_layup_deg = x.facing_layup_deg();
-  d.facing_thickness_m = x.facing_thickness_m();
-  d.height_m = x.height_m();
-  d.mass_per_area_kg_per_m2 = x.mass_per_area_kg_per_m2();
-  d.mass_per_length_kg_per_m = x.mass_per_length_kg_per_m();
-  for (const auto& r : x.reserve_factors()) d.reserve_factors.push_back({r.constraint_name(), r.reserve_factor(), r.driving_load_case()});
-  const auto worst = std::min_element(d.reserve_factors.begin(), d.reserve_factors.end(),
-                                      [](const auto& a, const auto& b) { return a.value < b.value; });
-  d.limiting = worst == d.reserve_factors.end() ? "" : worst->constraint;
-  d.evaluations = x.iterations();
-  d.equivalent = from_idl(x.equivalent());
-  if (geometry != nullptr && x.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED) {
-    geometry->skin_layup_deg = x.facing_layup_deg();
-    geometry->stiffener_plies = static_cast<int>(x.stiffener_layup_deg().size());
-    geometry->spacing_m = x.stiffener_spacing_m();
-    geometry->flange_width_m = x.stiffener_width_m();
-    geometry->web_height_m = x.height_m() - x.facing_thickness_m() - x.stiffener_thickness_m();
-  }
-  return d;
-}
-
 flexmdo::PanelBatchRequest to_request(const PanelBatch& b) {
   flexmdo::PanelBatchRequest r;
   r.safety_factor(b.options.safety_factor);
   for (std::size_t i = 0; i < b.panels.size(); ++i) {
-    r.panels().push_back(to_idl(b.panels[i], i < b.concepts.size() ? b.concepts[i] : Concept::Sandwich));
+    r.panels().push_back(translate::to_idl(b.panels[i], i < b.concepts.size() ? b.concepts[i] : PanelConcept::Sandwich));
   }
   return r;
-}
-
-flexmdo::PanelDesign to_idl(const PanelDesign& d) {
-  flexmdo::PanelDesign x;
-  x.panel_id(d.id);
-  x.concept(flexmdo::CONCEPT_FOAM_FILLED_SANDWICH);
-  x.design_status(d.status == SizingStatus::Feasible ? flexmdo::DESIGN_FEASIBLE : flexmdo::DESIGN_INFEASIBLE);
-  x.message(d.message);
-  x.mass_per_length_kg_per_m(d.mass_per_length_kg_per_m);
-  x.mass_per_area_kg_per_m2(d.mass_per_area_kg_per_m2);
-  x.height_m(d.height_m);
-  x.facing_thickness_m(d.facing_thickness_m);
-  x.facing_layup_deg(d.facing_layup_deg);
-  for (const auto& r : d.reserve_factors) {
-    flexmdo::ReserveFactor y;
-    y.constraint_name(r.constraint);
-    y.reserve_factor(r.value);
-    y.driving_load_case(r.load_case);
-    y.active(r.value < 1.001);
-    x.reserve_factors().push_back(y);
-  }
-  const auto& e = d.equivalent;
-  auto& q = x.equivalent();
-  q.panel_id(d.id);
-  q.skin_thickness_m(e.skin_thickness_m);
-  q.core_thickness_m(e.core_thickness_m);
-  q.skin_e1_Pa(e.skin_e1_Pa);
-  q.skin_e2_Pa(e.skin_e2_Pa);
-  q.skin_g12_Pa(e.skin_g12_Pa);
-  q.skin_nu12(e.skin_nu12);
-  q.skin_density_kg_per_m3(e.skin_density_kg_per_m3);
-  q.core_e1_Pa(e.core_e1_Pa);
-  q.core_e2_Pa(e.core_e2_Pa);
-  q.core_g12_Pa(e.core_g12_Pa);
-  q.core_g13_Pa(e.core_transverse_shear_Pa);
-  q.core_g23_Pa(e.core_transverse_shear_Pa);
-  q.core_nu12(e.core_nu12);
-  q.core_density_kg_per_m3(e.core_density_kg_per_m3);
-  q.mass_per_area_kg_per_m2(e.mass_per_area_kg_per_m2);
-  x.iterations(d.evaluations);
-  return x;
-}
-
-flexmdo::PanelDesign to_idl(const PanelDesign& design, const StiffenedGeometry& g, double stiffener_thickness_m) {
-  flexmdo::PanelDesign d = to_idl(design);
-  d.concept(flexmdo::CONCEPT_FOAM_FILLED_STIFFENED);
-  d.stiffener_thickness_m(stiffener_thickness_m);
-  d.stiffener_spacing_m(g.spacing_m);
-  d.stiffener_width_m(g.flange_width_m);
-  d.stiffener_layup_deg(std::vector<double>(g.stiffener_plies, 0.0));  // 0/90 fabric plies
-  return d;
 }
 
 nlohmann::json to_json(const flexmdo::PanelDesign& d) {

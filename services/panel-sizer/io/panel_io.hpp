@@ -1,9 +1,10 @@
 #pragma once
-// The panel discipline's translators and files, with no DDS entity and no
-// other service in them: panels files and materials (YAML), IDL <-> core
-// types, designs as JSON. The panel node uses them, and so do the section
+// The panel discipline's files, with no DDS entity and no other service in
+// them: panels files and materials (YAML), a batch as a request, designs as
+// JSON (the IDL translators are flexmdo::translate's). The panel node uses them, and so do the section
 // sizer and the condensation (which link this library, not the panel node).
 #include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
 #include "panelPubSubTypes.h"
@@ -15,11 +16,11 @@
 
 namespace flexmdo::panel {
 
-enum class Concept { Sandwich, Stiffened };
+using domain::PanelConcept;
 
 struct PanelBatch {
   std::vector<PanelSpec> panels;
-  std::vector<Concept> concepts;  ///< one per panel
+  std::vector<PanelConcept> concepts;  ///< one per panel
   SizingOptions options;
 };
 
@@ -31,15 +32,6 @@ CoreMaterial read_core(MapReader& reader);
 PanelBatch read_panels_file(const std::string& path);
 
 flexmdo::PanelBatchRequest to_request(const PanelBatch& batch);
-flexmdo::PanelSpec to_idl(const PanelSpec& spec, Concept concept);
-PanelSpec from_idl(const flexmdo::PanelSpec& spec);
-/// An equivalent panel from the wire (core_g13 is the core's transverse shear).
-EquivalentPanel from_idl(const flexmdo::EquivalentPanel& equivalent);
-/// A design from the wire; for the stiffened concept also its geometry.
-PanelDesign from_idl(const flexmdo::PanelDesign& design, StiffenedGeometry* geometry = nullptr);
-flexmdo::PanelDesign to_idl(const PanelDesign& design);
-/// A stiffened design with its geometry (stiffener laminate thickness t2).
-flexmdo::PanelDesign to_idl(const PanelDesign& design, const StiffenedGeometry& geometry, double stiffener_thickness_m);
 /// A design (as on the wire) as JSON, for panels.json.
 nlohmann::json to_json(const flexmdo::PanelDesign& design);
 

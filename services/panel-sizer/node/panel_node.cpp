@@ -6,10 +6,17 @@
 
 namespace flexmdo::panel {
 
-flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options) {
-  if (concept == Concept::Sandwich) return to_idl(size_sandwich(spec, options));
-  const StiffenedDesign s = size_stiffened(spec, options);
-  return to_idl(s.design, s.geometry, s.geometry.stiffener_plies * spec.ply.ply_thickness_m);
+flexmdo::PanelDesign size_one(const PanelSpec& spec, PanelConcept concept, const SizingOptions& options) {
+  domain::SizedPanel sized;
+  if (concept == PanelConcept::Sandwich) {
+    sized.design = size_sandwich(spec, options);
+  } else {
+    StiffenedDesign s = size_stiffened(spec, options);
+    sized.design = std::move(s.design);
+    sized.stiffened = true;
+    sized.geometry = s.geometry;
+  }
+  return translate::to_idl(sized, sized.geometry.stiffener_plies * spec.ply.ply_thickness_m);
 }
 
 std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& req) {
@@ -18,14 +25,12 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
   std::vector<flexmdo::PanelDesign> out;
   for (std::size_t i = 0; i < req.panels().size(); ++i) {
     const auto& x = req.panels()[i];
-    if (x.concept() != flexmdo::CONCEPT_FOAM_FILLED_SANDWICH && x.concept() != flexmdo::CONCEPT_FOAM_FILLED_STIFFENED) {
-      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "] '" + x.panel_id() + "': concept = " +
-                         std::to_string(static_cast<int>(x.concept())) + " is outside [0, 1]");
-    }
-    const PanelSpec p = from_idl(x);
+    const std::string where = "PanelBatchRequest.panels[" + std::to_string(i) + "] '" + x.panel_id() + "'";
+    const PanelConcept concept = translate::from_idl(x.concept(), where + ": concept");
+    const PanelSpec p = translate::from_idl(x);
     try {
       const auto t0 = std::chrono::steady_clock::now();
-      out.push_back(size_one(p, x.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED ? Concept::Stiffened : Concept::Sandwich, o));
+      out.push_back(size_one(p, concept, o));
       out.back().solve_time_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     } catch (const InvalidInput& e) {
       throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(i) + "]: " + e.what());

@@ -9,7 +9,7 @@
 namespace flexmdo::panel {
 
 /// Sizes one panel with its concept (the stiffened geometry goes in the IDL design).
-flexmdo::PanelDesign size_one(const PanelSpec& spec, Concept concept, const SizingOptions& options);
+flexmdo::PanelDesign size_one(const PanelSpec& spec, PanelConcept concept, const SizingOptions& options);
 
 /// The sizing of every panel of a batch request. Throws InvalidInput naming
 /// the panel and field for bad input; an infeasible panel is an answer.

@@ -4,6 +4,7 @@
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "panel_io.hpp"
 
 #include <algorithm>
@@ -18,9 +19,9 @@ namespace flexmdo::section {
 
 namespace {
 
-Concept concept_from(const std::string& name, MapReader& r, const YAML::Node& at) {
-  if (name == "sandwich") return Concept::Sandwich;
-  if (name == "stiffened") return Concept::Stiffened;
+PanelConcept concept_from(const std::string& name, MapReader& r, const YAML::Node& at) {
+  if (name == "sandwich") return PanelConcept::Sandwich;
+  if (name == "stiffened") return PanelConcept::Stiffened;
   r.fail(at, r.path("concept") + " = '" + name + "' is not a concept; allowed: sandwich, stiffened");
 }
 
@@ -31,9 +32,6 @@ FrameModel frame_model_from(const std::string& name, MapReader& r, const YAML::N
   r.fail(at, r.path("model") + " = '" + name + "' is not a frame model; allowed: none, shanley, fixed_mass");
 }
 
-flexmdo::PanelConcept to_idl(Concept c) {
-  return c == Concept::Stiffened ? flexmdo::CONCEPT_FOAM_FILLED_STIFFENED : flexmdo::CONCEPT_FOAM_FILLED_SANDWICH;
-}
 flexmdo::FrameModel to_idl(FrameModel m) {
   switch (m) {
     case FrameModel::None: return flexmdo::FRAME_NONE;
@@ -43,7 +41,7 @@ flexmdo::FrameModel to_idl(FrameModel m) {
   return flexmdo::FRAME_NONE;
 }
 
-RootLoads root_loads_of(const nlohmann::json& j, const std::string& where) {
+InternalLoads root_loads_of(const nlohmann::json& j, const std::string& where) {
   auto get = [&](const char* key) {
     if (!j.contains(key)) throw InvalidInput(where + ": missing " + key);
     const auto& v = j.at(key);
@@ -51,24 +49,20 @@ RootLoads root_loads_of(const nlohmann::json& j, const std::string& where) {
     if (!v.is_number()) throw InvalidInput(where + ": " + key + " must be a number");
     return v.get<double>();
   };
-  RootLoads l;
-  l.axial_N = get("shear_x_N");
-  l.shear_y_N = get("shear_y_N");
-  l.shear_z_N = get("shear_z_N");
-  l.torsion_N_m = get("torsion_N_m");
-  l.bending_moment_y_N_m = get("bending_moment_y_N_m");
-  l.bending_moment_z_N_m = get("bending_moment_z_N_m");
+  InternalLoads l;
+  for (int c = 0; c < domain::kLoadComponents; ++c) {
+    const auto q = static_cast<domain::LoadComponent>(c);
+    l[q] = get(domain::kLoadKey[q]);
+  }
   return l;
 }
 
-constexpr const char* kQuantities[] = {"shear_x_N", "shear_y_N", "shear_z_N", "torsion_N_m", "bending_moment_y_N_m",
-                                       "bending_moment_z_N_m"};
 
 /// Builds the table from (station, case name, loads) triples, cases in first-seen order.
 class TableBuilder {
  public:
   explicit TableBuilder(std::string source) { table_.source = std::move(source); }
-  void add(double station, const std::string& name, const RootLoads& l) {
+  void add(double station, const std::string& name, const InternalLoads& l) {
     if (!std::count(order_.begin(), order_.end(), name)) order_.push_back(name);
     values_[name][station] = l;
     stations_.insert(station);
@@ -93,7 +87,7 @@ class TableBuilder {
  private:
   LoadTable table_;
   std::vector<std::string> order_;
-  std::map<std::string, std::map<double, RootLoads>> values_;
+  std::map<std::string, std::map<double, InternalLoads>> values_;
   std::set<double> stations_;
 };
 
@@ -116,8 +110,8 @@ SectionCase read_section_case(const YAML::Node& root, const loads::Aircraft& air
 
   if (!root["materials"]) throw InvalidInput(path + ":1: missing top-level key materials (ply and core, docs/section.md)");
   if (!root["sections"]) throw InvalidInput(path + ":1: missing top-level key sections (docs/section.md)");
-  panel::PlyMaterial ply;
-  panel::CoreMaterial core;
+  domain::PlyMaterial ply;
+  domain::CoreMaterial core;
   {
     MapReader m(root["materials"], "materials", path);
     MapReader p(m.child("ply"), "materials.ply", path);
@@ -203,7 +197,7 @@ LoadTable read_loads_file(const std::string& path) {
       const std::string where = path + ": aft_fuselage station " + format_value(x) + " m";
       b.add(x, "1g", root_loads_of(s.at("static"), where + " static"));
       for (const char* extreme : {"max", "min"}) {
-        for (const char* q : kQuantities) {
+        for (const char* q : domain::kLoadKey) {
           const auto& e = s.at(extreme).at(q);
           b.add(x, std::string(extreme) + " " + q, root_loads_of(e.at("correlated"), where + " " + extreme + " " + q));
         }
@@ -228,29 +222,23 @@ LoadTable read_loads_file(const std::string& path) {
 LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) {
   TableBuilder b(source);
   bool found = false;
-  auto loads = [](const flexmdo::StationLoads& l) {
-    return RootLoads{l.shear_x_N(), l.shear_y_N(), l.shear_z_N(), l.torsion_N_m(), l.bending_moment_y_N_m(),
-                     l.bending_moment_z_N_m()};
-  };
   for (const auto& c : set.components()) {
     if (c.role() != flexmdo::BEAM_AFT_FUSELAGE) continue;
     found = true;
-    for (const auto& s : c.static_loads()) b.add(s.station_m(), "1g", loads(s));
+    for (const auto& s : c.static_loads()) b.add(s.station_m(), "1g", translate::from_idl(s));
     for (const auto& e : c.envelope()) {
-      static const char* names[] = {"shear_x_N", "shear_y_N", "shear_z_N", "bending_moment_y_N_m", "bending_moment_z_N_m",
-                                    "torsion_N_m"};
-      const int q = static_cast<int>(e.quantity());
-      if (q < 0 || q > 5) throw InvalidInput(source + ": envelope quantity " + std::to_string(q) + " outside [0, 5]");
-      b.add(e.station_m(), std::string(e.is_maximum() ? "max " : "min ") + names[q], loads(e.correlated()));
+      const domain::LoadComponent q = translate::from_idl(e.quantity(), source + ": envelope quantity");
+      b.add(e.station_m(), std::string(e.is_maximum() ? "max " : "min ") + domain::kLoadKey[q],
+            translate::from_idl(e.correlated()));
     }
   }
   if (!found) throw InvalidInput(source + ": the load set has no aft_fuselage component");
   return b.finish();
 }
 
-PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Concept concept, double safety_factor,
+PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call, int min_chunks) {
-  return [&client, &tracker, concept, safety_factor, call, min_chunks](const std::vector<panel::PanelSpec>& specs) {
+  return [&client, &tracker, concept, safety_factor, call, min_chunks](const std::vector<domain::PanelSpec>& specs) {
     const std::size_t workers = std::max<std::size_t>(1, tracker.live("panel-sizer").size());
     const std::size_t chunks = std::min(specs.size(), std::max<std::size_t>(workers, static_cast<std::size_t>(min_chunks)));
     std::vector<std::future<flexmdo::PanelBatchReply>> replies;
@@ -260,8 +248,7 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Conc
       flexmdo::PanelBatchRequest r;
       r.safety_factor(safety_factor);
       for (std::size_t i = from; i < to; ++i) {
-        r.panels().push_back(panel::to_idl(specs[i], concept == Concept::Stiffened ? panel::Concept::Stiffened
-                                                                                     : panel::Concept::Sandwich));
+        r.panels().push_back(translate::to_idl(specs[i], concept));
       }
       ranges.emplace_back(from, to);
       replies.push_back(client.call_async(std::move(r), call));
@@ -284,9 +271,12 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Conc
                                  " panels");
       }
       for (std::size_t i = from; i < to; ++i) {
-        SizedPanel& s = out[i];
-        s.stiffened = concept == Concept::Stiffened;
-        s.design = panel::from_idl(rep.designs()[i - from], s.stiffened ? &s.geometry : nullptr);
+        out[i] = translate::from_idl(rep.designs()[i - from], "PanelBatchReply.designs[" + std::to_string(i - from) + "]");
+        if (out[i].stiffened != (concept == PanelConcept::Stiffened)) {
+          throw std::runtime_error("panel-sizer " + rep.header().sender_instance() + " returned a " +
+                                   (out[i].stiffened ? "stiffened" : "sandwich") + " design for a " +
+                                   domain::concept_name(concept) + " panel");
+        }
       }
     }
     return out;
@@ -297,36 +287,16 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Conc
 
 flexmdo::SectionRequest to_request(const SectionJob& job) {
   flexmdo::SectionRequest r;
-  auto& g = r.geometry();
-  g.start_station_m(0);
-  g.length_m(job.outline.length_m);
-  g.panel_count(job.outline.panel_count);
-  g.profile_station_m(job.outline.profile_station_m);
-  g.half_width_m(job.outline.half_width_m);
-  g.half_height_m(job.outline.half_height_m);
+  r.geometry(translate::to_idl(job.outline, 0.0));
   for (const auto& c : job.loads.cases) {
     for (std::size_t i = 0; i < job.loads.station_m.size(); ++i) {
-      const RootLoads& l = c.at_station[i];
-      flexmdo::RootLoadCase x;
-      x.load_case_name(c.name);
-      x.station_m(job.loads.station_m[i]);
-      x.axial_x_N(l.axial_N);
-      x.shear_y_N(l.shear_y_N);
-      x.shear_z_N(l.shear_z_N);
-      x.torsion_x_N_m(l.torsion_N_m);
-      x.bending_moment_y_N_m(l.bending_moment_y_N_m);
-      x.bending_moment_z_N_m(l.bending_moment_z_N_m);
-      r.load_cases().push_back(x);
+      r.load_cases().push_back(translate::to_idl(c.at_station[i], c.name, job.loads.station_m[i]));
     }
   }
   const SectionOptions& o = job.options;
-  r.concept(to_idl(o.concept));
-  panel::PanelSpec carrier;  // the materials travel as in a panel spec
-  carrier.ply = o.ply;
-  carrier.core = o.core;
-  const flexmdo::PanelSpec m = panel::to_idl(carrier, panel::Concept::Sandwich);
-  r.ply(m.ply());
-  r.core(m.core());
+  r.concept(translate::to_idl(o.concept));
+  r.ply(translate::to_idl(o.ply));
+  r.core(translate::to_idl(o.core));
   r.min_frame_pitch_m(o.min_frame_pitch_m);
   r.max_frame_pitch_m(o.max_frame_pitch_m);
   r.frame_model(to_idl(o.frame.model));
@@ -352,30 +322,15 @@ SectionJob from_request(const flexmdo::SectionRequest& r) {
   SectionJob job;
   const std::string who = "SectionRequest";
   try {
-    const auto& g = r.geometry();
-    job.outline.length_m = g.length_m();
-    job.outline.panel_count = g.panel_count();
-    job.outline.profile_station_m = g.profile_station_m();
-    job.outline.half_width_m = g.half_width_m();
-    job.outline.half_height_m = g.half_height_m();
+    job.outline = translate::from_idl(r.geometry());
     validate(job.outline);
     TableBuilder b("in the request");
-    for (const auto& c : r.load_cases()) {
-      b.add(c.station_m(), c.load_case_name(),
-            {c.axial_x_N(), c.shear_y_N(), c.shear_z_N(), c.torsion_x_N_m(), c.bending_moment_y_N_m(),
-             c.bending_moment_z_N_m()});
-    }
+    for (const auto& c : r.load_cases()) b.add(c.station_m(), c.load_case_name(), translate::from_idl(c));
     job.loads = b.finish();
     SectionOptions& o = job.options;
-    const int concept = static_cast<int>(r.concept());
-    require_in_range("SectionRequest", "concept", concept, 0, 1);
-    o.concept = concept == 1 ? Concept::Stiffened : Concept::Sandwich;
-    flexmdo::PanelSpec carrier;
-    carrier.ply(r.ply());
-    carrier.core(r.core());
-    const panel::PanelSpec m = panel::from_idl(carrier);
-    o.ply = m.ply;
-    o.core = m.core;
+    o.concept = translate::from_idl(r.concept(), "concept");
+    o.ply = translate::from_idl(r.ply());
+    o.core = translate::from_idl(r.core());
     o.min_frame_pitch_m = r.min_frame_pitch_m();
     o.max_frame_pitch_m = r.max_frame_pitch_m();
     const int frame = static_cast<int>(r.frame_model());
@@ -407,7 +362,7 @@ SectionJob from_request(const flexmdo::SectionRequest& r) {
 
 flexmdo::SectionDesign to_idl(const SectionLoopResult& result) {
   flexmdo::SectionDesign d;
-  d.concept(to_idl(result.concept));
+  d.concept(translate::to_idl(result.concept));
   d.feasible(result.feasible);
   d.message(result.message);
   d.total_mass_kg(result.total_mass_kg);
@@ -430,32 +385,20 @@ flexmdo::SectionDesign to_idl(const SectionLoopResult& result) {
     x.limiting(s.limiting);
     x.pitch_evaluations(s.pitch_evaluations);
     x.stiffness_iterations(s.stiffness_iterations);
-    for (const auto& l : s.root_loads) {
-      flexmdo::RootLoadCase c;
-      c.load_case_name(l.name);
-      c.station_m(s.start_station_m);
-      c.axial_x_N(l.loads.axial_N);
-      c.shear_y_N(l.loads.shear_y_N);
-      c.shear_z_N(l.loads.shear_z_N);
-      c.torsion_x_N_m(l.loads.torsion_N_m);
-      c.bending_moment_y_N_m(l.loads.bending_moment_y_N_m);
-      c.bending_moment_z_N_m(l.loads.bending_moment_z_N_m);
-      x.root_loads().push_back(c);
-    }
-    const panel::Concept pc = result.concept == Concept::Stiffened ? panel::Concept::Stiffened : panel::Concept::Sandwich;
+    for (const auto& l : s.root_loads) x.root_loads().push_back(translate::to_idl(l.loads, l.name, s.start_station_m));
     for (std::size_t i = 0; i < s.panels.size(); ++i) {
       const auto& p = s.panels[i];
-      panel::PanelSpec spec;
+      domain::PanelSpec spec;
       spec.id = p.sized.design.id;
       spec.width_m = p.width_m;
       spec.frame_pitch_m = s.frame_pitch_m;
       spec.load_cases = p.load_cases;
-      x.panel_specs().push_back(panel::to_idl(spec, pc));
+      x.panel_specs().push_back(translate::to_idl(spec, result.concept));
       const auto& pd = p.sized.design;
       // height = t1 + t2 + web height (docs/panel.md)
-      x.panels().push_back(p.sized.stiffened ? panel::to_idl(pd, p.sized.geometry,
-                                                             pd.height_m - pd.facing_thickness_m - p.sized.geometry.web_height_m)
-                                             : panel::to_idl(pd));
+      const double stiffener_thickness_m =
+          p.sized.stiffened ? pd.height_m - pd.facing_thickness_m - p.sized.geometry.web_height_m : 0.0;
+      x.panels().push_back(translate::to_idl(p.sized, stiffener_thickness_m));
     }
     d.sections().push_back(x);
   }
@@ -546,7 +489,7 @@ void write_outputs(const std::string& dir, const std::vector<nlohmann::json>& ru
 }
 
 void handle_request(const flexmdo::SectionRequest& request, flexmdo::SectionDesign& reply,
-                    const std::function<PanelBatchSizer(Concept, double)>& make_sizer,
+                    const std::function<PanelBatchSizer(PanelConcept, double)>& make_sizer,
                     const std::function<void(const SectionResult&)>& on_section) {
   const SectionJob job = from_request(request);
   const auto result = size_sections(job.outline, job.loads, job.options,

@@ -51,7 +51,7 @@ using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, fle
 /// live panel-sizer worker (at least `min_chunks`) and sends them at once.
 /// Throws naming the worker's answer when a worker reports an error, and
 /// ServiceUnavailable when none answers within the call options.
-PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Concept concept, double safety_factor,
+PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call = {}, int min_chunks = 1);
 
 struct SectionJob {
@@ -74,7 +74,7 @@ flexmdo::SectionDesign to_idl(const SectionLoopResult& result);
 /// told of each designed section, fill the reply. An infeasible section
 /// throws Infeasible with the feasible part kept in `reply`.
 void handle_request(const flexmdo::SectionRequest& request, flexmdo::SectionDesign& reply,
-                    const std::function<PanelBatchSizer(Concept, double)>& make_sizer,
+                    const std::function<PanelBatchSizer(PanelConcept, double)>& make_sizer,
                     const std::function<void(const SectionResult&)>& on_section);
 
 /// One line on a designed section, for progress: "section 2: 3.628 to

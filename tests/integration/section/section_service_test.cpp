@@ -5,6 +5,7 @@
 // naming the missing service. Then the paper's example through the
 // executables (flexmdo-loads analyze, flexmdo-section-sizer size), with the
 // trends of the paper's Table 3 checked and the numbers printed side by side.
+#include "flexmdo/panel/batch.hpp"
 #include "section_node.hpp"
 #include "process.hpp"
 
@@ -36,10 +37,10 @@ section::LoadTable synthetic_loads(double length) {
     section::LoadCaseTable c;
     c.name = f == 1.0 ? "1g" : f > 0 ? "gust up" : "gust down";
     for (double x : t.station_m) {
-      section::RootLoads l;
-      l.bending_moment_y_N_m = f * 9e4 * (1 - x / length);
-      l.shear_z_N = -f * 9e4 / length;
-      l.axial_N = 1000;
+      domain::InternalLoads l;
+      l.my_N_m = f * 9e4 * (1 - x / length);
+      l.fz_N = -f * 9e4 / length;
+      l.fx_N = 1000;
       c.at_station.push_back(l);
     }
     t.cases.push_back(c);
@@ -50,7 +51,7 @@ section::LoadTable synthetic_loads(double length) {
 section::SectionJob example_job() {
   const section::SectionCase c = section::read_section_case(source("examples/bizjet.yaml"));
   section::SectionJob job{c.outline, synthetic_loads(c.outline.length_m), c.runs.at(0), c.safety_factor};
-  EXPECT_EQ(job.options.concept, section::Concept::Sandwich);
+  EXPECT_EQ(job.options.concept, domain::PanelConcept::Sandwich);
   return job;
 }
 
@@ -62,7 +63,7 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   ASSERT_TRUE(sizer.wait_for_output("serving as", 20));
   const section::SectionJob job = example_job();
   const auto local = section::size_sections(job.outline, job.loads, job.options,
-                                            section::in_process_sizer(job.options.concept, job.safety_factor, 2));
+                                            panel::batch_sizer(job.options.concept, job.safety_factor, 2));
   ASSERT_TRUE(local.feasible) << local.message;
 
   dds::Participant participant;

@@ -2,7 +2,7 @@
 
 #include "outline.hpp"
 
-#include "flexmdo/section/section_analysis.hpp"
+#include "flexmdo/domain/thin_walled.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <algorithm>
@@ -52,15 +52,15 @@ Eigen::Matrix<double, 12, 12> timoshenko(double l, const BeamSection& b) {
 }  // namespace
 
 BeamSection beam_section(const ShellModelSpec& s, const SectionProperties& q, double x) {
-  const auto [a, b] = section::half_axes_at(outline_of(s), x);
-  auto outline = section::elliptic_polygon(s.panel_count, a, b, 1.0);
+  const auto [a, b] = domain::half_axes_at(s.outline, x);
+  auto outline = domain::elliptic_polygon(s.outline.panel_count, a, b, 1.0);
   std::vector<double> shear_stiffness;
   for (std::size_t p = 0; p < outline.size(); ++p) {
     const Eigen::Matrix3d compliance = q.panels[p].a.inverse();
     outline[p].axial_stiffness_N_per_m = 1 / compliance(0, 0);
     shear_stiffness.push_back(1 / compliance(2, 2));
   }
-  const section::SectionProperties sp = section::properties(outline);
+  const domain::SectionProperties sp = domain::properties(outline);
   BeamSection out;
   out.ea_N = sp.ea_N;
   out.ei_y_N_m2 = sp.iyy;
@@ -86,7 +86,7 @@ BeamSection beam_section(const ShellModelSpec& s, const SectionProperties& q, do
   // Effective shear stiffness: complementary energy of the shear flow of a
   // unit shear force, integral q^2 / Gt ds, on panels split in 8.
   constexpr int kSplit = 8;
-  std::vector<section::PanelGeometry> fine;
+  std::vector<domain::PanelGeometry> fine;
   std::vector<double> fine_g;
   for (std::size_t p = 0; p < outline.size(); ++p) {
     for (int k = 0; k < kSplit; ++k) {
@@ -96,9 +96,9 @@ BeamSection beam_section(const ShellModelSpec& s, const SectionProperties& q, do
     }
   }
   for (int dir = 0; dir < 2; ++dir) {
-    section::RootLoads unit;
-    (dir == 0 ? unit.shear_y_N : unit.shear_z_N) = 1;
-    const auto flow = section::panel_loads(fine, unit);
+    domain::InternalLoads unit;
+    (dir == 0 ? unit.fy_N : unit.fz_N) = 1;
+    const auto flow = domain::panel_loads(fine, unit);
     double energy = 0;
     for (std::size_t i = 0; i < fine.size(); ++i) {
       energy += flow[i].nxy_mean_N_per_m * flow[i].nxy_mean_N_per_m * (fine[i].end_m - fine[i].start_m).norm() / fine_g[i];
@@ -141,7 +141,7 @@ CondensedMatrices condense_beam(const ShellModelSpec& s) {
   for (const auto& q : s.sections) {
     if (q.frame_mass_kg <= 0) continue;
     const int at = nearest_station(nodes, q.start_m);
-    const auto [a, b] = section::half_axes_at(outline_of(s), q.start_m);
+    const auto [a, b] = domain::half_axes_at(s.outline, q.start_m);
     for (int p = 0; p < 3; ++p) m(6 * at + p, 6 * at + p) += q.frame_mass_kg;
     m(6 * at + 3, 6 * at + 3) += q.frame_mass_kg * 0.5 * (a * a + b * b);
     m(6 * at + 4, 6 * at + 4) += q.frame_mass_kg * 0.5 * b * b;

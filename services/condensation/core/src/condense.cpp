@@ -77,12 +77,12 @@ ShellMesh mesh_of(const ShellModelSpec& s) {
   for (double x : s.master_station_m) mesh.master_ring.push_back(nearest_station(rings, x));
   // Nodes: the polygon's vertices (the section sizer's outline: panel 1
   // centred on the crown, then towards +y) and points along each panel.
-  const int np = s.panel_count, ne = s.elements_per_panel;
+  const int np = s.outline.panel_count, ne = s.elements_per_panel;
   mesh.nodes_per_ring = np * ne;
-  const section::FuselageOutline outline = outline_of(s);
+  const domain::FuselageOutline outline = s.outline;
   for (double x : rings) {
-    const auto [a, b] = section::half_axes_at(outline, x);
-    for (const auto& panel : section::elliptic_polygon(np, a, b, 1.0)) {
+    const auto [a, b] = domain::half_axes_at(outline, x);
+    for (const auto& panel : domain::elliptic_polygon(np, a, b, 1.0)) {
       const Vector3d v0(x, panel.start_m.x(), panel.start_m.y()), v1(x, panel.end_m.x(), panel.end_m.y());
       for (int e = 0; e < ne; ++e) mesh.nodes.push_back(v0 + (v1 - v0) * (static_cast<double>(e) / ne));
     }
@@ -215,40 +215,16 @@ Sparse select(const Sparse& a, const std::vector<int>& rows, const std::vector<i
   return out;
 }
 
-const char* kind_names[] = {"TX", "TY", "TZ", "RX", "RY", "RZ"};
-
 }  // namespace
-
-const char* to_string(DofKind k) { return kind_names[static_cast<int>(k)]; }
 
 void validate(const ShellModelSpec& s) {
   const std::string who = "condensation";
-  require_positive(who, "length_m", s.length_m);
-  require_in_range(who, "panel_count", s.panel_count, 3, 400);
+  domain::validate(s.outline);
   require_in_range(who, "elements_per_panel", s.elements_per_panel, 1, 50);
   require_positive(who, "max_element_length_m", s.max_element_length_m);
-  const std::size_t n = s.profile_station_m.size();
-  if (n < 1 || s.half_width_m.size() != n || s.half_height_m.size() != n) {
-    throw InvalidInput(who + ": the outline needs station_m, half_width_m, half_height_m of one length");
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string at = "[" + std::to_string(i) + "]";
-    require_finite(who, "outline.station_m" + at, s.profile_station_m[i]);
-    require_in_range(who, "outline.half_width_m" + at, s.half_width_m[i], 1e-3, 50.0);
-    require_in_range(who, "outline.half_height_m" + at, s.half_height_m[i], 1e-3, 50.0);
-    if (i > 0 && !(s.profile_station_m[i] > s.profile_station_m[i - 1])) {
-      throw InvalidInput(who + ": outline.station_m must increase; station_m" + at + " = " +
-                         format_value(s.profile_station_m[i]) + " follows " + format_value(s.profile_station_m[i - 1]));
-    }
-  }
-  if (s.profile_station_m.front() > 1e-9 || s.profile_station_m.back() < s.length_m - 1e-9) {
-    throw InvalidInput(who + ": outline.station_m spans [" + format_value(s.profile_station_m.front()) + ", " +
-                       format_value(s.profile_station_m.back()) + "] m but must cover the aft fuselage [0, " +
-                       format_value(s.length_m) + "] m");
-  }
   const auto& ms = s.master_station_m;
-  if (ms.size() < 2 || std::abs(ms.front()) > 1e-9 || std::abs(ms.back() - s.length_m) > 1e-6 * s.length_m) {
-    throw InvalidInput(who + ": master stations must run from 0 to the aft fuselage length " + format_value(s.length_m) +
+  if (ms.size() < 2 || std::abs(ms.front()) > 1e-9 || std::abs(ms.back() - s.outline.length_m) > 1e-6 * s.outline.length_m) {
+    throw InvalidInput(who + ": master stations must run from 0 to the aft fuselage length " + format_value(s.outline.length_m) +
                        " m (the loads model's aft fuselage stations); got " + std::to_string(ms.size()) + " stations" +
                        (ms.empty() ? "" : " from " + format_value(ms.front()) + " to " + format_value(ms.back()) + " m"));
   }
@@ -268,9 +244,9 @@ void validate(const ShellModelSpec& s) {
                          "] m; sections must follow each other from 0 (expected a start at " + format_value(covered) + " m)");
     }
     covered = q.end_m;
-    if (static_cast<int>(q.panels.size()) != s.panel_count) {
+    if (static_cast<int>(q.panels.size()) != s.outline.panel_count) {
       throw InvalidInput(who + ": " + at + " has " + std::to_string(q.panels.size()) + " panels, the outline " +
-                         std::to_string(s.panel_count));
+                         std::to_string(s.outline.panel_count));
     }
     for (std::size_t p = 0; p < q.panels.size(); ++p) {
       const auto& e = q.panels[p];
@@ -288,9 +264,9 @@ void validate(const ShellModelSpec& s) {
       throw InvalidInput(who + ": " + at + ": frame_mass_kg = " + format_value(q.frame_mass_kg) + " must be >= 0");
     }
   }
-  if (std::abs(covered - s.length_m) > 1e-6 * s.length_m) {
+  if (std::abs(covered - s.outline.length_m) > 1e-6 * s.outline.length_m) {
     throw InvalidInput(who + ": the sections end at " + format_value(covered) + " m, the aft fuselage at " +
-                       format_value(s.length_m) + " m");
+                       format_value(s.outline.length_m) + " m");
   }
   if (s.retained.empty()) throw InvalidInput(who + ": no DOF kinds to retain");
   for (int id : s.retained_stations) {

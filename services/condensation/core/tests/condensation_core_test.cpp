@@ -139,11 +139,11 @@ TEST(ShellElement, RigidBodyMotionsStoreNoEnergy) {
 
 ShellModelSpec cylinder(int panels, double element_m, int masters, double radius = 0.9, double t = 2e-3) {
   ShellModelSpec s;
-  s.length_m = 7.1;
-  s.panel_count = panels;
-  s.profile_station_m = {0, 7.1};
-  s.half_width_m = {radius, radius};
-  s.half_height_m = {radius, radius};
+  s.outline.length_m = 7.1;
+  s.outline.panel_count = panels;
+  s.outline.profile_station_m = {0, 7.1};
+  s.outline.half_width_m = {radius, radius};
+  s.outline.half_height_m = {radius, radius};
   SectionProperties sec;
   sec.start_m = 0;
   sec.end_m = 7.1;

@@ -75,6 +75,16 @@ void validate_monitoring_station(const std::vector<Beam>& beams, const Monitorin
   }
 }
 
+std::vector<double> aft_fuselage_stations_m(const Aircraft& aircraft) {
+  for (const auto& beam : aircraft.beams) {
+    if (beam.role != BeamRole::AftFuselage) continue;
+    std::vector<double> out;
+    for (const auto& s : beam.sections) out.push_back(s.station_m);
+    return out;
+  }
+  throw InvalidInput("aircraft.beams: the aircraft has no beam with role aft_fuselage");
+}
+
 void validate(const Aircraft& a) {
   if (a.beams.empty()) throw InvalidInput("aircraft '" + a.name + "': beams is empty; give at least one beam");
   std::map<BeamRole, std::string> seen;

@@ -12,15 +12,6 @@
 
 namespace flexmdo::panel {
 
-void validate(const CoreMaterial& c) {
-  const std::string where = "core material '" + c.name + "'";
-  require_positive(where, "e_Pa", c.e_Pa);
-  require_positive(where, "g_Pa", c.g_Pa);
-  require_positive(where, "density_kg_per_m3", c.density_kg_per_m3);
-  require_positive(where, "compressive_strength_Pa", c.compressive_strength_Pa);
-  require_positive(where, "shear_strength_Pa", c.shear_strength_Pa);
-}
-
 void validate(const SizingOptions& o) {
   require_in_range("SizingOptions", "safety_factor", o.safety_factor, 1.0, 10.0);
   require_in_range("SizingOptions", "buckling_knockdown", o.buckling_knockdown, 1e-3, 1.0);
@@ -41,26 +32,6 @@ std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s);
 double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads);
 
 }  // namespace
-
-void validate(const PanelSpec& s) {
-  const std::string where = "panel '" + s.id + "'";
-  require_positive(where, "width_m", s.width_m);
-  require_positive(where, "frame_pitch_m", s.frame_pitch_m);
-  if (s.load_cases.empty()) throw InvalidInput(where + ": load_cases is empty; give at least one load case");
-  for (std::size_t k = 0; k < s.load_cases.size(); ++k) {
-    const auto& c = s.load_cases[k];
-    const std::string at = where + " load_cases[" + std::to_string(k) + "] '" + c.name + "'";
-    require_finite(at, "nx_N_per_m", c.nx_N_per_m);
-    require_finite(at, "ny_N_per_m", c.ny_N_per_m);
-    require_finite(at, "nxy_N_per_m", c.nxy_N_per_m);
-  }
-  try {
-    validate(s.ply);
-    validate(s.core);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(where + ": " + e.what());
-  }
-}
 
 namespace {
 
@@ -590,15 +561,6 @@ void constants(const Eigen::Matrix3d& q, double& e1, double& e2, double& g12, do
   nu12 = q(0, 1) / q(1, 1);
   g12 = q(2, 2);
 }
-Eigen::Matrix3d q_of(double e1, double e2, double g12, double nu12) {
-  const double nu21 = nu12 * e2 / e1, den = 1 - nu12 * nu21;
-  Eigen::Matrix3d q = Eigen::Matrix3d::Zero();
-  q(0, 0) = e1 / den;
-  q(1, 1) = e2 / den;
-  q(0, 1) = q(1, 0) = nu12 * e2 / den;
-  q(2, 2) = g12;
-  return q;
-}
 }  // namespace
 
 EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, double height, double requested_ts,
@@ -666,13 +628,10 @@ EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, d
 }
 
 Abd abd_of(const EquivalentPanel& e) {
-  const Eigen::Matrix3d qs = q_of(e.skin_e1_Pa, e.skin_e2_Pa, e.skin_g12_Pa, e.skin_nu12);
-  const Eigen::Matrix3d qc = q_of(e.core_e1_Pa, e.core_e2_Pa, e.core_g12_Pa, e.core_nu12);
-  const double ts = e.skin_thickness_m, tc = e.core_thickness_m;
   Abd out;
-  out.a = 2 * ts * qs + tc * qc;
+  out.a = domain::membrane_stiffness(e);
   out.b.setZero();
-  out.d = 2.0 / 3.0 * (std::pow(tc / 2 + ts, 3) - std::pow(tc / 2, 3)) * qs + tc * tc * tc / 12.0 * qc;
+  out.d = domain::bending_stiffness(e);
   return out;
 }
 

@@ -20,60 +20,7 @@ namespace flexmdo::section {
 namespace {
 constexpr double kInfeasible = std::numeric_limits<double>::infinity();
 
-double interpolate(const std::vector<double>& x, const std::vector<double>& y, double at) {
-  if (at <= x.front()) return y.front();
-  if (at >= x.back()) return y.back();
-  const auto it = std::upper_bound(x.begin(), x.end(), at);
-  const std::size_t i = static_cast<std::size_t>(it - x.begin());
-  const double t = (at - x[i - 1]) / (x[i] - x[i - 1]);
-  return (1 - t) * y[i - 1] + t * y[i];
-}
 }  // namespace
-
-// ---------------------------------------------------------------- geometry
-
-void validate(const FuselageOutline& o) {
-  const std::string who = "sections.outline";
-  require_positive(who, "length_m", o.length_m);
-  require_in_range(who, "panel_count", o.panel_count, 3, 400);
-  const std::size_t n = o.profile_station_m.size();
-  if (n < 1 || o.half_width_m.size() != n || o.half_height_m.size() != n) {
-    throw InvalidInput(who + ": station_m, half_width_m and half_height_m must be lists of the same length (>= 1); got " +
-                       std::to_string(n) + ", " + std::to_string(o.half_width_m.size()) + ", " +
-                       std::to_string(o.half_height_m.size()));
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::string at = "[" + std::to_string(i) + "]";
-    require_finite(who, "station_m" + at, o.profile_station_m[i]);
-    // 1 mm to 50 m: a fuselage's half axes (the widest transport's are under 4 m).
-    require_in_range(who, "half_width_m" + at, o.half_width_m[i], 1e-3, 50.0);
-    require_in_range(who, "half_height_m" + at, o.half_height_m[i], 1e-3, 50.0);
-    if (i > 0 && !(o.profile_station_m[i] > o.profile_station_m[i - 1])) {
-      throw InvalidInput(who + ": station_m must increase; station_m" + at + " = " + format_value(o.profile_station_m[i]) +
-                         " follows " + format_value(o.profile_station_m[i - 1]));
-    }
-  }
-  if (o.profile_station_m.front() > 1e-9 || o.profile_station_m.back() < o.length_m - 1e-9) {
-    throw InvalidInput(who + ": station_m spans [" + format_value(o.profile_station_m.front()) + ", " +
-                       format_value(o.profile_station_m.back()) + "] m but must cover the aft fuselage [0, " +
-                       format_value(o.length_m) + "] m");
-  }
-}
-
-std::pair<double, double> half_axes_at(const FuselageOutline& o, double x) {
-  return {interpolate(o.profile_station_m, o.half_width_m, x), interpolate(o.profile_station_m, o.half_height_m, x)};
-}
-
-std::vector<PanelGeometry> panels_at(const FuselageOutline& o, double x, const std::vector<double>& k) {
-  if (static_cast<int>(k.size()) != o.panel_count) {
-    throw InvalidInput("section: " + std::to_string(k.size()) + " panel stiffnesses for " +
-                       std::to_string(o.panel_count) + " panels");
-  }
-  const auto [a, b] = half_axes_at(o, x);
-  auto panels = elliptic_polygon(o.panel_count, a, b, 1.0);
-  for (std::size_t i = 0; i < panels.size(); ++i) panels[i].axial_stiffness_N_per_m = k[i];
-  return panels;
-}
 
 // ------------------------------------------------------------------- loads
 
@@ -99,11 +46,11 @@ void validate(const LoadTable& t, double length_m) {
                          std::to_string(t.station_m.size()));
     }
     for (std::size_t i = 0; i < c.at_station.size(); ++i) {
-      const RootLoads& l = c.at_station[i];
-      const std::pair<const char*, double> v[] = {{"shear_x_N (axial)", l.axial_N}, {"shear_y_N", l.shear_y_N},
-                                                  {"shear_z_N", l.shear_z_N}, {"torsion_N_m", l.torsion_N_m},
-                                                  {"bending_moment_y_N_m", l.bending_moment_y_N_m},
-                                                  {"bending_moment_z_N_m", l.bending_moment_z_N_m}};
+      const InternalLoads& l = c.at_station[i];
+      const std::pair<const char*, double> v[] = {{"shear_x_N (axial)", l.fx_N}, {"shear_y_N", l.fy_N},
+                                                  {"shear_z_N", l.fz_N}, {"torsion_N_m", l.mx_N_m},
+                                                  {"bending_moment_y_N_m", l.my_N_m},
+                                                  {"bending_moment_z_N_m", l.mz_N_m}};
       for (const auto& [name, value] : v) {
         if (!std::isfinite(value)) {
           throw InvalidInput(who + ": case '" + c.name + "' at station " + format_value(t.station_m[i]) + " m: " + name +
@@ -121,19 +68,18 @@ std::vector<NamedRootLoads> loads_at(const LoadTable& t, double x) {
   i = std::clamp<std::size_t>(i, 1, s.size() - 1);
   const double u = std::clamp((x - s[i - 1]) / (s[i] - s[i - 1]), 0.0, 1.0);
   for (const auto& c : t.cases) {
-    const RootLoads& p = c.at_station[i - 1];
-    const RootLoads& q = c.at_station[i];
+    const InternalLoads& p = c.at_station[i - 1];
+    const InternalLoads& q = c.at_station[i];
     auto mix = [u](double a, double b) { return (1 - u) * a + u * b; };
-    out.push_back({c.name, {mix(p.axial_N, q.axial_N), mix(p.shear_y_N, q.shear_y_N), mix(p.shear_z_N, q.shear_z_N),
-                            mix(p.torsion_N_m, q.torsion_N_m), mix(p.bending_moment_y_N_m, q.bending_moment_y_N_m),
-                            mix(p.bending_moment_z_N_m, q.bending_moment_z_N_m)}});
+    out.push_back({c.name, {mix(p.fx_N, q.fx_N), mix(p.fy_N, q.fy_N), mix(p.fz_N, q.fz_N),
+                            mix(p.mx_N_m, q.mx_N_m), mix(p.my_N_m, q.my_N_m),
+                            mix(p.mz_N_m, q.mz_N_m)}});
   }
   return out;
 }
 
 // ------------------------------------------------------------------ frames
 
-const char* concept_name(Concept c) { return c == Concept::Sandwich ? "sandwich" : "stiffened"; }
 
 const char* frame_model_name(FrameModel m) {
   switch (m) {
@@ -161,50 +107,8 @@ FrameDesign frame_for(const FrameOptions& f, double moment, double depth, double
 
 // ------------------------------------------------------------ panel sizing
 
-PanelBatchSizer in_process_sizer(Concept concept, double safety_factor, int threads) {
-  panel::SizingOptions options;
-  options.safety_factor = safety_factor;
-  panel::validate(options);
-  require_in_range("in-process panel sizer", "threads", threads, 1, 256);
-  return [concept, options, threads](const std::vector<panel::PanelSpec>& specs) {
-    std::vector<SizedPanel> out(specs.size());
-    std::atomic<std::size_t> next{0};
-    std::exception_ptr failure;
-    std::mutex failure_mutex;
-    auto work = [&] {
-      for (std::size_t i = next++; i < specs.size(); i = next++) {
-        try {
-          if (concept == Concept::Sandwich) {
-            out[i].design = panel::size_sandwich(specs[i], options);
-          } else {
-            auto s = panel::size_stiffened(specs[i], options);
-            out[i].design = std::move(s.design);
-            out[i].stiffened = true;
-            out[i].geometry = s.geometry;
-          }
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(failure_mutex);
-          if (!failure) failure = std::current_exception();
-        }
-      }
-    };
-    const int n = std::min<int>(threads, static_cast<int>(specs.size()));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < n; ++t) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
-    if (failure) std::rethrow_exception(failure);
-    return out;
-  };
-}
-
-double axial_stiffness_of(const panel::EquivalentPanel& e) {
-  const Eigen::Matrix3d a = panel::abd_of(e).a;
-  return 1.0 / a.inverse()(0, 0);
-}
-
-panel::LoadCase panel_load_case(const std::string& name, const PanelLoads& l) {
-  panel::LoadCase c;
+domain::LoadCase panel_load_case(const std::string& name, const PanelLoads& l) {
+  domain::LoadCase c;
   c.name = name;
   c.nx_N_per_m = std::abs(l.nx_start_N_per_m) >= std::abs(l.nx_end_N_per_m) ? l.nx_start_N_per_m : l.nx_end_N_per_m;
   c.ny_N_per_m = 0;
@@ -242,8 +146,8 @@ void validate(const SectionOptions& o) {
     require_positive(who + ".frame", "modulus_Pa", f.modulus_Pa);
     require_positive(who + ".frame", "density_kg_per_m3", f.density_kg_per_m3);
   }
-  panel::validate(o.ply);
-  panel::validate(o.core);
+  domain::validate(o.ply);
+  domain::validate(o.core);
 }
 
 // ------------------------------------------------------------- the loop
@@ -264,9 +168,9 @@ struct Evaluation {
 /// force, which stays at its trim value in a vertical gust); names are joined.
 std::vector<NamedRootLoads> distinct(std::vector<NamedRootLoads> cases) {
   double force = 0, moment = 0;
-  auto forces = [](const RootLoads& l) { return std::array<double, 3>{l.axial_N, l.shear_y_N, l.shear_z_N}; };
-  auto moments = [](const RootLoads& l) {
-    return std::array<double, 3>{l.torsion_N_m, l.bending_moment_y_N_m, l.bending_moment_z_N_m};
+  auto forces = [](const InternalLoads& l) { return std::array<double, 3>{l.fx_N, l.fy_N, l.fz_N}; };
+  auto moments = [](const InternalLoads& l) {
+    return std::array<double, 3>{l.mx_N_m, l.my_N_m, l.mz_N_m};
   };
   for (const auto& c : cases) {
     for (double v : forces(c.loads)) force = std::max(force, std::abs(v));
@@ -316,15 +220,15 @@ std::vector<int> mirror_panels(const std::vector<PanelGeometry>& panels) {
 // A panel's load cases with those of its mirror image, seen from this panel
 // (the shear flow changes sign under the mirror: the numbering runs the
 // other way round); a mirror case equal to one of the panel's own is left out.
-std::vector<panel::LoadCase> symmetric_cases(const std::vector<panel::LoadCase>& own,
-                                             const std::vector<panel::LoadCase>& mirror, int mirror_panel) {
-  std::vector<panel::LoadCase> out = own;
+std::vector<domain::LoadCase> symmetric_cases(const std::vector<domain::LoadCase>& own,
+                                             const std::vector<domain::LoadCase>& mirror, int mirror_panel) {
+  std::vector<domain::LoadCase> out = own;
   double scale = 0;
   for (const auto& c : own) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
   for (const auto& c : mirror) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
-  for (panel::LoadCase c : mirror) {
+  for (domain::LoadCase c : mirror) {
     c.nxy_N_per_m = -c.nxy_N_per_m;
-    const bool known = std::any_of(out.begin(), out.end(), [&](const panel::LoadCase& o) {
+    const bool known = std::any_of(out.begin(), out.end(), [&](const domain::LoadCase& o) {
       return std::abs(o.nx_N_per_m - c.nx_N_per_m) <= 1e-9 * scale &&
              std::abs(o.ny_N_per_m - c.ny_N_per_m) <= 1e-9 * scale &&
              std::abs(o.nxy_N_per_m - c.nxy_N_per_m) <= 1e-9 * scale;
@@ -346,7 +250,7 @@ class SectionProblem {
     half_width_ = a;
     half_height_ = b;
     for (const auto& c : loads_) {
-      moment_ = std::max(moment_, std::hypot(c.loads.bending_moment_y_N_m, c.loads.bending_moment_z_N_m));
+      moment_ = std::max(moment_, std::hypot(c.loads.my_N_m, c.loads.mz_N_m));
     }
     // The structure is mirror-symmetric about the aircraft's plane of
     // symmetry: each panel of a mirror pair is sized once, for its own load
@@ -395,8 +299,8 @@ class SectionProblem {
     for (std::size_t c = 0; c < loads_.size(); ++c) {
       const auto pl = panel_loads(panels, loads_[c].loads);
       for (std::size_t i = 0; i < pl.size(); ++i) {
-        const panel::LoadCase now = panel_load_case(loads_[c].name, pl[i]);
-        const panel::LoadCase& was = cases_[i][c];
+        const domain::LoadCase now = panel_load_case(loads_[c].name, pl[i]);
+        const domain::LoadCase& was = cases_[i][c];
         peak = std::max({peak, std::abs(was.nx_N_per_m), std::abs(was.nxy_N_per_m)});
         worst = std::max({worst, std::abs(now.nx_N_per_m - was.nx_N_per_m), std::abs(now.nxy_N_per_m - was.nxy_N_per_m)});
       }
@@ -411,10 +315,10 @@ class SectionProblem {
       if (!cache_.count(p) && std::find(todo.begin(), todo.end(), p) == todo.end()) todo.push_back(p);
     }
     if (todo.empty()) return;
-    std::vector<panel::PanelSpec> specs;  // one per mirror pair and pitch
+    std::vector<domain::PanelSpec> specs;  // one per mirror pair and pitch
     for (double p : todo) {
       for (std::size_t i : sized_panels_) {
-        panel::PanelSpec s;
+        domain::PanelSpec s;
         s.id = "S" + std::to_string(index_) + "-P" + std::to_string(i + 1);
         s.width_m = widths_[i];
         s.frame_pitch_m = p;
@@ -463,13 +367,13 @@ class SectionProblem {
         r.width_m = widths_[i];
         r.load_cases = sized_cases_[i];
         const auto& d = r.sized.design;
-        if (d.status != panel::SizingStatus::Feasible) {
+        if (d.status != domain::SizingStatus::Feasible) {
           feasible = false;
           if (e.limiting.empty()) e.limiting = "panel " + std::to_string(i + 1) + ": " + d.message;
           r.axial_stiffness_N_per_m = k_[i];
         } else {
           e.panel_mass_per_length += d.mass_per_area_kg_per_m2 * mean_width;
-          r.axial_stiffness_N_per_m = axial_stiffness_of(d.equivalent);
+          r.axial_stiffness_N_per_m = domain::axial_stiffness_N_per_m(d.equivalent);
           for (const auto& rf : d.reserve_factors) {
             if (feasible && rf.value < worst_rf) {
               worst_rf = rf.value;
@@ -588,11 +492,11 @@ class SectionProblem {
   std::vector<NamedRootLoads> loads_;
   double half_width_ = 0, half_height_ = 0, moment_ = 0, perimeter_ = 0;
   std::vector<double> k_, widths_;
-  std::vector<std::vector<panel::LoadCase>> cases_;        // per panel, one per root load case
+  std::vector<std::vector<domain::LoadCase>> cases_;        // per panel, one per root load case
   std::vector<int> mirror_;                                 // per panel, its mirror image's index
   std::vector<std::size_t> sized_panels_;                   // the panel sized for each pair: the lower index
   std::vector<std::size_t> slot_;                           // per panel, its pair's place in a pitch's batch
-  std::vector<std::vector<panel::LoadCase>> sized_cases_;   // per panel: its cases and its mirror's
+  std::vector<std::vector<domain::LoadCase>> sized_cases_;   // per panel: its cases and its mirror's
   std::map<double, Evaluation> cache_;
 };
 

@@ -4,6 +4,7 @@
 // reported with their cause, bad input, the Shanley frame against the worked
 // number of the physics notes, and a real sandwich loop whose panels are all
 // feasible and whose load distribution matches the designed stiffnesses.
+#include "flexmdo/panel/batch.hpp"
 #include "flexmdo/section/section_sizing.hpp"
 #include "flexmdo/util/errors.hpp"
 
@@ -17,10 +18,10 @@
 namespace flexmdo::section {
 namespace {
 
-panel::PlyMaterial fabric() {
+domain::PlyMaterial fabric() {
   return {"carbon fabric", 45e9, 45e9, 4e9, 0.03, 1561, 0.25e-3, 600e6, 600e6, 600e6, 600e6, 90e6};
 }
-panel::CoreMaterial foam() { return {"foam", 75e6, 24e6, 52, 1.0e6, 0.8e6}; }
+domain::CoreMaterial foam() { return {"foam", 75e6, 24e6, 52, 1.0e6, 0.8e6}; }
 
 FuselageOutline outline(double length = 7.1, double end_radius = 0.5) {
   FuselageOutline o;
@@ -40,9 +41,9 @@ LoadTable cantilever_loads(double length, double moment_root) {
     LoadCaseTable c;
     c.name = factor == 1.0 ? "1g" : factor > 0 ? "gust up" : "gust down";
     for (double x : t.station_m) {
-      RootLoads l;
-      l.bending_moment_y_N_m = factor * moment_root * (1 - x / length);
-      l.shear_z_N = -factor * moment_root / length;
+      InternalLoads l;
+      l.my_N_m = factor * moment_root * (1 - x / length);
+      l.fz_N = -factor * moment_root / length;
       c.at_station.push_back(l);
     }
     t.cases.push_back(c);
@@ -58,8 +59,8 @@ SectionOptions options() {
   return o;
 }
 
-panel::EquivalentPanel some_equivalent() {
-  panel::EquivalentPanel e;
+domain::EquivalentPanel some_equivalent() {
+  domain::EquivalentPanel e;
   e.skin_thickness_m = 1e-3;
   e.core_thickness_m = 10e-3;
   e.skin_e1_Pa = e.skin_e2_Pa = 40e9;
@@ -74,7 +75,7 @@ panel::EquivalentPanel some_equivalent() {
 /// Analytic panels: mass per length m0 f(Ls), f flat to a knee then
 /// quadratic (buckling taking over), feasible up to `infeasible_above`.
 PanelBatchSizer analytic_sizer(double m0, double knee, double curvature, double infeasible_above, long* calls = nullptr) {
-  return [=](const std::vector<panel::PanelSpec>& specs) {
+  return [=](const std::vector<domain::PanelSpec>& specs) {
     if (calls) ++*calls;
     std::vector<SizedPanel> out;
     for (const auto& s : specs) {
@@ -82,11 +83,11 @@ PanelBatchSizer analytic_sizer(double m0, double knee, double curvature, double 
       p.design.id = s.id;
       const double l = s.frame_pitch_m;
       if (l > infeasible_above) {
-        p.design.status = panel::SizingStatus::Infeasible;
+        p.design.status = domain::SizingStatus::Infeasible;
         p.design.message = "panel '" + s.id + "' cannot be carried; best: panel_buckling (RF 0.7)";
         p.design.limiting = "panel_buckling";
       } else {
-        p.design.status = panel::SizingStatus::Feasible;
+        p.design.status = domain::SizingStatus::Feasible;
         const double excess = std::max(0.0, l - knee);
         p.design.mass_per_length_kg_per_m = m0 * (1 + curvature * excess * excess);
         p.design.mass_per_area_kg_per_m2 = p.design.mass_per_length_kg_per_m / s.width_m;
@@ -255,7 +256,7 @@ TEST(SectionLoop, BadInputIsNamed) {
   EXPECT_NE(message([&] { size_sections(outline(), cantilever_loads(5.0, 1e5), options(), sizer); }).find("another case"),
             std::string::npos);
   auto nan_loads = cantilever_loads(7.1, 1e5);
-  nan_loads.cases[1].at_station[3].bending_moment_y_N_m = std::nan("");
+  nan_loads.cases[1].at_station[3].my_N_m = std::nan("");
   const std::string nan_message = message([&] { size_sections(outline(), nan_loads, options(), sizer); });
   EXPECT_NE(nan_message.find("'gust up' at station 2.13 m: bending_moment_y_N_m = NaN"), std::string::npos) << nan_message;
   auto bad_outline = outline();
@@ -263,7 +264,7 @@ TEST(SectionLoop, BadInputIsNamed) {
   EXPECT_NE(message([&] { size_sections(bad_outline, cantilever_loads(7.1, 1e5), options(), sizer); }).find("half_width_m[1]"),
             std::string::npos);
   // A sizer that fails: the error says which section it was working on.
-  const PanelBatchSizer broken = [](const std::vector<panel::PanelSpec>&) -> std::vector<SizedPanel> {
+  const PanelBatchSizer broken = [](const std::vector<domain::PanelSpec>&) -> std::vector<SizedPanel> {
     throw std::runtime_error("no panel-sizer answered within 5 s");
   };
   try {
@@ -279,7 +280,7 @@ TEST(SectionLoop, LoadsAreInterpolatedLinearly) {
   const auto t = cantilever_loads(7.1, 1e5);
   const auto at = loads_at(t, 1.0);
   ASSERT_EQ(at.size(), 3u);
-  EXPECT_NEAR(at[1].loads.bending_moment_y_N_m, 2.2e5 * (1 - 1.0 / 7.1), 1e-6);
+  EXPECT_NEAR(at[1].loads.my_N_m, 2.2e5 * (1 - 1.0 / 7.1), 1e-6);
   EXPECT_EQ(at[2].name, "gust down");
 }
 
@@ -307,7 +308,7 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
   o.frame.model = FrameModel::Shanley;
   const auto fo = outline();
   const auto loads = cantilever_loads(7.1, 1.5e5);
-  const auto r = size_sections(fo, loads, o, in_process_sizer(Concept::Sandwich, 1.5, 2));
+  const auto r = size_sections(fo, loads, o, panel::batch_sizer(PanelConcept::Sandwich, 1.5, 2));
   ASSERT_TRUE(r.feasible) << r.message;
   double sum = 0;
   for (const auto& s : r.sections) {
@@ -315,7 +316,7 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
     ASSERT_EQ(s.panels.size(), 12u);
     std::vector<double> k;
     for (const auto& p : s.panels) {
-      EXPECT_EQ(p.sized.design.status, panel::SizingStatus::Feasible) << p.sized.design.message;
+      EXPECT_EQ(p.sized.design.status, domain::SizingStatus::Feasible) << p.sized.design.message;
       for (const auto& rf : p.sized.design.reserve_factors) EXPECT_GE(rf.value, 1.0 - 1e-9) << rf.constraint;
       // Its own 3 cases, and those of its mirror image that differ (the
       // shear flow of the crown and keel, the tension edge of a side panel).
@@ -357,12 +358,12 @@ TEST(SectionLoop, EachMirrorPairOfPanelsIsSizedOnce) {
   // 12 panels: the crown and keel are their own mirrors, five pairs: 7 sized per pitch.
   std::vector<std::size_t> batch_sizes;
   std::size_t pitches = 0;
-  const PanelBatchSizer counting = [&](const std::vector<panel::PanelSpec>& specs) {
+  const PanelBatchSizer counting = [&](const std::vector<domain::PanelSpec>& specs) {
     batch_sizes.push_back(specs.size());
     std::set<double> p;
     for (const auto& s : specs) p.insert(s.frame_pitch_m);
     pitches += p.size();
-    return in_process_sizer(Concept::Sandwich, 1.5, 1)(specs);
+    return panel::batch_sizer(PanelConcept::Sandwich, 1.5, 1)(specs);
   };
   SectionOptions o = options();
   o.max_stiffness_iterations = 1;

@@ -3,6 +3,8 @@
 // and its static (Guyan) condensation to the beam DOFs of the loads model
 // (docs/condensation.md). No DDS here.
 #include "flexmdo/condensation/shell.hpp"
+#include "flexmdo/domain/outline.hpp"
+#include "flexmdo/domain/structural.hpp"
 
 #include <array>
 #include <string>
@@ -10,14 +12,11 @@
 
 namespace flexmdo::condensation {
 
-enum class DofKind { TranslationX, TranslationY, TranslationZ, RotationX, RotationY, RotationZ };
-const char* to_string(DofKind kind);
-
-struct DofLabel {
-  int station_id = 0;  ///< index of the master station, 1 .. n-1 (station 0 is held)
-  double station_m = 0;
-  DofKind kind = DofKind::TranslationY;
-};
+// DOF labels, matrices and the outline are the shared domain's.
+using domain::DofKind;
+using domain::DofLabel;
+using domain::FuselageOutline;
+using domain::to_string;
 
 /// Properties of the 12 (panel_count) panels over one section [start, end).
 struct SectionProperties {
@@ -27,10 +26,8 @@ struct SectionProperties {
 };
 
 struct ShellModelSpec {
-  double length_m = 0;
-  int panel_count = 12;
-  std::vector<double> profile_station_m, half_width_m, half_height_m;  ///< outline, as the section sizer's
-  std::vector<SectionProperties> sections;                             ///< cover [0, length_m]
+  FuselageOutline outline;                 ///< the section sizer's; sections cover [0, outline.length_m]
+  std::vector<SectionProperties> sections;
   std::vector<double> master_station_m;  ///< the loads model's aft fuselage stations: 0 (held), ..., length_m
   std::vector<DofKind> retained = {DofKind::TranslationY, DofKind::TranslationZ, DofKind::RotationX,
                                    DofKind::RotationY, DofKind::RotationZ};
@@ -83,9 +80,9 @@ struct CondensationChecks {
   double held_root_mass_kg = 0;
 };
 
-struct CondensedMatrices {
-  std::vector<DofLabel> labels;
-  Eigen::MatrixXd stiffness, mass;  ///< SI, one row per label
+/// The matrices (labels, stiffness, mass: SI, one row per label) with the
+/// model's size, checks and timings.
+struct CondensedMatrices : domain::StructuralMatrices {
   ModelSize size;
   CondensationChecks checks;
   double assembly_s = 0, factorisation_s = 0, condensation_s = 0;

@@ -6,6 +6,8 @@
 // Axes (docs/loads.md): aircraft body axes at O_f, the junction of the fore
 // and aft fuselage beams: x aft, y starboard, z up. Fuselage beams report in
 // body axes; lifting surfaces in their beam axes (span, chord aft, normal).
+#include "flexmdo/domain/structural.hpp"
+
 #include <Eigen/Dense>
 
 #include <optional>
@@ -149,26 +151,15 @@ struct MonitoringStation {
   bool body_axes = false;                ///< report in body axes instead of the beam's own axes
 };
 
-/// Kind of a labelled beam DOF, body axes (the wire's DofKind).
-enum class DofKind { TranslationX, TranslationY, TranslationZ, RotationX, RotationY, RotationZ };
-
-struct DofLabel {
-  int station_id = 0;        ///< section index of the beam, 1 .. sections - 1 (the root is held)
-  double station_m = 0;
-  DofKind kind = DofKind::TranslationY;
-};
-
+// The aft fuselage's DOF labels and matrices are the shared domain's.
+using domain::DofKind;
+using domain::DofLabel;
 /// Stiffness and mass of the aft fuselage from elsewhere (condensation),
 /// replacing the beam's own springs and section masses (stations >= 1; the
 /// root section at O_f stays). Root held; one label per row. It must cover,
 /// at every station 1 .. n-1, TranslationY, TranslationZ, RotationX,
 /// RotationY and RotationZ; the mass includes non-structural masses.
-struct MatrixOverride {
-  std::vector<DofLabel> labels;
-  Eigen::MatrixXd stiffness;  ///< SI per DOF pair
-  Eigen::MatrixXd mass;
-  std::string source;         ///< who made it, e.g. flexmdo-condensation
-};
+using MatrixOverride = domain::StructuralMatrices;
 
 struct Aircraft {
   std::string name;
@@ -184,6 +175,9 @@ struct Aircraft {
 /// Checks every field; throws flexmdo::InvalidInput naming the beam, section
 /// or strip, the field, its value and the allowed range.
 void validate(const Aircraft& aircraft);
+/// The stations of the aft fuselage beam, root (0) first; InvalidInput when
+/// the aircraft has none.
+std::vector<double> aft_fuselage_stations_m(const Aircraft& aircraft);
 
 /// Checks that the station's beam exists and the cut lies on it; `at` names it in the message.
 void validate_monitoring_station(const std::vector<Beam>& beams, const MonitoringStation& m, const std::string& at);

@@ -1,6 +1,8 @@
 #pragma once
 // Classical laminate theory: ply stiffness, ABD matrices, ply strains and
 // stresses in material axes. SI units: Pa, m, N/m, N, N m.
+#include "flexmdo/domain/materials.hpp"
+
 #include <Eigen/Dense>
 
 #include <string>
@@ -8,17 +10,8 @@
 
 namespace flexmdo::panel {
 
-/// An orthotropic ply material (a woven fabric is orthotropic with E1 = E2).
-struct PlyMaterial {
-  std::string name;
-  double e1_Pa = 0, e2_Pa = 0, g12_Pa = 0, nu12 = 0;
-  double density_kg_per_m3 = 0;
-  double ply_thickness_m = 0;
-  double xt_Pa = 0, xc_Pa = 0, yt_Pa = 0, yc_Pa = 0, s12_Pa = 0;  ///< strengths, all > 0
-};
-
-/// Throws InvalidInput naming the material, field, value and rule.
-void validate(const PlyMaterial& m);
+using domain::PlyMaterial;
+using domain::validate;
 
 /// Reduced stiffness Q in material axes [Pa] (1-2 plane, engineering shear).
 Eigen::Matrix3d reduced_stiffness(const PlyMaterial& m);

@@ -1,7 +1,8 @@
 #pragma once
 // Sizing of one fuselage panel for minimum mass per length, and its
-// equivalent sandwich panel. This version sizes the foam-filled sandwich
-// concept; the blade-stiffened concept is not built yet (docs/panel.md).
+// equivalent sandwich panel: the foam-filled sandwich and the foam-filled
+// blade-stiffened concepts (docs/panel.md).
+#include "flexmdo/domain/panel.hpp"
 #include "flexmdo/panel/laminate.hpp"
 
 #include <string>
@@ -9,29 +10,16 @@
 
 namespace flexmdo::panel {
 
-struct CoreMaterial {
-  std::string name;
-  double e_Pa = 0, g_Pa = 0, density_kg_per_m3 = 0;
-  double compressive_strength_Pa = 0, shear_strength_Pa = 0;
-};
-
-void validate(const CoreMaterial& c);
-
-/// Running loads of one load case, panel axes (x along the fuselage, y along
-/// the circumference), tension positive [N/m].
-struct LoadCase {
-  std::string name;
-  double nx_N_per_m = 0, ny_N_per_m = 0, nxy_N_per_m = 0;
-};
-
-struct PanelSpec {
-  std::string id;
-  double width_m = 0;        ///< along the circumference (b), > 0
-  double frame_pitch_m = 0;  ///< between frames (a = Ls), > 0
-  std::vector<LoadCase> load_cases;
-  PlyMaterial ply;
-  CoreMaterial core;
-};
+// What a panel sizer takes and gives is the shared domain's vocabulary.
+using domain::CoreMaterial;
+using domain::EquivalentPanel;
+using domain::LoadCase;
+using domain::PanelDesign;
+using domain::PanelSpec;
+using domain::ReserveFactor;
+using domain::SizingStatus;
+using domain::StiffenedGeometry;
+using domain::validate;
 
 struct SizingOptions {
   double safety_factor = 1.5;          ///< ultimate / limit, >= 1
@@ -45,44 +33,6 @@ struct SizingOptions {
 };
 
 void validate(const SizingOptions& o);
-/// Widths, pitch, load cases finite and given, materials valid; InvalidInput naming the panel and field.
-void validate(const PanelSpec& s);
-
-struct ReserveFactor {
-  std::string constraint;    ///< tsai_hill, face_wrinkling, crimping_compression, crimping_shear, panel_buckling
-  double value = 0;          ///< >= 1 feasible
-  std::string load_case;     ///< the case that drives it
-};
-
-/// The designed panel as an equivalent sandwich: two skins of fixed
-/// thickness and a core, orthotropic, chosen so that the membrane (A) and
-/// bending (D) stiffnesses and the mass per area of the design are reproduced.
-struct EquivalentPanel {
-  double skin_thickness_m = 0, core_thickness_m = 0;
-  double skin_e1_Pa = 0, skin_e2_Pa = 0, skin_g12_Pa = 0, skin_nu12 = 0, skin_density_kg_per_m3 = 0;
-  double core_e1_Pa = 0, core_e2_Pa = 0, core_g12_Pa = 0, core_nu12 = 0, core_density_kg_per_m3 = 0;
-  double core_transverse_shear_Pa = 0;  ///< the real core's G
-  double mass_per_area_kg_per_m2 = 0;
-};
-
-enum class SizingStatus { Feasible, Infeasible };
-
-struct PanelDesign {
-  std::string id;
-  SizingStatus status = SizingStatus::Infeasible;
-  std::string message;
-  std::vector<double> facing_layup_deg;   ///< one facing, bottom to top (symmetric)
-  double facing_thickness_m = 0;
-  double core_thickness_m = 0;
-  double height_m = 0;
-  double mass_per_area_kg_per_m2 = 0;
-  double mass_per_length_kg_per_m = 0;    ///< mass per area x width
-  std::vector<ReserveFactor> reserve_factors;  ///< the smallest of each constraint over the load cases
-  std::string limiting;                   ///< the smallest reserve factor's constraint
-  int layups_tried = 0;
-  int evaluations = 0;
-  EquivalentPanel equivalent;
-};
 
 /// Reserve factors of a given sandwich (facing layup, core thickness) in every load case.
 std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& spec, const std::vector<double>& layup_deg,
@@ -104,14 +54,6 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& options = 
 /// the axial load at a common strain, the skin all the shear; the foam
 /// carries none: it supports the webs laterally (web wrinkling on a foam
 /// foundation) and adds mass.
-struct StiffenedGeometry {
-  std::vector<double> skin_layup_deg;
-  int stiffener_plies = 1;
-  double web_height_m = 0;      ///< h
-  double spacing_m = 0;         ///< w1
-  double flange_width_m = 0;    ///< w2
-};
-
 struct StiffenedOptions {
   int max_skin_plies = 6;
   int max_stiffener_plies = 8;

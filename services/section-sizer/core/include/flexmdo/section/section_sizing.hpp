@@ -5,9 +5,9 @@
 // frame) / Ls; each panel is sized (layer 3) for the load intensities that
 // the section's root loads give it (section_analysis.hpp), iterating on the
 // panels' own axial stiffnesses. No DDS here: panels are sized through a
-// PanelBatchSizer, which the service implements in-process or over DDS.
-#include "flexmdo/panel/sizing.hpp"
-#include "flexmdo/section/section_analysis.hpp"
+// PanelBatchSizer (panel::batch_sizer in this process, or the service's DDS client).
+#include "flexmdo/domain/panel.hpp"
+#include "flexmdo/domain/outline.hpp"
 
 #include <functional>
 #include <string>
@@ -15,26 +15,18 @@
 
 namespace flexmdo::section {
 
-/// The aft fuselage outline: panel_count flat panels on an ellipse whose
-/// half-axes vary linearly between profile stations (measured aft from the
-/// aft fuselage root, the first at 0 and the last at length_m or beyond).
-struct FuselageOutline {
-  double length_m = 0;  ///< Lf
-  int panel_count = 12;
-  std::vector<double> profile_station_m, half_width_m, half_height_m;
-};
-
-void validate(const FuselageOutline& outline);
-/// Half-width and half-height at a station (linear interpolation).
-std::pair<double, double> half_axes_at(const FuselageOutline& outline, double station_m);
-/// The panels at a station with the given axial stiffnesses (one per panel).
-std::vector<PanelGeometry> panels_at(const FuselageOutline& outline, double station_m,
-                                     const std::vector<double>& axial_stiffness_N_per_m);
+// The outline and the thin-walled section are the shared domain's.
+using domain::FuselageOutline;
+using domain::half_axes_at;
+using domain::InternalLoads;
+using domain::PanelGeometry;
+using domain::PanelLoads;
+using domain::panels_at;
 
 /// One design load case at every station of a load table.
 struct LoadCaseTable {
   std::string name;
-  std::vector<RootLoads> at_station;  ///< one per LoadTable::station_m
+  std::vector<InternalLoads> at_station;  ///< one per LoadTable::station_m
 };
 
 /// Internal loads of the aft fuselage along its length, per design load case
@@ -47,15 +39,15 @@ struct LoadTable {
 
 struct NamedRootLoads {
   std::string name;
-  RootLoads loads;
+  InternalLoads loads;
 };
 
 void validate(const LoadTable& table, double length_m);
 /// Every case at one station, interpolated linearly between table stations.
 std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
 
-enum class Concept { Sandwich, Stiffened };
-const char* concept_name(Concept c);
+using domain::concept_name;
+using domain::PanelConcept;
 
 /// Frames. None: the paper's formulation (frame mass excluded). Shanley:
 /// each frame has the bending stiffness (EI)_f = C_f M D^2 / Ls (M the
@@ -87,31 +79,16 @@ struct FrameDesign {
 FrameDesign frame_for(const FrameOptions& frame, double bending_moment_N_m, double depth_m_of_section,
                       double perimeter_m, double frame_pitch_m);
 
-/// A sized panel as the section loop sees it: the core design (mass,
-/// reserve factors, equivalent) and, for the stiffened concept, its geometry.
-struct SizedPanel {
-  panel::PanelDesign design;
-  bool stiffened = false;
-  panel::StiffenedGeometry geometry;   ///< stiffened only
-};
-
-/// Sizes a batch of panels of one concept; returns one design per spec, in
-/// order. Implementations: in_process_sizer below, and the DDS one of the
-/// service. Throws on failure (the loop reports which section it was in).
-using PanelBatchSizer = std::function<std::vector<SizedPanel>(const std::vector<panel::PanelSpec>&)>;
-
-/// Sizes with the panel core in this process on `threads` threads, with the
-/// panel sizer's default options except the safety factor (what the
-/// panel-sizer service does, so both give the same designs).
-PanelBatchSizer in_process_sizer(Concept concept, double safety_factor, int threads);
+using domain::PanelBatchSizer;
+using domain::SizedPanel;
 
 struct SectionOptions {
-  Concept concept = Concept::Sandwich;
+  PanelConcept concept = PanelConcept::Sandwich;
   double min_frame_pitch_m = 0.1;        ///< Lmin
   double max_frame_pitch_m = 0;          ///< Lmax; 0: the length left (the paper's sandwich case)
   FrameOptions frame;
-  panel::PlyMaterial ply;
-  panel::CoreMaterial core;
+  domain::PlyMaterial ply;
+  domain::CoreMaterial core;
   int scan_points = 6;                   ///< coarse scan of Ls, [3, 64]
   int refine_evaluations = 6;            ///< NLopt LN_BOBYQA evaluations after the scan, [0, 200]
   double pitch_tolerance_m = 2e-3;       ///< on Ls in the refinement
@@ -131,7 +108,7 @@ void validate(const SectionOptions& options);
 struct PanelResult {
   SizedPanel sized;
   double width_m = 0;
-  std::vector<panel::LoadCase> load_cases;  ///< the load intensities it was sized for (limit)
+  std::vector<domain::LoadCase> load_cases;  ///< the load intensities it was sized for (limit)
   double axial_stiffness_N_per_m = 0;       ///< of the design (1 / a11 of the equivalent)
 };
 
@@ -156,7 +133,7 @@ struct SectionResult {
 };
 
 struct SectionLoopResult {
-  Concept concept = Concept::Sandwich;
+  PanelConcept concept = PanelConcept::Sandwich;
   bool feasible = false;               ///< every section designed and feasible
   std::string message;                 ///< why not, when not
   std::vector<SectionResult> sections; ///< the last one is the infeasible one when !feasible
@@ -176,12 +153,9 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
                                 const PanelBatchSizer& sizer,
                                 const std::function<void(const SectionResult&)>& on_section = {});
 
-/// Axial membrane stiffness Ex t = 1 / a11 of an equivalent panel [N/m].
-double axial_stiffness_of(const panel::EquivalentPanel& equivalent);
-
 /// The load cases of a panel from its running loads: Nx the end value of
 /// larger magnitude (conservative along the panel), Nxy the largest
 /// magnitude with the sign of the mean flow.
-panel::LoadCase panel_load_case(const std::string& name, const PanelLoads& loads);
+domain::LoadCase panel_load_case(const std::string& name, const PanelLoads& loads);
 
 }  // namespace flexmdo::section

@@ -1,13 +1,13 @@
 // Thin-walled section analysis against closed forms: bending M y t / I,
 // torsion T / 2A, the shear flow of a circle in the many-panel limit, and
 // equilibrium of the panel loads with every mix of the six root loads.
-#include "flexmdo/section/section_analysis.hpp"
+#include "flexmdo/domain/thin_walled.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace flexmdo::section {
+namespace flexmdo::domain {
 namespace {
 
 TEST(Section, PureBendingOfEqualPanelsIsMyOverI) {
@@ -22,13 +22,13 @@ TEST(Section, PureBendingOfEqualPanelsIsMyOverI) {
   }
   EXPECT_NEAR(s.iyy, i_exact, 1e-9 * i_exact);
   EXPECT_NEAR(s.centroid_m.norm(), 0, 1e-12);
-  RootLoads l;
-  l.bending_moment_y_N_m = 2.5e5;
+  InternalLoads l;
+  l.my_N_m = 2.5e5;
   const auto out = panel_loads(p, l);
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double z = 0.5 * (p[i].start_m.y() + p[i].end_m.y());
-    const double expected = l.bending_moment_y_N_m * z * k / i_exact;
-    EXPECT_NEAR(out[i].nx_mid_N_per_m, expected, 1e-9 * std::abs(l.bending_moment_y_N_m * r * k / i_exact)) << "panel " << i + 1;
+    const double expected = l.my_N_m * z * k / i_exact;
+    EXPECT_NEAR(out[i].nx_mid_N_per_m, expected, 1e-9 * std::abs(l.my_N_m * r * k / i_exact)) << "panel " << i + 1;
     EXPECT_NEAR(out[i].nxy_max_abs_N_per_m, 0, 1e-9);
   }
   EXPECT_GT(out[0].nx_mid_N_per_m, 0);  // positive M_y (about +y) stretches the crown
@@ -37,11 +37,11 @@ TEST(Section, PureBendingOfEqualPanelsIsMyOverI) {
 TEST(Section, PureTorsionIsTOverTwoA) {
   const auto p = elliptic_polygon(12, 0.9, 1.0, 5e7);
   const double area = properties(p).enclosed_area_m2;
-  RootLoads l;
-  l.torsion_N_m = 8e4;
+  InternalLoads l;
+  l.mx_N_m = 8e4;
   const auto out = panel_loads(p, l);
   for (const auto& q : out) {
-    EXPECT_NEAR(std::abs(q.nxy_mean_N_per_m), l.torsion_N_m / (2 * area), 1e-9 * l.torsion_N_m / (2 * area));
+    EXPECT_NEAR(std::abs(q.nxy_mean_N_per_m), l.mx_N_m / (2 * area), 1e-9 * l.mx_N_m / (2 * area));
     EXPECT_NEAR(q.nxy_max_abs_N_per_m, std::abs(q.nxy_mean_N_per_m), 1e-6);
   }
 }
@@ -51,8 +51,8 @@ TEST(Section, ShearFlowApproachesTheThinCircleClosedForm) {
   // zero on the crown and keel, largest at the sides.
   const double r = 1.0, sz = 1e5;
   const auto p = regular_polygon(360, r, 5e7);
-  RootLoads l;
-  l.shear_z_N = sz;
+  InternalLoads l;
+  l.fz_N = sz;
   const auto out = panel_loads(p, l);
   double peak = 0;
   for (const auto& q : out) peak = std::max(peak, std::abs(q.nxy_mean_N_per_m));
@@ -66,18 +66,18 @@ TEST(Section, PanelLoadsReproduceEveryMixOfRootLoads) {
     for (std::size_t i = 0; i < q.size(); ++i) q[i].axial_stiffness_N_per_m *= 1.0 + 0.3 * std::sin(1.7 * i);  // unequal panels
     return q;
   }();
-  const RootLoads mixes[3] = {{1e4, -2e4, 3e4, 5e3, -6e4, 7e4}, {-3e5, 0, 1e4, -2e4, 1e5, 0}, {0, 5e4, -5e4, 1e4, 2e5, -1e5}};
+  const InternalLoads mixes[3] = {{1e4, -2e4, 3e4, 5e3, -6e4, 7e4}, {-3e5, 0, 1e4, -2e4, 1e5, 0}, {0, 5e4, -5e4, 1e4, 2e5, -1e5}};
   for (const auto& l : mixes) {
-    const RootLoads r = resultants(p, panel_loads(p, l));
+    const InternalLoads r = resultants(p, panel_loads(p, l));
     const double scale = 1e-9 * 3e5;
-    EXPECT_NEAR(r.axial_N, l.axial_N, scale);
-    EXPECT_NEAR(r.shear_y_N, l.shear_y_N, scale);
-    EXPECT_NEAR(r.shear_z_N, l.shear_z_N, scale);
-    EXPECT_NEAR(r.torsion_N_m, l.torsion_N_m, scale);
-    EXPECT_NEAR(r.bending_moment_y_N_m, l.bending_moment_y_N_m, scale);
-    EXPECT_NEAR(r.bending_moment_z_N_m, l.bending_moment_z_N_m, scale);
+    EXPECT_NEAR(r.fx_N, l.fx_N, scale);
+    EXPECT_NEAR(r.fy_N, l.fy_N, scale);
+    EXPECT_NEAR(r.fz_N, l.fz_N, scale);
+    EXPECT_NEAR(r.mx_N_m, l.mx_N_m, scale);
+    EXPECT_NEAR(r.my_N_m, l.my_N_m, scale);
+    EXPECT_NEAR(r.mz_N_m, l.mz_N_m, scale);
   }
 }
 
 }  // namespace
-}  // namespace flexmdo::section
+}  // namespace flexmdo::domain

@@ -9,11 +9,13 @@
 // forward one), as flexmdo-loads reports them for fuselage beams:
 // N = integral Nx ds, M_y = integral Nx z ds, M_z = -integral Nx y ds,
 // S_y, S_z the resultants of the shear flow, T its moment about the x axis.
+#include "flexmdo/domain/loads.hpp"
+
 #include <Eigen/Dense>
 
 #include <vector>
 
-namespace flexmdo::section {
+namespace flexmdo::domain {
 
 struct PanelGeometry {
   Eigen::Vector2d start_m, end_m;          ///< (y, z) of the panel's ends, in numbering order
@@ -27,11 +29,6 @@ std::vector<PanelGeometry> regular_polygon(int panels, double radius_m, double a
 /// Elliptical outline with half-width a (y) and half-height b (z).
 std::vector<PanelGeometry> elliptic_polygon(int panels, double half_width_m, double half_height_m,
                                             double axial_stiffness_N_per_m);
-
-struct RootLoads {
-  double axial_N = 0, shear_y_N = 0, shear_z_N = 0;
-  double torsion_N_m = 0, bending_moment_y_N_m = 0, bending_moment_z_N_m = 0;
-};
 
 struct PanelLoads {
   double nx_start_N_per_m = 0, nx_mid_N_per_m = 0, nx_end_N_per_m = 0;  ///< linear along the panel
@@ -53,9 +50,9 @@ SectionProperties properties(const std::vector<PanelGeometry>& panels);
 /// centroid; shear flow of the single closed cell, open part from the rate
 /// of the axial flow that the shear forces imply, and the constant that
 /// balances the torsion about the x axis (statically determinate).
-std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& panels, const RootLoads& loads);
+std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& panels, const InternalLoads& loads);
 
 /// The six resultants of given panel loads (for equilibrium checks).
-RootLoads resultants(const std::vector<PanelGeometry>& panels, const std::vector<PanelLoads>& loads);
+InternalLoads resultants(const std::vector<PanelGeometry>& panels, const std::vector<PanelLoads>& loads);
 
-}  // namespace flexmdo::section
+}  // namespace flexmdo::domain

@@ -1,10 +1,10 @@
-#include "flexmdo/section/section_analysis.hpp"
+#include "flexmdo/domain/thin_walled.hpp"
 
 #include "flexmdo/util/errors.hpp"
 
 #include <cmath>
 
-namespace flexmdo::section {
+namespace flexmdo::domain {
 
 namespace {
 using Eigen::Vector2d;
@@ -73,20 +73,20 @@ SectionProperties properties(const std::vector<PanelGeometry>& p) {
   return s;
 }
 
-std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& p, const RootLoads& l) {
+std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& p, const InternalLoads& l) {
   const SectionProperties s = properties(p);
-  for (double v : {l.axial_N, l.shear_y_N, l.shear_z_N, l.torsion_N_m, l.bending_moment_y_N_m, l.bending_moment_z_N_m}) {
+  for (double v : {l.fx_N, l.fy_N, l.fz_N, l.mx_N_m, l.my_N_m, l.mz_N_m}) {
     require_finite("section root loads", "value", v);
   }
   const Vector2d c = s.centroid_m;
   // Strain eps = e0 + ky (y - yc) + kz (z - zc):  M_y = ky Iyz + kz Iyy,  M_z = -(ky Izz + kz Iyz)
   // (moments about the centroid; about O they differ by N x offset).
-  const double my = l.bending_moment_y_N_m - l.axial_N * c.y();
-  const double mz = l.bending_moment_z_N_m + l.axial_N * c.x();
+  const double my = l.my_N_m - l.fx_N * c.y();
+  const double mz = l.mz_N_m + l.fx_N * c.x();
   Eigen::Matrix2d a;
   a << s.iyz, s.iyy, -s.izz, -s.iyz;
   const Eigen::Vector2d k = a.fullPivLu().solve(Eigen::Vector2d(my, mz));
-  const double e0 = l.axial_N / s.ea_N;
+  const double e0 = l.fx_N / s.ea_N;
   auto strain = [&](const Vector2d& x) { return e0 + k(0) * (x.x() - c.x()) + k(1) * (x.y() - c.y()); };
   // Shear: along x, dNx/dx + dq/ds = 0. The shear forces set the rates of
   // the curvatures; the open flow is linear in the rates, so the rates that
@@ -131,10 +131,10 @@ std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& p, const R
   const Eigen::Vector3d r1 = resultant(u1, 0), r2 = resultant(u2, 0), rq = resultant(open_flow(0, 0), 1.0);
   Eigen::Matrix2d m2;
   m2 << r1(0), r2(0), r1(1), r2(1);
-  const Eigen::Vector2d rates = m2.fullPivLu().solve(Eigen::Vector2d(l.shear_y_N, l.shear_z_N));
+  const Eigen::Vector2d rates = m2.fullPivLu().solve(Eigen::Vector2d(l.fy_N, l.fz_N));
   const Flow f = open_flow(rates(0), rates(1));
   const double torque_open = resultant(f, 0)(2);
-  const double q0 = (l.torsion_N_m - torque_open) / rq(2);  // rq(2) = +-2 A
+  const double q0 = (l.mx_N_m - torque_open) / rq(2);  // rq(2) = +-2 A
   std::vector<PanelLoads> out(n);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& g = p[i];
@@ -156,26 +156,26 @@ std::vector<PanelLoads> panel_loads(const std::vector<PanelGeometry>& p, const R
   return out;
 }
 
-RootLoads resultants(const std::vector<PanelGeometry>& p, const std::vector<PanelLoads>& l) {
-  RootLoads r;
+InternalLoads resultants(const std::vector<PanelGeometry>& p, const std::vector<PanelLoads>& l) {
+  InternalLoads r;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto& g = p[i];
     const double len = (g.end_m - g.start_m).norm();
     const Vector2d t = (g.end_m - g.start_m) / len;
     const Vector2d mid = 0.5 * (g.start_m + g.end_m);
     const auto& q = l[i];
-    r.axial_N += len / 6.0 * (q.nx_start_N_per_m + 4 * q.nx_mid_N_per_m + q.nx_end_N_per_m);
+    r.fx_N += len / 6.0 * (q.nx_start_N_per_m + 4 * q.nx_mid_N_per_m + q.nx_end_N_per_m);
     // Nx linear, z linear: the product is quadratic, Simpson is exact.
-    r.bending_moment_y_N_m += len / 6.0 * (q.nx_start_N_per_m * g.start_m.y() + 4 * q.nx_mid_N_per_m * mid.y() +
+    r.my_N_m += len / 6.0 * (q.nx_start_N_per_m * g.start_m.y() + 4 * q.nx_mid_N_per_m * mid.y() +
                                            q.nx_end_N_per_m * g.end_m.y());
-    r.bending_moment_z_N_m -= len / 6.0 * (q.nx_start_N_per_m * g.start_m.x() + 4 * q.nx_mid_N_per_m * mid.x() +
+    r.mz_N_m -= len / 6.0 * (q.nx_start_N_per_m * g.start_m.x() + 4 * q.nx_mid_N_per_m * mid.x() +
                                            q.nx_end_N_per_m * g.end_m.x());
     const double iq = q.nxy_mean_N_per_m * len;
-    r.shear_y_N += iq * t.x();
-    r.shear_z_N += iq * t.y();
-    r.torsion_N_m += iq * (g.start_m.x() * t.y() - g.start_m.y() * t.x());
+    r.fy_N += iq * t.x();
+    r.fz_N += iq * t.y();
+    r.mx_N_m += iq * (g.start_m.x() * t.y() - g.start_m.y() * t.x());
   }
   return r;
 }
 
-}  // namespace flexmdo::section
+}  // namespace flexmdo::domain

@@ -1,0 +1,107 @@
+#pragma once
+// A fuselage panel as the disciplines exchange it: what to size (spec and
+// load cases), the sized design with its reserve factors, and its
+// equivalent sandwich (the properties the shell model is built from).
+#include "flexmdo/domain/materials.hpp"
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace flexmdo::domain {
+
+/// The two panel concepts of the paper.
+enum class PanelConcept { Sandwich, Stiffened };
+/// "sandwich" or "stiffened" (case files, records, messages).
+const char* concept_name(PanelConcept c);
+
+/// Running loads of one load case, panel axes (x along the fuselage, y along
+/// the circumference), tension positive [N/m].
+struct LoadCase {
+  std::string name;
+  double nx_N_per_m = 0, ny_N_per_m = 0, nxy_N_per_m = 0;
+};
+
+struct PanelSpec {
+  std::string id;
+  double width_m = 0;        ///< along the circumference (b), > 0
+  double frame_pitch_m = 0;  ///< between frames (a = Ls), > 0
+  std::vector<LoadCase> load_cases;
+  PlyMaterial ply;
+  CoreMaterial core;
+};
+
+/// Widths, pitch, load cases finite and given, materials valid; InvalidInput naming the panel and field.
+void validate(const PanelSpec& spec);
+
+
+struct ReserveFactor {
+  std::string constraint;    ///< tsai_hill, face_wrinkling, crimping_compression, crimping_shear, panel_buckling
+  double value = 0;          ///< >= 1 feasible
+  std::string load_case;     ///< the case that drives it
+};
+
+/// The designed panel as an equivalent sandwich: two skins of fixed
+/// thickness and a core, orthotropic, chosen so that the membrane (A) and
+/// bending (D) stiffnesses and the mass per area of the design are reproduced.
+struct EquivalentPanel {
+  double skin_thickness_m = 0, core_thickness_m = 0;
+  double skin_e1_Pa = 0, skin_e2_Pa = 0, skin_g12_Pa = 0, skin_nu12 = 0, skin_density_kg_per_m3 = 0;
+  double core_e1_Pa = 0, core_e2_Pa = 0, core_g12_Pa = 0, core_nu12 = 0, core_density_kg_per_m3 = 0;
+  double core_transverse_shear_Pa = 0;  ///< the real core's G
+  double mass_per_area_kg_per_m2 = 0;
+};
+
+/// Membrane stiffness A [N/m] of an equivalent panel (skins and core at 0 deg).
+Eigen::Matrix3d membrane_stiffness(const EquivalentPanel& e);
+/// Bending stiffness D [N m] of an equivalent panel.
+Eigen::Matrix3d bending_stiffness(const EquivalentPanel& e);
+/// Axial membrane stiffness Ex t = 1 / a11 [N/m] (a = A^-1).
+double axial_stiffness_N_per_m(const EquivalentPanel& e);
+/// Reduced stiffness Q [Pa] of an orthotropic layer in its own axes.
+Eigen::Matrix3d orthotropic_q(double e1_Pa, double e2_Pa, double g12_Pa, double nu12);
+
+enum class SizingStatus { Feasible, Infeasible };
+
+struct PanelDesign {
+  std::string id;
+  SizingStatus status = SizingStatus::Infeasible;
+  std::string message;
+  std::vector<double> facing_layup_deg;   ///< one facing, bottom to top (symmetric)
+  double facing_thickness_m = 0;
+  double core_thickness_m = 0;
+  double height_m = 0;
+  double mass_per_area_kg_per_m2 = 0;
+  double mass_per_length_kg_per_m = 0;    ///< mass per area x width
+  std::vector<ReserveFactor> reserve_factors;  ///< the smallest of each constraint over the load cases
+  std::string limiting;                   ///< the smallest reserve factor's constraint
+  int layups_tried = 0;
+  int evaluations = 0;
+  EquivalentPanel equivalent;
+};
+
+/// The stiffened concept's geometry (docs/panel.md).
+struct StiffenedGeometry {
+  std::vector<double> skin_layup_deg;
+  int stiffener_plies = 1;
+  double web_height_m = 0;      ///< h
+  double spacing_m = 0;         ///< w1
+  double flange_width_m = 0;    ///< w2
+};
+
+/// A sized panel as a section sees it: the design (mass, reserve factors,
+/// equivalent) and, for the stiffened concept, its geometry.
+struct SizedPanel {
+  PanelDesign design;
+  bool stiffened = false;
+  StiffenedGeometry geometry;   ///< stiffened only
+};
+
+/// Sizes a batch of panels of one concept; one design per spec, in order.
+/// Implementations: panel::batch_sizer (this process) and the section
+/// sizer's DDS client of the panel sizers. Throws on failure.
+using PanelBatchSizer = std::function<std::vector<SizedPanel>(const std::vector<PanelSpec>&)>;
+
+}  // namespace flexmdo::domain

@@ -1,0 +1,50 @@
+#include "flexmdo/panel/batch.hpp"
+
+#include "flexmdo/util/errors.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
+
+namespace flexmdo::panel {
+
+PanelBatchSizer batch_sizer(domain::PanelConcept concept, double safety_factor, int threads) {
+  SizingOptions options;
+  options.safety_factor = safety_factor;
+  validate(options);
+  require_in_range("panel batch sizer", "threads", threads, 1, 256);
+  return [concept, options, threads](const std::vector<PanelSpec>& specs) {
+    std::vector<domain::SizedPanel> out(specs.size());
+    std::atomic<std::size_t> next{0};
+    std::exception_ptr failure;
+    std::mutex failure_mutex;
+    auto work = [&] {
+      for (std::size_t i = next++; i < specs.size(); i = next++) {
+        try {
+          if (concept == domain::PanelConcept::Sandwich) {
+            out[i].design = size_sandwich(specs[i], options);
+          } else {
+            auto s = size_stiffened(specs[i], options);
+            out[i].design = std::move(s.design);
+            out[i].stiffened = true;
+            out[i].geometry = s.geometry;
+          }
+        } catch (...) {
+          std::lock_guard<std::mutex> lock(failure_mutex);
+          if (!failure) failure = std::current_exception();
+        }
+      }
+    };
+    const int n = std::min<int>(threads, static_cast<int>(specs.size()));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n; ++t) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
+    return out;
+  };
+}
+
+}  // namespace flexmdo::panel
