@@ -2,7 +2,7 @@
 # condensation -> loads, the study record and its outputs.
 flexmdo_core_library(flexmdo_orchestrator_core
   SOURCES core/src/loop.cpp
-  LINK PUBLIC Eigen3::Eigen flexmdo::util)
+  LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::domain)
 target_include_directories(flexmdo_orchestrator_core PUBLIC core/include)
 
 flexmdo_test_program(orchestrator_core_test SOURCES core/tests/loop_test.cpp LINK flexmdo::orchestrator_core)

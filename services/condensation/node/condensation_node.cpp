@@ -323,7 +323,7 @@ void write_outputs(const std::string& dir, const flexmdo::CondensationRequest& r
   for (int i = 0; i < n; ++i) {
     const auto& l = m.dof_labels()[i];
     labels << i + 1 << ',' << l.station_id() << ',' << l.station_m() << ','
-           << to_string(static_cast<DofKind>(static_cast<int>(l.kind()))) << '\n';
+           << to_string(translate::from_idl(l.kind(), "dof label kind")) << '\n';
   }
   std::ofstream(dir + "/condensation.json") << to_json(reply).dump(1) << "\n";
   if (impl == Implementation::Shell) std::ofstream(dir + "/aft_fuselage.bdf") << bulk_data(request);

@@ -1,5 +1,7 @@
 #include "loads_node.hpp"
 
+#include "flexmdo/translate/idl.hpp"
+
 #include "flexmdo/util/csv.hpp"
 #include "flexmdo/dds/validate.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -14,46 +16,19 @@ namespace flexmdo::loads {
 
 namespace {
 
-const char* kQuantity[6] = {"shear_x_N", "shear_y_N", "shear_z_N", "torsion_N_m", "bending_moment_y_N_m",
-                            "bending_moment_z_N_m"};
-
-// Core load index (LoadIndex) <-> wire LoadQuantity: the orders differ.
-flexmdo::LoadQuantity to_idl_quantity(int q) {
-  static const flexmdo::LoadQuantity map[6] = {flexmdo::LOAD_SHEAR_X, flexmdo::LOAD_SHEAR_Y, flexmdo::LOAD_SHEAR_Z,
-                                               flexmdo::LOAD_TORSION, flexmdo::LOAD_BENDING_Y, flexmdo::LOAD_BENDING_Z};
-  return map[q];
-}
-const char* quantity_name(flexmdo::LoadQuantity q) {
-  switch (q) {
-    case flexmdo::LOAD_SHEAR_X: return kQuantity[kShearX];
-    case flexmdo::LOAD_SHEAR_Y: return kQuantity[kShearY];
-    case flexmdo::LOAD_SHEAR_Z: return kQuantity[kShearZ];
-    case flexmdo::LOAD_TORSION: return kQuantity[kTorsion];
-    case flexmdo::LOAD_BENDING_Y: return kQuantity[kMomentY];
-    case flexmdo::LOAD_BENDING_Z: return kQuantity[kMomentZ];
-  }
-  return "?";
-}
+constexpr const auto& kQuantity = domain::kLoadKey;
 
 flexmdo::BeamRole to_idl(BeamRole r) { return static_cast<flexmdo::BeamRole>(static_cast<int>(r)); }
 BeamRole from_idl(flexmdo::BeamRole r) { return static_cast<BeamRole>(static_cast<int>(r)); }
 
 flexmdo::StationLoads station_loads(double station, const LoadVector& l) {
-  flexmdo::StationLoads s;
-  s.station_m(station);
-  s.shear_x_N(l(kShearX));
-  s.shear_y_N(l(kShearY));
-  s.shear_z_N(l(kShearZ));
-  s.torsion_N_m(l(kTorsion));
-  s.bending_moment_y_N_m(l(kMomentY));
-  s.bending_moment_z_N_m(l(kMomentZ));
-  return s;
+  return translate::to_idl(domain::InternalLoads::from(l), station);
 }
 
 flexmdo::EnvelopePoint envelope_point(double station, const EnvelopePoint& p, const std::vector<GustCase>& gusts) {
   flexmdo::EnvelopePoint e;
   e.station_m(station);
-  e.quantity(to_idl_quantity(p.quantity));
+  e.quantity(translate::to_idl(static_cast<domain::LoadComponent>(p.quantity)));
   e.is_maximum(p.maximum);
   e.correlated(station_loads(station, p.correlated));
   e.gust_gradient_m(gusts[p.gust].gradient_m);
@@ -66,24 +41,6 @@ flexmdo::EnvelopePoint envelope_point(double station, const EnvelopePoint& p, co
 }
 
 }  // namespace
-
-flexmdo::StructuralMatrices to_structural_matrices(const MatrixOverride& ov) {
-  flexmdo::StructuralMatrices m;
-  m.component_name("aft_fuselage");
-  m.dof_count(static_cast<uint32_t>(ov.labels.size()));
-  for (const auto& l : ov.labels) {
-    flexmdo::DofLabel x;
-    x.station_id(l.station_id);
-    x.station_m(l.station_m);
-    x.kind(static_cast<flexmdo::DofKind>(static_cast<int>(l.kind)));
-    m.dof_labels().push_back(x);
-  }
-  m.stiffness_si().assign(ov.stiffness.data(), ov.stiffness.data() + ov.stiffness.size());
-  m.mass_si().assign(ov.mass.data(), ov.mass.data() + ov.mass.size());
-  m.root_held(true);
-  m.implementation(ov.source);
-  return m;
-}
 
 Aircraft from_request(const flexmdo::LoadsRequest& r) {
   Aircraft a;
@@ -161,14 +118,8 @@ Aircraft from_request(const flexmdo::LoadsRequest& r) {
   if (!r.aft_fuselage_override().empty()) {
     const auto& m = r.aft_fuselage_override()[0];
     dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
-    MatrixOverride ov;
-    ov.source = m.implementation().empty() ? "override" : m.implementation();
-    const auto n = static_cast<Eigen::Index>(m.dof_count());
-    for (const auto& l : m.dof_labels()) {
-      ov.labels.push_back({l.station_id(), l.station_m(), static_cast<DofKind>(static_cast<int>(l.kind()))});
-    }
-    ov.stiffness = Eigen::Map<const Eigen::MatrixXd>(m.stiffness_si().data(), n, n);
-    ov.mass = Eigen::Map<const Eigen::MatrixXd>(m.mass_si().data(), n, n);
+    MatrixOverride ov = translate::from_idl(m, "LoadsRequest.aft_fuselage_override[0]");
+    if (ov.source.empty()) ov.source = "override";
     a.aft_fuselage_override = std::move(ov);
   }
   try {
@@ -267,7 +218,7 @@ flexmdo::LoadsRequest to_request(const Aircraft& a) {
     x.body_axes(m.body_axes);
     r.monitoring_stations().push_back(x);
   }
-  if (a.aft_fuselage_override) r.aft_fuselage_override().push_back(to_structural_matrices(*a.aft_fuselage_override));
+  if (a.aft_fuselage_override) r.aft_fuselage_override().push_back(translate::to_idl(*a.aft_fuselage_override));
   return r;
 }
 
@@ -358,10 +309,10 @@ void fill_reply(const Aircraft& a, const AnalysisResult& r, const std::string& s
 
 nlohmann::json to_json(const flexmdo::LoadSet& set) {
   auto loads = [](const flexmdo::StationLoads& l) {
-    return nlohmann::json{{"station_m", l.station_m()}, {"shear_x_N", l.shear_x_N()}, {"shear_y_N", l.shear_y_N()},
-                          {"shear_z_N", l.shear_z_N()}, {"torsion_N_m", l.torsion_N_m()},
-                          {"bending_moment_y_N_m", l.bending_moment_y_N_m()},
-                          {"bending_moment_z_N_m", l.bending_moment_z_N_m()}};
+    nlohmann::json j = {{"station_m", l.station_m()}};
+    const domain::InternalLoads v = translate::from_idl(l);
+    for (int c = 0; c < domain::kLoadComponents; ++c) j[kQuantity[c]] = v[static_cast<domain::LoadComponent>(c)];
+    return j;
   };
   nlohmann::json j = {{"study_id", set.study_id()},
                       {"outer_iteration", set.outer_iteration()},
@@ -379,7 +330,7 @@ nlohmann::json to_json(const flexmdo::LoadSet& set) {
     nlohmann::json comp = {{"beam", c.beam_name()}, {"role", to_string(from_idl(c.role()))}};
     for (const auto& s : c.static_loads()) comp["static"].push_back(loads(s));
     for (const auto& e : c.envelope()) {
-      comp["envelope"].push_back({{"station_m", e.station_m()}, {"quantity", quantity_name(e.quantity())},
+      comp["envelope"].push_back({{"station_m", e.station_m()}, {"quantity", kQuantity[translate::from_idl(e.quantity(), "envelope quantity")]},
                                   {"extreme", e.is_maximum() ? "max" : "min"}, {"correlated", loads(e.correlated())},
                                   {"gust_gradient_m", e.gust_gradient_m()}, {"gust_sign", e.gust_sign()},
                                   {"time_s", e.time_s()}});

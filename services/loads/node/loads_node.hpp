@@ -17,8 +17,6 @@ namespace flexmdo::loads {
 /// The aircraft of a request; throws InvalidInput prefixed "LoadsRequest: "
 /// naming the member, value and allowed range.
 Aircraft from_request(const flexmdo::LoadsRequest& request);
-/// An aft-fuselage override as the wire's StructuralMatrices (column-major, labelled).
-flexmdo::StructuralMatrices to_structural_matrices(const MatrixOverride& override_matrices);
 /// The request that carries an aircraft (what a client sends).
 flexmdo::LoadsRequest to_request(const Aircraft& aircraft);
 /// The load set of an analysis for the live topic and the reply.

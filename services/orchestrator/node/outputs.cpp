@@ -3,6 +3,7 @@
 #include "plots.hpp"
 #include "study.hpp"
 
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 
 #include <algorithm>
@@ -19,18 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int quantity_of(flexmdo::LoadQuantity q) {
-  switch (q) {
-    case LOAD_SHEAR_X: return 0;
-    case LOAD_SHEAR_Y: return 1;
-    case LOAD_SHEAR_Z: return 2;
-    case LOAD_BENDING_Y: return 3;
-    case LOAD_BENDING_Z: return 4;
-    case LOAD_TORSION: return 5;
-  }
-  return 0;
-}
-
 const flexmdo::ComponentLoads* aft_component(const flexmdo::LoadSet& set) {
   for (const auto& c : set.components()) if (c.role() == BEAM_AFT_FUSELAGE) return &c;
   return nullptr;
@@ -39,15 +28,14 @@ const flexmdo::ComponentLoads* aft_component(const flexmdo::LoadSet& set) {
 // Per station: static value, envelope max and min of each quantity.
 struct AlongFuselage {
   std::vector<double> station_m;
-  std::vector<std::array<double, 6>> static_loads, maximum, minimum;
+  std::vector<domain::InternalLoads> static_loads, maximum, minimum;
 };
 
 AlongFuselage along(const flexmdo::ComponentLoads& c) {
   AlongFuselage a;
   for (const auto& s : c.static_loads()) {
     a.station_m.push_back(s.station_m());
-    std::array<double, 6> v{};
-    for (int q = 0; q < 6; ++q) v[q] = load_component(s, q);
+    const domain::InternalLoads v = translate::from_idl(s);
     a.static_loads.push_back(v);
     a.maximum.push_back(v);
     a.minimum.push_back(v);
@@ -55,8 +43,8 @@ AlongFuselage along(const flexmdo::ComponentLoads& c) {
   for (const auto& e : c.envelope()) {
     for (std::size_t i = 0; i < a.station_m.size(); ++i) {
       if (a.station_m[i] != e.station_m()) continue;
-      const int q = quantity_of(e.quantity());
-      const double v = load_component(e.correlated(), q);
+      const domain::LoadComponent q = translate::from_idl(e.quantity(), "envelope quantity");
+      const double v = translate::from_idl(e.correlated())[q];
       if (e.is_maximum()) a.maximum[i][q] = std::max(a.maximum[i][q], v);
       else a.minimum[i][q] = std::min(a.minimum[i][q], v);
     }
@@ -97,42 +85,45 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
     const AlongFuselage a = along(*aft);
     std::ofstream f(dir + "/aft_fuselage_loads.csv");
     f << "station_m";
-    for (const char* q : kLoadNames) f << ",static_" << q << ",max_" << q << ",min_" << q;
+    for (const char* q : domain::kLoadKey) f << ",static_" << q << ",max_" << q << ",min_" << q;
     f << "\n" << std::setprecision(10);
     for (std::size_t i = 0; i < a.station_m.size(); ++i) {
       f << a.station_m[i];
-      for (int q = 0; q < 6; ++q) f << "," << a.static_loads[i][q] << "," << a.maximum[i][q] << "," << a.minimum[i][q];
+      for (int c = 0; c < domain::kLoadComponents; ++c) {
+        const auto q = static_cast<domain::LoadComponent>(c);
+        f << "," << a.static_loads[i][q] << "," << a.maximum[i][q] << "," << a.minimum[i][q];
+      }
       f << "\n";
     }
-    const char* titles[6] = {"axial force", "lateral shear force Fy", "vertical shear force Fz",
-                             "bending moment My", "bending moment Mz", "torsion Mx"};
-    const char* units[6] = {"N", "N", "N", "N m", "N m", "N m"};
+    using domain::Fy, domain::Fz, domain::Mx, domain::My, domain::Mz;
+    const std::array<std::string, 6> titles = {"axial force", "lateral shear force Fy", "vertical shear force Fz",
+                                                "torsion Mx", "bending moment My", "bending moment Mz"};
     // Lateral loads only when there are any (a vertical gust on a symmetric
     // aircraft leaves them at round-off).
     double vertical = 0, lateral = 0;
     for (std::size_t i = 0; i < a.station_m.size(); ++i) {
-      vertical = std::max({vertical, std::abs(a.maximum[i][2]), std::abs(a.minimum[i][2])});
-      lateral = std::max({lateral, std::abs(a.maximum[i][1]), std::abs(a.minimum[i][1])});
+      vertical = std::max({vertical, std::abs(a.maximum[i][Fz]), std::abs(a.minimum[i][Fz])});
+      lateral = std::max({lateral, std::abs(a.maximum[i][Fy]), std::abs(a.minimum[i][Fy])});
     }
-    std::vector<int> shown = {2, 3, 5};
-    if (lateral > 1e-6 * vertical) shown = {2, 3, 1, 4, 5};
-    for (int q : shown) {
+    std::vector<domain::LoadComponent> shown = {Fz, My, Mx};
+    if (lateral > 1e-6 * vertical) shown = {Fz, My, Fy, Mz, Mx};
+    for (const domain::LoadComponent q : shown) {
       Series st{"1 g static", a.station_m, {}}, mx{"gust max", a.station_m, {}, true}, mn{"gust min", a.station_m, {}, true};
       for (std::size_t i = 0; i < a.station_m.size(); ++i) {
         st.y.push_back(a.static_loads[i][q]);
         mx.y.push_back(a.maximum[i][q]);
         mn.y.push_back(a.minimum[i][q]);
       }
-      const std::string name = std::string("aft_fuselage_") + kLoadNames[q] + ".svg";
+      const std::string name = std::string("aft_fuselage_") + domain::kLoadKey[q] + ".svg";
       write_text(dir + "/" + name, svg_line_plot(cs.concept + ": " + titles[q] + " along the aft fuselage",
                                                  "station from the aft fuselage root [m]",
-                                                 std::string(titles[q]) + " [" + units[q] + "]", {st, mx, mn}));
+                                                 titles[q] + " [" + domain::kLoadUnit[q] + "]", {st, mx, mn}));
       plots.push_back(fs::path(dir).filename().string() + "/" + name);
     }
     // Root time histories: static + dynamic increment.
     std::ofstream h(dir + "/aft_root_histories.csv");
     h << "gust_gradient_m,gust_sign,time_s";
-    for (const char* q : kLoadNames) h << "," << q;
+    for (const char* q : domain::kLoadKey) h << "," << q;
     h << "\n" << std::setprecision(10);
     std::vector<Series> my;
     const auto& root = aft->static_loads().front();
@@ -140,7 +131,8 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
       Series s{"H " + fixed(r.gust_gradient_m(), 1) + " m " + (r.gust_sign() > 0 ? "up" : "down"), r.time_s(), {}};
       for (std::size_t t = 0; t < r.time_s().size(); ++t) {
         h << r.gust_gradient_m() << "," << r.gust_sign() << "," << r.time_s()[t];
-        for (int q = 0; q < 6; ++q) h << "," << load_component(root, q) + load_component(r.increments()[t], q);
+        const domain::LoadVector total = translate::from_idl(root).vector() + translate::from_idl(r.increments()[t]).vector();
+        for (int q = 0; q < domain::kLoadComponents; ++q) h << "," << total[q];
         h << "\n";
         s.y.push_back(root.bending_moment_y_N_m() + r.increments()[t].bending_moment_y_N_m());
       }

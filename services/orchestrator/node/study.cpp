@@ -6,6 +6,8 @@
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/structure.hpp"
 #include "flexmdo/dds/request_reply.hpp"
+#include "flexmdo/dds/validate.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/checksum.hpp"
 #include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -130,9 +132,12 @@ std::vector<double> elastic_frequencies_hz(const loads::Aircraft& aircraft) {
   return f;
 }
 
-nlohmann::json loads_json(const RootLoads& r) {
+nlohmann::json loads_json(const domain::InternalLoads& r) {
   nlohmann::json j;
-  for (int q = 0; q < 6; ++q) j[kLoadNames[q]] = r[q];
+  for (int c = 0; c < domain::kLoadComponents; ++c) {
+    const auto q = static_cast<domain::LoadComponent>(c);
+    j[domain::kLoadKey[q]] = r[q];
+  }
   return j;
 }
 
@@ -291,7 +296,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
                                    " (the structure changed less than study.loads_reuse_tolerance)");
     }
     const auto& set = loads.load_set();
-    const RootLoads root = design_root_loads(set);
+    const domain::InternalLoads root = design_root_loads(set);
     it["loads"]["stable"] = set.stable();
     it["loads"]["max_real_eigenvalue_per_s"] = set.max_real_eigenvalue_per_s();
     it["loads"]["aft_fuselage_matrices_source"] = set.aft_fuselage_matrices_source();
@@ -301,7 +306,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     {
       char line[200];
       std::snprintf(line, sizeof line, "%s, root My %.4g N m, Fz %.4g N, Mx %.4g N m", set.stable() ? "stable" : "UNSTABLE",
-                    root[3], root[2], root[5]);
+                    root.my_N_m, root.fz_N, root.mx_N_m);
       say(concept, k, "loads", line);
     }
 
@@ -376,23 +381,26 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
       return fail(Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
                                        cond.status().message());
     }
-    const auto& mats = cond.matrices();
-    const std::size_t n = mats.dof_count();
+    domain::StructuralMatrices condensed;
+    try {
+      dds::validate_structural_matrices(cond.matrices(), "CondensationReply.matrices");
+      condensed = translate::from_idl(cond.matrices(), "CondensationReply.matrices");
+    } catch (const InvalidInput& e) {
+      return fail(Verdict::Failed, std::string("the condensation's matrices are not usable: ") + e.what());
+    }
+    const std::size_t n = condensed.labels.size();
     if (n != own.labels.size()) {
       return fail(Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
                                    "fuselage has " + std::to_string(own.labels.size()));
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const auto& l = mats.dof_labels()[i];
-      if (l.station_id() != own.labels[i].station_id ||
-          static_cast<int>(l.kind()) != static_cast<int>(own.labels[i].kind)) {
+      if (condensed.labels[i].station_id != own.labels[i].station_id || condensed.labels[i].kind != own.labels[i].kind) {
         return fail(Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
                                          std::to_string(own.labels[i].station_id) + ")");
       }
     }
-    const auto size = static_cast<Eigen::Index>(n);  // the wire's matrices are column-major
-    const Eigen::MatrixXd kc = Eigen::Map<const Eigen::MatrixXd>(mats.stiffness_si().data(), size, size);
-    const Eigen::MatrixXd mc = Eigen::Map<const Eigen::MatrixXd>(mats.mass_si().data(), size, size);
+    const Eigen::MatrixXd& kc = condensed.stiffness;
+    const Eigen::MatrixXd& mc = condensed.mass;
     const Eigen::MatrixXd mass_for_loads =
         combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
     const MatrixCheck mcheck = check_matrices(kc, mass_for_loads);
@@ -400,7 +408,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     out.condensation = cond;
     out.mass_for_loads = mass_for_loads;
     out.has_condensation = true;
-    it["condensation"]["implementation"] = mats.implementation();
+    it["condensation"]["implementation"] = condensed.source;
     it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
     it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
     it["condensation"]["held_root_mass_kg"] = cond.held_root_mass_kg();
@@ -416,7 +424,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
                        {"matrices", mcheck.message},
                        {"stable", stable}};
     say(concept, k, "condensation",
-        std::string(mats.implementation()) + ": first frequency " +
+        condensed.source + ": first frequency " +
             (cond.frequencies_hz().empty() ? std::string("?") : format_value(std::round(cond.frequencies_hz()[0] * 100) / 100)) +
             " Hz; " + mcheck.message);
 
@@ -449,7 +457,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     ov.labels = own.labels;
     ov.stiffness = kc;
     ov.mass = mass_for_loads;
-    ov.source = mats.implementation();
+    ov.source = condensed.source;
     candidate.aft_fuselage_override = ov;
     const std::vector<double> candidate_frequencies = elastic_frequencies_hz(candidate);
     const StructureChange change = structure_change(used_frequencies, candidate_frequencies, used_stiffness, kc,
@@ -476,29 +484,16 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
 
 }  // namespace
 
-double load_component(const flexmdo::StationLoads& l, int q) {
-  switch (q) {
-    case 0: return l.shear_x_N();
-    case 1: return l.shear_y_N();
-    case 2: return l.shear_z_N();
-    case 3: return l.bending_moment_y_N_m();
-    case 4: return l.bending_moment_z_N_m();
-    default: return l.torsion_N_m();
-  }
-}
-
-RootLoads design_root_loads(const flexmdo::LoadSet& set) {
-  RootLoads r{};
+domain::InternalLoads design_root_loads(const flexmdo::LoadSet& set) {
+  domain::LoadVector r = domain::LoadVector::Zero();
   for (const auto& c : set.components()) {
     if (c.role() != BEAM_AFT_FUSELAGE) continue;
-    auto take = [&](const flexmdo::StationLoads& l) {
-      for (int i = 0; i < 6; ++i) r[i] = std::max(r[i], std::abs(load_component(l, i)));
-    };
+    auto take = [&](const flexmdo::StationLoads& l) { r = r.cwiseMax(translate::from_idl(l).vector().cwiseAbs()); };
     if (!c.static_loads().empty()) take(c.static_loads()[0]);
     const double root = c.static_loads().empty() ? 0.0 : c.static_loads()[0].station_m();
     for (const auto& e : c.envelope()) if (e.station_m() == root) take(e.correlated());
   }
-  return r;
+  return domain::InternalLoads::from(r);
 }
 
 Verdict StudyResult::verdict() const {

@@ -87,14 +87,8 @@ StudyResult run_study(const StudyCase& study_case, const StudySettings& settings
 /// plots (SVG); convergence.svg, layout.svg and report.html.
 void write_study_outputs(const StudyCase& study_case, const StudySettings& settings, const StudyResult& result);
 
-/// The six internal loads in the order of RootLoads (Fx, Fy, Fz, My, Mz, Mx),
-/// with the names they have in results.json and the CSV files.
-inline constexpr const char* kLoadNames[6] = {"shear_x_N", "shear_y_N", "shear_z_N", "bending_moment_y_N_m",
-                                              "bending_moment_z_N_m", "torsion_N_m"};
-double load_component(const flexmdo::StationLoads& loads, int index);
-
-/// The six design root loads of the aft fuselage of a load set (Fx, Fy, Fz,
-/// My, Mz, Mx): the largest magnitudes over 1 g and the gust envelope.
-RootLoads design_root_loads(const flexmdo::LoadSet& set);
+/// The six design root loads of the aft fuselage of a load set: the largest
+/// magnitude of each over 1 g and the gust envelope.
+domain::InternalLoads design_root_loads(const flexmdo::LoadSet& set);
 
 }  // namespace flexmdo::orchestrator

@@ -444,10 +444,12 @@ nlohmann::json to_json(const flexmdo::SectionRequest& r, const flexmdo::SectionD
                         {"pitch_evaluations", s.pitch_evaluations()},
                         {"stiffness_iterations", s.stiffness_iterations()}};
     for (const auto& l : s.root_loads()) {
-      x["root_loads"].push_back({{"case", l.load_case_name()}, {"shear_x_N", l.axial_x_N()}, {"shear_y_N", l.shear_y_N()},
-                                 {"shear_z_N", l.shear_z_N()}, {"torsion_N_m", l.torsion_x_N_m()},
-                                 {"bending_moment_y_N_m", l.bending_moment_y_N_m()},
-                                 {"bending_moment_z_N_m", l.bending_moment_z_N_m()}});
+      nlohmann::json r = {{"case", l.load_case_name()}};
+      const InternalLoads v = translate::from_idl(l);
+      for (int c = 0; c < domain::kLoadComponents; ++c) {
+        r[domain::kLoadKey[c]] = v[static_cast<domain::LoadComponent>(c)];
+      }
+      x["root_loads"].push_back(std::move(r));
     }
     for (std::size_t i = 0; i < s.panels().size(); ++i) {
       nlohmann::json p = panel::to_json(s.panels()[i]);

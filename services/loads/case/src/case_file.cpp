@@ -302,8 +302,7 @@ Aircraft read_case_text(const std::string& yaml, const std::string& source) {
 }
 
 Aircraft read_case_yaml(const YAML::Node& root, const std::string& source) {
-  MapReader top(root, "case", source);
-  for (const char* k : kOtherDisciplineKeys) top.has(k);
+  MapReader top = case_top_level(root, source);
   Aircraft a;
   {
     MapReader r(top.child("aircraft"), "aircraft", source);

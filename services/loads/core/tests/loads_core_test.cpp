@@ -235,8 +235,8 @@ TEST(RigidAircraft, LoadsComeFromForceSummationAndScaleWithTheLoadFactor) {
   const double mg = 6000 * kGravity_m_per_s2;
   const LoadVector root = r.trim.loads[0];
   const double shear = 0.76 - 2.0 / 3.0, mid_moment = -(2.5 * (0.52 - 1.0 / 3.0) + 7.5 * (0.24 - 1.0 / 3.0));
-  EXPECT_NEAR(root(kShearZ), shear * mg, 1e-9 * mg);
-  EXPECT_NEAR(root(kMomentY), 0.0, 1e-9 * mg);
+  EXPECT_NEAR(root(domain::Fz), shear * mg, 1e-9 * mg);
+  EXPECT_NEAR(root(domain::My), 0.0, 1e-9 * mg);
   ASSERT_EQ(r.motions.size(), 1u);
   const double n_max = r.motions[0].load_factor_max;
   EXPECT_NEAR(n_max - 1, 2.5486, 0.005 * 2.5486) << "peak load factor increment, closed form 2.5486";
@@ -245,12 +245,12 @@ TEST(RigidAircraft, LoadsComeFromForceSummationAndScaleWithTheLoadFactor) {
     for (const auto& p : points) if (p.quantity == q && p.maximum) return p;
     return EnvelopePoint{};
   };
-  EXPECT_NEAR(max_of(env, kShearZ).value, shear * mg * n_max, 1e-6 * mg);
-  EXPECT_NEAR(max_of(env, kShearZ).load_factor, n_max, 1e-9);
+  EXPECT_NEAR(max_of(env, domain::Fz).value, shear * mg * n_max, 1e-6 * mg);
+  EXPECT_NEAR(max_of(env, domain::Fz).load_factor, n_max, 1e-9);
   ASSERT_EQ(r.monitoring.size(), 2u);
-  EXPECT_NEAR(r.monitoring[0].static_loads(kShearZ), shear * mg, 1e-9 * mg);
-  EXPECT_NEAR(r.monitoring[0].static_loads(kMomentY), mid_moment * mg, 1e-9 * mg);
-  EXPECT_NEAR(max_of(r.monitoring[0].envelope.points, kMomentY).value, mid_moment * mg * n_max, 1e-6 * mg);
+  EXPECT_NEAR(r.monitoring[0].static_loads(domain::Fz), shear * mg, 1e-9 * mg);
+  EXPECT_NEAR(r.monitoring[0].static_loads(domain::My), mid_moment * mg, 1e-9 * mg);
+  EXPECT_NEAR(max_of(r.monitoring[0].envelope.points, domain::My).value, mid_moment * mg * n_max, 1e-6 * mg);
   for (int q = 0; q < 6; ++q) EXPECT_DOUBLE_EQ(r.monitoring[1].static_loads(q), root(q)) << "component " << q;
 }
 
@@ -526,8 +526,8 @@ TEST(Bizjet, FrequenciesAreInTheUsualRangeAndTheClosedLoopIsStable) {
   const auto& wing_root = r.envelope[wing_station];
   double static_moment = 0, max_moment = 0;
   for (const auto& p : wing_root.points) {
-    if (p.quantity == kMomentY && p.maximum) max_moment = p.value;
-    if (p.quantity == kMomentY && !p.maximum) static_moment = p.value;
+    if (p.quantity == domain::My && p.maximum) max_moment = p.value;
+    if (p.quantity == domain::My && !p.maximum) static_moment = p.value;
   }
   EXPECT_GT(max_moment, static_moment);
 }

@@ -158,7 +158,7 @@ TEST(LoadsTranslator, TheLoadSetCarriesLoadFactorsAndMonitoringStations) {
   EXPECT_GT(set.gusts()[0].load_factor_max(), 1.5);
   ASSERT_EQ(set.monitoring().size(), 1u);
   EXPECT_EQ(set.monitoring()[0].name(), "wing_cut");
-  EXPECT_DOUBLE_EQ(set.monitoring()[0].static_loads().bending_moment_y_N_m(), r.monitoring[0].static_loads(kMomentY));
+  EXPECT_DOUBLE_EQ(set.monitoring()[0].static_loads().bending_moment_y_N_m(), r.monitoring[0].static_loads(domain::My));
   EXPECT_EQ(set.monitoring()[0].envelope().size(), 12u);
   EXPECT_EQ(set.aerodynamic_method(), "strip");
 }
@@ -216,7 +216,7 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
                    : e.quantity() == LOAD_SHEAR_Z   ? e.correlated().shear_z_N()
                                                     : 0.0;
     if (e.quantity() == LOAD_BENDING_Y || e.quantity() == LOAD_TORSION || e.quantity() == LOAD_SHEAR_Z) {
-      const int q = e.quantity() == LOAD_BENDING_Y ? kMomentY : e.quantity() == LOAD_TORSION ? kTorsion : kShearZ;
+      const int q = e.quantity() == LOAD_BENDING_Y ? domain::My : e.quantity() == LOAD_TORSION ? domain::Mx : domain::Fz;
       bool found = false;
       for (std::size_t st = 0; st < result.envelope.size() && !found; ++st) {
         for (const auto& p : result.envelope[st].points) {

@@ -37,12 +37,12 @@ ConvergenceCheck check_convergence(const IterationState& prev, const IterationSt
                   std::max(std::abs(cur.structural_mass_kg), 1e-12);
   for (int group = 0; group < 2; ++group) {
     double scale = 0;
+    // Forces (Fx Fy Fz) and moments (Mx My Mz) each against their own scale.
+    const domain::LoadVector now = cur.root_loads.vector(), before = prev.root_loads.vector();
+    for (int k = 3 * group; k < 3 * group + 3; ++k) scale = std::max({scale, std::abs(now[k]), std::abs(before[k])});
     for (int k = 3 * group; k < 3 * group + 3; ++k) {
-      scale = std::max({scale, std::abs(cur.root_loads[k]), std::abs(prev.root_loads[k])});
-    }
-    for (int k = 3 * group; k < 3 * group + 3; ++k) {
-      const double d = std::abs(cur.root_loads[k] - prev.root_loads[k]);
-      const double ref = std::max({std::abs(cur.root_loads[k]), 0.05 * scale, 1e-300});
+      const double d = std::abs(now[k] - before[k]);
+      const double ref = std::max({std::abs(now[k]), 0.05 * scale, 1e-300});
       c.root_load_change = std::max(c.root_load_change, d / ref);
     }
   }

@@ -110,14 +110,14 @@ TEST(Convergence, EachCriterionAtItsTolerance) {
   EXPECT_NEAR(heavy.mass_change, 1.2 / 101.2, 1e-12);
   // Root loads: one moment 3 % off.
   auto b = a;
-  b.root_loads[4] *= 1.03;
+  b.root_loads.my_N_m *= 1.03;
   const auto loads = check_convergence(a, b, o);
   EXPECT_FALSE(loads.converged);
   EXPECT_NEAR(loads.root_load_change, 0.03 / 1.03, 1e-12);
   // A load near zero is measured against 5 % of the largest of its group, not itself.
   auto c = a, d = a;
-  c.root_loads[0] = 0;
-  d.root_loads[0] = 0.5;  // 0.5 N against 5 % of 1000 N: 1 %
+  c.root_loads.fx_N = 0;
+  d.root_loads.fx_N = 0.5;  // 0.5 N against 5 % of 1000 N: 1 %
   EXPECT_TRUE(check_convergence(c, d, o).converged);
   // Layout: a length change of 6 cm, and a changed section count.
   EXPECT_FALSE(check_convergence(a, state(100, 1000, {3.44, 3.66}), o).layout_stable);

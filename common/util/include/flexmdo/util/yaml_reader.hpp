@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <exception>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -26,6 +27,7 @@ class MapReader {
   MapReader(const YAML::Node& node, std::string path, const std::string& source)
       : node_(node), path_(std::move(path)), source_(source) {
     if (!node_.IsMap()) fail(node_, path_ + " must be a map of key: value");
+    reject_duplicate_keys();
   }
   ~MapReader() noexcept(false) {
     if (std::uncaught_exceptions() == 0) finish();
@@ -105,6 +107,21 @@ class MapReader {
   }
 
  private:
+  // YAML keeps both entries of a repeated key and lookup finds the first,
+  // so a second value (even out of range) would go unnoticed: refused here.
+  void reject_duplicate_keys() const {
+    std::map<std::string, int> line_of;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      const std::string key = it->first.as<std::string>("?");
+      const int line = it->first.Mark().line + 1;
+      const auto [first, inserted] = line_of.emplace(key, line);
+      if (!inserted) {
+        fail(it->first, "duplicate key '" + key + "' in " + path_ + " (also at line " + std::to_string(first->second) +
+                            "); give each key once");
+      }
+    }
+  }
+
   double as_number(const YAML::Node& c, const std::string& where) const {
     if (!c.IsScalar()) fail(c, where + " must be a number");
     try {
@@ -122,6 +139,26 @@ class MapReader {
   std::set<std::string> used_;
   bool finished_ = false;
 };
+
+/// The top-level keys of a case file, one list for every reader: each part
+/// belongs to one discipline's reader (docs/case-file.md).
+///   loads:         aircraft, flight, gust, loads_options, aerodynamics, monitoring_stations
+///   section sizer: materials, sections (and its outline, read by the condensation too)
+///   condensation:  condensation
+///   orchestrator:  study
+///   free notes:    structure, panels (documentation of the case, not read)
+inline constexpr const char* kCaseKeys[] = {"aircraft", "flight",    "gust",         "loads_options", "aerodynamics",
+                                            "monitoring_stations",  "materials",    "sections",      "condensation",
+                                            "study",    "structure", "panels"};
+
+/// The top level of a case file read strictly: duplicate keys and keys not
+/// in kCaseKeys fail (naming the line and the allowed keys); a reader asks
+/// for its own parts with child() or has().
+inline MapReader case_top_level(const YAML::Node& root, const std::string& source) {
+  MapReader top(root, "case", source);
+  for (const char* key : kCaseKeys) top.has(key);
+  return top;
+}
 
 /// A validator's message ("beams[2] 'right_wing' strips[6]: cd0 = ... ") made
 /// "source:line: message": the line of the key it names, looked up below

@@ -11,10 +11,6 @@
 
 namespace flexmdo::loads {
 
-/// Top-level keys that belong to other disciplines and are left to them.
-inline constexpr const char* kOtherDisciplineKeys[] = {"structure", "study", "materials", "panels",
-                                                       "sections", "condensation"};
-
 /// The aircraft, flight, gust and loads options of a case file.
 Aircraft read_case_file(const std::string& path);
 /// The same from YAML text; `source` names it in messages.

@@ -11,6 +11,7 @@
 // mass and no load (exact); they stay where a surface is attached.
 //
 // Equations: M q'' + (C - C_a) q' + (K - K_a) q = Q0 + B_c u + B_g w_g(t).
+#include "flexmdo/domain/loads.hpp"
 #include "flexmdo/loads/model.hpp"
 
 #include <Eigen/Dense>
@@ -41,10 +42,9 @@ struct LoadStation {
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
 };
 
-/// Components of one internal load, in the station's reporting axes:
-/// shear x, y, z [N], moment about x (torsion), y, z [N m].
-using LoadVector = Eigen::Matrix<double, 6, 1>;
-enum LoadIndex { kShearX = 0, kShearY = 1, kShearZ = 2, kTorsion = 3, kMomentY = 4, kMomentZ = 5 };
+/// Components of one internal load, in the station's reporting axes, in
+/// the canonical order of flexmdo/domain/loads.hpp (Fx Fy Fz Mx My Mz).
+using domain::LoadVector;
 
 /// Controls u: elevator, aileron (right trailing edge down +), rudder [rad], thrust change [N].
 inline constexpr int kControlCount = 4;

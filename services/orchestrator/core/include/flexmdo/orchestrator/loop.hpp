@@ -3,6 +3,8 @@
 // a structure is stable, whether new aft fuselage matrices change the
 // aircraft enough to call the loads again, and the aft fuselage mass the
 // loads model gets (docs/orchestrator.md).
+#include "flexmdo/domain/loads.hpp"
+
 #include <Eigen/Dense>
 
 #include <array>
@@ -31,14 +33,13 @@ struct StudyOptions {
 /// Throws InvalidInput naming the study.* key, its value and range.
 void validate(const StudyOptions& options, const std::string& source);
 
-/// The six design root loads of the aft fuselage: the largest magnitude of
-/// Fx, Fy, Fz, My, Mz, Mx over the 1 g case and the gust envelope.
-using RootLoads = std::array<double, 6>;
 
 /// What the convergence test compares from one iteration to the next.
 struct IterationState {
   double structural_mass_kg = 0;          ///< the aft fuselage's sized sections and frames
-  RootLoads root_loads{};                 ///< the loads the sections were sized for
+  /// The aft fuselage design root loads the sections were sized for: the
+  /// largest magnitude of each over the 1 g case and the gust envelope.
+  domain::InternalLoads root_loads;
   std::vector<double> section_lengths_m;  ///< the layout, root first
 };
 
