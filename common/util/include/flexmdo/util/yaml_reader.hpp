@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <exception>
-#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -27,7 +26,6 @@ class MapReader {
   MapReader(const YAML::Node& node, std::string path, const std::string& source)
       : node_(node), path_(std::move(path)), source_(source) {
     if (!node_.IsMap()) fail(node_, path_ + " must be a map of key: value");
-    reject_duplicate_keys();
   }
   ~MapReader() noexcept(false) {
     if (std::uncaught_exceptions() == 0) finish();
@@ -107,21 +105,6 @@ class MapReader {
   }
 
  private:
-  // YAML keeps both entries of a repeated key and lookup finds the first,
-  // so a second value (even out of range) would go unnoticed: refused here.
-  void reject_duplicate_keys() const {
-    std::map<std::string, int> line_of;
-    for (auto it = node_.begin(); it != node_.end(); ++it) {
-      const std::string key = it->first.as<std::string>("?");
-      const int line = it->first.Mark().line + 1;
-      const auto [first, inserted] = line_of.emplace(key, line);
-      if (!inserted) {
-        fail(it->first, "duplicate key '" + key + "' in " + path_ + " (also at line " + std::to_string(first->second) +
-                            "); give each key once");
-      }
-    }
-  }
-
   double as_number(const YAML::Node& c, const std::string& where) const {
     if (!c.IsScalar()) fail(c, where + " must be a number");
     try {
