@@ -101,6 +101,29 @@ struct NodeRef {
   int node = -1;
 };
 
+// Kinematics (6 x n) at span station s of beam b, rigid part included, and
+// the element between which nodes k, k + 1 it lies, at what fraction xi.
+struct SpanPoint {
+  MatrixXd js;
+  int k = 0;
+  double xi = 0;
+  Vector3d r = Vector3d::Zero();
+};
+
+// One element from its force point and the point where its angle of attack
+// is taken (the strip's 3/4 chord, or the panel's control point).
+struct ElementGeometry {
+  MatrixXd js, jac;
+  int k = 0;
+  double xi = 0;
+  double downwash_gradient = 0;
+  Vector3d force_offset = Vector3d::Zero();  // force point from the axis point the kinematics ride on
+};
+
+// The aft fuselage's DOFs at each station, in the override layout.
+const DofKind kAftLayout[5] = {DofKind::TranslationY, DofKind::TranslationZ, DofKind::RotationX, DofKind::RotationY,
+                               DofKind::RotationZ};
+
 }  // namespace
 
 LoadVector LinearModel::stiff_components(bool fuselage) {
@@ -113,25 +136,105 @@ LoadVector LinearModel::stiff_components(bool fuselage) {
   return s;
 }
 
+// The workspace of LinearModel's construction: the full model (every DOF,
+// before the massless slopes are condensed) as the stages build it.
+struct LinearModel::Assembly {
+  const std::vector<Beam>* beams = nullptr;
+  double qdyn = 0;
+  int nb = 0;
+  std::vector<Frame> frames;
+  std::vector<DofInfo> full;
+  std::vector<std::vector<int>> first_dof;
+  int n = 0;
+  std::vector<NodeRef> parent;
+  std::vector<std::vector<MatrixXd>> jel;
+  std::vector<std::vector<Vector3d>> pos;
+  std::vector<std::vector<int>> node_id;
+  int node_count = 0;
+  int aft = -1;
+  bool overridden = false;
+  MatrixXd kfull;
+  MatrixXd kaft;
+  MatrixXd maft;
+  MatrixXd kov_full;
+  MatrixXd lrfull;
+  MatrixXd mfull;
+  Eigen::VectorXd q0full;
+  MatrixXd kafull;
+  MatrixXd cafull;
+  MatrixXd bufull;
+  bool lattice = false;
+  std::vector<ElementGeometry> egeo;
+  std::vector<LatticePanel> panels;  ///< vortex lattice only
+  MatrixXd fq;
+  MatrixXd bgfull;
+  MatrixXd pdfull;
+
+  SpanPoint span_point(int b, double station) const {
+    const auto& beam = (*beams)[b];
+    SpanPoint p;
+    std::size_t k = 0;
+    while (k + 2 < beam.sections.size() && beam.sections[k + 1].station_m < station) ++k;
+    const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
+    p.xi = std::clamp((station - s0) / (s1 - s0), 0.0, 1.0);
+    p.k = static_cast<int>(k);
+    p.r = beam.attach_m + station * frames[b].d;
+    p.js = (1 - p.xi) * jel[b][k] + p.xi * jel[b][k + 1] + rigid_kinematics(p.r, n);
+    return p;
+  }
+
+  MatrixXd label_rows(const std::vector<DofLabel>& labels, bool with_rigid) const {
+    MatrixXd rows(labels.size(), n);
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      const auto& l = labels[k];
+      MatrixXd j = jel[aft][l.station_id];
+      if (with_rigid) j += rigid_kinematics(pos[aft][l.station_id], n);
+      const Vector3d axis = label_axis(l.kind);
+      rows.row(static_cast<int>(k)) = axis.transpose() * (label_is_rotation(l.kind) ? j.bottomRows<3>() : j.topRows<3>());
+    }
+    return rows;
+  }
+};
+
 LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   validate(aircraft_);
   v_ = aircraft_.flight.true_airspeed_m_per_s;
   rho_ = air_density(aircraft_.flight);
-  const double qdyn = 0.5 * rho_ * v_ * v_;
-  const auto& beams = aircraft_.beams;
-  const int nb = static_cast<int>(beams.size());
-  std::vector<Frame> frames(nb);
-  for (int b = 0; b < nb; ++b) frames[b] = beam_frame(beams[b]);
+  Assembly ws;
+  ws.beams = &aircraft_.beams;
+  ws.qdyn = 0.5 * rho_ * v_ * v_;
+  ws.nb = static_cast<int>(aircraft_.beams.size());
+  for (const Beam& beam : aircraft_.beams) ws.frames.push_back(beam_frame(beam));
+  number_dofs(ws);
+  attach_surfaces(ws);
+  build_node_kinematics(ws);
+  check_override(ws);
+  assemble_stiffness(ws);
+  assemble_mass(ws);
+  build_aero_elements(ws);
+  build_aero_influence(ws);
+  assemble_aero_forces(ws);
+  build_aft_fuselage_matrices(ws);
+  build_outboard_sets(ws);
+  condense_massless_slopes(ws);
+}
 
+// The DOFs: 5 rigid, then per beam, per node after its root.
+void LinearModel::number_dofs(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& full = ws.full;
+  auto& first_dof = ws.first_dof;
+  auto& n = ws.n;
   // ---- DOFs: 5 rigid, then per beam, per non-root node.
-  std::vector<DofInfo> full;
   const char* rigid_names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
   const DofType rigid_types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll,
                                   DofType::RigidPitch, DofType::RigidYaw};
   const Vector3d rigid_axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(),
                                   Vector3d::UnitY(), Vector3d::UnitZ()};
   for (int k = 0; k < 5; ++k) full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
-  std::vector<std::vector<int>> first_dof(nb);
+  first_dof.assign(nb, {});
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -152,11 +255,18 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       }
     }
   }
-  const int n = static_cast<int>(full.size());
+  n = static_cast<int>(full.size());
+}
 
+// Each surface hangs on the nearest fuselage node.
+void LinearModel::attach_surfaces(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& parent = ws.parent;
   // ---- Attachments: surfaces hang on the nearest fuselage node (the frame
   // itself when that node is a fuselage root, or when there is no fuselage).
-  std::vector<NodeRef> parent(nb);
+  parent.assign(nb, {});
   for (int b = 0; b < nb; ++b) {
     if (is_fuselage(beams[b].role)) continue;
     double best = std::numeric_limits<double>::infinity();
@@ -173,12 +283,26 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     }
     if (parent[b].node == 0) parent[b] = {};  // a fuselage root is clamped to the frame
   }
+}
 
+// Elastic kinematics of every node, fuselage beams first.
+void LinearModel::build_node_kinematics(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& full = ws.full;
+  auto& first_dof = ws.first_dof;
+  auto& n = ws.n;
+  auto& parent = ws.parent;
+  auto& jel = ws.jel;
+  auto& pos = ws.pos;
+  auto& node_id = ws.node_id;
+  auto& node_count = ws.node_count;
   // ---- Node kinematics (elastic part): fuselage beams first.
-  std::vector<std::vector<MatrixXd>> jel(nb);
-  std::vector<std::vector<Vector3d>> pos(nb);
-  std::vector<std::vector<int>> node_id(nb);
-  int node_count = 0;
+  jel.assign(nb, {});
+  pos.assign(nb, {});
+  node_id.assign(nb, {});
+  node_count = 0;
   auto build_beam = [&](int b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -209,24 +333,18 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   };
   for (int b = 0; b < nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
   for (int b = 0; b < nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
+}
 
+// The aft fuselage override against the beam's stations.
+void LinearModel::check_override(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& aft = ws.aft;
+  auto& overridden = ws.overridden;
   // ---- The aft fuselage override: labels checked, rows of kinematics.
-  int aft = -1;
+  aft = -1;
   for (int b = 0; b < nb; ++b) if (beams[b].role == BeamRole::AftFuselage) aft = b;
-  const DofKind layout[5] = {DofKind::TranslationY, DofKind::TranslationZ, DofKind::RotationX,
-                             DofKind::RotationY, DofKind::RotationZ};
-  auto label_rows = [&](const std::vector<DofLabel>& labels, bool with_rigid) {
-    MatrixXd rows(labels.size(), n);
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      const auto& l = labels[k];
-      MatrixXd j = jel[aft][l.station_id];
-      if (with_rigid) j += rigid_kinematics(pos[aft][l.station_id], n);
-      const Vector3d axis = label_axis(l.kind);
-      rows.row(static_cast<int>(k)) = axis.transpose() * (label_is_rotation(l.kind) ? j.bottomRows<3>() : j.topRows<3>());
-    }
-    return rows;
-  };
-  const bool overridden = aircraft_.aft_fuselage_override.has_value();
+  overridden = aircraft_.aft_fuselage_override.has_value();
   if (overridden) {
     const auto& ov = *aircraft_.aft_fuselage_override;
     const std::string where = "aft_fuselage_override";
@@ -274,11 +392,26 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       }
     }
   }
+}
 
+// Beam stiffness and the load recovery rows of every station.
+void LinearModel::assemble_stiffness(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& n = ws.n;
+  auto& jel = ws.jel;
+  auto& pos = ws.pos;
+  auto& aft = ws.aft;
+  auto& overridden = ws.overridden;
+  auto& kfull = ws.kfull;
+  auto& kaft = ws.kaft;
+  auto& maft = ws.maft;
+  auto& lrfull = ws.lrfull;
   // ---- Stiffness, and load recovery rows (spring forces per element).
-  MatrixXd kfull = MatrixXd::Zero(n, n);
-  MatrixXd kaft = MatrixXd::Zero(n, n), maft = MatrixXd::Zero(n, n);  // the aft beam's own, elastic
-  MatrixXd kov_full;  // the override's stiffness over the model DOFs
+  kfull = MatrixXd::Zero(n, n);
+  kaft = MatrixXd::Zero(n, n);  // the aft beam's own, elastic
+  maft = MatrixXd::Zero(n, n);
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -293,7 +426,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       stations_.push_back(st);
     }
   }
-  MatrixXd lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), n);
+  lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), n);
   {
     int station = 0;
     for (int b = 0; b < nb; ++b) {
@@ -342,10 +475,25 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       ++station;  // the tip station carries no load
     }
   }
+}
 
+// Lumped masses, their inertia and gravity.
+void LinearModel::assemble_mass(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& n = ws.n;
+  auto& jel = ws.jel;
+  auto& pos = ws.pos;
+  auto& node_id = ws.node_id;
+  auto& aft = ws.aft;
+  auto& overridden = ws.overridden;
+  auto& maft = ws.maft;
+  auto& mfull = ws.mfull;
+  auto& q0full = ws.q0full;
   // ---- Mass and gravity.
-  MatrixXd mfull = MatrixXd::Zero(n, n);
-  Eigen::VectorXd q0full = Eigen::VectorXd::Zero(n);
+  mfull = MatrixXd::Zero(n, n);
+  q0full = Eigen::VectorXd::Zero(n);
   for (int b = 0; b < nb; ++b) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
@@ -386,35 +534,30 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     }
   }
   weight_N_ = mass_kg_ * kGravity_m_per_s2;
+}
 
+// Aerodynamic elements: the strips, or the panels of a vortex lattice laid on them.
+void LinearModel::build_aero_elements(Assembly& ws) {
+  auto& panels = ws.panels;
+  const auto& beams = aircraft_.beams;
+  auto& qdyn = ws.qdyn;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& n = ws.n;
+  auto& kafull = ws.kafull;
+  auto& cafull = ws.cafull;
+  auto& bufull = ws.bufull;
+  auto& lattice = ws.lattice;
+  auto& egeo = ws.egeo;
   // ---- Aerodynamics. The strips' geometry and angles of attack first; then
   // the aerodynamic elements: the strips themselves (with the tail's
   // downwash from the wing's lift), or the panels of a vortex lattice over
   // every surface laid on the strips' planform; then their forces, all
   // through N = q Q alpha (Q diagonal for strips).
-  MatrixXd kafull = MatrixXd::Zero(n, n), cafull = MatrixXd::Zero(n, n);
-  MatrixXd bufull = MatrixXd::Zero(n, kControlCount);
-  const bool lattice = aircraft_.aerodynamics.method == AeroMethod::VortexLattice;
-  // Kinematics (6 x n) at span station s of beam b, rigid part included, and
-  // the element between which nodes k, k + 1 it lies, at what fraction xi.
-  struct SpanPoint {
-    MatrixXd js;
-    int k = 0;
-    double xi = 0;
-    Vector3d r = Vector3d::Zero();
-  };
-  auto span_point = [&](int b, double station) {
-    const auto& beam = beams[b];
-    SpanPoint p;
-    std::size_t k = 0;
-    while (k + 2 < beam.sections.size() && beam.sections[k + 1].station_m < station) ++k;
-    const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
-    p.xi = std::clamp((station - s0) / (s1 - s0), 0.0, 1.0);
-    p.k = static_cast<int>(k);
-    p.r = beam.attach_m + station * frames[b].d;
-    p.js = (1 - p.xi) * jel[b][k] + p.xi * jel[b][k + 1] + rigid_kinematics(p.r, n);
-    return p;
-  };
+  kafull = MatrixXd::Zero(n, n);
+  cafull = MatrixXd::Zero(n, n);
+  bufull = MatrixXd::Zero(n, kControlCount);
+  lattice = aircraft_.aerodynamics.method == AeroMethod::VortexLattice;
   auto control_of = [](BeamRole role, int& control, double& sign) {
     control = kRudder;
     sign = 1;
@@ -425,16 +568,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       sign = -1;
     }
   };
-  // One element from its force point and the point where its angle of attack
-  // is taken (the strip's 3/4 chord, or the panel's control point).
-  struct ElementGeometry {
-    MatrixXd js, jac;
-    int k = 0;
-    double xi = 0;
-    double downwash_gradient = 0;
-    Vector3d force_offset = Vector3d::Zero();  // force point from the axis point the kinematics ride on
-  };
-  std::vector<ElementGeometry> egeo;
   auto add_element = [&](int b, int strip_index, const SpanPoint& sp, const Vector3d& force_point,
                          const Vector3d& angle_point, double area, bool carry_through = false) {
     const auto& beam = beams[b];
@@ -473,7 +606,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     strips_.push_back(sd);
     egeo.push_back(std::move(g));
   };
-  std::vector<LatticePanel> panels;
   // Lattice panels from leading-edge points (chords along x); sections put
   // in the order that makes a positive circulation lift along the normal.
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
@@ -484,7 +616,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       p.normal = f.e3;  // the beam's normal, as the kinematics see it
       const Vector3d force_point = 0.5 * (p.bound_a_m + p.bound_b_m);
       const double station = carry_through ? 0.0 : (force_point - beams[b].attach_m).dot(f.d);
-      add_element(b, strip_index, span_point(b, station), force_point, p.control_m, p.area_m2, carry_through);
+      add_element(b, strip_index, ws.span_point(b, station), force_point, p.control_m, p.area_m2, carry_through);
       panels.push_back(p);
     }
   };
@@ -513,7 +645,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       const Strip& strip = beam.strips[si];
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
       if (!lattice) {
-        const SpanPoint sp = span_point(b, strip.span_station_m);
+        const SpanPoint sp = ws.span_point(b, strip.span_station_m);
         add_element(b, static_cast<int>(si), sp, sp.r - (fr - 0.25) * c * f.e2, sp.r + (0.75 - fr) * c * f.e2,
                     c * strip.span_width_m);
         continue;
@@ -532,6 +664,16 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       add_panels(b, static_cast<int>(si), le, chords, false);
     }
   }
+}
+
+// The aerodynamic influence Q of the elements, and the horizontal tails'
+// downwash from the wing (strips only).
+void LinearModel::build_aero_influence(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& n = ws.n;
+  auto& egeo = ws.egeo;
+  auto& lattice = ws.lattice;
+  auto& panels = ws.panels;
   const int ne = static_cast<int>(strips_.size());
   if (lattice && ne > 0) {
     aero_q_ = VortexLattice(panels).normal_force_per_pressure();
@@ -580,7 +722,26 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       sd.alpha_gust_per_m_per_s -= de * wg;
       tail_downwash_delay_s_ = std::max(tail_downwash_delay_s_, tau);
     }
-  }
+  }}
+
+// Aerodynamic, control and thrust forces; strip moments and lumping.
+void LinearModel::assemble_aero_forces(Assembly& ws) {
+  const int ne = static_cast<int>(strips_.size());
+  const auto& beams = aircraft_.beams;
+  auto& qdyn = ws.qdyn;
+  auto& nb = ws.nb;
+  auto& frames = ws.frames;
+  auto& n = ws.n;
+  auto& node_id = ws.node_id;
+  auto& q0full = ws.q0full;
+  auto& kafull = ws.kafull;
+  auto& cafull = ws.cafull;
+  auto& bufull = ws.bufull;
+  auto& lattice = ws.lattice;
+  auto& egeo = ws.egeo;
+  auto& fq = ws.fq;
+  auto& bgfull = ws.bgfull;
+  auto& pdfull = ws.pdfull;
   // Forces of the elements: generalized force per N of normal force (Fn),
   // and the angle rows; then Q couples them.
   MatrixXd fnmat(n, ne), aq(ne, n), aqd(ne, n), au(ne, kControlCount);
@@ -594,13 +755,13 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     a0(e) = sd.alpha0_rad;
     ag(e) = sd.alpha_gust_per_m_per_s;
   }
-  const MatrixXd fq = qdyn * fnmat * aero_q_;  // generalized force per rad of each element's angle
+  fq = qdyn * fnmat * aero_q_;  // generalized force per rad of each element's angle
   kafull += fq * aq;
   cafull += fq * aqd;
   bufull += fq * au;
   q0full += fq * a0;
-  MatrixXd bgfull = fq * ag.asDiagonal();
-  MatrixXd pdfull = MatrixXd::Zero(n, n);  // the strips' pitch damping, a part of cafull
+  bgfull = fq * ag.asDiagonal();
+  pdfull = MatrixXd::Zero(n, n);  // the strips' pitch damping, a part of cafull
   // Per strip: moment CM0 about the quarter chord, profile drag CD0 along x,
   // and (strips only; the lattice has its chordwise panels) the
   // quasi-steady pitch damping about the quarter chord, thin-airfoil theory,
@@ -611,7 +772,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     const auto& beam = beams[b];
     const Frame& f = frames[b];
     for (const Strip& strip : beam.strips) {
-      const SpanPoint sp = span_point(b, strip.span_station_m);
+      const SpanPoint sp = ws.span_point(b, strip.span_station_m);
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
       const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
       const MatrixXd jac = shifted(sp.js, off_ac);
@@ -670,22 +831,35 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   bufull.col(kThrust) = thrust_map_.transpose() * (-Vector3d::UnitX());
   rigid_rotation_ = MatrixXd::Zero(3, n);
   rigid_rotation_.block<3, 3>(0, 2).setIdentity();
+}
 
+// The aft beam's own matrices in the override layout; the override itself.
+void LinearModel::build_aft_fuselage_matrices(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& node_id = ws.node_id;
+  auto& aft = ws.aft;
+  auto& overridden = ws.overridden;
+  auto& kfull = ws.kfull;
+  auto& kaft = ws.kaft;
+  auto& maft = ws.maft;
+  auto& kov_full = ws.kov_full;
+  auto& mfull = ws.mfull;
+  auto& q0full = ws.q0full;
   // The aft beam's own matrices in the override layout, and the override itself.
   if (aft >= 0) {
     own_aft_.source = "beam sections";
     for (std::size_t i = 1; i < beams[aft].sections.size(); ++i) {
-      for (DofKind k : layout) own_aft_.labels.push_back({static_cast<int>(i), beams[aft].sections[i].station_m, k});
+      for (DofKind k : kAftLayout) own_aft_.labels.push_back({static_cast<int>(i), beams[aft].sections[i].station_m, k});
     }
-    const MatrixXd rows = label_rows(own_aft_.labels, false);
+    const MatrixXd rows = ws.label_rows(own_aft_.labels, false);
     // Own DOFs map one to one onto labels (+-1 entries): rows^T selects them back.
     own_aft_.stiffness = rows * kaft * rows.transpose();
     own_aft_.mass = rows * maft * rows.transpose();
   }
   if (overridden) {
     const auto& ov = *aircraft_.aft_fuselage_override;
-    const MatrixXd jel_rows = label_rows(ov.labels, false);
-    const MatrixXd jtot_rows = label_rows(ov.labels, true);
+    const MatrixXd jel_rows = ws.label_rows(ov.labels, false);
+    const MatrixXd jtot_rows = ws.label_rows(ov.labels, true);
     const MatrixXd ksym = 0.5 * (ov.stiffness + ov.stiffness.transpose());
     const MatrixXd msym = 0.5 * (ov.mass + ov.mass.transpose());
     kov_full = jel_rows.transpose() * ksym * jel_rows;
@@ -714,7 +888,21 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       applications_.push_back(app);
     }
   }
+}
 
+// Outboard node sets; the override's load recovery.
+void LinearModel::build_outboard_sets(Assembly& ws) {
+  const auto& beams = aircraft_.beams;
+  auto& nb = ws.nb;
+  auto& full = ws.full;
+  auto& n = ws.n;
+  auto& parent = ws.parent;
+  auto& node_id = ws.node_id;
+  auto& node_count = ws.node_count;
+  auto& aft = ws.aft;
+  auto& overridden = ws.overridden;
+  auto& kov_full = ws.kov_full;
+  auto& lrfull = ws.lrfull;
   // ---- Outboard node sets of each station.
   outboard_.assign(stations_.size(), std::vector<char>(node_count, 0));
   for (std::size_t st = 0; st < stations_.size(); ++st) {
@@ -750,7 +938,22 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
       lrfull.block(6 * st + 3, 0, 3, n) = stations_[st].axes.transpose() * moment;
     }
   }
+}
 
+// Condenses massless, unloaded slopes; the model's final matrices.
+void LinearModel::condense_massless_slopes(Assembly& ws) {
+  auto& full = ws.full;
+  auto& n = ws.n;
+  auto& kfull = ws.kfull;
+  auto& lrfull = ws.lrfull;
+  auto& mfull = ws.mfull;
+  auto& q0full = ws.q0full;
+  auto& kafull = ws.kafull;
+  auto& cafull = ws.cafull;
+  auto& bufull = ws.bufull;
+  auto& fq = ws.fq;
+  auto& bgfull = ws.bgfull;
+  auto& pdfull = ws.pdfull;
   // ---- Static condensation of slopes that carry no mass and no load.
   // Round-off of the kinematics leaves ~1e-16 relative entries where the
   // geometry gives none: zero is judged relative to each matrix's largest.

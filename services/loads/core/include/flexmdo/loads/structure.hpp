@@ -160,6 +160,21 @@ class LinearModel {
   double density_kg_per_m3() const { return rho_; }
 
  private:
+  // Construction in named stages over one workspace (structure.cpp).
+  struct Assembly;
+  void number_dofs(Assembly& workspace);
+  void attach_surfaces(Assembly& workspace);
+  void build_node_kinematics(Assembly& workspace);
+  void check_override(Assembly& workspace);
+  void assemble_stiffness(Assembly& workspace);
+  void assemble_mass(Assembly& workspace);
+  void build_aero_elements(Assembly& workspace);
+  void build_aero_influence(Assembly& workspace);
+  void assemble_aero_forces(Assembly& workspace);
+  void build_aft_fuselage_matrices(Assembly& workspace);
+  void build_outboard_sets(Assembly& workspace);
+  void condense_massless_slopes(Assembly& workspace);
+
   Aircraft aircraft_;
   double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
   double tail_downwash_delay_s_ = 0;
