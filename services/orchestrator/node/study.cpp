@@ -159,6 +159,35 @@ class Loop {
   void run_concept(const section::SectionOptions& run, ConceptStudy& out);
 
  private:
+  // One concept's loop state across its iterations, and the values one
+  // iteration's steps hand each other.
+  struct ConceptState {
+    loads::MatrixOverride own;           // the aft fuselage as the beam model has it
+    std::vector<int> heave_rows;         // its TZ rows (the non-structural mass is added there)
+    std::vector<int> tip_rows;           // the tip's TY, TZ, RX (the loads reuse watches their stiffness)
+    loads::Aircraft aircraft;            // the aircraft the next loads call gets
+    Eigen::MatrixXd used_stiffness;      // of the loads in use
+    std::vector<double> used_frequencies;
+    flexmdo::LoadsReply loads;
+    int loads_iteration = -1;
+    bool reuse_loads = false;
+    std::optional<IterationState> previous;
+    // this iteration
+    domain::InternalLoads root;
+    flexmdo::SectionDesign design;
+    IterationState state;
+    domain::StructuralMatrices condensed;
+    Eigen::MatrixXd mass_for_loads;
+    MatrixCheck mcheck;
+    bool stable = false;
+  };
+  bool loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it);
+  bool sections_step(ConceptState& s, const section::SectionOptions& run, ConceptStudy& out, int k, nlohmann::json& it);
+  bool condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it);
+  bool convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it, const Clock& iteration_clock);
+  /// Ends the concept's loop with verdict v (false, for `return fail(...)`).
+  bool fail(ConceptStudy& out, Verdict v, const std::string& message);
+
   // A step: taken from the record when its request was completed before,
   // otherwise computed and recorded. `source` says which.
   template <class ReqPS, class RepPS, class Call>
@@ -237,249 +266,300 @@ class Loop {
 
 void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
   out.concept = section::concept_name(run.concept);
-  const std::string& concept = out.concept;
+  ConceptState s;
   // The aft fuselage as the beam model has it: the first loads call, and the
   // non-structural mass the condensed structure is added to.
-  const loads::MatrixOverride own = loads::LinearModel(case_.aircraft).aft_fuselage_matrices();
-  std::vector<int> heave_rows;
-  for (std::size_t i = 0; i < own.labels.size(); ++i) {
-    if (own.labels[i].kind == loads::DofKind::TranslationZ) heave_rows.push_back(static_cast<int>(i));
+  s.own = loads::LinearModel(case_.aircraft).aft_fuselage_matrices();
+  for (std::size_t i = 0; i < s.own.labels.size(); ++i) {
+    if (s.own.labels[i].kind == loads::DofKind::TranslationZ) s.heave_rows.push_back(static_cast<int>(i));
   }
   // The static stiffness the loads reuse watches: the tip's TY, TZ and RX.
-  std::vector<int> tip_rows;
-  for (std::size_t i = 0; i < own.labels.size(); ++i) {
-    const auto& l = own.labels[i];
-    if (l.station_id == own.labels.back().station_id &&
+  for (std::size_t i = 0; i < s.own.labels.size(); ++i) {
+    const auto& l = s.own.labels[i];
+    if (l.station_id == s.own.labels.back().station_id &&
         (l.kind == loads::DofKind::TranslationY || l.kind == loads::DofKind::TranslationZ ||
          l.kind == loads::DofKind::RotationX)) {
-      tip_rows.push_back(static_cast<int>(i));
+      s.tip_rows.push_back(static_cast<int>(i));
     }
   }
-  loads::Aircraft aircraft = case_.aircraft;   // the aircraft the next loads call gets
-  Eigen::MatrixXd used_stiffness = own.stiffness;
-  std::vector<double> used_frequencies = elastic_frequencies_hz(aircraft);
-  flexmdo::LoadsReply loads;
-  int loads_iteration = -1;
-  bool reuse_loads = false;
-  std::optional<IterationState> previous;
-  const auto fail = [&](Verdict v, const std::string& message) {
-    out.verdict = v;
-    out.message = message;
-    say(concept, std::max(0, static_cast<int>(out.iterations.size()) - 1), "orchestrator",
-        std::string(verdict_name(v)) + ": " + message);
-  };
-
+  s.aircraft = case_.aircraft;   // the aircraft the next loads call gets
+  s.used_stiffness = s.own.stiffness;
+  s.used_frequencies = elastic_frequencies_hz(s.aircraft);
   for (int k = 0; k < case_.options.max_iterations; ++k) {
     const Clock iteration_clock;
     out.iterations.push_back({{"iteration", k + 1}});
     nlohmann::json& it = out.iterations.back();  // filled as the steps complete
-    // ---- loads
-    if (!reuse_loads) {
-      flexmdo::LoadsRequest request = loads::to_request(aircraft);
-      request.header(header(k));
-      say(concept, k, "loads", "analysing (aft fuselage: " +
-                                   (aircraft.aft_fuselage_override ? aircraft.aft_fuselage_override->source
-                                                                   : std::string("beam sections")) + ")");
-      loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
-          "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
-      if (it["loads"]["source"].get<std::string>().rfind("repeat", 0) != 0) ++result_.counters.loads_calls;
-      loads_iteration = k;
-      if (loads.status().code() != REPLY_OK) {
-        return fail(Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
-                                         loads.status().message());
-      }
-      it["loads"]["reused"] = false;
-    } else {
-      ++result_.counters.loads_reused;
-      it["loads"] = {{"reused", true}, {"reused_from_iteration", loads_iteration + 1}};
-      say(concept, k, "loads", "reused from iteration " + std::to_string(loads_iteration + 1) +
-                                   " (the structure changed less than study.loads_reuse_tolerance)");
-    }
-    const auto& set = loads.load_set();
-    const domain::InternalLoads root = design_root_loads(set);
-    it["loads"]["stable"] = set.stable();
-    it["loads"]["max_real_eigenvalue_per_s"] = set.max_real_eigenvalue_per_s();
-    it["loads"]["aft_fuselage_matrices_source"] = set.aft_fuselage_matrices_source();
-    it["loads"]["frequencies_hz"] = std::vector<double>(
-        set.frequencies_hz().begin(), set.frequencies_hz().begin() + std::min<std::size_t>(8, set.frequencies_hz().size()));
-    it["loads"]["design_root_loads"] = loads_json(root);
-    {
-      char line[200];
-      std::snprintf(line, sizeof line, "%s, root My %.4g N m, Fz %.4g N, Mx %.4g N m", set.stable() ? "stable" : "UNSTABLE",
-                    root.my_N_m, root.fz_N, root.mx_N_m);
-      say(concept, k, "loads", line);
-    }
-
-    // ---- sections
-    // The last layout as the preferred one: kept where it is as good within
-    // the tie tolerance, so the layout settles (docs/orchestrator.md).
-    // With reused loads the request is the last one again (a repeat).
-    flexmdo::SectionRequest srequest;
-    if (reuse_loads && out.has_design) {
-      srequest = out.section_request;
-    } else {
-      section::SectionOptions options = run;
-      if (previous) options.preferred_frame_pitch_m = previous->section_lengths_m;
-      options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
-      srequest = section::to_request(
-          {case_.sections.outline,
-           section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)), options,
-           case_.sections.safety_factor});
-    }
-    srequest.header(header(k));
-    // The sizer's per-section progress (over DDS it is on the topic already).
-    disciplines_.on_section([&](int done, const std::string& phase) {
-      say(concept, k, "section-sizer", phase, done, disciplines_.transport() != "dds");
-    });
-    const flexmdo::SectionDesign design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
-        "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
-    disciplines_.on_section({});
-    if (design.status().code() != REPLY_OK && design.status().code() != REPLY_INFEASIBLE) {
-      return fail(Verdict::Failed, "the section sizer answered " + code_name(design.status().code()) + ": " +
-                                       design.status().message());
-    }
-    if (it["sections"]["source"] == "computed") result_.counters.panels_sized += design.panels_sized();
-    IterationState state;
-    state.structural_mass_kg = design.total_mass_kg();
-    state.root_loads = root;
-    for (const auto& s : design.sections()) state.section_lengths_m.push_back(s.frame_pitch_m());
-    it["sections"]["count"] = design.sections().size();
-    it["sections"]["lengths_m"] = state.section_lengths_m;
-    if (previous) {
-      int kept = 0;
-      for (std::size_t i = 0; i < std::min(previous->section_lengths_m.size(), state.section_lengths_m.size()); ++i) {
-        kept += previous->section_lengths_m[i] == state.section_lengths_m[i] ? 1 : 0;
-      }
-      it["sections"]["kept_previous_pitch"] = kept;
-    }
-    it["sections"]["total_mass_kg"] = design.total_mass_kg();
-    it["sections"]["feasible"] = design.feasible();
-    it["sections"]["panels_sized"] = design.panels_sized();
-    out.section_request = srequest;
-    out.design = design;
-    out.has_design = true;
-    out.loads = loads;
-    {
-      char line[160];
-      std::snprintf(line, sizeof line, "%zu sections, %.2f kg%s", design.sections().size(), design.total_mass_kg(),
-                    design.feasible() ? "" : " (NOT FEASIBLE)");
-      say(concept, k, "section-sizer", line, static_cast<int>(design.sections().size()));
-    }
-    if (!design.feasible()) {
-      return fail(Verdict::Infeasible, design.message());
-    }
-
-    // ---- condensation
-    flexmdo::CondensationRequest crequest = case_.condensation;
-    condensation::set_sections(crequest, design, "the section design of iteration " + std::to_string(k + 1));
-    crequest.header(header(k));
-    say(concept, k, "condensation", "condensing " + std::to_string(design.sections().size()) + " sections");
-    const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(
-        "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
-        it["condensation"]);
-    if (cond.status().code() != REPLY_OK) {
-      return fail(Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
-                                       cond.status().message());
-    }
-    domain::StructuralMatrices condensed;
-    try {
-      dds::validate_structural_matrices(cond.matrices(), "CondensationReply.matrices");
-      condensed = translate::from_idl(cond.matrices(), "CondensationReply.matrices");
-    } catch (const InvalidInput& e) {
-      return fail(Verdict::Failed, std::string("the condensation's matrices are not usable: ") + e.what());
-    }
-    const std::size_t n = condensed.labels.size();
-    if (n != own.labels.size()) {
-      return fail(Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
-                                   "fuselage has " + std::to_string(own.labels.size()));
-    }
-    for (std::size_t i = 0; i < n; ++i) {
-      if (condensed.labels[i].station_id != own.labels[i].station_id || condensed.labels[i].kind != own.labels[i].kind) {
-        return fail(Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
-                                         std::to_string(own.labels[i].station_id) + ")");
-      }
-    }
-    const Eigen::MatrixXd& kc = condensed.stiffness;
-    const Eigen::MatrixXd& mc = condensed.mass;
-    const Eigen::MatrixXd mass_for_loads =
-        combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
-    const MatrixCheck mcheck = check_matrices(kc, mass_for_loads);
-    out.condensation_request = crequest;
-    out.condensation = cond;
-    out.mass_for_loads = mass_for_loads;
-    out.has_condensation = true;
-    it["condensation"]["implementation"] = condensed.source;
-    it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
-    it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
-    it["condensation"]["held_root_mass_kg"] = cond.held_root_mass_kg();
-    it["condensation"]["checks_passed"] = cond.checks_passed();
-    it["condensation"]["checks"] = cond.checks_report();
-    it["condensation"]["full_dofs"] = cond.full_dofs();
-    it["condensation"]["aft_fuselage_mass_for_loads_kg"] = heave_mass_kg(mass_for_loads, heave_rows);
-    const bool stable = set.stable() && mcheck.stiffness_ok && mcheck.mass_ok;
-    it["stability"] = {{"closed_loop_stable", set.stable()},
-                       {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
-                       {"stiffness_positive_semidefinite", mcheck.stiffness_ok},
-                       {"mass_positive_definite", mcheck.mass_ok},
-                       {"matrices", mcheck.message},
-                       {"stable", stable}};
-    say(concept, k, "condensation",
-        condensed.source + ": first frequency " +
-            (cond.frequencies_hz().empty() ? std::string("?") : format_value(std::round(cond.frequencies_hz()[0] * 100) / 100)) +
-            " Hz; " + mcheck.message);
-
-    // ---- convergence
-    bool converged = false;
-    if (previous) {
-      const ConvergenceCheck c = check_convergence(*previous, state, case_.options);
-      it["convergence"] = {{"mass_change", c.mass_change},
-                           {"root_load_change", c.root_load_change},
-                           {"layout_change_m", std::isinf(c.layout_change_m) ? -1.0 : c.layout_change_m},
-                           {"layout_stable", c.layout_stable},
-                           {"converged", c.converged},
-                           {"summary", c.summary}};
-      converged = c.converged;
-      say(concept, k, "orchestrator", std::string(c.converged ? "converged: " : "not converged: ") + c.summary);
-    }
-    it["wall_time_s"] = iteration_clock.elapsed_s();
-    previous = state;
-    if (converged) {
-      out.verdict = stable ? Verdict::Converged : Verdict::Unstable;
-      out.message = stable ? "converged in " + std::to_string(k + 1) + " iterations"
-                           : "converged but NOT stable: " + mcheck.message +
-                                 (set.stable() ? "" : "; closed loop has an eigenvalue with a positive real part");
-      say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+    if (!loads_step(s, out, k, it) || !sections_step(s, run, out, k, it) || !condensation_step(s, out, k, it) ||
+        !convergence_step(s, out, k, it, iteration_clock)) {
       return;
     }
-    // ---- the next loads: only when the structure changed enough
-    loads::Aircraft candidate = case_.aircraft;
-    loads::MatrixOverride ov;
-    ov.labels = own.labels;
-    ov.stiffness = kc;
-    ov.mass = mass_for_loads;
-    ov.source = condensed.source;
-    candidate.aft_fuselage_override = ov;
-    const std::vector<double> candidate_frequencies = elastic_frequencies_hz(candidate);
-    const StructureChange change = structure_change(used_frequencies, candidate_frequencies, used_stiffness, kc,
-                                                    case_.options.frequency_count, tip_rows);
-    reuse_loads = change.change() < case_.options.loads_reuse_tolerance;
-    it["structure_change"] = {{"frequency_change", change.frequency_change},
-                              {"stiffness_change", change.stiffness_change},
-                              {"frequencies_before_hz", change.frequencies_before_hz},
-                              {"frequencies_after_hz", change.frequencies_after_hz},
-                              {"next_loads", reuse_loads ? "reused" : "called"}};
-    if (!reuse_loads) {
-      aircraft = candidate;
-      used_stiffness = kc;
-      used_frequencies = candidate_frequencies;
+  }
+  say(out.concept, static_cast<int>(out.iterations.size()) - 1, "orchestrator",
+      std::string(verdict_name(out.verdict)) + ": " + out.message);
+}
+
+bool Loop::fail(ConceptStudy& out, Verdict v, const std::string& message) {
+  out.verdict = v;
+  out.message = message;
+  say(out.concept, std::max(0, static_cast<int>(out.iterations.size()) - 1), "orchestrator",
+      std::string(verdict_name(v)) + ": " + message);
+  return false;
+}
+
+// The loads of iteration k: a call, or the last ones again when the structure
+// barely changed; the design root loads from them.
+bool Loop::loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it) {
+  const std::string& concept = out.concept;
+  auto& aircraft = s.aircraft;
+  auto& loads = s.loads;
+  auto& loads_iteration = s.loads_iteration;
+  auto& reuse_loads = s.reuse_loads;
+  const flexmdo::LoadSet& set = s.loads.load_set();
+  if (!reuse_loads) {
+    flexmdo::LoadsRequest request = loads::to_request(aircraft);
+    request.header(header(k));
+    say(concept, k, "loads", "analysing (aft fuselage: " +
+                                 (aircraft.aft_fuselage_override ? aircraft.aft_fuselage_override->source
+                                                                 : std::string("beam sections")) + ")");
+    loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
+        "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
+    if (it["loads"]["source"].get<std::string>().rfind("repeat", 0) != 0) ++result_.counters.loads_calls;
+    loads_iteration = k;
+    if (loads.status().code() != REPLY_OK) {
+      return fail(out, Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
+                                       loads.status().message());
     }
-    if (k + 1 == case_.options.max_iterations) {
-      out.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
-      out.message = "not converged after study.max_iterations = " + std::to_string(k + 1) + " iterations" +
-                    (stable ? "" : "; and NOT stable: " + mcheck.message);
+    it["loads"]["reused"] = false;
+  } else {
+    ++result_.counters.loads_reused;
+    it["loads"] = {{"reused", true}, {"reused_from_iteration", loads_iteration + 1}};
+    say(concept, k, "loads", "reused from iteration " + std::to_string(loads_iteration + 1) +
+                                 " (the structure changed less than study.loads_reuse_tolerance)");
+  }
+  s.root = design_root_loads(set);
+  it["loads"]["stable"] = set.stable();
+  it["loads"]["max_real_eigenvalue_per_s"] = set.max_real_eigenvalue_per_s();
+  it["loads"]["aft_fuselage_matrices_source"] = set.aft_fuselage_matrices_source();
+  it["loads"]["frequencies_hz"] = std::vector<double>(
+      set.frequencies_hz().begin(), set.frequencies_hz().begin() + std::min<std::size_t>(8, set.frequencies_hz().size()));
+  it["loads"]["design_root_loads"] = loads_json(s.root);
+  {
+    char line[200];
+    std::snprintf(line, sizeof line, "%s, root My %.4g N m, Fz %.4g N, Mx %.4g N m", set.stable() ? "stable" : "UNSTABLE",
+                  s.root.my_N_m, s.root.fz_N, s.root.mx_N_m);
+    say(concept, k, "loads", line);
+  }
+  return true;
+}
+
+// The sections sized for the loads (the last layout preferred).
+bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, ConceptStudy& out, int k, nlohmann::json& it) {
+  const std::string& concept = out.concept;
+  auto& loads = s.loads;
+  auto& loads_iteration = s.loads_iteration;
+  auto& reuse_loads = s.reuse_loads;
+  auto& previous = s.previous;
+  auto& design = s.design;
+  const flexmdo::LoadSet& set = s.loads.load_set();
+  // The last layout as the preferred one: kept where it is as good within
+  // the tie tolerance, so the layout settles (docs/orchestrator.md).
+  // With reused loads the request is the last one again (a repeat).
+  flexmdo::SectionRequest srequest;
+  if (reuse_loads && out.has_design) {
+    srequest = out.section_request;
+  } else {
+    section::SectionOptions options = run;
+    if (previous) options.preferred_frame_pitch_m = previous->section_lengths_m;
+    options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
+    srequest = section::to_request(
+        {case_.sections.outline,
+         section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)), options,
+         case_.sections.safety_factor});
+  }
+  srequest.header(header(k));
+  // The sizer's per-section progress (over DDS it is on the topic already).
+  disciplines_.on_section([&](int done, const std::string& phase) {
+    say(concept, k, "section-sizer", phase, done, disciplines_.transport() != "dds");
+  });
+  s.design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
+      "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
+  disciplines_.on_section({});
+  if (design.status().code() != REPLY_OK && design.status().code() != REPLY_INFEASIBLE) {
+    return fail(out, Verdict::Failed, "the section sizer answered " + code_name(design.status().code()) + ": " +
+                                     design.status().message());
+  }
+  if (it["sections"]["source"] == "computed") result_.counters.panels_sized += design.panels_sized();
+  IterationState& state = s.state;
+  state = {};
+  state.structural_mass_kg = design.total_mass_kg();
+  state.root_loads = s.root;
+  for (const auto& section : design.sections()) state.section_lengths_m.push_back(section.frame_pitch_m());
+  it["sections"]["count"] = design.sections().size();
+  it["sections"]["lengths_m"] = state.section_lengths_m;
+  if (previous) {
+    int kept = 0;
+    for (std::size_t i = 0; i < std::min(previous->section_lengths_m.size(), state.section_lengths_m.size()); ++i) {
+      kept += previous->section_lengths_m[i] == state.section_lengths_m[i] ? 1 : 0;
+    }
+    it["sections"]["kept_previous_pitch"] = kept;
+  }
+  it["sections"]["total_mass_kg"] = design.total_mass_kg();
+  it["sections"]["feasible"] = design.feasible();
+  it["sections"]["panels_sized"] = design.panels_sized();
+  out.section_request = srequest;
+  out.design = design;
+  out.has_design = true;
+  out.loads = loads;
+  {
+    char line[160];
+    std::snprintf(line, sizeof line, "%zu sections, %.2f kg%s", design.sections().size(), design.total_mass_kg(),
+                  design.feasible() ? "" : " (NOT FEASIBLE)");
+    say(concept, k, "section-sizer", line, static_cast<int>(design.sections().size()));
+  }
+  if (!design.feasible()) {
+    return fail(out, Verdict::Infeasible, design.message());
+  }
+  return true;
+}
+
+// The condensed matrices of the design, checked against the loads model's
+// aft fuselage, and the stability checks.
+bool Loop::condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it) {
+  const std::string& concept = out.concept;
+  auto& own = s.own;
+  auto& heave_rows = s.heave_rows;
+  auto& design = s.design;
+  auto& condensed = s.condensed;
+  auto& mass_for_loads = s.mass_for_loads;
+  auto& mcheck = s.mcheck;
+  auto& stable = s.stable;
+  const flexmdo::LoadSet& set = s.loads.load_set();
+  flexmdo::CondensationRequest crequest = case_.condensation;
+  condensation::set_sections(crequest, design, "the section design of iteration " + std::to_string(k + 1));
+  crequest.header(header(k));
+  say(concept, k, "condensation", "condensing " + std::to_string(design.sections().size()) + " sections");
+  const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(
+      "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
+      it["condensation"]);
+  if (cond.status().code() != REPLY_OK) {
+    return fail(out, Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
+                                     cond.status().message());
+  }
+  try {
+    dds::validate_structural_matrices(cond.matrices(), "CondensationReply.matrices");
+    condensed = translate::from_idl(cond.matrices(), "CondensationReply.matrices");
+  } catch (const InvalidInput& e) {
+    return fail(out, Verdict::Failed, std::string("the condensation's matrices are not usable: ") + e.what());
+  }
+  const std::size_t n = condensed.labels.size();
+  if (n != own.labels.size()) {
+    return fail(out, Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
+                                 "fuselage has " + std::to_string(own.labels.size()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (condensed.labels[i].station_id != own.labels[i].station_id || condensed.labels[i].kind != own.labels[i].kind) {
+      return fail(out, Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
+                                       std::to_string(own.labels[i].station_id) + ")");
     }
   }
-  say(concept, static_cast<int>(out.iterations.size()) - 1, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+  const Eigen::MatrixXd& kc = condensed.stiffness;
+  const Eigen::MatrixXd& mc = condensed.mass;
+  s.mass_for_loads =
+      combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
+  s.mcheck = check_matrices(kc, s.mass_for_loads);
+  out.condensation_request = crequest;
+  out.condensation = cond;
+  out.mass_for_loads = mass_for_loads;
+  out.has_condensation = true;
+  it["condensation"]["implementation"] = condensed.source;
+  it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
+  it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
+  it["condensation"]["held_root_mass_kg"] = cond.held_root_mass_kg();
+  it["condensation"]["checks_passed"] = cond.checks_passed();
+  it["condensation"]["checks"] = cond.checks_report();
+  it["condensation"]["full_dofs"] = cond.full_dofs();
+  it["condensation"]["aft_fuselage_mass_for_loads_kg"] = heave_mass_kg(mass_for_loads, heave_rows);
+  s.stable = set.stable() && s.mcheck.stiffness_ok && s.mcheck.mass_ok;
+  it["stability"] = {{"closed_loop_stable", set.stable()},
+                     {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
+                     {"stiffness_positive_semidefinite", mcheck.stiffness_ok},
+                     {"mass_positive_definite", mcheck.mass_ok},
+                     {"matrices", mcheck.message},
+                     {"stable", stable}};
+  say(concept, k, "condensation",
+      condensed.source + ": first frequency " +
+          (cond.frequencies_hz().empty() ? std::string("?") : format_value(std::round(cond.frequencies_hz()[0] * 100) / 100)) +
+          " Hz; " + mcheck.message);
+  return true;
+}
+
+// Converged, or the next loads: called only when the structure changed enough.
+bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it, const Clock& iteration_clock) {
+  const std::string& concept = out.concept;
+  auto& own = s.own;
+  auto& tip_rows = s.tip_rows;
+  auto& aircraft = s.aircraft;
+  auto& used_stiffness = s.used_stiffness;
+  auto& used_frequencies = s.used_frequencies;
+  auto& reuse_loads = s.reuse_loads;
+  auto& previous = s.previous;
+  auto& state = s.state;
+  auto& condensed = s.condensed;
+  auto& mass_for_loads = s.mass_for_loads;
+  auto& mcheck = s.mcheck;
+  auto& stable = s.stable;
+  const flexmdo::LoadSet& set = s.loads.load_set();
+  const Eigen::MatrixXd& kc = s.condensed.stiffness;
+  bool converged = false;
+  if (previous) {
+    const ConvergenceCheck c = check_convergence(*previous, state, case_.options);
+    it["convergence"] = {{"mass_change", c.mass_change},
+                         {"root_load_change", c.root_load_change},
+                         {"layout_change_m", std::isinf(c.layout_change_m) ? -1.0 : c.layout_change_m},
+                         {"layout_stable", c.layout_stable},
+                         {"converged", c.converged},
+                         {"summary", c.summary}};
+    converged = c.converged;
+    say(concept, k, "orchestrator", std::string(c.converged ? "converged: " : "not converged: ") + c.summary);
+  }
+  it["wall_time_s"] = iteration_clock.elapsed_s();
+  previous = state;
+  if (converged) {
+    out.verdict = stable ? Verdict::Converged : Verdict::Unstable;
+    out.message = stable ? "converged in " + std::to_string(k + 1) + " iterations"
+                         : "converged but NOT stable: " + mcheck.message +
+                               (set.stable() ? "" : "; closed loop has an eigenvalue with a positive real part");
+    say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+    return false;
+  }
+  // ---- the next loads: only when the structure changed enough
+  loads::Aircraft candidate = case_.aircraft;
+  loads::MatrixOverride ov;
+  ov.labels = own.labels;
+  ov.stiffness = kc;
+  ov.mass = mass_for_loads;
+  ov.source = condensed.source;
+  candidate.aft_fuselage_override = ov;
+  const std::vector<double> candidate_frequencies = elastic_frequencies_hz(candidate);
+  const StructureChange change = structure_change(used_frequencies, candidate_frequencies, used_stiffness, kc,
+                                                  case_.options.frequency_count, tip_rows);
+  reuse_loads = change.change() < case_.options.loads_reuse_tolerance;
+  it["structure_change"] = {{"frequency_change", change.frequency_change},
+                            {"stiffness_change", change.stiffness_change},
+                            {"frequencies_before_hz", change.frequencies_before_hz},
+                            {"frequencies_after_hz", change.frequencies_after_hz},
+                            {"next_loads", reuse_loads ? "reused" : "called"}};
+  if (!reuse_loads) {
+    aircraft = candidate;
+    used_stiffness = kc;
+    used_frequencies = candidate_frequencies;
+  }
+  if (k + 1 == case_.options.max_iterations) {
+    out.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
+    out.message = "not converged after study.max_iterations = " + std::to_string(k + 1) + " iterations" +
+                  (stable ? "" : "; and NOT stable: " + mcheck.message);
+  }
+  return true;
 }
 
 }  // namespace

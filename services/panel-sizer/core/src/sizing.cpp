@@ -413,25 +413,34 @@ double flange_limit(unsigned, const double* x, double*, void*) { return x[2] - 0
 
 }  // namespace
 
-StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
-  validate(spec);
-  validate(o);
-  StiffenedDesign best;
-  best.design.id = spec.id;
-  best.design.mass_per_area_kg_per_m2 = std::numeric_limits<double>::infinity();
-  std::vector<ReserveFactor> best_infeasible;
-  double best_infeasible_rf = -1;
-  const double max_spacing = std::max(so.min_spacing_m * 1.0001, spec.width_m);
-  // COBYLA on (h, w1, w2) from x for one combination; the end point is
-  // nudged until feasible (COBYLA may stop a hair outside). Returns false
-  // when no feasible end point was reached.
+namespace {
+
+// The stiffened concept's search (size_stiffened): one COBYLA per
+// combination of skin layup and stiffener plies, loose for every
+// combination its lightest geometry does not rule out, then refined for
+// the few near the lightest.
+struct StiffenedSearch {
+  StiffenedSearch(const PanelSpec& spec_, const SizingOptions& o_, const StiffenedOptions& so_)
+      : spec(spec_), o(o_), so(so_), max_spacing(std::max(so_.min_spacing_m * 1.0001, spec_.width_m)) {
+    best.design.id = spec.id;
+    best.design.mass_per_area_kg_per_m2 = std::numeric_limits<double>::infinity();
+  }
+
   struct Found {
     StiffenedGeometry geometry;
     std::vector<ReserveFactor> rf;
     double mass = 0;
   };
-  auto optimise = [&](const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
-                      int maxeval, Found& out) {
+  struct Candidate {
+    Found found;
+    StiffenedChoice choice;
+  };
+
+  // COBYLA on (h, w1, w2) from x for one combination; the end point is
+  // nudged until feasible (COBYLA may stop a hair outside). Returns false
+  // when no feasible end point was reached.
+  bool optimise(const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
+                int maxeval, Found& out) {
     StiffenedData data{&spec, g, &o, &choice, 0, nullptr};
     nlopt::opt opt(nlopt::LN_COBYLA, 3);
     opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
@@ -462,78 +471,100 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
     out.geometry = found;
     out.mass = stiffened_mass_per_area(spec, found);
     return true;
-  };
+  }
+
   // Stage 1: every combination of skin layup and stiffener plies that its
   // lightest geometry does not rule out, with a loose COBYLA (1 % of a
-  // dimension, 25 evaluations). Stage 2: the combinations within 5 % of the
-  // lightest are refined from there (0.1 %, 60 evaluations): far below
-  // manufacturing tolerances, at a third of the cost of refining them all.
-  struct Candidate {
-    Found found;
-    StiffenedChoice choice;
-  };
-  std::vector<Candidate> candidates;
-  double loose_best = std::numeric_limits<double>::infinity();
-  for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
-    const double skin_mass = k1 * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
-    if (skin_mass >= loose_best) break;
-    for (int n45 = 0; n45 <= k1; ++n45) {
-      double previous_mass = std::numeric_limits<double>::infinity();
-      for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
-        StiffenedGeometry g;
-        g.skin_layup_deg = facing_layup(k1, n45);
-        g.stiffener_plies = k2;
-        // Lower bound of this combination's mass: the lightest geometry.
-        StiffenedGeometry lightest = g;
-        lightest.web_height_m = so.min_web_height_m;
-        lightest.spacing_m = max_spacing;
-        lightest.flange_width_m = so.min_flange_width_m;
-        if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
-        best.design.layups_tried++;
-        const StiffenedChoice choice = make_choice(spec, g.skin_layup_deg, k2);
-        // Start from the stiffest corner, which is feasible when anything is.
-        const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
-        const auto start = reserve_factors(spec, choice, with(g, x.data()), o);
-        if (min_rf(start) < 1) {
-          if (min_rf(start) > best_infeasible_rf) {
-            best_infeasible_rf = min_rf(start);
-            best_infeasible = start;
+  // dimension, 25 evaluations); loose_best is the lightest found.
+  std::vector<Candidate> scan() {
+    std::vector<Candidate> candidates;
+    for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
+      const double skin_mass = k1 * spec.ply.ply_thickness_m * spec.ply.density_kg_per_m3;
+      if (skin_mass >= loose_best) break;
+      for (int n45 = 0; n45 <= k1; ++n45) {
+        double previous_mass = std::numeric_limits<double>::infinity();
+        for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
+          StiffenedGeometry g;
+          g.skin_layup_deg = facing_layup(k1, n45);
+          g.stiffener_plies = k2;
+          // Lower bound of this combination's mass: the lightest geometry.
+          StiffenedGeometry lightest = g;
+          lightest.web_height_m = so.min_web_height_m;
+          lightest.spacing_m = max_spacing;
+          lightest.flange_width_m = so.min_flange_width_m;
+          if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
+          best.design.layups_tried++;
+          const StiffenedChoice choice = make_choice(spec, g.skin_layup_deg, k2);
+          // Start from the stiffest corner, which is feasible when anything is.
+          const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
+          const auto start = reserve_factors(spec, choice, with(g, x.data()), o);
+          if (min_rf(start) < 1) {
+            if (min_rf(start) > best_infeasible_rf) {
+              best_infeasible_rf = min_rf(start);
+              best_infeasible = start;
+            }
+            continue;
           }
-          continue;
+          Found found;
+          if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
+          // Heuristic: for one skin, the optimum mass is unimodal in the
+          // stiffener ply count; stop once it grows (docs/panel.md).
+          const bool growing = found.mass > previous_mass;
+          previous_mass = std::min(previous_mass, found.mass);
+          loose_best = std::min(loose_best, found.mass);
+          candidates.push_back({found, choice});
+          if (growing) break;
         }
-        Found found;
-        if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
-        // Heuristic: for one skin, the optimum mass is unimodal in the
-        // stiffener ply count; stop once it grows (docs/panel.md).
-        const bool growing = found.mass > previous_mass;
-        previous_mass = std::min(previous_mass, found.mass);
-        loose_best = std::min(loose_best, found.mass);
-        candidates.push_back({found, choice});
-        if (growing) break;
+      }
+    }
+    return candidates;
+  }
+
+  // Stage 2: the combinations within 5 % of the lightest refined from there
+  // (0.1 %, 60 evaluations): far below manufacturing tolerances, at a third
+  // of the cost of refining them all.
+  void refine(const std::vector<Candidate>& candidates) {
+    for (const auto& c : candidates) {
+      if (c.found.mass > 1.05 * loose_best) continue;
+      const auto& g0 = c.found.geometry;
+      Found refined;
+      const Found* pick = &c.found;
+      if (optimise(g0, c.choice, {g0.web_height_m, g0.spacing_m, g0.flange_width_m}, 1e-3, 60, refined) &&
+          refined.mass < c.found.mass) {
+        pick = &refined;
+      }
+      if (pick->mass < best.design.mass_per_area_kg_per_m2) {
+        best.design.status = SizingStatus::Feasible;
+        best.design.mass_per_area_kg_per_m2 = pick->mass;
+        best.design.reserve_factors = pick->rf;
+        best.geometry = pick->geometry;
       }
     }
   }
-  for (const auto& c : candidates) {
-    if (c.found.mass > 1.05 * loose_best) continue;
-    const auto& g0 = c.found.geometry;
-    Found refined;
-    const Found* pick = &c.found;
-    if (optimise(g0, c.choice, {g0.web_height_m, g0.spacing_m, g0.flange_width_m}, 1e-3, 60, refined) &&
-        refined.mass < c.found.mass) {
-      pick = &refined;
-    }
-    if (pick->mass < best.design.mass_per_area_kg_per_m2) {
-      best.design.status = SizingStatus::Feasible;
-      best.design.mass_per_area_kg_per_m2 = pick->mass;
-      best.design.reserve_factors = pick->rf;
-      best.geometry = pick->geometry;
-    }
-  }
+
+  const PanelSpec& spec;
+  const SizingOptions& o;
+  const StiffenedOptions& so;
+  const double max_spacing;
+  StiffenedDesign best;
+  std::vector<ReserveFactor> best_infeasible;
+  double best_infeasible_rf = -1;
+  double loose_best = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace
+
+StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
+  validate(spec);
+  validate(o);
+  StiffenedSearch search(spec, o, so);
+  search.refine(search.scan());
+  StiffenedDesign& best = search.best;
   PanelDesign& d = best.design;
-  if (!finish(d, spec, best_infeasible,
+  if (!finish(d, spec, search.best_infeasible,
               std::to_string(so.max_skin_plies) + " skin plies, " + std::to_string(so.max_stiffener_plies) +
                   " stiffener plies, web up to " + format_value(so.max_web_height_m) + " m")) {
-    return best;
+    return std::move(best);
   }
   const StiffenedChoice x = make_choice(spec, best.geometry.skin_layup_deg, best.geometry.stiffener_plies);
   const SectionProperties sp = section_properties(x, best.geometry);
@@ -550,6 +581,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
                                std::max(d.height_m, 2.5 * o.equivalent_skin_thickness_m),
                                o.equivalent_skin_thickness_m, spec.core.g_Pa);
   return best;
+  return std::move(best);
 }
 
 namespace {

@@ -502,6 +502,108 @@ class SectionProblem {
 
 }  // namespace
 
+namespace {
+
+/// The pitches a section may take: in [Lmin, hi], leaving 0 or at least Lmin.
+struct PitchWindow {
+  double left = 0;  ///< the aft fuselage length left from the section's start
+  double hi = 0;    ///< the largest pitch (Lmax or what is left)
+  double lmin = 0;
+  double eps = 0;   ///< length tolerance
+  bool allows(double p) const {
+    const double r = left - p;
+    return p >= lmin - eps && p <= hi + eps && (r <= eps || r >= lmin - eps);
+  }
+};
+
+/// The frame pitch of one section: a scan and a refinement, repeated as the
+/// panels' stiffnesses are updated to the designs' own; then the pitches
+/// that leave no sliver, and the preferred (previous) pitch when it is as
+/// good within its tolerance. Fills the section's stiffness and pitch
+/// counters; returns null when no allowed pitch carries the loads.
+const Evaluation* choose_pitch(SectionProblem& problem, const PitchWindow& w, const SectionOptions& o, int index,
+                               SectionResult& s) {
+  const double left = w.left, hi = w.hi, lmin = w.lmin, eps = w.eps;
+  const auto allowed = [&w](double p) { return w.allows(p); };
+  const Evaluation* chosen = nullptr;
+  // How far the chosen designs' own load distribution is from the one they were sized for.
+  auto measure = [&](const Evaluation& e) {
+    std::vector<double> k_design;
+    for (const auto& p : e.panels) k_design.push_back(p.axial_stiffness_N_per_m);
+    s.stiffness_mismatch = problem.load_mismatch(k_design);
+    s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
+    return k_design;
+  };
+  int evaluations = 0;
+  const double spacing = (hi - lmin) / (o.scan_points - 1);
+  double last_pitch = 0;
+  for (int it = 1; it <= o.max_stiffness_iterations; ++it) {
+    s.stiffness_iterations = it;
+    if (it == 1) {
+      problem.search(lmin, hi, problem.scan(lmin, hi));
+    } else {
+      // Updated stiffnesses move the optimum a little: search around the last one.
+      const double c = last_pitch, h = 0.5 * spacing;
+      std::vector<double> local;
+      for (double p : {c - h, c, c + h}) {
+        if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
+      }
+      problem.search(lmin, hi, local);
+    }
+    chosen = problem.best(allowed);
+    if (!chosen) {
+      // The best may leave less than Lmin: try the two ways out.
+      std::vector<double> alternatives;
+      if (left <= hi + eps) alternatives.push_back(left);
+      if (left - lmin >= lmin - eps) alternatives.push_back(std::min(hi, left - lmin));
+      problem.evaluate(alternatives);
+      chosen = problem.best(allowed);
+    }
+    if (!chosen) break;
+    const std::vector<double> k_design = measure(*chosen);
+    if (s.stiffness_converged || it == o.max_stiffness_iterations) break;
+    // Damped update (geometric mean): load follows stiffness, and the
+    // undamped fixed point oscillates between layups.
+    std::vector<double> k_next(k_design.size());
+    for (std::size_t i = 0; i < k_next.size(); ++i) k_next[i] = std::sqrt(problem.stiffness()[i] * k_design[i]);
+    evaluations += problem.evaluations();
+    last_pitch = chosen->pitch_m;
+    chosen = nullptr;  // the cache it points into is about to be cleared
+    problem.set_stiffness(k_next);
+  }
+  // Pitches the search found but that leave a sliver: also try the ways out.
+  if (chosen) {
+    std::vector<double> alternatives;
+    if (left <= hi + eps) alternatives.push_back(left);
+    if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
+    if (!alternatives.empty()) {
+      problem.evaluate(alternatives);
+      const Evaluation* before = chosen;
+      chosen = problem.best(allowed);
+      if (chosen != before) measure(*chosen);
+    }
+  }
+  // The previous design's pitch, when it is as good within its tolerance.
+  if (chosen && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
+    const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
+    if (allowed(preferred) && std::abs(preferred - chosen->pitch_m) > eps) {
+      const double best_objective = chosen->objective;
+      const Evaluation& e = problem.at(preferred);
+      if (e.objective <= best_objective * (1 + o.preferred_pitch_tolerance)) {
+        chosen = &e;
+        measure(*chosen);
+        s.kept_preferred_pitch = true;
+      }
+    } else if (allowed(preferred)) {
+      s.kept_preferred_pitch = true;
+    }
+  }
+  s.pitch_evaluations = evaluations + problem.evaluations();
+  return chosen;
+}
+
+}  // namespace
+
 SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable& table, const SectionOptions& o,
                                 const PanelBatchSizer& sizer,
                                 const std::function<void(const SectionResult&)>& on_section) {
@@ -530,85 +632,9 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
     s.start_station_m = x;
     s.root_loads = problem.loads();
     std::tie(s.half_width_m, s.half_height_m) = half_axes_at(outline, x);
-    // A pitch is allowed when what it leaves is 0 or at least Lmin.
-    auto allowed = [&](double p) {
-      const double r = left - p;
-      return p >= lmin - eps && p <= hi + eps && (r <= eps || r >= lmin - eps);
-    };
-    const Evaluation* chosen = nullptr;
-    // How far the chosen designs' own load distribution is from the one they were sized for.
-    auto measure = [&](const Evaluation& e) {
-      std::vector<double> k_design;
-      for (const auto& p : e.panels) k_design.push_back(p.axial_stiffness_N_per_m);
-      s.stiffness_mismatch = problem.load_mismatch(k_design);
-      s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
-      return k_design;
-    };
-    int evaluations = 0;
-    const double spacing = (hi - lmin) / (o.scan_points - 1);
-    double last_pitch = 0;
-    for (int it = 1; it <= o.max_stiffness_iterations; ++it) {
-      s.stiffness_iterations = it;
-      if (it == 1) {
-        problem.search(lmin, hi, problem.scan(lmin, hi));
-      } else {
-        // Updated stiffnesses move the optimum a little: search around the last one.
-        const double c = last_pitch, h = 0.5 * spacing;
-        std::vector<double> local;
-        for (double p : {c - h, c, c + h}) {
-          if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
-        }
-        problem.search(lmin, hi, local);
-      }
-      chosen = problem.best(allowed);
-      if (!chosen) {
-        // The best may leave less than Lmin: try the two ways out.
-        std::vector<double> alternatives;
-        if (left <= hi + eps) alternatives.push_back(left);
-        if (left - lmin >= lmin - eps) alternatives.push_back(std::min(hi, left - lmin));
-        problem.evaluate(alternatives);
-        chosen = problem.best(allowed);
-      }
-      if (!chosen) break;
-      const std::vector<double> k_design = measure(*chosen);
-      if (s.stiffness_converged || it == o.max_stiffness_iterations) break;
-      // Damped update (geometric mean): load follows stiffness, and the
-      // undamped fixed point oscillates between layups.
-      std::vector<double> k_next(k_design.size());
-      for (std::size_t i = 0; i < k_next.size(); ++i) k_next[i] = std::sqrt(problem.stiffness()[i] * k_design[i]);
-      evaluations += problem.evaluations();
-      last_pitch = chosen->pitch_m;
-      chosen = nullptr;  // the cache it points into is about to be cleared
-      problem.set_stiffness(k_next);
-    }
-    // Pitches the search found but that leave a sliver: also try the ways out.
-    if (chosen) {
-      std::vector<double> alternatives;
-      if (left <= hi + eps) alternatives.push_back(left);
-      if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
-      if (!alternatives.empty()) {
-        problem.evaluate(alternatives);
-        const Evaluation* before = chosen;
-        chosen = problem.best(allowed);
-        if (chosen != before) measure(*chosen);
-      }
-    }
-    // The previous design's pitch, when it is as good within its tolerance.
-    if (chosen && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
-      const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
-      if (allowed(preferred) && std::abs(preferred - chosen->pitch_m) > eps) {
-        const double best_objective = chosen->objective;
-        const Evaluation& e = problem.at(preferred);
-        if (e.objective <= best_objective * (1 + o.preferred_pitch_tolerance)) {
-          chosen = &e;
-          measure(*chosen);
-          s.kept_preferred_pitch = true;
-        }
-      } else if (allowed(preferred)) {
-        s.kept_preferred_pitch = true;
-      }
-    }
-    s.pitch_evaluations = evaluations + problem.evaluations();
+    const PitchWindow window{left, hi, lmin, eps};
+    const Evaluation* chosen = choose_pitch(problem, window, o, index, s);
+    const auto allowed = [&window](double p) { return window.allows(p); };
     if (!chosen) {
       const Evaluation& at_min = problem.at(allowed(lmin) ? lmin : left);
       s.frame_pitch_m = at_min.pitch_m;
