@@ -13,7 +13,7 @@ flexmdo_add_test(NAME condensation_core AREA condensation KIND unit TIMEOUT 300
 add_library(flexmdo_condensation_node node/condensation_node.cpp)
 add_library(flexmdo::condensation_node ALIAS flexmdo_condensation_node)
 target_include_directories(flexmdo_condensation_node PUBLIC node)
-target_link_libraries(flexmdo_condensation_node PUBLIC flexmdo::condensation_core flexmdo::translate flexmdo::yaml
+target_link_libraries(flexmdo_condensation_node PUBLIC flexmdo::condensation_core flexmdo::translate_condensation flexmdo::yaml
   flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_condensation_node PRIVATE ${FLEXMDO_WARNINGS})
 

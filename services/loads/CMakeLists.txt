@@ -22,7 +22,7 @@ target_compile_options(flexmdo_loads_case PRIVATE ${FLEXMDO_WARNINGS})
 add_library(flexmdo_loads_node node/loads_node.cpp)
 add_library(flexmdo::loads_node ALIAS flexmdo_loads_node)
 target_include_directories(flexmdo_loads_node PUBLIC node)
-target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::loads_case flexmdo::translate flexmdo::dds nlohmann_json::nlohmann_json)
+target_link_libraries(flexmdo_loads_node PUBLIC flexmdo::loads_core flexmdo::loads_case flexmdo::translate_loads flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_loads_node PRIVATE ${FLEXMDO_WARNINGS})
 
 flexmdo_executable(flexmdo_loads flexmdo-loads INSTALL SOURCES main.cpp LINK flexmdo::loads_node CLI11::CLI11)

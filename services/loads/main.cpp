@@ -8,6 +8,7 @@
 // serve reads flexmdo/loads/request, answers on flexmdo/loads/reply and
 // publishes each load set on flexmdo/loads/load_set (durable, for monitors).
 #include "loads_node.hpp"
+#include "flexmdo/translate/loads.hpp"
 
 #include "flexmdo/dds/cli.hpp"
 #include "flexmdo/dds/service_main.hpp"
@@ -89,7 +90,7 @@ int run_request(const dds::ParticipantOptions& popts, const std::string& case_pa
                 double timeout_s) {
   const Aircraft aircraft = read_case_file(case_path);
   dds::ServiceClient<LoadsRequestPubSubType, LoadsReplyPubSubType> client(popts, "loads", "loads-client", "flexmdo-loads");
-  LoadsRequest req = to_request(aircraft);
+  LoadsRequest req = translate::to_idl(aircraft);
   req.header().study_id("flexmdo-loads-request");
   const auto t0 = std::chrono::steady_clock::now();
   const LoadsReply rep = client.call(req, timeout_s, std::min(20.0, timeout_s));

@@ -12,7 +12,7 @@ flexmdo_add_test(NAME section_core AREA section KIND unit TIMEOUT 120 COMMAND $<
 add_library(flexmdo_section_node node/section_node.cpp)
 add_library(flexmdo::section_node ALIAS flexmdo_section_node)
 target_include_directories(flexmdo_section_node PUBLIC node)
-target_link_libraries(flexmdo_section_node PUBLIC flexmdo::section_core flexmdo::panel_io flexmdo::loads_case
+target_link_libraries(flexmdo_section_node PUBLIC flexmdo::section_core flexmdo::translate_section flexmdo::panel_io flexmdo::loads_case
   flexmdo::dds nlohmann_json::nlohmann_json)
 target_compile_options(flexmdo_section_node PRIVATE ${FLEXMDO_WARNINGS})
 

@@ -10,6 +10,7 @@
 //   flexmdo-section-sizer request CASE.yaml --loads LOADS.json --out DIR
 //       a client of a running serve (one request per concept)
 #include "section_node.hpp"
+#include "flexmdo/translate/section.hpp"
 
 #include "flexmdo/panel/batch.hpp"
 
@@ -99,8 +100,8 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
               panel_sizers == "dds" ? "over DDS" : ("in-process, " + std::to_string(threads) + " threads").c_str());
   std::vector<nlohmann::json> runs;
   for (const auto& job0 : jobs) {
-    const flexmdo::SectionRequest request = to_request(job0);
-    const SectionJob job = from_request(request);  // the same path as serve
+    const flexmdo::SectionRequest request = translate::to_idl(job0);
+    const SectionJob job = translate::from_idl(request);  // the same path as serve
     std::printf("  %s, Lmin %.3f m, Lmax %s, frames %s:\n", concept_name(job.options.concept), job.options.min_frame_pitch_m,
                 job.options.max_frame_pitch_m > 0 ? (std::to_string(job.options.max_frame_pitch_m) + " m").c_str()
                                                   : "the length left",
@@ -108,7 +109,7 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
     const PanelBatchSizer sizer = client ? dds_sizer(*client, *tracker, job.options.concept, job.safety_factor)
                                          : panel::batch_sizer(job.options.concept, job.safety_factor, threads);
     const SectionLoopResult result = size_sections(job.outline, job.loads, job.options, sizer, print_section);
-    runs.push_back(to_json(request, to_idl(result)));
+    runs.push_back(to_json(request, translate::to_idl(result)));
   }
   return report(out_dir, runs);
 }
@@ -166,7 +167,7 @@ int run_request(const dds::ParticipantOptions& popts, const std::string& case_pa
                                                                               "flexmdo-section-sizer");
   std::vector<nlohmann::json> runs;
   for (const auto& job : jobs) {
-    const flexmdo::SectionRequest req = to_request(job);
+    const flexmdo::SectionRequest req = translate::to_idl(job);
     const SectionDesign rep = client.call(req, timeout_s, std::min(20.0, timeout_s));
     if (rep.status().code() != REPLY_OK && rep.status().code() != REPLY_INFEASIBLE) {
       std::fprintf(stderr, "flexmdo-section-sizer request: the service answered: %s\n", rep.status().message().c_str());

@@ -4,6 +4,7 @@
 // Prints wall time, panels sized, DDS round trips and the DDS overhead ratio;
 // writes build/bench/sections.json. Not a test.
 //   flexmdo-bench-sections [--concept sandwich|stiffened] [--frame none|shanley]
+#include "flexmdo/translate/loads.hpp"
 #include "flexmdo/panel/batch.hpp"
 #include "flexmdo/loads/analysis.hpp"
 #include "flexmdo/loads/case_file.hpp"
@@ -28,7 +29,7 @@ int main(int argc, char** argv) {
   const std::string case_path = std::string(FLEXMDO_SOURCE_DIR) + "/examples/bizjet.yaml";
   const auto aircraft = loads::read_case_file(case_path);
   const auto analysis = loads::analyze(aircraft, 2);
-  const LoadSet set = loads::to_load_set(aircraft, analysis, "bench", 0);
+  const LoadSet set = translate::to_idl(aircraft, analysis, "bench", 0);
   const section::LoadTable table = section::load_table_of(set, "the example's load set");
   const section::SectionCase c = section::read_section_case(case_path);
   if (!getenv("FLEXMDO_BIN_DIR")) setenv("FLEXMDO_BIN_DIR", FLEXMDO_BIN_DIR, 0);

@@ -1,7 +1,7 @@
 #include "condensation_node.hpp"
 
 #include "flexmdo/condensation/beam.hpp"
-#include "flexmdo/translate/idl.hpp"
+#include "flexmdo/translate/condensation.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
@@ -16,27 +16,6 @@
 namespace flexmdo::condensation {
 
 namespace {
-
-/// A, D of the equivalent sandwich; transverse shear G_c d^2 / t_c (d the
-/// distance between the skins' mid-planes, the sandwich's shear stiffness).
-ShellSection section_of(const flexmdo::EquivalentPanel& q, const std::string& where) {
-  const std::pair<const char*, double> fields[] = {
-      {"skin_thickness_m", q.skin_thickness_m()}, {"core_thickness_m", q.core_thickness_m()},
-      {"skin_e1_Pa", q.skin_e1_Pa()}, {"skin_e2_Pa", q.skin_e2_Pa()}, {"skin_g12_Pa", q.skin_g12_Pa()},
-      {"core_e1_Pa", q.core_e1_Pa()}, {"core_e2_Pa", q.core_e2_Pa()}, {"core_g12_Pa", q.core_g12_Pa()},
-      {"core_g13_Pa", q.core_g13_Pa()}, {"mass_per_area_kg_per_m2", q.mass_per_area_kg_per_m2()}};
-  for (const auto& [name, value] : fields) require_positive(where, name, value);
-  require_in_range(where, "skin_nu12", q.skin_nu12(), -0.99, 0.99);
-  require_in_range(where, "core_nu12", q.core_nu12(), -0.99, 0.99);
-  const domain::EquivalentPanel e = translate::from_idl(q);
-  ShellSection s;
-  s.a = domain::membrane_stiffness(e);
-  s.d = domain::bending_stiffness(e);
-  const double d = q.core_thickness_m() + q.skin_thickness_m();
-  s.transverse_shear_N_per_m = q.core_g13_Pa() * d * d / q.core_thickness_m();
-  s.mass_per_area_kg_per_m2 = q.mass_per_area_kg_per_m2();
-  return s;
-}
 
 domain::EquivalentPanel equivalent_from_json(const nlohmann::json& j, const std::string& where) {
   auto num = [&](const char* key) {
@@ -157,37 +136,10 @@ flexmdo::CondensationRequest request_from_files(const std::string& case_path, co
   return r;
 }
 
-ShellModelSpec from_request(const flexmdo::CondensationRequest& r) {
-  const std::string who = "CondensationRequest";
-  ShellModelSpec s;
-  try {
-    const auto& g = r.geometry();
-    s.outline = translate::from_idl(g);
-    s.master_station_m = r.master_station_m();
-    s.elements_per_panel = r.elements_across_panel();
-    s.max_element_length_m = r.max_element_length_m();
-    for (std::size_t i = 0; i < r.sections().size(); ++i) {
-      const auto& q = r.sections()[i];
-      SectionProperties p;
-      p.start_m = q.start_station_m();
-      p.end_m = q.start_station_m() + q.frame_pitch_m();
-      p.frame_mass_kg = q.frame_mass_kg();
-      for (std::size_t k = 0; k < q.panels().size(); ++k) {
-        p.panels.push_back(section_of(q.panels()[k], "section " + std::to_string(i + 1) + " panel " + std::to_string(k + 1) +
-                                                         " '" + q.panels()[k].panel_id() + "'"));
-      }
-      s.sections.push_back(std::move(p));
-    }
-    validate(s);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(who + ": " + e.what());
-  }
-  return s;
-}
 
 void condense(const flexmdo::CondensationRequest& request, Implementation impl, flexmdo::CondensationReply& reply) {
   const auto t0 = std::chrono::steady_clock::now();
-  const ShellModelSpec spec = from_request(request);
+  const ShellModelSpec spec = translate::from_idl(request);
   const CondensedMatrices c = impl == Implementation::Shell ? condense_shell(spec) : condense_beam(spec);
   domain::StructuralMatrices m = c;  // the labels and matrices of the condensed result
   m.component = "aft_fuselage";
@@ -210,7 +162,7 @@ void condense(const flexmdo::CondensationRequest& request, Implementation impl, 
 }
 
 std::string bulk_data(const flexmdo::CondensationRequest& request) {
-  const ShellModelSpec spec = from_request(request);
+  const ShellModelSpec spec = translate::from_idl(request);
   const ShellMesh mesh = build_mesh(spec);
   std::ostringstream out;
   auto f = [](double v) {  // 16-character large-field value

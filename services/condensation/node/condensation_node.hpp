@@ -1,7 +1,8 @@
 #pragma once
 // The condensation services' node (shared by flexmdo-condensation and
-// flexmdo-condensation-beam): requests from files, IDL translation,
-// Nastran bulk data and the output files.
+// flexmdo-condensation-beam): requests from files, the request handler,
+// Nastran bulk data and the output files (the IDL translators are
+// flexmdo::translate's).
 //   reads:  flexmdo/condensation/request (CondensationRequest)
 //   writes: flexmdo/condensation/reply (CondensationReply), flexmdo/status
 #include "flexmdo/condensation/condense.hpp"
@@ -41,10 +42,6 @@ void set_sections(flexmdo::CondensationRequest& request, const nlohmann::json& r
 /// does: no JSON between the two); `source` names it in errors.
 void set_sections(flexmdo::CondensationRequest& request, const flexmdo::SectionDesign& design,
                   const std::string& source);
-
-/// Throws InvalidInput prefixed "CondensationRequest: " naming the section,
-/// panel and member.
-ShellModelSpec from_request(const flexmdo::CondensationRequest& request);
 
 /// Runs the implementation and fills the reply (matrices labelled, checks).
 void condense(const flexmdo::CondensationRequest& request, Implementation implementation,

@@ -1,6 +1,6 @@
 #pragma once
-// The loads service's node: IDL <-> core translation and the files of an
-// offline analysis. The service main wires these to DDS.
+// The loads service's node: the request handler and the files of an
+// offline analysis (the IDL translators are flexmdo::translate's). The service main wires these to DDS.
 //   reads:  flexmdo/loads/request (LoadsRequest)
 //   writes: flexmdo/loads/reply (LoadsReply), flexmdo/loads/load_set (LoadSet),
 //           flexmdo/status (ServiceStatus)
@@ -13,15 +13,6 @@
 #include <string>
 
 namespace flexmdo::loads {
-
-/// The aircraft of a request; throws InvalidInput prefixed "LoadsRequest: "
-/// naming the member, value and allowed range.
-Aircraft from_request(const flexmdo::LoadsRequest& request);
-/// The request that carries an aircraft (what a client sends).
-flexmdo::LoadsRequest to_request(const Aircraft& aircraft);
-/// The load set of an analysis for the live topic and the reply.
-flexmdo::LoadSet to_load_set(const Aircraft& aircraft, const AnalysisResult& result,
-                             const std::string& study_id, int outer_iteration);
 
 /// The reply's payload: the load set, and the dynamic root histories of the
 /// aft fuselage for the gust cases that define its root envelope (each

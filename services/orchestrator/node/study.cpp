@@ -1,4 +1,6 @@
 #include "study.hpp"
+#include "flexmdo/translate/section.hpp"
+#include "flexmdo/translate/loads.hpp"
 
 #include "loads_node.hpp"
 
@@ -316,7 +318,7 @@ bool Loop::loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json&
   auto& reuse_loads = s.reuse_loads;
   const flexmdo::LoadSet& set = s.loads.load_set();
   if (!reuse_loads) {
-    flexmdo::LoadsRequest request = loads::to_request(aircraft);
+    flexmdo::LoadsRequest request = translate::to_idl(aircraft);
     request.header(header(k));
     say(concept, k, "loads", "analysing (aft fuselage: " +
                                  (aircraft.aft_fuselage_override ? aircraft.aft_fuselage_override->source
@@ -371,7 +373,7 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
     section::SectionOptions options = run;
     if (previous) options.preferred_frame_pitch_m = previous->section_lengths_m;
     options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
-    srequest = section::to_request(
+    srequest = translate::to_idl(
         {case_.sections.outline,
          section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)), options,
          case_.sections.safety_factor});

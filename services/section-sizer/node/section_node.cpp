@@ -4,7 +4,7 @@
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
-#include "flexmdo/translate/idl.hpp"
+#include "flexmdo/translate/section.hpp"
 #include "panel_io.hpp"
 
 #include <algorithm>
@@ -32,15 +32,6 @@ FrameModel frame_model_from(const std::string& name, MapReader& r, const YAML::N
   r.fail(at, r.path("model") + " = '" + name + "' is not a frame model; allowed: none, shanley, fixed_mass");
 }
 
-flexmdo::FrameModel to_idl(FrameModel m) {
-  switch (m) {
-    case FrameModel::None: return flexmdo::FRAME_NONE;
-    case FrameModel::Shanley: return flexmdo::FRAME_SHANLEY;
-    case FrameModel::FixedMass: return flexmdo::FRAME_FIXED_MASS;
-  }
-  return flexmdo::FRAME_NONE;
-}
-
 InternalLoads root_loads_of(const nlohmann::json& j, const std::string& where) {
   auto get = [&](const char* key) {
     if (!j.contains(key)) throw InvalidInput(where + ": missing " + key);
@@ -58,38 +49,6 @@ InternalLoads root_loads_of(const nlohmann::json& j, const std::string& where) {
 }
 
 
-/// Builds the table from (station, case name, loads) triples, cases in first-seen order.
-class TableBuilder {
- public:
-  explicit TableBuilder(std::string source) { table_.source = std::move(source); }
-  void add(double station, const std::string& name, const InternalLoads& l) {
-    if (!std::count(order_.begin(), order_.end(), name)) order_.push_back(name);
-    values_[name][station] = l;
-    stations_.insert(station);
-  }
-  LoadTable finish() {
-    table_.station_m.assign(stations_.begin(), stations_.end());
-    for (const auto& name : order_) {
-      LoadCaseTable c;
-      c.name = name;
-      for (double s : table_.station_m) {
-        const auto it = values_[name].find(s);
-        if (it == values_[name].end()) {
-          throw InvalidInput("loads " + table_.source + ": case '" + name + "' has no value at station " + format_value(s) + " m");
-        }
-        c.at_station.push_back(it->second);
-      }
-      table_.cases.push_back(std::move(c));
-    }
-    return table_;
-  }
-
- private:
-  LoadTable table_;
-  std::vector<std::string> order_;
-  std::map<std::string, std::map<double, InternalLoads>> values_;
-  std::set<double> stations_;
-};
 
 }  // namespace
 
@@ -190,7 +149,7 @@ LoadTable read_loads_file(const std::string& path) {
     if (c.value("role", "") == "aft_fuselage") aft = &c;
   }
   if (!aft) throw InvalidInput(path + ": no component with role aft_fuselage");
-  TableBuilder b(path);
+  LoadTableBuilder b(path);
   if (aft->contains("stations")) {  // loads.json
     for (const auto& s : (*aft)["stations"]) {
       const double x = s.at("station_m").get<double>();
@@ -220,7 +179,7 @@ LoadTable read_loads_file(const std::string& path) {
 }
 
 LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) {
-  TableBuilder b(source);
+  LoadTableBuilder b(source);
   bool found = false;
   for (const auto& c : set.components()) {
     if (c.role() != flexmdo::BEAM_AFT_FUSELAGE) continue;
@@ -283,128 +242,6 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
   };
 }
 
-// ------------------------------------------------------------------- IDL
-
-flexmdo::SectionRequest to_request(const SectionJob& job) {
-  flexmdo::SectionRequest r;
-  r.geometry(translate::to_idl(job.outline, 0.0));
-  for (const auto& c : job.loads.cases) {
-    for (std::size_t i = 0; i < job.loads.station_m.size(); ++i) {
-      r.load_cases().push_back(translate::to_idl(c.at_station[i], c.name, job.loads.station_m[i]));
-    }
-  }
-  const SectionOptions& o = job.options;
-  r.concept(translate::to_idl(o.concept));
-  r.ply(translate::to_idl(o.ply));
-  r.core(translate::to_idl(o.core));
-  r.min_frame_pitch_m(o.min_frame_pitch_m);
-  r.max_frame_pitch_m(o.max_frame_pitch_m);
-  r.frame_model(to_idl(o.frame.model));
-  r.frame_mass_kg(o.frame.fixed_mass_kg);
-  r.shanley_coefficient(o.frame.shanley_coefficient);
-  r.frame_depth_m(o.frame.depth_m);
-  r.frame_web_thickness_m(o.frame.web_thickness_m);
-  r.frame_modulus_Pa(o.frame.modulus_Pa);
-  r.frame_density_kg_per_m3(o.frame.density_kg_per_m3);
-  r.safety_factor(job.safety_factor);
-  r.scan_points(o.scan_points);
-  r.refine_evaluations(o.refine_evaluations);
-  r.pitch_tolerance_m(o.pitch_tolerance_m);
-  r.tie_tolerance(o.tie_tolerance);
-  r.max_stiffness_iterations(o.max_stiffness_iterations);
-  r.stiffness_tolerance(o.stiffness_tolerance);
-  r.preferred_frame_pitch_m(o.preferred_frame_pitch_m);
-  r.preferred_pitch_tolerance(o.preferred_pitch_tolerance);
-  return r;
-}
-
-SectionJob from_request(const flexmdo::SectionRequest& r) {
-  SectionJob job;
-  const std::string who = "SectionRequest";
-  try {
-    job.outline = translate::from_idl(r.geometry());
-    validate(job.outline);
-    TableBuilder b("in the request");
-    for (const auto& c : r.load_cases()) b.add(c.station_m(), c.load_case_name(), translate::from_idl(c));
-    job.loads = b.finish();
-    SectionOptions& o = job.options;
-    o.concept = translate::from_idl(r.concept(), "concept");
-    o.ply = translate::from_idl(r.ply());
-    o.core = translate::from_idl(r.core());
-    o.min_frame_pitch_m = r.min_frame_pitch_m();
-    o.max_frame_pitch_m = r.max_frame_pitch_m();
-    const int frame = static_cast<int>(r.frame_model());
-    require_in_range("SectionRequest", "frame_model", frame, 0, 2);
-    o.frame.model = frame == 0 ? FrameModel::None : frame == 1 ? FrameModel::Shanley : FrameModel::FixedMass;
-    o.frame.fixed_mass_kg = r.frame_mass_kg();
-    o.frame.shanley_coefficient = r.shanley_coefficient();
-    o.frame.depth_m = r.frame_depth_m();
-    o.frame.web_thickness_m = r.frame_web_thickness_m();
-    o.frame.modulus_Pa = r.frame_modulus_Pa();
-    o.frame.density_kg_per_m3 = r.frame_density_kg_per_m3();
-    job.safety_factor = r.safety_factor();
-    require_in_range("SectionRequest", "safety_factor", job.safety_factor, 1.0, 5.0);
-    o.scan_points = r.scan_points();
-    o.refine_evaluations = r.refine_evaluations();
-    o.pitch_tolerance_m = r.pitch_tolerance_m();
-    o.tie_tolerance = r.tie_tolerance();
-    o.max_stiffness_iterations = r.max_stiffness_iterations();
-    o.stiffness_tolerance = r.stiffness_tolerance();
-    o.preferred_frame_pitch_m = r.preferred_frame_pitch_m();
-    o.preferred_pitch_tolerance = r.preferred_pitch_tolerance();
-    validate(o);
-    validate(job.loads, job.outline.length_m);
-  } catch (const InvalidInput& e) {
-    throw InvalidInput(who + ": " + e.what());
-  }
-  return job;
-}
-
-flexmdo::SectionDesign to_idl(const SectionLoopResult& result) {
-  flexmdo::SectionDesign d;
-  d.concept(translate::to_idl(result.concept));
-  d.feasible(result.feasible);
-  d.message(result.message);
-  d.total_mass_kg(result.total_mass_kg);
-  d.panels_sized(static_cast<unsigned long long>(result.panels_sized));
-  d.panel_batches(static_cast<unsigned long long>(result.batches));
-  d.wall_time_s(result.wall_time_s);
-  for (const auto& s : result.sections) {
-    flexmdo::SectionResult x;
-    x.section_index(s.index);
-    x.start_station_m(s.start_station_m);
-    x.frame_pitch_m(s.frame_pitch_m);
-    x.mass_per_length_kg_per_m(s.mass_per_length_kg_per_m);
-    x.panel_mass_per_length_kg_per_m(s.panel_mass_per_length_kg_per_m);
-    x.mass_kg(s.mass_kg);
-    x.frame_mass_kg(s.frame_mass_kg);
-    x.frame_required_ei_N_m2(s.frame.required_ei_N_m2);
-    x.half_width_m(s.half_width_m);
-    x.half_height_m(s.half_height_m);
-    x.feasible(s.feasible);
-    x.limiting(s.limiting);
-    x.pitch_evaluations(s.pitch_evaluations);
-    x.stiffness_iterations(s.stiffness_iterations);
-    for (const auto& l : s.root_loads) x.root_loads().push_back(translate::to_idl(l.loads, l.name, s.start_station_m));
-    for (std::size_t i = 0; i < s.panels.size(); ++i) {
-      const auto& p = s.panels[i];
-      domain::PanelSpec spec;
-      spec.id = p.sized.design.id;
-      spec.width_m = p.width_m;
-      spec.frame_pitch_m = s.frame_pitch_m;
-      spec.load_cases = p.load_cases;
-      x.panel_specs().push_back(translate::to_idl(spec, result.concept));
-      const auto& pd = p.sized.design;
-      // height = t1 + t2 + web height (docs/panel.md)
-      const double stiffener_thickness_m =
-          p.sized.stiffened ? pd.height_m - pd.facing_thickness_m - p.sized.geometry.web_height_m : 0.0;
-      x.panels().push_back(translate::to_idl(p.sized, stiffener_thickness_m));
-    }
-    d.sections().push_back(x);
-  }
-  return d;
-}
-
 std::string progress_phase(const SectionResult& s) {
   char line[160];
   std::snprintf(line, sizeof line, "section %d: %.3f to %.3f m, Ls %.3f m, %.2f kg/m%s", s.index, s.start_station_m,
@@ -444,12 +281,12 @@ nlohmann::json to_json(const flexmdo::SectionRequest& r, const flexmdo::SectionD
                         {"pitch_evaluations", s.pitch_evaluations()},
                         {"stiffness_iterations", s.stiffness_iterations()}};
     for (const auto& l : s.root_loads()) {
-      nlohmann::json r = {{"case", l.load_case_name()}};
+      nlohmann::json row = {{"case", l.load_case_name()}};
       const InternalLoads v = translate::from_idl(l);
       for (int c = 0; c < domain::kLoadComponents; ++c) {
-        r[domain::kLoadKey[c]] = v[static_cast<domain::LoadComponent>(c)];
+        row[domain::kLoadKey[c]] = v[static_cast<domain::LoadComponent>(c)];
       }
-      x["root_loads"].push_back(std::move(r));
+      x["root_loads"].push_back(std::move(row));
     }
     for (std::size_t i = 0; i < s.panels().size(); ++i) {
       nlohmann::json p = panel::to_json(s.panels()[i]);
@@ -493,10 +330,10 @@ void write_outputs(const std::string& dir, const std::vector<nlohmann::json>& ru
 void handle_request(const flexmdo::SectionRequest& request, flexmdo::SectionDesign& reply,
                     const std::function<PanelBatchSizer(PanelConcept, double)>& make_sizer,
                     const std::function<void(const SectionResult&)>& on_section) {
-  const SectionJob job = from_request(request);
+  const SectionJob job = translate::from_idl(request);
   const auto result = size_sections(job.outline, job.loads, job.options,
                                     make_sizer(job.options.concept, job.safety_factor), on_section);
-  reply = to_idl(result);
+  reply = translate::to_idl(result);
   if (!result.feasible) throw Infeasible(result.message);
 }
 

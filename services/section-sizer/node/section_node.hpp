@@ -1,6 +1,7 @@
 #pragma once
-// The section sizer's node: case and loads files, IDL translation, the DDS
-// panel sizer, and the outputs (sections.json, sections.csv).
+// The section sizer's node: case and loads files, the DDS panel sizer, the
+// request handler and the outputs (sections.json, sections.csv); the IDL
+// translators are flexmdo::translate's.
 //   reads:  flexmdo/section-sizer/request (SectionRequest),
 //           flexmdo/panel-sizer/reply (PanelBatchReply), flexmdo/status
 //   writes: flexmdo/section-sizer/reply (SectionDesign),
@@ -54,18 +55,6 @@ using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, fle
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call = {}, int min_chunks = 1);
 
-struct SectionJob {
-  FuselageOutline outline;
-  LoadTable loads;
-  SectionOptions options;
-  double safety_factor = 1.5;
-};
-
-flexmdo::SectionRequest to_request(const SectionJob& job);
-/// Throws InvalidInput prefixed "SectionRequest: " naming the member.
-SectionJob from_request(const flexmdo::SectionRequest& request);
-/// The reply of a loop (status left to the caller).
-flexmdo::SectionDesign to_idl(const SectionLoopResult& result);
 
 /// The one handler of a SectionRequest, for `flexmdo-section-sizer serve`
 /// and the orchestrator's in-process transport alike: translate, march

@@ -3,6 +3,7 @@
 // the live topic for a monitor that joins afterwards, and a bad request is
 // answered with an error naming the member while serving goes on.
 #include "loads_node.hpp"
+#include "flexmdo/translate/loads.hpp"
 #include "process.hpp"
 
 #include "flexmdo/dds/request_reply.hpp"
@@ -34,7 +35,7 @@ TEST(LoadsService, AnswersPublishesAndSurvivesBadRequests) {
   dds::CallOptions call;
   call.timeout_s = 120;
   const loads::Aircraft aircraft = small_example();
-  LoadsRequest req = loads::to_request(aircraft);
+  LoadsRequest req = translate::to_idl(aircraft);
   req.header().study_id("study-7");
   req.header().outer_iteration(2);
   const LoadsReply rep = client.call(req, call);
@@ -46,7 +47,7 @@ TEST(LoadsService, AnswersPublishesAndSurvivesBadRequests) {
   ASSERT_EQ(set.components().size(), 7u);
   // The same numbers as the in-process analysis.
   const loads::AnalysisResult local = loads::analyze(aircraft);
-  const LoadSet expected = loads::to_load_set(aircraft, local, "study-7", 2);
+  const LoadSet expected = translate::to_idl(aircraft, local, "study-7", 2);
   const auto& aft = set.components()[1];
   EXPECT_EQ(aft.beam_name(), "aft_fuselage");
   EXPECT_NEAR(aft.static_loads()[0].bending_moment_y_N_m(),

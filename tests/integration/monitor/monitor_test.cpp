@@ -4,6 +4,7 @@
 // once (durable topic); `echo` prints status samples as JSON; an unknown
 // topic is refused naming the allowed ones.
 #include "loads_node.hpp"
+#include "flexmdo/translate/loads.hpp"
 #include "process.hpp"
 
 #include "flexmdo/dds/request_reply.hpp"
@@ -47,7 +48,7 @@ TEST(Monitor, ListsServicesAndShowsTheCurrentLoadSetToALateJoiner) {
     dds::StatusTracker tracker(participant);
     dds::RequestClient<LoadsRequestPubSubType, LoadsReplyPubSubType> client(
         participant, dds::service_topics("loads"), dds::make_identity("test", "monitor_test"), tracker);
-    LoadsRequest req = loads::to_request(loads::read_case_file(source("examples/bizjet.yaml")));
+    LoadsRequest req = translate::to_idl(loads::read_case_file(source("examples/bizjet.yaml")));
     req.header().study_id("monitor-test");
     req.header().outer_iteration(2);
     dds::CallOptions call;

@@ -6,12 +6,15 @@
 // executables (flexmdo-loads analyze, flexmdo-section-sizer size), with the
 // trends of the paper's Table 3 checked and the numbers printed side by side.
 #include "flexmdo/panel/batch.hpp"
+#include "flexmdo/translate/section.hpp"
 #include "section_node.hpp"
 #include "process.hpp"
 
 #include "flexmdo/dds/request_reply.hpp"
 
 #include <gtest/gtest.h>
+
+#include <thread>
 
 #include <chrono>
 #include <cmath>
@@ -71,9 +74,12 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   SectionClient client(participant, dds::service_topics("section-sizer"), dds::make_identity("test", "section_service_test"),
                        tracker);
   ASSERT_TRUE(tracker.wait_for("panel-sizer", 2, 10));
+  // The section sizer splits a batch over the workers *it* sees live: give
+  // its own discovery of the second worker the same time ours took, and more.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
   dds::CallOptions call;
   call.timeout_s = 120;
-  const SectionDesign remote = client.call(section::to_request(job), call);
+  const SectionDesign remote = client.call(translate::to_idl(job), call);
   ASSERT_EQ(remote.status().code(), REPLY_OK) << remote.status().message();
   ASSERT_EQ(remote.sections().size(), local.sections.size());
   EXPECT_EQ(remote.panels_sized(), static_cast<unsigned long long>(local.panels_sized));
@@ -91,13 +97,13 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   EXPECT_EQ(remote.total_mass_kg(), local.total_mass_kg);
 
   // Bad input: a NaN root load is named with its case and station.
-  SectionRequest bad = section::to_request(job);
+  SectionRequest bad = translate::to_idl(job);
   bad.load_cases()[14].bending_moment_y_N_m(std::nan(""));
   const SectionDesign error = client.call(bad, call);
   EXPECT_EQ(error.status().code(), REPLY_INVALID_REQUEST);
   EXPECT_NE(error.status().message().find("case 'gust up' at station 2.13 m: bending_moment_y_N_m = NaN"), std::string::npos)
       << error.status().message();
-  SectionRequest inverted = section::to_request(job);
+  SectionRequest inverted = translate::to_idl(job);
   inverted.min_frame_pitch_m(3);
   inverted.max_frame_pitch_m(2);
   const SectionDesign e2 = client.call(inverted, call);
@@ -114,7 +120,7 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   EXPECT_GT(served(p1.output()), 0) << p1.output();
   EXPECT_GT(served(p2.output()), 0) << p2.output();
   const auto t0 = std::chrono::steady_clock::now();
-  const SectionDesign orphan = client.call(section::to_request(job), call);
+  const SectionDesign orphan = client.call(translate::to_idl(job), call);
   const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_EQ(orphan.status().code(), REPLY_FAILED);
   EXPECT_NE(orphan.status().message().find("panel-sizer"), std::string::npos) << orphan.status().message();
@@ -123,7 +129,7 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   testing::ChildProcess p3({testing::bin("flexmdo-panel-sizer"), "serve"});
   ASSERT_TRUE(p3.wait_for_output("serving as", 20));
   ASSERT_TRUE(tracker.wait_for("panel-sizer", 1, 10));
-  EXPECT_EQ(client.call(section::to_request(job), call).status().code(), REPLY_OK);
+  EXPECT_EQ(client.call(translate::to_idl(job), call).status().code(), REPLY_OK);
   EXPECT_EQ(sizer.stop(), 0);
   EXPECT_EQ(p3.stop(), 0);
 }

@@ -1,6 +1,7 @@
 // The loads translator: a request built from an aircraft comes back as the
 // same aircraft; bad members are named in the error.
 #include "loads_node.hpp"
+#include "flexmdo/translate/loads.hpp"
 
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -17,7 +18,7 @@ Aircraft example() {
 
 TEST(LoadsTranslator, RequestRoundTripKeepsTheAircraft) {
   const Aircraft a = example();
-  const Aircraft b = from_request(to_request(a));
+  const Aircraft b = translate::from_idl(translate::to_idl(a));
   ASSERT_EQ(a.beams.size(), b.beams.size());
   const LinearModel ma(a), mb(b);
   EXPECT_EQ(ma.size(), mb.size());
@@ -52,7 +53,7 @@ TEST(LoadsTranslator, SectionsStripsFlightAndGustTravelFieldByFieldWithDistinctV
   a.gust.duration_s = 0;
   a.gust.gradients_m = {11, 22, 33};
   a.gust.up_and_down = false;
-  const Aircraft b = from_request(to_request(a));
+  const Aircraft b = translate::from_idl(translate::to_idl(a));
   const Beam& v = b.beams.at(2);
   EXPECT_EQ(v.name, w.name);
   EXPECT_EQ(v.role, w.role);
@@ -105,15 +106,15 @@ TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
   a.options.elastic_mode_count = 0;
   a.monitoring_stations = {{"wing_cut", "right_wing", 1.25, false}, {"aft_cut", "aft_fuselage", 3.5, true}};
   a.aerodynamics = {AeroMethod::VortexLattice, 3, 2, false};
-  const Aircraft b = from_request(to_request(a));
+  const Aircraft b = translate::from_idl(translate::to_idl(a));
   EXPECT_EQ(b.aerodynamics.method, AeroMethod::VortexLattice);
   EXPECT_EQ(b.aerodynamics.chordwise_panels, 3);
   EXPECT_EQ(b.aerodynamics.spanwise_panels_per_strip, 2);
   EXPECT_FALSE(b.aerodynamics.carry_through);
   Aircraft lagged = example();
   lagged.aerodynamics.unsteady = true;
-  EXPECT_TRUE(from_request(to_request(lagged)).aerodynamics.unsteady);
-  EXPECT_FALSE(from_request(to_request(example())).aerodynamics.unsteady);
+  EXPECT_TRUE(translate::from_idl(translate::to_idl(lagged)).aerodynamics.unsteady);
+  EXPECT_FALSE(translate::from_idl(translate::to_idl(example())).aerodynamics.unsteady);
   EXPECT_DOUBLE_EQ(b.options.mode_cutoff_frequency_hz, 37.5);
   EXPECT_DOUBLE_EQ(b.options.stability_tolerance_per_s, 2.5e-7);
   EXPECT_TRUE(b.options.fixed_control_loads);
@@ -125,19 +126,19 @@ TEST(LoadsTranslator, NewOptionsAndMonitoringStationsTravelFieldByField) {
     EXPECT_DOUBLE_EQ(b.monitoring_stations[k].station_m, a.monitoring_stations[k].station_m);
     EXPECT_EQ(b.monitoring_stations[k].body_axes, a.monitoring_stations[k].body_axes);
   }
-  LoadsRequest r = to_request(a);
+  LoadsRequest r = translate::to_idl(a);
   r.aerodynamics().chordwise_panels(0);
   try {
-    from_request(r);
+    translate::from_idl(r);
     FAIL() << "0 chordwise panels were accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("aerodynamics: chordwise_panels = 0 must be a whole number in [1, 50]"),
               std::string::npos) << e.what();
   }
-  r = to_request(a);
+  r = translate::to_idl(a);
   r.monitoring_stations()[1].beam_name("tail_boom");
   try {
-    from_request(r);
+    translate::from_idl(r);
     FAIL() << "a monitoring station on an unknown beam was accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("monitoring_stations[1] 'aft_cut': beam = 'tail_boom' is not a beam"),
@@ -151,7 +152,7 @@ TEST(LoadsTranslator, TheLoadSetCarriesLoadFactorsAndMonitoringStations) {
   a.options.time_span_s = 1.5;
   a.monitoring_stations = {{"wing_cut", "right_wing", 1.25, false}};
   const AnalysisResult r = analyze(a);
-  const LoadSet set = to_load_set(a, r, "study", 2);
+  const LoadSet set = translate::to_idl(a, r, "study", 2);
   ASSERT_EQ(set.gusts().size(), 2u);
   EXPECT_DOUBLE_EQ(set.gusts()[0].load_factor_max(), r.motions[0].load_factor_max);
   EXPECT_DOUBLE_EQ(set.gusts()[1].load_factor_min(), r.motions[1].load_factor_min);
@@ -166,23 +167,23 @@ TEST(LoadsTranslator, TheLoadSetCarriesLoadFactorsAndMonitoringStations) {
 TEST(LoadsTranslator, BadMembersAreNamed) {
   auto error_of = [](const LoadsRequest& r) {
     try {
-      from_request(r);
+      translate::from_idl(r);
     } catch (const InvalidInput& e) {
       return std::string(e.what());
     }
     return std::string("(no error)");
   };
-  LoadsRequest r = to_request(example());
+  LoadsRequest r = translate::to_idl(example());
   r.beams()[1].sections()[2].mass_kg(-5);
   EXPECT_NE(error_of(r).find("LoadsRequest: beams[1] 'aft_fuselage' sections[2]: mass_kg = -5 must be greater than 0"),
             std::string::npos) << error_of(r);
-  r = to_request(example());
+  r = translate::to_idl(example());
   r.flight().true_airspeed_m_per_s(std::nan(""));
   EXPECT_NE(error_of(r).find("true_airspeed_m_per_s = NaN is not a finite number"), std::string::npos) << error_of(r);
-  r = to_request(example());
+  r = translate::to_idl(example());
   r.beams()[2].sections().resize(1);
   EXPECT_NE(error_of(r).find("has 1 section(s); a beam needs at least 2"), std::string::npos) << error_of(r);
-  r = to_request(example());
+  r = translate::to_idl(example());
   r.beams()[3].strips()[0].chord_m(0);
   EXPECT_NE(error_of(r).find("strips[0]: chord_m = 0 is outside the allowed range [0.001, 100]"), std::string::npos) << error_of(r);
 }
@@ -192,10 +193,10 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
   MatrixOverride ov = LinearModel(a).aft_fuselage_matrices();
   ov.source = "flexmdo-condensation";
   a.aft_fuselage_override = ov;
-  const LoadsRequest r = to_request(a);
+  const LoadsRequest r = translate::to_idl(a);
   ASSERT_EQ(r.aft_fuselage_override().size(), 1u);
   EXPECT_EQ(r.aft_fuselage_override()[0].dof_count(), ov.labels.size());
-  const Aircraft b = from_request(r);
+  const Aircraft b = translate::from_idl(r);
   ASSERT_TRUE(b.aft_fuselage_override.has_value());
   EXPECT_EQ(b.aft_fuselage_override->source, "flexmdo-condensation");
   EXPECT_DOUBLE_EQ((b.aft_fuselage_override->stiffness - ov.stiffness).cwiseAbs().maxCoeff(), 0.0);
@@ -206,7 +207,7 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
     c.options.time_span_s = 1;
     return analyze(c);
   }();
-  const LoadSet set = to_load_set(b, result, "s", 0);
+  const LoadSet set = translate::to_idl(b, result, "s", 0);
   EXPECT_EQ(set.aft_fuselage_matrices_source(), "flexmdo-condensation");
   // Each envelope point names its quantity right: the correlated value of
   // that quantity is the extreme itself.
@@ -230,7 +231,7 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
   LoadsRequest bad = r;
   bad.aft_fuselage_override()[0].dof_labels()[7].station_id(40);
   try {
-    from_request(bad);
+    translate::from_idl(bad);
     FAIL() << "a label outside the beam was accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("LoadsRequest: aft_fuselage_override.labels[7].station_id = 40 is outside [1, 10]"),
@@ -239,7 +240,7 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
   bad = r;
   bad.aft_fuselage_override()[0].stiffness_si()[3] = std::nan("");
   try {
-    from_request(bad);
+    translate::from_idl(bad);
     FAIL() << "NaN accepted";
   } catch (const InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("LoadsRequest.aft_fuselage_override[0].stiffness_si[3]"), std::string::npos) << e.what();

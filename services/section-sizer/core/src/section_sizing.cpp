@@ -13,6 +13,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 namespace flexmdo::section {
@@ -23,6 +24,29 @@ constexpr double kInfeasible = std::numeric_limits<double>::infinity();
 }  // namespace
 
 // ------------------------------------------------------------------- loads
+
+void LoadTableBuilder::add(double station, const std::string& name, const InternalLoads& l) {
+  if (!std::count(order_.begin(), order_.end(), name)) order_.push_back(name);
+  values_[name][station] = l;
+  stations_.insert(station);
+}
+
+LoadTable LoadTableBuilder::finish() {
+  table_.station_m.assign(stations_.begin(), stations_.end());
+  for (const auto& name : order_) {
+    LoadCaseTable c;
+    c.name = name;
+    for (double s : table_.station_m) {
+      const auto it = values_[name].find(s);
+      if (it == values_[name].end()) {
+        throw InvalidInput("loads " + table_.source + ": case '" + name + "' has no value at station " + format_value(s) + " m");
+      }
+      c.at_station.push_back(it->second);
+    }
+    table_.cases.push_back(std::move(c));
+  }
+  return table_;
+}
 
 void validate(const LoadTable& t, double length_m) {
   const std::string who = "loads " + t.source;

@@ -154,7 +154,7 @@ Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double a
 Eigen::VectorXd gust_inputs(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s, double t);
 
 struct EnvelopePoint {
-  int quantity = 0;                 ///< LoadIndex
+  int quantity = 0;                 ///< a domain::LoadComponent (Fx Fy Fz Mx My Mz)
   bool maximum = true;
   double value = 0;
   LoadVector correlated = LoadVector::Zero();

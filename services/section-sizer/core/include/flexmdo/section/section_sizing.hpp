@@ -3,13 +3,15 @@
 // For each section Ns starting at station x, the frame pitch Ls is chosen in
 // [Lmin, min(Lmax, Lf - x)] to minimise (mass of the 12 panels + mass of a
 // frame) / Ls; each panel is sized (layer 3) for the load intensities that
-// the section's root loads give it (section_analysis.hpp), iterating on the
+// the section's root loads give it (flexmdo/domain/thin_walled.hpp), iterating on the
 // panels' own axial stiffnesses. No DDS here: panels are sized through a
 // PanelBatchSizer (panel::batch_sizer in this process, or the service's DDS client).
 #include "flexmdo/domain/panel.hpp"
 #include "flexmdo/domain/outline.hpp"
 
 #include <functional>
+#include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -43,6 +45,22 @@ struct NamedRootLoads {
 };
 
 void validate(const LoadTable& table, double length_m);
+
+/// Builds a load table from (station, case name, loads) rows as files and
+/// requests list them: stations sorted, cases in first-seen order; a case
+/// missing at a station is an InvalidInput naming both.
+class LoadTableBuilder {
+ public:
+  explicit LoadTableBuilder(std::string source) { table_.source = std::move(source); }
+  void add(double station_m, const std::string& case_name, const InternalLoads& loads);
+  LoadTable finish();
+
+ private:
+  LoadTable table_;
+  std::vector<std::string> order_;
+  std::map<std::string, std::map<double, InternalLoads>> values_;
+  std::set<double> stations_;
+};
 /// Every case at one station, interpolated linearly between table stations.
 std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
 
@@ -142,6 +160,15 @@ struct SectionLoopResult {
   long panels_sized = 0;               ///< panel sizings requested
   long batches = 0;                    ///< PanelBatchSizer calls
   double wall_time_s = 0;
+};
+
+/// What one section loop needs: the outline, the loads, the options and
+/// the safety factor on every panel load case (a SectionRequest's content).
+struct SectionJob {
+  FuselageOutline outline;
+  LoadTable loads;
+  SectionOptions options;
+  double safety_factor = 1.5;
 };
 
 /// Marches along the aft fuselage from station 0 to outline.length_m.
