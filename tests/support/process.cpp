@@ -116,6 +116,10 @@ int ChildProcess::wait(double timeout_s) {
     if (std::chrono::steady_clock::now() > end) return -1;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
+  // The reader may not have drained the pipe yet: wait for its end of file
+  // (the child's last words; bounded, in case a grandchild keeps it open).
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, std::chrono::seconds(5), [&] { return eof_; });
   return exit_code_;
 }
 
@@ -130,6 +134,8 @@ int ChildProcess::stop(double grace_s) {
     if (wait(grace_s) < 0) {
       ::kill(pid_, SIGKILL);
       reap(true);
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait_for(lock, std::chrono::seconds(2), [&] { return eof_; });
     }
   }
   return exit_code_;

@@ -498,68 +498,57 @@ bool Loop::condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann
 // Converged, or the next loads: called only when the structure changed enough.
 bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it, const Clock& iteration_clock) {
   const std::string& concept = out.concept;
-  auto& own = s.own;
-  auto& tip_rows = s.tip_rows;
-  auto& aircraft = s.aircraft;
-  auto& used_stiffness = s.used_stiffness;
-  auto& used_frequencies = s.used_frequencies;
-  auto& reuse_loads = s.reuse_loads;
-  auto& previous = s.previous;
-  auto& state = s.state;
-  auto& condensed = s.condensed;
-  auto& mass_for_loads = s.mass_for_loads;
-  auto& mcheck = s.mcheck;
-  auto& stable = s.stable;
-  const flexmdo::LoadSet& set = s.loads.load_set();
-  const Eigen::MatrixXd& kc = s.condensed.stiffness;
-  bool converged = false;
-  if (previous) {
-    const ConvergenceCheck c = check_convergence(*previous, state, case_.options);
+  IterationOutcome outcome;
+  outcome.iteration = k;
+  outcome.closed_loop_stable = s.loads.load_set().stable();
+  outcome.matrices_ok = s.mcheck.stiffness_ok && s.mcheck.mass_ok;
+  outcome.matrix_message = s.mcheck.message;
+  if (s.previous) {
+    const ConvergenceCheck c = check_convergence(*s.previous, s.state, case_.options);
     it["convergence"] = {{"mass_change", c.mass_change},
                          {"root_load_change", c.root_load_change},
                          {"layout_change_m", std::isinf(c.layout_change_m) ? -1.0 : c.layout_change_m},
                          {"layout_stable", c.layout_stable},
                          {"converged", c.converged},
                          {"summary", c.summary}};
-    converged = c.converged;
+    outcome.converged = c.converged;
     say(concept, k, "orchestrator", std::string(c.converged ? "converged: " : "not converged: ") + c.summary);
   }
   it["wall_time_s"] = iteration_clock.elapsed_s();
-  previous = state;
-  if (converged) {
-    out.verdict = stable ? Verdict::Converged : Verdict::Unstable;
-    out.message = stable ? "converged in " + std::to_string(k + 1) + " iterations"
-                         : "converged but NOT stable: " + mcheck.message +
-                               (set.stable() ? "" : "; closed loop has an eigenvalue with a positive real part");
-    say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
-    return false;
+  s.previous = s.state;
+  // Not converged: how much the new structure changes the aircraft the loads saw.
+  loads::Aircraft candidate;
+  std::vector<double> candidate_frequencies;
+  if (!outcome.converged) {
+    candidate = case_.aircraft;
+    loads::MatrixOverride ov = s.condensed;
+    ov.labels = s.own.labels;
+    ov.mass = s.mass_for_loads;
+    candidate.aft_fuselage_override = ov;
+    candidate_frequencies = elastic_frequencies_hz(candidate);
+    const StructureChange change = structure_change(s.used_frequencies, candidate_frequencies, s.used_stiffness,
+                                                    s.condensed.stiffness, case_.options.frequency_count, s.tip_rows);
+    outcome.structure_change = change.change();
+    it["structure_change"] = {{"frequency_change", change.frequency_change},
+                              {"stiffness_change", change.stiffness_change},
+                              {"frequencies_before_hz", change.frequencies_before_hz},
+                              {"frequencies_after_hz", change.frequencies_after_hz}};
   }
-  // ---- the next loads: only when the structure changed enough
-  loads::Aircraft candidate = case_.aircraft;
-  loads::MatrixOverride ov;
-  ov.labels = own.labels;
-  ov.stiffness = kc;
-  ov.mass = mass_for_loads;
-  ov.source = condensed.source;
-  candidate.aft_fuselage_override = ov;
-  const std::vector<double> candidate_frequencies = elastic_frequencies_hz(candidate);
-  const StructureChange change = structure_change(used_frequencies, candidate_frequencies, used_stiffness, kc,
-                                                  case_.options.frequency_count, tip_rows);
-  reuse_loads = change.change() < case_.options.loads_reuse_tolerance;
-  it["structure_change"] = {{"frequency_change", change.frequency_change},
-                            {"stiffness_change", change.stiffness_change},
-                            {"frequencies_before_hz", change.frequencies_before_hz},
-                            {"frequencies_after_hz", change.frequencies_after_hz},
-                            {"next_loads", reuse_loads ? "reused" : "called"}};
-  if (!reuse_loads) {
-    aircraft = candidate;
-    used_stiffness = kc;
-    used_frequencies = candidate_frequencies;
+  const LoopDecision decision = decide(outcome, case_.options);
+  if (!outcome.converged) it["structure_change"]["next_loads"] = decision.reuse_loads ? "reused" : "called";
+  s.reuse_loads = decision.reuse_loads;
+  if (!outcome.converged && !decision.reuse_loads) {
+    s.aircraft = candidate;
+    s.used_stiffness = s.condensed.stiffness;
+    s.used_frequencies = candidate_frequencies;
   }
-  if (k + 1 == case_.options.max_iterations) {
-    out.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
-    out.message = "not converged after study.max_iterations = " + std::to_string(k + 1) + " iterations" +
-                  (stable ? "" : "; and NOT stable: " + mcheck.message);
+  if (decision.stop) {
+    out.verdict = decision.verdict;
+    out.message = decision.message;
+    if (outcome.converged) {
+      say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
+      return false;
+    }
   }
   return true;
 }

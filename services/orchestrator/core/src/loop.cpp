@@ -190,4 +190,25 @@ const char* verdict_name(Verdict v) {
   return "?";
 }
 
+LoopDecision decide(const IterationOutcome& o, const StudyOptions& options) {
+  LoopDecision d;
+  const bool stable = o.closed_loop_stable && o.matrices_ok;
+  if (o.converged) {
+    d.stop = true;
+    d.verdict = stable ? Verdict::Converged : Verdict::Unstable;
+    d.message = stable ? "converged in " + std::to_string(o.iteration + 1) + " iterations"
+                       : "converged but NOT stable: " + o.matrix_message +
+                             (o.closed_loop_stable ? "" : "; closed loop has an eigenvalue with a positive real part");
+    return d;
+  }
+  d.reuse_loads = o.structure_change < options.loads_reuse_tolerance;
+  if (o.iteration + 1 >= options.max_iterations) {
+    d.stop = true;
+    d.verdict = stable ? Verdict::NotConverged : Verdict::Unstable;
+    d.message = "not converged after study.max_iterations = " + std::to_string(o.iteration + 1) + " iterations" +
+                (stable ? "" : "; and NOT stable: " + o.matrix_message);
+  }
+  return d;
+}
+
 }  // namespace flexmdo::orchestrator

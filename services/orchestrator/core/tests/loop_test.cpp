@@ -142,3 +142,45 @@ TEST(Options, ValidationNamesKeyAndRange) {
   o = {};
   EXPECT_NO_THROW(validate(o, "case.yaml"));
 }
+
+TEST(Decide, TheLoopsTransitions) {
+  StudyOptions o;
+  o.max_iterations = 4;
+  o.loads_reuse_tolerance = 0.005;
+  IterationOutcome x;
+  x.iteration = 1;
+  x.matrix_message = "K positive definite";
+  // Converged and stable: stop.
+  x.converged = true;
+  auto d = decide(x, o);
+  EXPECT_TRUE(d.stop);
+  EXPECT_EQ(d.verdict, Verdict::Converged);
+  EXPECT_EQ(d.message, "converged in 2 iterations");
+  // Converged, closed loop unstable: stop, unstable, and why.
+  x.closed_loop_stable = false;
+  d = decide(x, o);
+  EXPECT_EQ(d.verdict, Verdict::Unstable);
+  EXPECT_NE(d.message.find("closed loop has an eigenvalue with a positive real part"), std::string::npos);
+  x.closed_loop_stable = true;
+  // Not converged: the loads again when the structure changed enough, else reused.
+  x.converged = false;
+  x.structure_change = 0.02;
+  d = decide(x, o);
+  EXPECT_FALSE(d.stop);
+  EXPECT_FALSE(d.reuse_loads);
+  x.structure_change = 0.004;
+  d = decide(x, o);
+  EXPECT_FALSE(d.stop);
+  EXPECT_TRUE(d.reuse_loads);
+  // The last iteration: stop, not converged; with bad matrices, unstable.
+  x.iteration = 3;
+  d = decide(x, o);
+  EXPECT_TRUE(d.stop);
+  EXPECT_EQ(d.verdict, Verdict::NotConverged);
+  EXPECT_EQ(d.message, "not converged after study.max_iterations = 4 iterations");
+  x.matrices_ok = false;
+  x.matrix_message = "M has a negative eigenvalue";
+  d = decide(x, o);
+  EXPECT_EQ(d.verdict, Verdict::Unstable);
+  EXPECT_EQ(d.message, "not converged after study.max_iterations = 4 iterations; and NOT stable: M has a negative eigenvalue");
+}

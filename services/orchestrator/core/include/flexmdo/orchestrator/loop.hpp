@@ -102,4 +102,36 @@ Eigen::MatrixXd combine_mass(const Eigen::MatrixXd& own_mass, const std::vector<
 enum class Verdict { Running, Converged, NotConverged, Unstable, Infeasible, Failed };
 const char* verdict_name(Verdict verdict);  ///< converged, not-converged, unstable, infeasible, failed
 
+/// The loop's transitions after an iteration's condensation (the node runs
+/// the steps, this decides between them): stop with a verdict, or the next
+/// iteration with the loads called again or reused.
+struct LoopDecision {
+  bool stop = false;
+  Verdict verdict = Verdict::Running;  ///< when stopping
+  std::string message;                 ///< when stopping
+  /// Not converged: the structure changed by less than
+  /// study.loads_reuse_tolerance, so the next loads would be the last ones
+  /// (also said at the last iteration, for the record).
+  bool reuse_loads = false;
+};
+
+/// How iteration `iteration` (0-based) ended, as the decision needs it.
+struct IterationOutcome {
+  int iteration = 0;
+  bool converged = false;            ///< check_convergence against the previous iteration (false for the first)
+  bool closed_loop_stable = true;    ///< the loads' closed loop has no eigenvalue with a positive real part
+  bool matrices_ok = true;           ///< check_matrices: K positive semi-definite, M positive definite
+  std::string matrix_message;        ///< check_matrices' message
+  /// StructureChange::change() of the new matrices against those the loads
+  /// used; needed only when not converged.
+  double structure_change = 0;
+};
+
+/// Converged: stop, Converged when stable (closed loop and matrices), else
+/// Unstable. Not converged: the loads reused when the structure changed by
+/// less than study.loads_reuse_tolerance, called again otherwise; and at
+/// the last iteration (study.max_iterations) stop, NotConverged (Unstable
+/// when not stable).
+LoopDecision decide(const IterationOutcome& outcome, const StudyOptions& options);
+
 }  // namespace flexmdo::orchestrator
