@@ -22,6 +22,16 @@ flexmdo_require(nlohmann_json nlohmann-json3-dev)
 flexmdo_require(SQLite3 libsqlite3-dev)
 flexmdo_require(GTest libgtest-dev)
 find_package(Threads REQUIRED)
+# Spectra (header-only): sparse eigenvalues on Eigen matrices.
+find_path(FLEXMDO_SPECTRA_INCLUDE_DIR Spectra/SymGEigsShiftSolver.h)
+if(NOT FLEXMDO_SPECTRA_INCLUDE_DIR)
+  message(FATAL_ERROR "flexmdo needs Spectra (Debian package 'libspectra-dev'), whose headers CMake did not find.\n"
+    "Install it with: apt-get install -y libspectra-dev   (or run deploy/setup, which installs everything).")
+endif()
+add_library(flexmdo_spectra INTERFACE)
+target_include_directories(flexmdo_spectra SYSTEM INTERFACE ${FLEXMDO_SPECTRA_INCLUDE_DIR})
+target_link_libraries(flexmdo_spectra INTERFACE Eigen3::Eigen)
+add_library(Spectra::Spectra ALIAS flexmdo_spectra)
 
 if(fastrtps_VERSION VERSION_LESS 2.9 OR fastrtps_VERSION VERSION_GREATER_EQUAL 3.0)
   message(FATAL_ERROR "flexmdo is written for Fast DDS 2.9.x (Debian 12 libfastrtps-dev); found ${fastrtps_VERSION}.")

@@ -9,11 +9,11 @@ target_include_directories(flexmdo_loads_model PUBLIC core/include)
 # The analysis: structure, aerodynamics, trim, gusts (CVODE).
 flexmdo_core_library(flexmdo_loads_core
   SOURCES core/src/gust.cpp core/src/structure.cpp core/src/lqr.cpp
-          core/src/analysis.cpp core/src/vortex_lattice.cpp
-  LINK PUBLIC flexmdo::loads_model PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial)
+          core/src/analysis.cpp core/src/vortex_lattice.cpp core/src/stick_fe.cpp
+  LINK PUBLIC flexmdo::loads_model PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial Spectra::Spectra)
 
 # The loads part of a case file (YAML): outside the core, which reads no file.
-add_library(flexmdo_loads_case case/src/case_file.cpp)
+add_library(flexmdo_loads_case case/src/case_file.cpp case/src/bulk_data.cpp)
 add_library(flexmdo::loads_case ALIAS flexmdo_loads_case)
 target_include_directories(flexmdo_loads_case PUBLIC case/include)
 target_link_libraries(flexmdo_loads_case PUBLIC flexmdo::loads_model flexmdo::yaml)

@@ -4,6 +4,7 @@
 //   flexmdo-loads analyze CASE.yaml --out DIR [--export-state-space] [--threads 2]
 //   flexmdo-loads serve [--threads 2]
 //   flexmdo-loads request CASE.yaml --out DIR   (a client of a running serve)
+//   flexmdo-loads stick-modes DECK.bdf [--count 10]  (a Nastran stick model's modes)
 //
 // serve reads flexmdo/loads/request, answers on flexmdo/loads/reply and
 // publishes each load set on flexmdo/loads/load_set (durable, for monitors).
@@ -15,7 +16,9 @@
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/dds/topics.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/loads/stick_fe.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <chrono>
@@ -118,6 +121,31 @@ int run_request(const dds::ParticipantOptions& popts, const std::string& case_pa
   return set.stable() ? 0 : 3;
 }
 
+// Reads a Nastran stick model, assembles it and prints what it holds and
+// its lowest modes (to compare with the deck's own SOL 103).
+int run_stick_modes(const std::string& path, int count) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const StickModel model = read_bulk_data(path);
+  const StickMatrices m = assemble_stick(model);
+  const double assembly_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("flexmdo-loads stick-modes %s: %zu GRIDs, %zu beams, %zu properties, %zu CONM2, %zu RBE2, %zu SPC1\n",
+              path.c_str(), model.nodes.size(), model.beams.size(), model.properties.size(), model.masses.size(),
+              model.rigid_links.size(), model.constraints.size());
+  if (!model.ignored_cards.empty()) {
+    std::printf("  not read:");
+    for (const auto& [card, n] : model.ignored_cards) std::printf(" %s x%d", card.c_str(), n);
+    std::printf("\n");
+  }
+  std::printf("  %zu DOFs after rigid links and constraints, total mass %.6g kg, assembled in %.3f s\n", m.dofs.size(),
+              m.total_mass_kg, assembly_s);
+  const auto t1 = std::chrono::steady_clock::now();
+  const StickModes modes = stick_modes(m, std::min<int>(count, static_cast<int>(m.dofs.size()) - 1));
+  std::printf("  lowest %zu modes (%.3f s):\n", modes.frequencies_hz.size(),
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+  for (std::size_t k = 0; k < modes.frequencies_hz.size(); ++k) std::printf("  %4zu %14.6f Hz\n", k + 1, modes.frequencies_hz[k]);
+  return 0;
+}
+
 }  // namespace flexmdo::loads
 
 int main(int argc, char** argv) {
@@ -142,8 +170,15 @@ int main(int argc, char** argv) {
   request->add_option("case", case_path, "case file (YAML)")->required();
   request->add_option("--out", out_dir, "output folder");
   request->add_option("--timeout-s", timeout_s, "how long to wait for the answer [s]")->check(CLI::PositiveNumber);
+  auto* stick = app.add_subcommand("stick-modes", "read a Nastran stick model (bulk data) and print its lowest modes (no DDS)");
+  std::string deck;
+  int count = 10;
+  stick->add_option("deck", deck, "bulk data file (GRID, CBAR/CBEAM, PBAR/PBARL/PBEAM, MAT1, CONM2, RBE2, SPC1, INCLUDE)")
+      ->required();
+  stick->add_option("--count", count, "modes to compute")->check(CLI::Range(1, 500));
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-loads", [&] {
+    if (*stick) return flexmdo::loads::run_stick_modes(deck, count);
     if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
     if (*serve) return flexmdo::loads::run_serve(popts, sopts, threads);
     if (*request) return flexmdo::loads::run_request(popts, case_path, out_dir, timeout_s);

@@ -2,10 +2,14 @@
 //  - one analysis: model, trim, state space, one 10 s gust;
 //  - a sweep of 10 gust gradients (CS-25 range), on 1 and 2 threads;
 //  - the same single analysis with 10, 20, 40, 80 sections per beam.
+//  - Nastran stick models (bulk data) of 216 to 4000 nodes: import and
+//    sparse assembly, and their 20 lowest modes (shift-invert Lanczos).
 // Each case runs in a child process so that its peak memory is its own.
 // Prints a table and writes build/bench/loads.json. Not a test.
 #include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/loads/stick_fe.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -61,8 +65,54 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
           {"wall_s", wall}, {"model_build_s", build}, {"cvode_steps", steps}, {"stable", r.stability.stable}};
 }
 
+// A transport-like stick deck of `nodes` GRIDs: a fuselage chain with two
+// swept, dihedralled wings and a tail as branches, a CONM2 on every node and
+// the engines on RBE2-tied pylons; free-free (no SPC).
+std::string stick_deck(int nodes) {
+  std::ostringstream d;
+  d << "BEGIN BULK\nMAT1,1,7.+10,2.7+10,,2700.\nPBARL,1,1,,TUBE\n,1.0,0.99\nPBARL,2,1,,BOX\n,1.2,0.3,0.01,0.008\n";
+  const int per = std::max(4, nodes / 4);
+  int id = 0;
+  auto chain = [&](double x0, double y0, double z0, double dx, double dy, double dz, int n, int pid, int attach,
+                   const char* v = "0.,0.,1.") {
+    int first = id + 1;
+    for (int i = 0; i < n; ++i) {
+      ++id;
+      d << "GRID," << id << ",," << x0 + dx * (i + 1) << "," << y0 + dy * (i + 1) << "," << z0 + dz * (i + 1) << "\n";
+      d << "CONM2," << id << "," << id << ",0,50.,0.,0.,0.05\n,1.,0.,1.,0.,0.,1.\n";
+      const int from = i == 0 ? attach : id - 1;
+      if (from > 0) d << "CBAR," << id << "," << pid << "," << from << "," << id << "," << v << "\n";
+    }
+    return first;
+  };
+  chain(0, 0, 0, 30.0 / per, 0, 0, per, 1, 0);  // fuselage
+  const int wing_root = per / 2;
+  chain(15, 0, 0, 0.3 * 17.0 / per, 17.0 / per, 0.07 * 17.0 / per, per, 2, wing_root);
+  chain(15, 0, 0, 0.3 * 17.0 / per, -17.0 / per, 0.07 * 17.0 / per, per, 2, wing_root);
+  chain(28, 0, 0, 0.1 * 5.0 / per, 0, 5.0 / per, nodes - 3 * per, 2, per - 1, "0.,1.,0.");  // fin
+  ++id;  // an engine on a pylon tied to a wing node
+  d << "GRID," << id << ",,14.0,5.0,-1.5\nRBE2," << id << "," << per + per / 3 << ",123456," << id << "\n";
+  d << "CONM2," << id << "," << id << ",0,2500.\n,400.,0.,2000.,0.,0.,2000.\nENDDATA\n";
+  return d.str();
+}
+
+nlohmann::json run_stick(int nodes) {
+  const std::string deck = stick_deck(nodes);
+  const auto t0 = Clock::now();
+  const StickModel m = read_bulk_data_text(deck, "bench.bdf");
+  const StickMatrices mats = assemble_stick(m);
+  const double assemble = std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t1 = Clock::now();
+  const StickModes modes = stick_modes(mats, 20);
+  const double eig = std::chrono::duration<double>(Clock::now() - t1).count();
+  return {{"case", "stick " + std::to_string(m.nodes.size()) + " nodes"}, {"nodes", m.nodes.size()},
+          {"dofs", mats.dofs.size()}, {"stiffness_nonzeros", mats.stiffness.nonZeros()}, {"import_assembly_s", assemble},
+          {"modes_20_s", eig}, {"first_elastic_hz", modes.frequencies_hz[6]}};
+}
+
 // Runs a case in a child and returns its result with the child's peak RSS.
-nlohmann::json in_child(const std::string& text, const Case& c) {
+template <class Run>
+nlohmann::json in_child_run(const std::string& name, Run run) {
   int fds[2];
   if (pipe(fds) != 0) throw std::runtime_error("pipe");
   const pid_t pid = fork();
@@ -70,9 +120,9 @@ nlohmann::json in_child(const std::string& text, const Case& c) {
     close(fds[0]);
     std::string out;
     try {
-      out = run_case(text, c).dump();
+      out = run().dump();
     } catch (const std::exception& e) {
-      out = nlohmann::json{{"case", c.name}, {"error", e.what()}}.dump();
+      out = nlohmann::json{{"case", name}, {"error", e.what()}}.dump();
     }
     (void)!write(fds[1], out.data(), out.size());
     _exit(0);
@@ -90,6 +140,7 @@ nlohmann::json in_child(const std::string& text, const Case& c) {
   j["peak_rss_MiB"] = usage.ru_maxrss / 1024.0;
   return j;
 }
+
 
 }  // namespace
 
@@ -117,7 +168,7 @@ int main(int argc, char** argv) {
   std::printf("%-38s %6s %7s %9s %10s %10s %12s %11s\n", "case", "DOFs", "states", "elements", "wall [s]",
               "build [s]", "CVODE steps", "peak [MiB]");
   for (const auto& c : cases) {
-    const auto j = in_child(text.str(), c);
+    const auto j = in_child_run(c.name, [&] { return run_case(text.str(), c); });
     all["cases"].push_back(j);
     if (j.contains("error")) {
       std::printf("%-38s error: %s\n", c.name.c_str(), j["error"].get<std::string>().c_str());
@@ -126,6 +177,20 @@ int main(int argc, char** argv) {
     std::printf("%-38s %6d %7d %9d %10.3f %10.4f %12ld %11.1f\n", c.name.c_str(), j["model_dofs"].get<int>(),
                 j["states"].get<int>(), j["aero_elements"].get<int>(), j["wall_s"].get<double>(),
                 j["model_build_s"].get<double>(), j["cvode_steps"].get<long>(), j["peak_rss_MiB"].get<double>());
+  }
+  std::printf("\nNastran stick models (free-free, a CONM2 on every node, one RBE2 engine)\n");
+  std::printf("%-24s %7s %8s %12s %18s %14s %11s\n", "case", "nodes", "DOFs", "K nonzeros", "import+assembly [s]",
+              "20 modes [s]", "peak [MiB]");
+  for (int nodes : {216, 500, 2000, 4000}) {
+    const auto j = in_child_run("stick", [&] { return run_stick(nodes); });
+    all["stick_models"].push_back(j);
+    if (j.contains("error")) {
+      std::printf("stick %d nodes: error: %s\n", nodes, j["error"].get<std::string>().c_str());
+      continue;
+    }
+    std::printf("%-24s %7d %8d %12ld %18.3f %14.3f %11.1f\n", j["case"].get<std::string>().c_str(), j["nodes"].get<int>(),
+                j["dofs"].get<int>(), j["stiffness_nonzeros"].get<long>(), j["import_assembly_s"].get<double>(),
+                j["modes_20_s"].get<double>(), j["peak_rss_MiB"].get<double>());
   }
   std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
   const std::string out = std::string(FLEXMDO_BENCH_DIR) + "/loads.json";
