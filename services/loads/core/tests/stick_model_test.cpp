@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace flexmdo::loads {
@@ -323,7 +324,8 @@ namespace flexmdo::loads {
 namespace {
 
 TEST(BulkData, TheShippedExampleDeckReadsWhole) {
-  const StickModel m = read_bulk_data("examples/stick-model.bdf");
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  const StickModel m = read_bulk_data(std::string(src != nullptr ? src : ".") + "/examples/stick-model.bdf");
   EXPECT_EQ(m.nodes.size(), 11u);
   EXPECT_EQ(m.beams.size(), 9u);
   EXPECT_EQ(m.masses.size(), 11u);
