@@ -172,7 +172,8 @@ nlohmann::json to_json(const Aircraft& a, const AnalysisResult& r) {
                           {"cvode", {{"steps", c.steps}, {"rhs_evaluations", c.rhs_evaluations},
                                      {"jacobian_evaluations", c.jacobian_evaluations},
                                      {"error_test_failures", c.error_test_failures},
-                                     {"nonlinear_iterations", c.nonlinear_iterations}}}});
+                                     {"nonlinear_iterations", c.nonlinear_iterations},
+                                     {"mirror_of_the_opposite_sign", c.mirrored}}}});
   }
   std::size_t st = 0;
   for (const auto& beam : a.beams) {

@@ -654,12 +654,32 @@ namespace {
 
 std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<GustCase>& gusts, double v,
                                     const IntegrationOptions& io, int threads) {
+  // The response is linear in the gust and starts from the trimmed state
+  // (zero perturbation): a gust of the other sign but the same gradient and
+  // amplitude has exactly the opposite states, so only one of each pair is
+  // integrated (CVODE's steps are the same for y and -y: its error weights
+  // use |y|). `mirror_of[g]` is the integrated case g is the negative of.
+  std::vector<int> mirror_of(gusts.size(), -1), to_integrate;
+  for (std::size_t g = 0; g < gusts.size(); ++g) {
+    for (int k : to_integrate) {
+      const GustCase& o = gusts[k];
+      if (o.gradient_m == gusts[g].gradient_m && o.amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
+          o.sign == -gusts[g].sign) {
+        mirror_of[g] = k;
+        break;
+      }
+    }
+    if (mirror_of[g] < 0) to_integrate.push_back(static_cast<int>(g));
+  }
   std::vector<Response> responses(gusts.size());
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(std::max(1, threads));
   auto work = [&](int w) {
     try {
-      for (std::size_t g = next++; g < gusts.size(); g = next++) responses[g] = integrate_gust(ss, gusts[g], v, io);
+      for (std::size_t i = next++; i < to_integrate.size(); i = next++) {
+        const int g = to_integrate[i];
+        responses[g] = integrate_gust(ss, gusts[g], v, io);
+      }
     } catch (...) {
       errors[w] = std::current_exception();
     }
@@ -669,6 +689,14 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
   work(0);
   for (auto& t : pool) t.join();
   for (auto& e : errors) if (e) std::rethrow_exception(e);
+  for (std::size_t g = 0; g < gusts.size(); ++g) {
+    if (mirror_of[g] < 0) continue;
+    const Response& m = responses[mirror_of[g]];
+    responses[g].time_s = m.time_s;
+    responses[g].states = -m.states;
+    responses[g].stats = CvodeStats{};  // not integrated: the mirror of another case
+    responses[g].stats.mirrored = true;
+  }
   return responses;
 }
 

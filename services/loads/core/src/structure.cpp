@@ -222,134 +222,113 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
 // The DOFs: 5 rigid, then per beam, per node after its root.
 void LinearModel::number_dofs(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& full = ws.full;
-  auto& first_dof = ws.first_dof;
-  auto& n = ws.n;
   // ---- DOFs: 5 rigid, then per beam, per non-root node.
   const char* rigid_names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
   const DofType rigid_types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll,
                                   DofType::RigidPitch, DofType::RigidYaw};
   const Vector3d rigid_axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(),
                                   Vector3d::UnitY(), Vector3d::UnitZ()};
-  for (int k = 0; k < 5; ++k) full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
-  first_dof.assign(nb, {});
-  for (int b = 0; b < nb; ++b) {
+  for (int k = 0; k < 5; ++k) ws.full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
+  ws.first_dof.assign(ws.nb, {});
+  for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
-    first_dof[b].assign(beam.sections.size(), -1);
+    const Frame& f = ws.frames[b];
+    ws.first_dof[b].assign(beam.sections.size(), -1);
     for (std::size_t i = 1; i < beam.sections.size(); ++i) {
-      first_dof[b][i] = static_cast<int>(full.size());
+      ws.first_dof[b][i] = static_cast<int>(ws.full.size());
       const std::string p = beam.name + "/" + std::to_string(i) + "/";
       if (is_fuselage(beam.role)) {
-        full.push_back({DofType::Translation, b, int(i), Vector3d::UnitY(), p + "u_y"});
-        full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitY()), p + "slope_y"});
-        full.push_back({DofType::Translation, b, int(i), Vector3d::UnitZ(), p + "u_z"});
-        full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitZ()), p + "slope_z"});
-        full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
+        ws.full.push_back({DofType::Translation, b, int(i), Vector3d::UnitY(), p + "u_y"});
+        ws.full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitY()), p + "slope_y"});
+        ws.full.push_back({DofType::Translation, b, int(i), Vector3d::UnitZ(), p + "u_z"});
+        ws.full.push_back({DofType::Slope, b, int(i), f.d.cross(Vector3d::UnitZ()), p + "slope_z"});
+        ws.full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
       } else {
-        full.push_back({DofType::Translation, b, int(i), f.e3, p + "w"});
-        full.push_back({DofType::Slope, b, int(i), f.d.cross(f.e3), p + "slope"});
-        full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
+        ws.full.push_back({DofType::Translation, b, int(i), f.e3, p + "w"});
+        ws.full.push_back({DofType::Slope, b, int(i), f.d.cross(f.e3), p + "slope"});
+        ws.full.push_back({DofType::Torsion, b, int(i), f.t, p + "torsion"});
       }
     }
   }
-  n = static_cast<int>(full.size());
+  ws.n = static_cast<int>(ws.full.size());
 }
 
 // Each surface hangs on the nearest fuselage node.
 void LinearModel::attach_surfaces(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& parent = ws.parent;
   // ---- Attachments: surfaces hang on the nearest fuselage node (the frame
   // itself when that node is a fuselage root, or when there is no fuselage).
-  parent.assign(nb, {});
-  for (int b = 0; b < nb; ++b) {
+  ws.parent.assign(ws.nb, {});
+  for (int b = 0; b < ws.nb; ++b) {
     if (is_fuselage(beams[b].role)) continue;
     double best = std::numeric_limits<double>::infinity();
-    for (int p = 0; p < nb; ++p) {
+    for (int p = 0; p < ws.nb; ++p) {
       if (!is_fuselage(beams[p].role)) continue;
       for (std::size_t i = 0; i < beams[p].sections.size(); ++i) {
-        const Vector3d r = beams[p].attach_m + beams[p].sections[i].station_m * frames[p].d;
+        const Vector3d r = beams[p].attach_m + beams[p].sections[i].station_m * ws.frames[p].d;
         const double dist = (r - beams[b].attach_m).norm();
         if (dist < best) {
           best = dist;
-          parent[b] = {p, static_cast<int>(i)};
+          ws.parent[b] = {p, static_cast<int>(i)};
         }
       }
     }
-    if (parent[b].node == 0) parent[b] = {};  // a fuselage root is clamped to the frame
+    if (ws.parent[b].node == 0) ws.parent[b] = {};  // a fuselage root is clamped to the frame
   }
 }
 
 // Elastic kinematics of every node, fuselage beams first.
 void LinearModel::build_node_kinematics(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& full = ws.full;
-  auto& first_dof = ws.first_dof;
-  auto& n = ws.n;
-  auto& parent = ws.parent;
-  auto& jel = ws.jel;
-  auto& pos = ws.pos;
-  auto& node_id = ws.node_id;
-  auto& node_count = ws.node_count;
   // ---- Node kinematics (elastic part): fuselage beams first.
-  jel.assign(nb, {});
-  pos.assign(nb, {});
-  node_id.assign(nb, {});
-  node_count = 0;
+  ws.jel.assign(ws.nb, {});
+  ws.pos.assign(ws.nb, {});
+  ws.node_id.assign(ws.nb, {});
+  ws.node_count = 0;
   auto build_beam = [&](int b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     const std::size_t ns = beam.sections.size();
-    jel[b].resize(ns);
-    pos[b].resize(ns);
-    node_id[b].resize(ns);
+    ws.jel[b].resize(ns);
+    ws.pos[b].resize(ns);
+    ws.node_id[b].resize(ns);
     for (std::size_t i = 0; i < ns; ++i) {
-      pos[b][i] = beam.attach_m + beam.sections[i].station_m * f.d;
-      node_id[b][i] = node_count++;
-      node_position_.push_back(pos[b][i]);
-      MatrixXd j = MatrixXd::Zero(6, n);
+      ws.pos[b][i] = beam.attach_m + beam.sections[i].station_m * f.d;
+      ws.node_id[b][i] = ws.node_count++;
+      node_position_.push_back(ws.pos[b][i]);
+      MatrixXd j = MatrixXd::Zero(6, ws.n);
       // Every node of a surface hung on a fuselage node moves with that node
       // as a rigid body (no axial or in-plane flexibility), plus its own
       // bending and torsion: weights and drags of a tail reach the fuselage.
-      if (parent[b].beam >= 0) {
-        const auto& pp = parent[b];
-        j = shifted(jel[pp.beam][pp.node], pos[b][i] - pos[pp.beam][pp.node]);
+      if (ws.parent[b].beam >= 0) {
+        const auto& pp = ws.parent[b];
+        j = shifted(ws.jel[pp.beam][pp.node], ws.pos[b][i] - ws.pos[pp.beam][pp.node]);
       }
       if (i > 0) {
-        for (int k = first_dof[b][i]; k < n && full[k].beam == b && full[k].node == int(i); ++k) {
-          if (full[k].type == DofType::Translation) j.block<3, 1>(0, k) = full[k].axis;
-          else j.block<3, 1>(3, k) = full[k].axis;
+        for (int k = ws.first_dof[b][i]; k < ws.n && ws.full[k].beam == b && ws.full[k].node == int(i); ++k) {
+          if (ws.full[k].type == DofType::Translation) j.block<3, 1>(0, k) = ws.full[k].axis;
+          else j.block<3, 1>(3, k) = ws.full[k].axis;
         }
       }
-      jel[b][i] = j;
+      ws.jel[b][i] = j;
     }
   };
-  for (int b = 0; b < nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
-  for (int b = 0; b < nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
+  for (int b = 0; b < ws.nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
+  for (int b = 0; b < ws.nb; ++b) if (!is_fuselage(beams[b].role)) build_beam(b);
 }
 
 // The aft fuselage override against the beam's stations.
 void LinearModel::check_override(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& aft = ws.aft;
-  auto& overridden = ws.overridden;
   // ---- The aft fuselage override: labels checked, rows of kinematics.
-  aft = -1;
-  for (int b = 0; b < nb; ++b) if (beams[b].role == BeamRole::AftFuselage) aft = b;
-  overridden = aircraft_.aft_fuselage_override.has_value();
-  if (overridden) {
+  ws.aft = -1;
+  for (int b = 0; b < ws.nb; ++b) if (beams[b].role == BeamRole::AftFuselage) ws.aft = b;
+  ws.overridden = aircraft_.aft_fuselage_override.has_value();
+  if (ws.overridden) {
     const auto& ov = *aircraft_.aft_fuselage_override;
     const std::string where = "aft_fuselage_override";
-    if (aft < 0) throw InvalidInput(where + ": the aircraft has no aft_fuselage beam to override");
-    const std::size_t ns = beams[aft].sections.size();
+    if (ws.aft < 0) throw InvalidInput(where + ": the aircraft has no aft_fuselage beam to override");
+    const std::size_t ns = beams[ws.aft].sections.size();
     const std::size_t expected = 5 * (ns - 1);
     if (ov.labels.size() != expected) {
       throw InvalidInput(where + ": has " + std::to_string(ov.labels.size()) + " DOF labels; the aft fuselage's " +
@@ -371,7 +350,7 @@ void LinearModel::check_override(Assembly& ws) {
         throw InvalidInput(at + ".station_id = " + std::to_string(l.station_id) + " is outside [1, " +
                            std::to_string(ns - 1) + "] (the stations of the aft fuselage after its root)");
       }
-      const double want = beams[aft].sections[l.station_id].station_m;
+      const double want = beams[ws.aft].sections[l.station_id].station_m;
       if (std::abs(l.station_m - want) > 1e-6 * (1 + std::abs(want))) {
         throw InvalidInput(at + ".station_m = " + format_value(l.station_m) + " but station " +
                            std::to_string(l.station_id) + " of the aft fuselage is at " + format_value(want) + " m");
@@ -397,50 +376,39 @@ void LinearModel::check_override(Assembly& ws) {
 // Beam stiffness and the load recovery rows of every station.
 void LinearModel::assemble_stiffness(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& n = ws.n;
-  auto& jel = ws.jel;
-  auto& pos = ws.pos;
-  auto& aft = ws.aft;
-  auto& overridden = ws.overridden;
-  auto& kfull = ws.kfull;
-  auto& kaft = ws.kaft;
-  auto& maft = ws.maft;
-  auto& lrfull = ws.lrfull;
   // ---- Stiffness, and load recovery rows (spring forces per element).
-  kfull = MatrixXd::Zero(n, n);
-  kaft = MatrixXd::Zero(n, n);  // the aft beam's own, elastic
-  maft = MatrixXd::Zero(n, n);
-  for (int b = 0; b < nb; ++b) {
+  ws.kfull = MatrixXd::Zero(ws.n, ws.n);
+  ws.kaft = MatrixXd::Zero(ws.n, ws.n);  // the aft beam's own, elastic
+  ws.maft = MatrixXd::Zero(ws.n, ws.n);
+  for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     const std::size_t ns = beam.sections.size();
     for (std::size_t i = 0; i < ns; ++i) {
       LoadStation st;
       st.beam = b;
       st.node = static_cast<int>(i);
       st.station_m = beam.sections[i].station_m;
-      st.position_m = pos[b][i];
+      st.position_m = ws.pos[b][i];
       if (!is_fuselage(beam.role)) st.axes << f.d, f.e2, f.e3;
       stations_.push_back(st);
     }
   }
-  lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), n);
+  ws.lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), ws.n);
   {
     int station = 0;
-    for (int b = 0; b < nb; ++b) {
+    for (int b = 0; b < ws.nb; ++b) {
       const auto& beam = beams[b];
-      const Frame& f = frames[b];
+      const Frame& f = ws.frames[b];
       const std::size_t ns = beam.sections.size();
       for (std::size_t i = 0; i + 1 < ns; ++i, ++station) {
         const auto& s0 = beam.sections[i];
         const auto& s1 = beam.sections[i + 1];
         const double l = s1.station_m - s0.station_m;
-        const MatrixXd& ji = jel[b][i];
-        const MatrixXd& jj = jel[b][i + 1];
+        const MatrixXd& ji = ws.jel[b][i];
+        const MatrixXd& jj = ws.jel[b][i + 1];
         Eigen::Matrix3d axes = stations_[station].axes;
-        MatrixXd force = MatrixXd::Zero(3, n), moment = MatrixXd::Zero(3, n);
+        MatrixXd force = MatrixXd::Zero(3, ws.n), moment = MatrixXd::Zero(3, ws.n);
         std::vector<std::pair<Vector3d, double>> planes;
         if (is_fuselage(beam.role)) {
           planes = {{Vector3d::UnitY(), 0.5 * (s0.ei_z_N_m2 + s1.ei_z_N_m2)},
@@ -450,14 +418,14 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
         }
         for (const auto& [bdir, ei] : planes) {
           const Vector3d rdir = f.d.cross(bdir);
-          MatrixXd e(4, n);
+          MatrixXd e(4, ws.n);
           e.row(0) = bdir.transpose() * ji.topRows<3>();
           e.row(1) = rdir.transpose() * ji.bottomRows<3>();
           e.row(2) = bdir.transpose() * jj.topRows<3>();
           e.row(3) = rdir.transpose() * jj.bottomRows<3>();
           const Eigen::Matrix4d ke = hermite(ei, l);
-          if (b == aft) kaft += e.transpose() * ke * e;
-          if (!(overridden && b == aft)) kfull += e.transpose() * ke * e;
+          if (b == ws.aft) ws.kaft += e.transpose() * ke * e;
+          if (!(ws.overridden && b == ws.aft)) ws.kfull += e.transpose() * ke * e;
           const MatrixXd fe = ke * e;  // forces on the element at its nodes
           force -= bdir * fe.row(0);
           moment -= rdir * fe.row(1);
@@ -466,11 +434,11 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
         Eigen::RowVectorXd phi_i = f.t.transpose() * ji.bottomRows<3>();
         Eigen::RowVectorXd phi_j = f.t.transpose() * jj.bottomRows<3>();
         const Eigen::RowVectorXd dphi = phi_j - phi_i;
-        if (b == aft) kaft += (gj / l) * dphi.transpose() * dphi;
-        if (!(overridden && b == aft)) kfull += (gj / l) * dphi.transpose() * dphi;
+        if (b == ws.aft) ws.kaft += (gj / l) * dphi.transpose() * dphi;
+        if (!(ws.overridden && b == ws.aft)) ws.kfull += (gj / l) * dphi.transpose() * dphi;
         moment += f.t * ((gj / l) * dphi);
-        lrfull.block(6 * station, 0, 3, n) = axes.transpose() * force;
-        lrfull.block(6 * station + 3, 0, 3, n) = axes.transpose() * moment;
+        ws.lrfull.block(6 * station, 0, 3, ws.n) = axes.transpose() * force;
+        ws.lrfull.block(6 * station + 3, 0, 3, ws.n) = axes.transpose() * moment;
       }
       ++station;  // the tip station carries no load
     }
@@ -480,30 +448,19 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
 // Lumped masses, their inertia and gravity.
 void LinearModel::assemble_mass(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& n = ws.n;
-  auto& jel = ws.jel;
-  auto& pos = ws.pos;
-  auto& node_id = ws.node_id;
-  auto& aft = ws.aft;
-  auto& overridden = ws.overridden;
-  auto& maft = ws.maft;
-  auto& mfull = ws.mfull;
-  auto& q0full = ws.q0full;
   // ---- Mass and gravity.
-  mfull = MatrixXd::Zero(n, n);
-  q0full = Eigen::VectorXd::Zero(n);
-  for (int b = 0; b < nb; ++b) {
+  ws.mfull = MatrixXd::Zero(ws.n, ws.n);
+  ws.q0full = Eigen::VectorXd::Zero(ws.n);
+  for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     for (std::size_t i = 0; i < beam.sections.size(); ++i) {
       const auto& s = beam.sections[i];
       const Vector3d delta = s.cg_offset_y_m * f.e2 + s.cg_offset_z_m * f.e3;
-      const Vector3d cg = pos[b][i] + delta;
-      const MatrixXd& je = jel[b][i];
+      const Vector3d cg = ws.pos[b][i] + delta;
+      const MatrixXd& je = ws.jel[b][i];
       const MatrixXd torsion = f.t * (f.t.transpose() * je.bottomRows<3>());
-      MatrixXd j = rigid_kinematics(cg, n);
+      MatrixXd j = rigid_kinematics(cg, ws.n);
       j.topRows<3>() += je.topRows<3>() - skew(delta) * torsion;
       j.bottomRows<3>() += torsion;
       Eigen::Matrix3d r;
@@ -514,20 +471,20 @@ void LinearModel::assemble_mass(Assembly& ws) {
       Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
       body.topLeftCorner<3, 3>() = s.mass_kg * Eigen::Matrix3d::Identity();
       body.bottomRightCorner<3, 3>() = inertia;
-      if (b == aft && i > 0) {
+      if (b == ws.aft && i > 0) {
         MatrixXd jelastic = j;
-        jelastic -= rigid_kinematics(cg, n);
+        jelastic -= rigid_kinematics(cg, ws.n);
         jelastic.bottomRows<3>() = torsion;
-        maft += jelastic.transpose() * body * jelastic;
-        if (overridden) continue;  // replaced by the override's mass
+        ws.maft += jelastic.transpose() * body * jelastic;
+        if (ws.overridden) continue;  // replaced by the override's mass
       }
-      mfull += j.transpose() * body * j;
-      inertia_.push_back({node_id[b][i], delta, body, j});
+      ws.mfull += j.transpose() * body * j;
+      inertia_.push_back({ws.node_id[b][i], delta, body, j});
       const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
-      q0full += j.topRows<3>().transpose() * weight;
+      ws.q0full += j.topRows<3>().transpose() * weight;
       mass_kg_ += s.mass_kg;
       NodalApplication app;
-      app.node = node_id[b][i];
+      app.node = ws.node_id[b][i];
       app.force0 = weight;
       app.moment0 = f.t * f.t.dot(delta.cross(weight));
       applications_.push_back(app);
@@ -538,26 +495,16 @@ void LinearModel::assemble_mass(Assembly& ws) {
 
 // Aerodynamic elements: the strips, or the panels of a vortex lattice laid on them.
 void LinearModel::build_aero_elements(Assembly& ws) {
-  auto& panels = ws.panels;
   const auto& beams = aircraft_.beams;
-  auto& qdyn = ws.qdyn;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& n = ws.n;
-  auto& kafull = ws.kafull;
-  auto& cafull = ws.cafull;
-  auto& bufull = ws.bufull;
-  auto& lattice = ws.lattice;
-  auto& egeo = ws.egeo;
   // ---- Aerodynamics. The strips' geometry and angles of attack first; then
   // the aerodynamic elements: the strips themselves (with the tail's
   // downwash from the wing's lift), or the panels of a vortex lattice over
   // every surface laid on the strips' planform; then their forces, all
   // through N = q Q alpha (Q diagonal for strips).
-  kafull = MatrixXd::Zero(n, n);
-  cafull = MatrixXd::Zero(n, n);
-  bufull = MatrixXd::Zero(n, kControlCount);
-  lattice = aircraft_.aerodynamics.method == AeroMethod::VortexLattice;
+  ws.kafull = MatrixXd::Zero(ws.n, ws.n);
+  ws.cafull = MatrixXd::Zero(ws.n, ws.n);
+  ws.bufull = MatrixXd::Zero(ws.n, kControlCount);
+  ws.lattice = aircraft_.aerodynamics.method == AeroMethod::VortexLattice;
   auto control_of = [](BeamRole role, int& control, double& sign) {
     control = kRudder;
     sign = 1;
@@ -572,7 +519,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
                          const Vector3d& angle_point, double area, bool carry_through = false) {
     const auto& beam = beams[b];
     const Strip& strip = beam.strips[strip_index];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     ElementGeometry g;
     g.js = sp.js;
     g.k = sp.k;
@@ -581,7 +528,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
     g.jac = shifted(sp.js, g.force_offset);
     const MatrixXd jangle = shifted(sp.js, angle_point - sp.r);
     const bool htail = beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
-    g.downwash_gradient = (htail && !lattice) ? beam.downwash_gradient : 0.0;
+    g.downwash_gradient = (htail && !ws.lattice) ? beam.downwash_gradient : 0.0;
     int control = 0;
     double control_sign = 1;
     control_of(beam.role, control, control_sign);
@@ -589,11 +536,11 @@ void LinearModel::build_aero_elements(Assembly& ws) {
     sd.beam = b;
     sd.strip = strip_index;
     sd.carry_through = carry_through;
-    sd.dynamic_pressure_Pa = qdyn;
+    sd.dynamic_pressure_Pa = ws.qdyn;
     sd.area_m2 = area;
     sd.normal = f.e3;
     sd.ac_point_m = force_point;
-    sd.lift_slope = lattice ? 0.0 : strip.lift_slope_per_rad;
+    sd.lift_slope = ws.lattice ? 0.0 : strip.lift_slope_per_rad;
     sd.chord_m = strip.chord_m;
     const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
     sd.alpha_q = aoa_axis.transpose() * sp.js.bottomRows<3>();
@@ -604,28 +551,28 @@ void LinearModel::build_aero_elements(Assembly& ws) {
     sd.alpha_gust_per_m_per_s = f.e3.z() / v_;
     sd.force_map = g.jac.topRows<3>();
     strips_.push_back(sd);
-    egeo.push_back(std::move(g));
+    ws.egeo.push_back(std::move(g));
   };
   // Lattice panels from leading-edge points (chords along x); sections put
   // in the order that makes a positive circulation lift along the normal.
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
                         bool carry_through) {
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     if (Vector3d::UnitX().cross(le.back() - le.front()).dot(f.e3) < 0) std::reverse(le.begin(), le.end());
     for (LatticePanel p : surface_panels(le, chords, aircraft_.aerodynamics.chordwise_panels)) {
       p.normal = f.e3;  // the beam's normal, as the kinematics see it
       const Vector3d force_point = 0.5 * (p.bound_a_m + p.bound_b_m);
       const double station = carry_through ? 0.0 : (force_point - beams[b].attach_m).dot(f.d);
       add_element(b, strip_index, ws.span_point(b, station), force_point, p.control_m, p.area_m2, carry_through);
-      panels.push_back(p);
+      ws.panels.push_back(p);
     }
   };
-  for (int b = 0; b < nb; ++b) {
+  for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     const bool paired = beam.role == BeamRole::LeftWing || beam.role == BeamRole::RightWing ||
                         beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
-    if (lattice && paired && aircraft_.aerodynamics.carry_through && !beam.strips.empty() &&
+    if (ws.lattice && paired && aircraft_.aerodynamics.carry_through && !beam.strips.empty() &&
         std::abs(beam.attach_m.y()) > 1e-9) {
       // Carry-through: the surface continued across the fuselage to the
       // plane of symmetry with its first strip's chord, moving with its root.
@@ -644,7 +591,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
     for (std::size_t si = 0; si < beam.strips.size(); ++si) {
       const Strip& strip = beam.strips[si];
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
-      if (!lattice) {
+      if (!ws.lattice) {
         const SpanPoint sp = ws.span_point(b, strip.span_station_m);
         add_element(b, static_cast<int>(si), sp, sp.r - (fr - 0.25) * c * f.e2, sp.r + (0.75 - fr) * c * f.e2,
                     c * strip.span_width_m);
@@ -670,13 +617,9 @@ void LinearModel::build_aero_elements(Assembly& ws) {
 // downwash from the wing (strips only).
 void LinearModel::build_aero_influence(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& n = ws.n;
-  auto& egeo = ws.egeo;
-  auto& lattice = ws.lattice;
-  auto& panels = ws.panels;
   const int ne = static_cast<int>(strips_.size());
-  if (lattice && ne > 0) {
-    aero_q_ = VortexLattice(panels).normal_force_per_pressure();
+  if (ws.lattice && ne > 0) {
+    aero_q_ = VortexLattice(ws.panels).normal_force_per_pressure();
   } else {
     aero_q_ = MatrixXd::Zero(ne, ne);
     for (int e = 0; e < ne; ++e) aero_q_(e, e) = strips_[e].area_m2 * strips_[e].lift_slope;
@@ -692,8 +635,8 @@ void LinearModel::build_aero_influence(Assembly& ws) {
   // alpha_w(t - tau) = alpha_w - tau d(alpha_w)/dt, with the displacement
   // rate only (the acceleration part of d(alpha_w)/dt is left out). The
   // lattice needs none of this: its tail panels see the wing's vortices.
-  if (!lattice) {
-    Eigen::RowVectorXd wq = Eigen::RowVectorXd::Zero(n), wqd = Eigen::RowVectorXd::Zero(n);
+  if (!ws.lattice) {
+    Eigen::RowVectorXd wq = Eigen::RowVectorXd::Zero(ws.n), wqd = Eigen::RowVectorXd::Zero(ws.n);
     Eigen::Matrix<double, 1, kControlCount> wu = Eigen::Matrix<double, 1, kControlCount>::Zero();
     double w0 = 0, wg = 0, wx = 0, weight = 0;
     auto is_wing = [&](const StripData& sd) {
@@ -711,7 +654,7 @@ void LinearModel::build_aero_influence(Assembly& ws) {
       wx += w * sd.ac_point_m.x();
     }
     for (int e = 0; e < ne; ++e) {
-      const double de = egeo[e].downwash_gradient;
+      const double de = ws.egeo[e].downwash_gradient;
       if (de == 0 || weight == 0) continue;
       StripData& sd = strips_[e];
       const double tau = std::max(0.0, (sd.ac_point_m.x() - wx) / v_);
@@ -722,83 +665,70 @@ void LinearModel::build_aero_influence(Assembly& ws) {
       sd.alpha_gust_per_m_per_s -= de * wg;
       tail_downwash_delay_s_ = std::max(tail_downwash_delay_s_, tau);
     }
-  }}
+  }
+}
 
 // Aerodynamic, control and thrust forces; strip moments and lumping.
 void LinearModel::assemble_aero_forces(Assembly& ws) {
   const int ne = static_cast<int>(strips_.size());
   const auto& beams = aircraft_.beams;
-  auto& qdyn = ws.qdyn;
-  auto& nb = ws.nb;
-  auto& frames = ws.frames;
-  auto& n = ws.n;
-  auto& node_id = ws.node_id;
-  auto& q0full = ws.q0full;
-  auto& kafull = ws.kafull;
-  auto& cafull = ws.cafull;
-  auto& bufull = ws.bufull;
-  auto& lattice = ws.lattice;
-  auto& egeo = ws.egeo;
-  auto& fq = ws.fq;
-  auto& bgfull = ws.bgfull;
-  auto& pdfull = ws.pdfull;
   // Forces of the elements: generalized force per N of normal force (Fn),
   // and the angle rows; then Q couples them.
-  MatrixXd fnmat(n, ne), aq(ne, n), aqd(ne, n), au(ne, kControlCount);
+  MatrixXd fnmat(ws.n, ne), aq(ne, ws.n), aqd(ne, ws.n), au(ne, kControlCount);
   Eigen::VectorXd a0(ne), ag(ne);
   for (int e = 0; e < ne; ++e) {
     const StripData& sd = strips_[e];
-    fnmat.col(e) = egeo[e].jac.topRows<3>().transpose() * sd.normal;
+    fnmat.col(e) = ws.egeo[e].jac.topRows<3>().transpose() * sd.normal;
     aq.row(e) = sd.alpha_q;
     aqd.row(e) = sd.alpha_qdot;
     au.row(e) = sd.alpha_u;
     a0(e) = sd.alpha0_rad;
     ag(e) = sd.alpha_gust_per_m_per_s;
   }
-  fq = qdyn * fnmat * aero_q_;  // generalized force per rad of each element's angle
-  kafull += fq * aq;
-  cafull += fq * aqd;
-  bufull += fq * au;
-  q0full += fq * a0;
-  bgfull = fq * ag.asDiagonal();
-  pdfull = MatrixXd::Zero(n, n);  // the strips' pitch damping, a part of cafull
+  ws.fq = ws.qdyn * fnmat * aero_q_;  // generalized force per rad of each element's angle
+  ws.kafull += ws.fq * aq;
+  ws.cafull += ws.fq * aqd;
+  ws.bufull += ws.fq * au;
+  ws.q0full += ws.fq * a0;
+  ws.bgfull = ws.fq * ag.asDiagonal();
+  ws.pdfull = MatrixXd::Zero(ws.n, ws.n);  // the strips' pitch damping, a part of cafull
   // Per strip: moment CM0 about the quarter chord, profile drag CD0 along x,
   // and (strips only; the lattice has its chordwise panels) the
   // quasi-steady pitch damping about the quarter chord, thin-airfoil theory,
   // circulatory part: Cm_c/4 = -(pi/8) c theta'/V for a = 2 pi, scaled here
   // by a / (2 pi). Force summation lumps them to the two nodes as the
   // kinematics do (force at the node, moment of the offset).
-  for (int b = 0; b < nb; ++b) {
+  for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = frames[b];
+    const Frame& f = ws.frames[b];
     for (const Strip& strip : beam.strips) {
       const SpanPoint sp = ws.span_point(b, strip.span_station_m);
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
       const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
       const MatrixXd jac = shifted(sp.js, off_ac);
       const Vector3d moment_axis = f.e3.cross(f.e2);
-      const double qa = qdyn * c * strip.span_width_m;
-      q0full += sp.js.bottomRows<3>().transpose() * moment_axis * (qa * c * strip.cm0);
+      const double qa = ws.qdyn * c * strip.span_width_m;
+      ws.q0full += sp.js.bottomRows<3>().transpose() * moment_axis * (qa * c * strip.cm0);
       const double drag = qa * strip.cd0;
-      q0full += jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
+      ws.q0full += jac.topRows<3>().transpose() * Vector3d::UnitX() * drag;
       drag_N_ += drag;
       for (int side = 0; side < 2; ++side) {
         const double w = side == 0 ? 1 - sp.xi : sp.xi;
         if (w == 0) continue;
         NodalApplication other;
-        other.node = node_id[b][sp.k + side];
+        other.node = ws.node_id[b][sp.k + side];
         other.force0 = w * drag * Vector3d::UnitX();
         other.moment0 = off_ac.cross(other.force0) + w * moment_axis * (qa * c * strip.cm0);
         applications_.push_back(other);
       }
-      if (lattice) continue;
+      if (ws.lattice) continue;
       const Vector3d aoa_axis = f.e3.cross(Vector3d::UnitX());
       const Eigen::RowVectorXd pitch_rate = aoa_axis.transpose() * sp.js.bottomRows<3>();
       const double damping = qa * c * (-strip.lift_slope_per_rad / 16.0) * c / v_;
-      pdfull += sp.js.bottomRows<3>().transpose() * moment_axis * damping * pitch_rate;
+      ws.pdfull += sp.js.bottomRows<3>().transpose() * moment_axis * damping * pitch_rate;
       StripMoment sm;
-      sm.node[0] = node_id[b][sp.k];
-      sm.node[1] = node_id[b][sp.k + 1];
+      sm.node[0] = ws.node_id[b][sp.k];
+      sm.node[1] = ws.node_id[b][sp.k + 1];
       sm.weight[0] = 1 - sp.xi;
       sm.weight[1] = sp.xi;
       sm.moment_axis = moment_axis;
@@ -807,14 +737,14 @@ void LinearModel::assemble_aero_forces(Assembly& ws) {
       strip_moments_.push_back(sm);
     }
   }
-  cafull += pdfull;
+  ws.cafull += ws.pdfull;
   for (int e = 0; e < ne; ++e) {
     const StripData& sd = strips_[e];
-    const ElementGeometry& g = egeo[e];
+    const ElementGeometry& g = ws.egeo[e];
     StripLumping lump;
     lump.ac_offset = g.force_offset;  // as the kinematics lump the force: at the nodes, with its moment
     for (int side = 0; side < 2; ++side) {
-      lump.node[side] = node_id[sd.beam][g.k + side];
+      lump.node[side] = ws.node_id[sd.beam][g.k + side];
       lump.weight[side] = side == 0 ? 1 - g.xi : g.xi;
     }
     strip_lumping_.push_back(lump);
@@ -827,44 +757,35 @@ void LinearModel::assemble_aero_forces(Assembly& ws) {
 
   // Thrust acts on the body frame at the thrust line.
   const Vector3d thrust_point(0, 0, aircraft_.flight.thrust_line_z_m);
-  thrust_map_ = rigid_kinematics(thrust_point, n).topRows<3>();
-  bufull.col(kThrust) = thrust_map_.transpose() * (-Vector3d::UnitX());
-  rigid_rotation_ = MatrixXd::Zero(3, n);
+  thrust_map_ = rigid_kinematics(thrust_point, ws.n).topRows<3>();
+  ws.bufull.col(kThrust) = thrust_map_.transpose() * (-Vector3d::UnitX());
+  rigid_rotation_ = MatrixXd::Zero(3, ws.n);
   rigid_rotation_.block<3, 3>(0, 2).setIdentity();
 }
 
 // The aft beam's own matrices in the override layout; the override itself.
 void LinearModel::build_aft_fuselage_matrices(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& node_id = ws.node_id;
-  auto& aft = ws.aft;
-  auto& overridden = ws.overridden;
-  auto& kfull = ws.kfull;
-  auto& kaft = ws.kaft;
-  auto& maft = ws.maft;
-  auto& kov_full = ws.kov_full;
-  auto& mfull = ws.mfull;
-  auto& q0full = ws.q0full;
   // The aft beam's own matrices in the override layout, and the override itself.
-  if (aft >= 0) {
+  if (ws.aft >= 0) {
     own_aft_.source = "beam sections";
-    for (std::size_t i = 1; i < beams[aft].sections.size(); ++i) {
-      for (DofKind k : kAftLayout) own_aft_.labels.push_back({static_cast<int>(i), beams[aft].sections[i].station_m, k});
+    for (std::size_t i = 1; i < beams[ws.aft].sections.size(); ++i) {
+      for (DofKind k : kAftLayout) own_aft_.labels.push_back({static_cast<int>(i), beams[ws.aft].sections[i].station_m, k});
     }
     const MatrixXd rows = ws.label_rows(own_aft_.labels, false);
     // Own DOFs map one to one onto labels (+-1 entries): rows^T selects them back.
-    own_aft_.stiffness = rows * kaft * rows.transpose();
-    own_aft_.mass = rows * maft * rows.transpose();
+    own_aft_.stiffness = rows * ws.kaft * rows.transpose();
+    own_aft_.mass = rows * ws.maft * rows.transpose();
   }
-  if (overridden) {
+  if (ws.overridden) {
     const auto& ov = *aircraft_.aft_fuselage_override;
     const MatrixXd jel_rows = ws.label_rows(ov.labels, false);
     const MatrixXd jtot_rows = ws.label_rows(ov.labels, true);
     const MatrixXd ksym = 0.5 * (ov.stiffness + ov.stiffness.transpose());
     const MatrixXd msym = 0.5 * (ov.mass + ov.mass.transpose());
-    kov_full = jel_rows.transpose() * ksym * jel_rows;
-    kfull += kov_full;
-    mfull += jtot_rows.transpose() * msym * jtot_rows;
+    ws.kov_full = jel_rows.transpose() * ksym * jel_rows;
+    ws.kfull += ws.kov_full;
+    ws.mfull += jtot_rows.transpose() * msym * jtot_rows;
     Eigen::VectorXd accel = Eigen::VectorXd::Zero(ov.labels.size());
     for (std::size_t k = 0; k < ov.labels.size(); ++k) {
       if (ov.labels[k].kind == DofKind::TranslationZ) accel(k) = -kGravity_m_per_s2;
@@ -872,16 +793,16 @@ void LinearModel::build_aft_fuselage_matrices(Assembly& ws) {
     override_rows_ = jtot_rows;
     override_mass_ = msym;
     for (const auto& l : ov.labels) {
-      override_node_.push_back(node_id[aft][l.station_id]);
+      override_node_.push_back(ws.node_id[ws.aft][l.station_id]);
       override_axis_.push_back(label_axis(l.kind));
       override_rotation_.push_back(label_is_rotation(l.kind) ? 1 : 0);
     }
     const Eigen::VectorXd fgrav = msym * accel;  // generalized gravity on the labelled DOFs
-    q0full += jtot_rows.transpose() * fgrav;
+    ws.q0full += jtot_rows.transpose() * fgrav;
     for (std::size_t k = 0; k < ov.labels.size(); ++k) {
       if (ov.labels[k].kind == DofKind::TranslationZ) mass_kg_ += -fgrav(k) / kGravity_m_per_s2;
       NodalApplication app;
-      app.node = node_id[aft][ov.labels[k].station_id];
+      app.node = ws.node_id[ws.aft][ov.labels[k].station_id];
       const Vector3d axis = label_axis(ov.labels[k].kind);
       if (label_is_rotation(ov.labels[k].kind)) app.moment0 = axis * fgrav(k);
       else app.force0 = axis * fgrav(k);
@@ -893,67 +814,45 @@ void LinearModel::build_aft_fuselage_matrices(Assembly& ws) {
 // Outboard node sets; the override's load recovery.
 void LinearModel::build_outboard_sets(Assembly& ws) {
   const auto& beams = aircraft_.beams;
-  auto& nb = ws.nb;
-  auto& full = ws.full;
-  auto& n = ws.n;
-  auto& parent = ws.parent;
-  auto& node_id = ws.node_id;
-  auto& node_count = ws.node_count;
-  auto& aft = ws.aft;
-  auto& overridden = ws.overridden;
-  auto& kov_full = ws.kov_full;
-  auto& lrfull = ws.lrfull;
   // ---- Outboard node sets of each station.
-  outboard_.assign(stations_.size(), std::vector<char>(node_count, 0));
+  outboard_.assign(stations_.size(), std::vector<char>(ws.node_count, 0));
   for (std::size_t st = 0; st < stations_.size(); ++st) {
     const int b = stations_[st].beam, i = stations_[st].node;
-    for (std::size_t j = i + 1; j < beams[b].sections.size(); ++j) outboard_[st][node_id[b][j]] = 1;
-    for (int c = 0; c < nb; ++c) {
-      if (parent[c].beam == b && parent[c].node > i) {
-        for (std::size_t j = 0; j < beams[c].sections.size(); ++j) outboard_[st][node_id[c][j]] = 1;
+    for (std::size_t j = i + 1; j < beams[b].sections.size(); ++j) outboard_[st][ws.node_id[b][j]] = 1;
+    for (int c = 0; c < ws.nb; ++c) {
+      if (ws.parent[c].beam == b && ws.parent[c].node > i) {
+        for (std::size_t j = 0; j < beams[c].sections.size(); ++j) outboard_[st][ws.node_id[c][j]] = 1;
       }
     }
   }
 
-  if (overridden) {
+  if (ws.overridden) {
     // Internal loads of the aft fuselage from the override's spring forces:
     // summed over the aft fuselage's own DOFs outboard of the cut, they are
     // the force and moment its outboard part passes across the cut.
-    std::vector<int> dof_node(n, -1);
-    for (int k = 5; k < n; ++k) dof_node[k] = node_id[full[k].beam][full[k].node];
+    std::vector<int> dof_node(ws.n, -1);
+    for (int k = 5; k < ws.n; ++k) dof_node[k] = ws.node_id[ws.full[k].beam][ws.full[k].node];
     for (std::size_t st = 0; st < stations_.size(); ++st) {
-      if (stations_[st].beam != aft) continue;
-      MatrixXd force = MatrixXd::Zero(3, n), moment = MatrixXd::Zero(3, n);
-      for (int k = 5; k < n; ++k) {
-        if (full[k].beam != aft || !outboard_[st][dof_node[k]]) continue;
-        const Vector3d& a = full[k].axis;
-        if (full[k].type == DofType::Translation) {
-          force += a * kov_full.row(k);
-          moment += (node_position_[dof_node[k]] - stations_[st].position_m).cross(a) * kov_full.row(k);
+      if (stations_[st].beam != ws.aft) continue;
+      MatrixXd force = MatrixXd::Zero(3, ws.n), moment = MatrixXd::Zero(3, ws.n);
+      for (int k = 5; k < ws.n; ++k) {
+        if (ws.full[k].beam != ws.aft || !outboard_[st][dof_node[k]]) continue;
+        const Vector3d& a = ws.full[k].axis;
+        if (ws.full[k].type == DofType::Translation) {
+          force += a * ws.kov_full.row(k);
+          moment += (node_position_[dof_node[k]] - stations_[st].position_m).cross(a) * ws.kov_full.row(k);
         } else {
-          moment += a * kov_full.row(k);
+          moment += a * ws.kov_full.row(k);
         }
       }
-      lrfull.block(6 * st, 0, 3, n) = stations_[st].axes.transpose() * force;
-      lrfull.block(6 * st + 3, 0, 3, n) = stations_[st].axes.transpose() * moment;
+      ws.lrfull.block(6 * st, 0, 3, ws.n) = stations_[st].axes.transpose() * force;
+      ws.lrfull.block(6 * st + 3, 0, 3, ws.n) = stations_[st].axes.transpose() * moment;
     }
   }
 }
 
 // Condenses massless, unloaded slopes; the model's final matrices.
 void LinearModel::condense_massless_slopes(Assembly& ws) {
-  auto& full = ws.full;
-  auto& n = ws.n;
-  auto& kfull = ws.kfull;
-  auto& lrfull = ws.lrfull;
-  auto& mfull = ws.mfull;
-  auto& q0full = ws.q0full;
-  auto& kafull = ws.kafull;
-  auto& cafull = ws.cafull;
-  auto& bufull = ws.bufull;
-  auto& fq = ws.fq;
-  auto& bgfull = ws.bgfull;
-  auto& pdfull = ws.pdfull;
   // ---- Static condensation of slopes that carry no mass and no load.
   // Round-off of the kinematics leaves ~1e-16 relative entries where the
   // geometry gives none: zero is judged relative to each matrix's largest.
@@ -962,13 +861,13 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
     const double scale = a.cwiseAbs().maxCoeff();
     return a.row(row).cwiseAbs().maxCoeff() <= 1e-12 * scale;
   };
-  const double qscale = q0full.cwiseAbs().maxCoeff();
+  const double qscale = ws.q0full.cwiseAbs().maxCoeff();
   std::vector<int> keep, drop;
-  for (int k = 0; k < n; ++k) {
-    const bool massless = small(mfull, k);
-    const bool unloaded = small(kafull, k) && small(cafull, k) && small(bufull, k) && small(bgfull, k) &&
-                          std::abs(q0full(k)) <= 1e-12 * qscale;
-    if (full[k].type == DofType::Slope && massless && unloaded) drop.push_back(k);
+  for (int k = 0; k < ws.n; ++k) {
+    const bool massless = small(ws.mfull, k);
+    const bool unloaded = small(ws.kafull, k) && small(ws.cafull, k) && small(ws.bufull, k) && small(ws.bgfull, k) &&
+                          std::abs(ws.q0full(k)) <= 1e-12 * qscale;
+    if (ws.full[k].type == DofType::Slope && massless && unloaded) drop.push_back(k);
     else keep.push_back(k);
   }
   if (!aircraft_.options.include_elastic) {
@@ -976,31 +875,31 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
     keep.assign({0, 1, 2, 3, 4});
     drop.clear();
   }
-  MatrixXd r = MatrixXd::Zero(n, static_cast<int>(keep.size()));
+  MatrixXd r = MatrixXd::Zero(ws.n, static_cast<int>(keep.size()));
   for (std::size_t k = 0; k < keep.size(); ++k) r(keep[k], static_cast<int>(k)) = 1;
   if (!drop.empty()) {
     const int nd = static_cast<int>(drop.size());
     MatrixXd kcc(nd, nd), kck(nd, static_cast<int>(keep.size()));
     for (int a = 0; a < nd; ++a) {
-      for (int c = 0; c < nd; ++c) kcc(a, c) = kfull(drop[a], drop[c]);
-      for (std::size_t c = 0; c < keep.size(); ++c) kck(a, static_cast<int>(c)) = kfull(drop[a], keep[c]);
+      for (int c = 0; c < nd; ++c) kcc(a, c) = ws.kfull(drop[a], drop[c]);
+      for (std::size_t c = 0; c < keep.size(); ++c) kck(a, static_cast<int>(c)) = ws.kfull(drop[a], keep[c]);
     }
     Eigen::LDLT<MatrixXd> ldlt(kcc);
     if (ldlt.info() != Eigen::Success) throw InvalidInput("the beam stiffness is singular: a section with zero stiffness?");
     const MatrixXd x = -ldlt.solve(kck);
     for (int a = 0; a < nd; ++a) r.row(drop[a]) = x.row(a);
   }
-  for (int k : keep) dofs_.push_back(full[k]);
-  m_ = r.transpose() * mfull * r;
-  k_ = r.transpose() * kfull * r;
-  ka_ = r.transpose() * kafull * r;
-  ca_ = r.transpose() * cafull * r;
-  pitch_damping_ = r.transpose() * pdfull * r;
-  circ_force_ = r.transpose() * fq;
-  bu_ = r.transpose() * bufull;
-  bg_ = r.transpose() * bgfull;
-  q0_ = r.transpose() * q0full;
-  lr_ = lrfull * r;
+  for (int k : keep) dofs_.push_back(ws.full[k]);
+  m_ = r.transpose() * ws.mfull * r;
+  k_ = r.transpose() * ws.kfull * r;
+  ka_ = r.transpose() * ws.kafull * r;
+  ca_ = r.transpose() * ws.cafull * r;
+  pitch_damping_ = r.transpose() * ws.pdfull * r;
+  circ_force_ = r.transpose() * ws.fq;
+  bu_ = r.transpose() * ws.bufull;
+  bg_ = r.transpose() * ws.bgfull;
+  q0_ = r.transpose() * ws.q0full;
+  lr_ = ws.lrfull * r;
   thrust_map_ = thrust_map_ * r;
   rigid_rotation_ = rigid_rotation_ * r;
   for (auto& s : strips_) {

@@ -789,3 +789,31 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
 
 }  // namespace
 }  // namespace flexmdo::loads
+
+namespace flexmdo::loads {
+namespace {
+
+// A down gust's response is the exact negative of the up gust's (linear,
+// from the trimmed state): the sweep integrates one of each pair, and the
+// other agrees with its own integration to CVODE's tolerance.
+TEST(Bizjet, ADownGustIsTheExactNegativeOfTheUpGust) {
+  Aircraft a = read_case_file(example());
+  a.gust.gradients_m = {30.0};
+  a.gust.up_and_down = true;
+  const AnalysisResult r = analyze(a, 1);
+  ASSERT_EQ(r.gusts.size(), 2u);
+  ASSERT_EQ(r.cvode.size(), 2u);
+  EXPECT_GT(r.cvode[0].steps, 100);
+  EXPECT_TRUE(r.cvode[1].mirrored);
+  EXPECT_EQ(r.cvode[1].steps, 0);
+  // Against its own integration: the same to the integrator's tolerance.
+  const LinearModel model(a);
+  const StateSpace ss = state_space(model, r.trim);
+  const Response up = integrate_gust(ss, r.gusts[0], model.airspeed_m_per_s(), {});
+  const Response down = integrate_gust(ss, r.gusts[1], model.airspeed_m_per_s(), {});
+  const double scale = up.states.cwiseAbs().maxCoeff();
+  EXPECT_LT((up.states + down.states).cwiseAbs().maxCoeff(), 1e-9 * scale);
+}
+
+}  // namespace
+}  // namespace flexmdo::loads

@@ -124,6 +124,9 @@ struct CvodeStats {
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, error_test_failures = 0,
        nonlinear_iterations = 0;
   double last_step_s = 0;
+  /// Not integrated: the exact negative of the opposite-sign gust's response
+  /// (the response is linear from the trimmed state), so every count is 0.
+  bool mirrored = false;
 };
 
 struct Response {
