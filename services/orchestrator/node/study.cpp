@@ -312,30 +312,26 @@ bool Loop::fail(ConceptStudy& out, Verdict v, const std::string& message) {
 // barely changed; the design root loads from them.
 bool Loop::loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it) {
   const std::string& concept = out.concept;
-  auto& aircraft = s.aircraft;
-  auto& loads = s.loads;
-  auto& loads_iteration = s.loads_iteration;
-  auto& reuse_loads = s.reuse_loads;
   const flexmdo::LoadSet& set = s.loads.load_set();
-  if (!reuse_loads) {
-    flexmdo::LoadsRequest request = translate::to_idl(aircraft);
+  if (!s.reuse_loads) {
+    flexmdo::LoadsRequest request = translate::to_idl(s.aircraft);
     request.header(header(k));
     say(concept, k, "loads", "analysing (aft fuselage: " +
-                                 (aircraft.aft_fuselage_override ? aircraft.aft_fuselage_override->source
+                                 (s.aircraft.aft_fuselage_override ? s.aircraft.aft_fuselage_override->source
                                                                  : std::string("beam sections")) + ")");
-    loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
+    s.loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
         "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
     if (it["loads"]["source"].get<std::string>().rfind("repeat", 0) != 0) ++result_.counters.loads_calls;
-    loads_iteration = k;
-    if (loads.status().code() != REPLY_OK) {
-      return fail(out, Verdict::Failed, "the loads service answered " + code_name(loads.status().code()) + ": " +
-                                       loads.status().message());
+    s.loads_iteration = k;
+    if (s.loads.status().code() != REPLY_OK) {
+      return fail(out, Verdict::Failed, "the loads service answered " + code_name(s.loads.status().code()) + ": " +
+                                       s.loads.status().message());
     }
     it["loads"]["reused"] = false;
   } else {
     ++result_.counters.loads_reused;
-    it["loads"] = {{"reused", true}, {"reused_from_iteration", loads_iteration + 1}};
-    say(concept, k, "loads", "reused from iteration " + std::to_string(loads_iteration + 1) +
+    it["loads"] = {{"reused", true}, {"reused_from_iteration", s.loads_iteration + 1}};
+    say(concept, k, "loads", "reused from iteration " + std::to_string(s.loads_iteration + 1) +
                                  " (the structure changed less than study.loads_reuse_tolerance)");
   }
   s.root = design_root_loads(set);
@@ -357,25 +353,20 @@ bool Loop::loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json&
 // The sections sized for the loads (the last layout preferred).
 bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, ConceptStudy& out, int k, nlohmann::json& it) {
   const std::string& concept = out.concept;
-  auto& loads = s.loads;
-  auto& loads_iteration = s.loads_iteration;
-  auto& reuse_loads = s.reuse_loads;
-  auto& previous = s.previous;
-  auto& design = s.design;
   const flexmdo::LoadSet& set = s.loads.load_set();
   // The last layout as the preferred one: kept where it is as good within
   // the tie tolerance, so the layout settles (docs/orchestrator.md).
   // With reused loads the request is the last one again (a repeat).
   flexmdo::SectionRequest srequest;
-  if (reuse_loads && out.has_design) {
+  if (s.reuse_loads && out.has_design) {
     srequest = out.section_request;
   } else {
     section::SectionOptions options = run;
-    if (previous) options.preferred_frame_pitch_m = previous->section_lengths_m;
+    if (s.previous) options.preferred_frame_pitch_m = s.previous->section_lengths_m;
     options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
     srequest = translate::to_idl(
         {case_.sections.outline,
-         section::load_table_of(set, "the loads of iteration " + std::to_string(loads_iteration + 1)), options,
+         section::load_table_of(set, "the loads of iteration " + std::to_string(s.loads_iteration + 1)), options,
          case_.sections.safety_factor});
   }
   srequest.header(header(k));
@@ -386,40 +377,39 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   s.design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
       "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
   disciplines_.on_section({});
-  if (design.status().code() != REPLY_OK && design.status().code() != REPLY_INFEASIBLE) {
-    return fail(out, Verdict::Failed, "the section sizer answered " + code_name(design.status().code()) + ": " +
-                                     design.status().message());
+  if (s.design.status().code() != REPLY_OK && s.design.status().code() != REPLY_INFEASIBLE) {
+    return fail(out, Verdict::Failed, "the section sizer answered " + code_name(s.design.status().code()) + ": " +
+                                     s.design.status().message());
   }
-  if (it["sections"]["source"] == "computed") result_.counters.panels_sized += design.panels_sized();
-  IterationState& state = s.state;
-  state = {};
-  state.structural_mass_kg = design.total_mass_kg();
-  state.root_loads = s.root;
-  for (const auto& section : design.sections()) state.section_lengths_m.push_back(section.frame_pitch_m());
-  it["sections"]["count"] = design.sections().size();
-  it["sections"]["lengths_m"] = state.section_lengths_m;
-  if (previous) {
+  if (it["sections"]["source"] == "computed") result_.counters.panels_sized += s.design.panels_sized();
+  s.state = {};
+  s.state.structural_mass_kg = s.design.total_mass_kg();
+  s.state.root_loads = s.root;
+  for (const auto& section : s.design.sections()) s.state.section_lengths_m.push_back(section.frame_pitch_m());
+  it["sections"]["count"] = s.design.sections().size();
+  it["sections"]["lengths_m"] = s.state.section_lengths_m;
+  if (s.previous) {
     int kept = 0;
-    for (std::size_t i = 0; i < std::min(previous->section_lengths_m.size(), state.section_lengths_m.size()); ++i) {
-      kept += previous->section_lengths_m[i] == state.section_lengths_m[i] ? 1 : 0;
+    for (std::size_t i = 0; i < std::min(s.previous->section_lengths_m.size(), s.state.section_lengths_m.size()); ++i) {
+      kept += s.previous->section_lengths_m[i] == s.state.section_lengths_m[i] ? 1 : 0;
     }
     it["sections"]["kept_previous_pitch"] = kept;
   }
-  it["sections"]["total_mass_kg"] = design.total_mass_kg();
-  it["sections"]["feasible"] = design.feasible();
-  it["sections"]["panels_sized"] = design.panels_sized();
+  it["sections"]["total_mass_kg"] = s.design.total_mass_kg();
+  it["sections"]["feasible"] = s.design.feasible();
+  it["sections"]["panels_sized"] = s.design.panels_sized();
   out.section_request = srequest;
-  out.design = design;
+  out.design = s.design;
   out.has_design = true;
-  out.loads = loads;
+  out.loads = s.loads;
   {
     char line[160];
-    std::snprintf(line, sizeof line, "%zu sections, %.2f kg%s", design.sections().size(), design.total_mass_kg(),
-                  design.feasible() ? "" : " (NOT FEASIBLE)");
-    say(concept, k, "section-sizer", line, static_cast<int>(design.sections().size()));
+    std::snprintf(line, sizeof line, "%zu sections, %.2f kg%s", s.design.sections().size(), s.design.total_mass_kg(),
+                  s.design.feasible() ? "" : " (NOT FEASIBLE)");
+    say(concept, k, "section-sizer", line, static_cast<int>(s.design.sections().size()));
   }
-  if (!design.feasible()) {
-    return fail(out, Verdict::Infeasible, design.message());
+  if (!s.design.feasible()) {
+    return fail(out, Verdict::Infeasible, s.design.message());
   }
   return true;
 }
@@ -428,18 +418,11 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
 // aft fuselage, and the stability checks.
 bool Loop::condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it) {
   const std::string& concept = out.concept;
-  auto& own = s.own;
-  auto& heave_rows = s.heave_rows;
-  auto& design = s.design;
-  auto& condensed = s.condensed;
-  auto& mass_for_loads = s.mass_for_loads;
-  auto& mcheck = s.mcheck;
-  auto& stable = s.stable;
   const flexmdo::LoadSet& set = s.loads.load_set();
   flexmdo::CondensationRequest crequest = case_.condensation;
-  condensation::set_sections(crequest, design, "the section design of iteration " + std::to_string(k + 1));
+  condensation::set_sections(crequest, s.design, "the section design of iteration " + std::to_string(k + 1));
   crequest.header(header(k));
-  say(concept, k, "condensation", "condensing " + std::to_string(design.sections().size()) + " sections");
+  say(concept, k, "condensation", "condensing " + std::to_string(s.design.sections().size()) + " sections");
   const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(
       "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
       it["condensation"]);
@@ -449,49 +432,49 @@ bool Loop::condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann
   }
   try {
     dds::validate_structural_matrices(cond.matrices(), "CondensationReply.matrices");
-    condensed = translate::from_idl(cond.matrices(), "CondensationReply.matrices");
+    s.condensed = translate::from_idl(cond.matrices(), "CondensationReply.matrices");
   } catch (const InvalidInput& e) {
     return fail(out, Verdict::Failed, std::string("the condensation's matrices are not usable: ") + e.what());
   }
-  const std::size_t n = condensed.labels.size();
-  if (n != own.labels.size()) {
+  const std::size_t n = s.condensed.labels.size();
+  if (n != s.own.labels.size()) {
     return fail(out, Verdict::Failed, "the condensed matrices have " + std::to_string(n) + " DOFs; the loads model's aft "
-                                 "fuselage has " + std::to_string(own.labels.size()));
+                                 "fuselage has " + std::to_string(s.own.labels.size()));
   }
   for (std::size_t i = 0; i < n; ++i) {
-    if (condensed.labels[i].station_id != own.labels[i].station_id || condensed.labels[i].kind != own.labels[i].kind) {
+    if (s.condensed.labels[i].station_id != s.own.labels[i].station_id || s.condensed.labels[i].kind != s.own.labels[i].kind) {
       return fail(out, Verdict::Failed, "condensed DOF " + std::to_string(i) + " is not the loads model's (station " +
-                                       std::to_string(own.labels[i].station_id) + ")");
+                                       std::to_string(s.own.labels[i].station_id) + ")");
     }
   }
-  const Eigen::MatrixXd& kc = condensed.stiffness;
-  const Eigen::MatrixXd& mc = condensed.mass;
+  const Eigen::MatrixXd& kc = s.condensed.stiffness;
+  const Eigen::MatrixXd& mc = s.condensed.mass;
   s.mass_for_loads =
-      combine_mass(own.mass, heave_rows, case_.options.structural_mass_in_beam_kg, mc);
+      combine_mass(s.own.mass, s.heave_rows, case_.options.structural_mass_in_beam_kg, mc);
   s.mcheck = check_matrices(kc, s.mass_for_loads);
   out.condensation_request = crequest;
   out.condensation = cond;
-  out.mass_for_loads = mass_for_loads;
+  out.mass_for_loads = s.mass_for_loads;
   out.has_condensation = true;
-  it["condensation"]["implementation"] = condensed.source;
+  it["condensation"]["implementation"] = s.condensed.source;
   it["condensation"]["frequencies_hz"] = cond.frequencies_hz();
   it["condensation"]["structural_mass_kg"] = cond.structural_mass_kg();
   it["condensation"]["held_root_mass_kg"] = cond.held_root_mass_kg();
   it["condensation"]["checks_passed"] = cond.checks_passed();
   it["condensation"]["checks"] = cond.checks_report();
   it["condensation"]["full_dofs"] = cond.full_dofs();
-  it["condensation"]["aft_fuselage_mass_for_loads_kg"] = heave_mass_kg(mass_for_loads, heave_rows);
+  it["condensation"]["aft_fuselage_mass_for_loads_kg"] = heave_mass_kg(s.mass_for_loads, s.heave_rows);
   s.stable = set.stable() && s.mcheck.stiffness_ok && s.mcheck.mass_ok;
   it["stability"] = {{"closed_loop_stable", set.stable()},
                      {"max_real_eigenvalue_per_s", set.max_real_eigenvalue_per_s()},
-                     {"stiffness_positive_semidefinite", mcheck.stiffness_ok},
-                     {"mass_positive_definite", mcheck.mass_ok},
-                     {"matrices", mcheck.message},
-                     {"stable", stable}};
+                     {"stiffness_positive_semidefinite", s.mcheck.stiffness_ok},
+                     {"mass_positive_definite", s.mcheck.mass_ok},
+                     {"matrices", s.mcheck.message},
+                     {"stable", s.stable}};
   say(concept, k, "condensation",
-      condensed.source + ": first frequency " +
+      s.condensed.source + ": first frequency " +
           (cond.frequencies_hz().empty() ? std::string("?") : format_value(std::round(cond.frequencies_hz()[0] * 100) / 100)) +
-          " Hz; " + mcheck.message);
+          " Hz; " + s.mcheck.message);
   return true;
 }
 

@@ -411,13 +411,18 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
     p.g_Pa = it->second.g;
     p.density_kg_per_m3 = it->second.rho;
   };
+  // A property's id, source and material (every beam property card starts with PID, MID).
+  auto property_of = [&](const RawCard& c, const Fields& f) {
+    BeamProperty p;
+    p.id = f.integer(0);
+    p.source = named(c, p.id);
+    with_material(p, f.integer(1), f);
+    return p;
+  };
   for (const RawCard* c : by["PBAR"]) {
     Fields f(*c, {"PID", "MID", "A", "I1", "I2", "J", "NSM", "", "C1", "C2", "D1", "D2", "E1", "E2", "F1", "F2", "K1", "K2",
                   "I12"});
-    BeamProperty p;
-    p.id = f.integer(0);
-    p.source = named(*c, p.id);
-    with_material(p, f.integer(1), f);
+    BeamProperty p = property_of(*c, f);
     p.area_m2 = f.real(2, 0);
     p.i1_m4 = f.real(3, 0);
     p.i2_m4 = f.real(4, 0);
@@ -430,10 +435,7 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
   }
   for (const RawCard* c : by["PBARL"]) {
     Fields f(*c, {"PID", "MID", "GROUP", "TYPE"});
-    BeamProperty p;
-    p.id = f.integer(0);
-    p.source = named(*c, p.id);
-    with_material(p, f.integer(1), f);
+    BeamProperty p = property_of(*c, f);
     const std::string type = f.text(3);
     std::vector<double> dims;
     std::size_t k = 8;
@@ -453,10 +455,7 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
   }
   for (const RawCard* c : by["PBEAM"]) {
     Fields f(*c, {"PID", "MID", "A(A)", "I1(A)", "I2(A)", "I12(A)", "J(A)", "NSM(A)"});
-    BeamProperty p;
-    p.id = f.integer(0);
-    p.source = named(*c, p.id);
-    with_material(p, f.integer(1), f);
+    BeamProperty p = property_of(*c, f);
     p.area_m2 = f.real(2, 0);
     p.i1_m4 = f.real(3, 0);
     p.i2_m4 = f.real(4, 0);
