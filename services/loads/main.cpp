@@ -136,6 +136,10 @@ int run_stick_modes(const std::string& path, int count) {
     for (const auto& [card, n] : model.ignored_cards) std::printf(" %s x%d", card.c_str(), n);
     std::printf("\n");
   }
+  if (!m.unused_nodes.empty()) {
+    std::printf("  %zu GRIDs used by no element, mass or rigid link are left out (first: %d)\n", m.unused_nodes.size(),
+                m.unused_nodes.front());
+  }
   std::printf("  %zu DOFs after rigid links and constraints, total mass %.6g kg, assembled in %.3f s\n", m.dofs.size(),
               m.total_mass_kg, assembly_s);
   const auto t1 = std::chrono::steady_clock::now();

@@ -239,6 +239,19 @@ StickMatrices assemble_stick(const StickModel& model) {
       }
     }
   }
+  // GRIDs nothing uses take no part (their DOFs are held out of the model).
+  std::vector<char> used(nn, 0);
+  for (const auto& e : model.beams) used[index.at(e.node_a)] = used[index.at(e.node_b)] = 1;
+  for (const auto& pm : model.masses) used[index.at(pm.node)] = 1;
+  for (const auto& rl : model.rigid_links) {
+    used[index.at(rl.independent)] = 1;
+    for (int id : rl.dependent) used[index.at(id)] = 1;
+  }
+  for (int i = 0; i < nn; ++i) {
+    if (used[i]) continue;
+    out.unused_nodes.push_back(out.node_ids[i]);
+    for (int k = 0; k < 6; ++k) kind[6 * i + k] = Kind::Held;
+  }
   std::vector<int> q_of(nf, -1);
   for (int d = 0; d < nf; ++d) {
     if (kind[d] != Kind::Free) continue;
@@ -311,6 +324,15 @@ StickModes stick_modes(const StickMatrices& m, int count) {
   // massless DOFs give nu = 0, never among the largest, and need no
   // condensation (lumped beams carry no rotary inertia).
   const Eigen::SparseMatrix<double> shifted = m.stiffness - sigma * m.mass;
+  // A DOF with neither stiffness nor mass (a rotation freed by a rigid
+  // link's components, say) has no mode: name it rather than fail in the solver.
+  for (int i = 0; i < n; ++i) {
+    if (shifted.coeff(i, i) <= 1e-12 * kscale) {
+      throw InvalidInput("stick model: GRID " + std::to_string(m.dofs[i].node) + " component " +
+                         std::to_string(m.dofs[i].component) +
+                         " has neither stiffness nor mass (a mechanism): connect it, give it mass, or hold it with SPC1");
+    }
+  }
   using Op = Spectra::SparseSymMatProd<double>;
   using BOp = Spectra::SparseCholesky<double>;
   Op op(m.mass);

@@ -348,3 +348,31 @@ TEST(BulkData, TheShippedExampleDeckReadsWhole) {
 
 }  // namespace
 }  // namespace flexmdo::loads
+
+namespace flexmdo::loads {
+namespace {
+
+TEST(StickModel, GridsNothingUsesAreLeftOutAndAMechanismIsNamed) {
+  const std::string deck = cantilever_deck(8, 2.0);
+  std::string with_spare = deck;
+  with_spare.insert(with_spare.find("ENDDATA"), "GRID,999,,5.,5.,5.\n");  // an aerodynamic grid, say
+  const StickMatrices a = assemble_stick(read_bulk_data_text(deck, "a.bdf"));
+  const StickMatrices b = assemble_stick(read_bulk_data_text(with_spare, "b.bdf"));
+  EXPECT_EQ(b.unused_nodes, std::vector<int>{999});
+  EXPECT_EQ(a.dofs.size(), b.dofs.size());
+  const auto fa = stick_modes(a, 4).frequencies_hz, fb = stick_modes(b, 4).frequencies_hz;
+  for (std::size_t k = 0; k < fa.size(); ++k) EXPECT_NEAR(fb[k], fa[k], 1e-10 * fa[k]);
+  // A mass tied by its translations only: its rotations have neither stiffness nor mass.
+  std::string loose = deck;
+  loose.insert(loose.find("ENDDATA"), "GRID,50,,2.,0.,-0.5\nRBE2,60,9,123,50\nCONM2,61,50,0,10.\n");
+  try {
+    stick_modes(assemble_stick(read_bulk_data_text(loose, "loose.bdf")), 4);
+    FAIL() << "no error";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("GRID 50 component 4 has neither stiffness nor mass"), std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace flexmdo::loads

@@ -29,6 +29,9 @@ struct StickMatrices {
   Eigen::SparseMatrix<double> expansion;
   std::vector<int> node_ids;                ///< node order of the full DOFs
   double total_mass_kg = 0;                 ///< beams (structural and non-structural) and point masses
+  /// GRIDs no element, mass or rigid link uses (aerodynamic grids, spline
+  /// or orientation points of a loads deck): their DOFs are left out.
+  std::vector<int> unused_nodes;
 };
 
 /// Assembles the model. InvalidInput naming the card (file:line: CARD id),
@@ -49,7 +52,9 @@ struct StickModes {
 };
 
 /// The `count` lowest modes (rigid-body modes included, at ~0 Hz, for a
-/// free model) by shift-invert Lanczos about a small negative shift.
+/// free model) by Lanczos on M x = nu (K - sigma M) x, sigma a small
+/// negative shift. InvalidInput naming the GRID and component of a DOF
+/// with neither stiffness nor mass (a mechanism), which has no mode.
 StickModes stick_modes(const StickMatrices& matrices, int count);
 
 /// The 6 x 6 rigid-body mass of a node's point masses about the node
