@@ -117,9 +117,13 @@ MatrixCheck check_matrices(const Eigen::MatrixXd& k, const Eigen::MatrixXd& m) {
   // Round-off of a condensation: a semi-definite K may show -1e-12 relative.
   c.stiffness_ok = c.asymmetry <= symmetric_tol && c.min_stiffness_eigenvalue_ratio > -1e-10;
   c.mass_ok = c.asymmetry <= symmetric_tol && c.min_mass_eigenvalue_ratio > 0;
+  // Say what K is: definite (a held structure), semi-definite within the
+  // round-off band (a free one), or neither.
+  const char* k_is = !c.stiffness_ok                                 ? "NOT positive semi-definite"
+                     : c.min_stiffness_eigenvalue_ratio > 1e-10 ? "positive definite"
+                                                                     : "positive semi-definite";
   char line[256];
-  std::snprintf(line, sizeof line, "K %s (min/max eigenvalue %.2e), M %s (%.2e), asymmetry %.1e",
-                c.stiffness_ok ? "positive semi-definite" : "NOT positive semi-definite",
+  std::snprintf(line, sizeof line, "K %s (min/max eigenvalue %.2e), M %s (%.2e), asymmetry %.1e", k_is,
                 c.min_stiffness_eigenvalue_ratio, c.mass_ok ? "positive definite" : "NOT positive definite",
                 c.min_mass_eigenvalue_ratio, c.asymmetry);
   c.message = line;

@@ -63,9 +63,11 @@ TEST(MatrixCheck, DefiniteSemiDefiniteAndIndefinite) {
   const auto held = check_matrices(chain_stiffness(1e6, 1e6), m);
   EXPECT_TRUE(held.stiffness_ok && held.mass_ok) << held.message;
   EXPECT_NEAR(held.min_stiffness_eigenvalue_ratio, (3 - std::sqrt(5.0)) / (3 + std::sqrt(5.0)), 1e-12);
+  EXPECT_EQ(held.message.rfind("K positive definite (", 0), 0u) << held.message;  // a held chain: definite
   const auto free = check_matrices(chain_stiffness(0, 1e6), m);  // a free-free pair: a rigid mode
   EXPECT_TRUE(free.stiffness_ok) << free.message;
   EXPECT_NEAR(free.min_stiffness_eigenvalue_ratio, 0, 1e-12);
+  EXPECT_EQ(free.message.rfind("K positive semi-definite (", 0), 0u) << free.message;
   const auto negative = check_matrices(chain_stiffness(-1e6, 1e6), m);
   EXPECT_FALSE(negative.stiffness_ok);
   EXPECT_NE(negative.message.find("NOT positive semi-definite"), std::string::npos);
