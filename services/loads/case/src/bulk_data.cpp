@@ -210,6 +210,9 @@ class Fields {
   std::vector<const char*> names_;
 };
 
+// The PBARL shapes read and how many dimensions each has (NSM follows them).
+const std::map<std::string, std::size_t> kPbarlDimensions = {{"BAR", 2}, {"TUBE", 2}, {"I", 6}, {"BOX", 4}};
+
 struct Frame {
   Vector3d origin = Vector3d::Zero();
   Matrix3d axes = Matrix3d::Identity();  // columns: the system's axes in basic
@@ -247,9 +250,8 @@ double nastran_real(const std::string& field, const std::string& where) {
 }
 
 SectionConstants pbarl_section(const std::string& type, const std::vector<double>& d, const std::string& where) {
-  const std::map<std::string, std::size_t> count = {{"BAR", 2}, {"TUBE", 2}, {"I", 6}, {"BOX", 4}};
-  const auto it = count.find(type);
-  if (it == count.end()) throw InvalidInput(where + ": TYPE = '" + type + "' is not read; allowed: BAR, TUBE, I, BOX");
+  const auto it = kPbarlDimensions.find(type);
+  if (it == kPbarlDimensions.end()) throw InvalidInput(where + ": TYPE = '" + type + "' is not read; allowed: BAR, TUBE, I, BOX");
   if (d.size() < it->second) {
     throw InvalidInput(where + ": a " + type + " needs " + std::to_string(it->second) + " dimensions; got " +
                        std::to_string(d.size()));
@@ -440,8 +442,7 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
     std::vector<double> dims;
     std::size_t k = 8;
     for (; k < f.size() && !f.blank(k); ++k) dims.push_back(f.real(k));
-    const std::map<std::string, std::size_t> need = {{"BAR", 2}, {"TUBE", 2}, {"I", 6}, {"BOX", 4}};
-    const auto n = need.count(type) ? need.at(type) : 0;
+    const auto n = kPbarlDimensions.count(type) ? kPbarlDimensions.at(type) : 0;
     if (n > 0 && dims.size() > n) {  // the value after the dimensions is NSM
       p.nonstructural_mass_kg_per_m = dims[n];
       dims.resize(n);

@@ -101,7 +101,6 @@ void check_property(const BeamProperty& p) {
 }  // namespace
 
 Eigen::Matrix<double, 6, 6> rigid_mass_about_node(const PointMass& pm) {
-  Matrix6d m = Matrix6d::Zero();
   const Matrix3d r = skew(pm.offset_m);
   // The centre of gravity moves with v - [r]x w: T = [I, -[r]x; 0, I].
   Matrix6d t = Matrix6d::Identity();
@@ -109,8 +108,7 @@ Eigen::Matrix<double, 6, 6> rigid_mass_about_node(const PointMass& pm) {
   Matrix6d cg = Matrix6d::Zero();
   cg.topLeftCorner<3, 3>() = pm.mass_kg * Matrix3d::Identity();
   cg.bottomRightCorner<3, 3>() = pm.inertia_kg_m2;
-  m = t.transpose() * cg * t;
-  return m;
+  return t.transpose() * cg * t;
 }
 
 StickMatrices assemble_stick(const StickModel& model) {
