@@ -74,6 +74,7 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
     beam.dihedral_rad = in.dihedral_rad();
     beam.incidence_rad = in.incidence_rad();
     beam.downwash_gradient = in.downwash_gradient();
+    for (const auto& p : in.reference_axis_m()) beam.reference_axis_m.emplace_back(p.x_m(), p.y_m(), p.z_m());
     for (const auto& s : in.sections()) {
       beam.sections.push_back({s.station_m(), s.mass_kg(), s.cg_offset_y_m(), s.cg_offset_z_m(),
                                s.inertia_xx_kg_m2(), s.inertia_yy_kg_m2(), s.inertia_zz_kg_m2(), s.ei_y_N_m2(),
@@ -160,6 +161,13 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
     b.dihedral_rad(beam.dihedral_rad);
     b.incidence_rad(beam.incidence_rad);
     b.downwash_gradient(beam.downwash_gradient);
+    for (const auto& p : beam.reference_axis_m) {
+      flexmdo::BodyPoint x;
+      x.x_m(p.x());
+      x.y_m(p.y());
+      x.z_m(p.z());
+      b.reference_axis_m().push_back(x);
+    }
     for (const auto& s : beam.sections) {
       flexmdo::BeamSection x;
       x.station_m(s.station_m);

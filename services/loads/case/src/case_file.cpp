@@ -35,17 +35,41 @@ Section read_section(MapReader& r) {
   return s;
 }
 
-// Sections at equal spacing from per-length properties varying linearly
-// from root to tip; each element's mass is lumped half to each end.
-std::vector<Section> generate_sections(MapReader& r) {
+// Sections from per-length properties varying linearly from root to tip;
+// each element's mass is lumped half to each end. On a straight axis the
+// elements are equal; on a polyline (the stations of its points given) the
+// element count is shared among the segments in proportion to their
+// lengths, at least one each, so a node sits at every kink.
+std::vector<Section> generate_sections(MapReader& r, const std::vector<double>& polyline_m) {
   const double count_d = r.number("element_count");
   if (count_d < 1 || count_d > 400 || count_d != std::floor(count_d)) {
     r.fail(r.child("element_count"), r.path("element_count") + " = " + format_value(count_d) +
                                           " must be a whole number in [1, 400]");
   }
   const int count = static_cast<int>(count_d);
-  const double length = r.number("length_m");
+  const double length = polyline_m.empty() ? r.number("length_m") : r.number("length_m", polyline_m.back());
   if (!(length > 0)) r.fail(r.child("length_m"), r.path("length_m") + " must be > 0");
+  if (!polyline_m.empty() && std::abs(length - polyline_m.back()) > 1e-6 * (1 + length)) {
+    r.fail(r.child("length_m"), r.path("length_m") + " = " + format_value(length) + " but the beam's reference_axis_m is " +
+                                    format_value(polyline_m.back()) + " m long; leave length_m out or give that length");
+  }
+  std::vector<double> stations = {0.0}, fraction = {0.0};  // station, and its share of the length
+  if (polyline_m.empty()) {
+    for (int i = 1; i <= count; ++i) {
+      stations.push_back(i * (length / count));
+      fraction.push_back(static_cast<double>(i) / count);
+    }
+  } else {
+    for (std::size_t k = 0; k + 1 < polyline_m.size(); ++k) {
+      const double seg = polyline_m[k + 1] - polyline_m[k];
+      const int n = std::max(1, static_cast<int>(std::lround(count * seg / length)));
+      for (int e = 1; e <= n; ++e) {
+        stations.push_back(e == n ? polyline_m[k + 1] : polyline_m[k] + seg * e / n);
+        fraction.push_back(stations.back() / length);
+      }
+    }
+  }
+  const int elements = static_cast<int>(stations.size()) - 1;
   const auto m = r.pair("mass_per_length_kg_per_m");
   const auto ip = r.pair("torsional_inertia_per_length_kg_m");
   const auto ir = r.pair("rotary_inertia_per_length_kg_m", 0.0);
@@ -55,12 +79,11 @@ std::vector<Section> generate_sections(MapReader& r) {
   const auto eiz = r.pair("ei_z_N_m2", 0.0);
   const auto ein = r.pair("ei_normal_N_m2", 0.0);
   const auto gj = r.pair("gj_N_m2");
-  std::vector<Section> out(count + 1);
-  const double dl = length / count;
-  for (int i = 0; i <= count; ++i) {
-    const double x = static_cast<double>(i) / count;
+  std::vector<Section> out(elements + 1);
+  for (int i = 0; i <= elements; ++i) {
+    const double x = fraction[i];
     Section& s = out[i];
-    s.station_m = i * dl;
+    s.station_m = stations[i];
     s.ei_y_N_m2 = lerp(eiy, x);
     s.ei_z_N_m2 = lerp(eiz, x);
     s.ei_normal_N_m2 = lerp(ein, x);
@@ -68,8 +91,10 @@ std::vector<Section> generate_sections(MapReader& r) {
     s.cg_offset_y_m = lerp(cy, x);
     s.cg_offset_z_m = lerp(cz, x);
   }
-  for (int e = 0; e < count; ++e) {
-    const double xm = (e + 0.5) / count;
+  for (int e = 0; e < elements; ++e) {
+    const bool equal = polyline_m.empty();
+    const double dl = equal ? length / count : stations[e + 1] - stations[e];
+    const double xm = equal ? (e + 0.5) / count : 0.5 * (fraction[e] + fraction[e + 1]);
     const double me = lerp(m, xm) * dl, ie = lerp(ip, xm) * dl, re = lerp(ir, xm) * dl;
     for (int end = 0; end < 2; ++end) {
       Section& s = out[e + end];
@@ -192,6 +217,35 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
   }
   b.sweep_rad = r.number("sweep_deg", 0) * M_PI / 180;
   b.dihedral_rad = r.number("dihedral_deg", 0) * M_PI / 180;
+  if (r.has("reference_axis_m")) {
+    const YAML::Node list = r.child("reference_axis_m");
+    const std::string at = r.path("reference_axis_m");
+    if (!list.IsSequence() || list.size() < 2) {
+      r.fail(list, at + " must be a list of at least 2 points [x, y, z] (root first), body axes [m]");
+    }
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string here = at + "[" + std::to_string(k) + "]";
+      if (!list[k].IsSequence() || list[k].size() != 3) r.fail(list[k], here + " must be a point [x, y, z]");
+      Eigen::Vector3d p;
+      for (int c = 0; c < 3; ++c) {
+        try {
+          p[c] = list[k][c].as<double>();
+        } catch (const YAML::Exception&) {
+          r.fail(list[k][c], here + "[" + std::to_string(c) + "] = '" + list[k][c].as<std::string>("?") + "' is not a number");
+        }
+        if (!std::isfinite(p[c])) r.fail(list[k][c], here + "[" + std::to_string(c) + "] is not finite");
+      }
+      b.reference_axis_m.push_back(p);
+    }
+    if (r.has("sweep_deg") || r.has("dihedral_deg")) {
+      r.fail(list, at + " is given with sweep_deg or dihedral_deg; the polyline sets both, leave them out");
+    }
+    if (r.has("attach_m") && (b.attach_m - b.reference_axis_m.front()).norm() > 1e-9 * (1 + b.attach_m.norm())) {
+      r.fail(r.child("attach_m"), r.path("attach_m") + " is not reference_axis_m[0]; the polyline starts at the root "
+                                  "(leave attach_m out)");
+    }
+    b.attach_m = b.reference_axis_m.front();
+  }
   b.incidence_rad = r.number("incidence_deg", 0) * M_PI / 180;
   b.downwash_gradient = r.number("downwash_gradient", 0);
   const bool listed = r.has("sections"), generated = r.has("distribution");
@@ -207,7 +261,7 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
     }
   } else {
     MapReader dr(r.child("distribution"), r.path("distribution"), source);
-    b.sections = generate_sections(dr);
+    b.sections = generate_sections(dr, polyline_stations_m(b.reference_axis_m));
   }
   if (r.has("point_masses")) add_point_masses(r.child("point_masses"), r.path("point_masses"), source, b.sections);
   if (r.has("strips")) {

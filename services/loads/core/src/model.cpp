@@ -2,6 +2,7 @@
 
 #include "flexmdo/util/errors.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -75,6 +76,84 @@ void validate_monitoring_station(const std::vector<Beam>& beams, const Monitorin
   }
 }
 
+std::vector<double> polyline_stations_m(const std::vector<Eigen::Vector3d>& points) {
+  std::vector<double> out;
+  double s = 0;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (k > 0) s += (points[k] - points[k - 1]).norm();
+    out.push_back(s);
+  }
+  return out;
+}
+
+namespace {
+
+std::string point_text(const Eigen::Vector3d& p) {
+  return "[" + format_value(p.x()) + ", " + format_value(p.y()) + ", " + format_value(p.z()) + "]";
+}
+
+// A polyline reference axis: a lifting surface's, starting at attach_m, no
+// sweep or dihedral besides, segments of positive length, every inner point
+// at a section (so no element straddles a kink) and the sections on it.
+void validate_reference_axis(const Beam& beam, const std::string& where) {
+  const auto& p = beam.reference_axis_m;
+  const std::string field = where + ": reference_axis_m";
+  if (is_fuselage(beam.role)) {
+    throw InvalidInput(field + " is given for a fuselage beam; a fuselage's axis is along body x (attach_m), "
+                       "a polyline axis is for lifting surfaces");
+  }
+  if (p.size() < 2) {
+    throw InvalidInput(field + " has " + std::to_string(p.size()) + " point(s); a polyline needs at least 2 (root and tip)");
+  }
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    for (int c = 0; c < 3; ++c) require_finite(where, "reference_axis_m[" + std::to_string(k) + "]", p[k][c]);
+  }
+  if ((p.front() - beam.attach_m).norm() > 1e-9 * (1 + beam.attach_m.norm())) {
+    throw InvalidInput(field + "[0] = " + point_text(p.front()) + " m is not attach_m = " + point_text(beam.attach_m) +
+                       " m; the polyline starts at the root");
+  }
+  if (beam.sweep_rad != 0 || beam.dihedral_rad != 0) {
+    throw InvalidInput(where + ": sweep_rad = " + format_value(beam.sweep_rad) + " and dihedral_rad = " +
+                       format_value(beam.dihedral_rad) + " with a reference_axis_m; the polyline sets both, give 0");
+  }
+  const auto stations = polyline_stations_m(p);
+  for (std::size_t k = 1; k < p.size(); ++k) {
+    if (!(stations[k] - stations[k - 1] > 1e-6)) {
+      throw InvalidInput(field + "[" + std::to_string(k) + "] = " + point_text(p[k]) + " m is " +
+                         format_value(stations[k] - stations[k - 1]) + " m from the point before; segments must be "
+                         "longer than 1e-6 m");
+    }
+    if (k + 1 < p.size()) {
+      const Eigen::Vector3d a = (p[k] - p[k - 1]).normalized(), b = (p[k + 1] - p[k]).normalized();
+      if (a.dot(b) < std::cos(75.0 * M_PI / 180)) {
+        throw InvalidInput(field + "[" + std::to_string(k) + "]: the axis turns by " +
+                           format_value(std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI) +
+                           " deg there; allowed: at most 75 deg between segments");
+      }
+    }
+  }
+  const double tol = 1e-6 * (1 + stations.back());
+  const double tip = beam.sections.back().station_m;
+  if (std::abs(tip - stations.back()) > tol) {
+    throw InvalidInput(where + ": the last section is at station_m = " + format_value(tip) +
+                       " m but reference_axis_m is " + format_value(stations.back()) +
+                       " m long; the tip section is at the polyline's end");
+  }
+  for (std::size_t k = 1; k + 1 < p.size(); ++k) {
+    double nearest = beam.sections.front().station_m;
+    for (const Section& s : beam.sections) {
+      if (std::abs(s.station_m - stations[k]) < std::abs(nearest - stations[k])) nearest = s.station_m;
+    }
+    if (std::abs(nearest - stations[k]) > tol) {
+      throw InvalidInput(field + "[" + std::to_string(k) + "] = " + point_text(p[k]) + " m is a kink at station " +
+                         format_value(stations[k]) + " m, but no section is there (nearest: " + format_value(nearest) +
+                         " m); put a section at every inner point so no element straddles a kink");
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<double> aft_fuselage_stations_m(const Aircraft& aircraft) {
   for (const auto& beam : aircraft.beams) {
     if (beam.role != BeamRole::AftFuselage) continue;
@@ -147,6 +226,7 @@ void validate(const Aircraft& a) {
       throw InvalidInput(where + ": a fuselage beam carries no aerodynamic strips (has " +
                          std::to_string(beam.strips.size()) + ")");
     }
+    if (!beam.reference_axis_m.empty()) validate_reference_axis(beam, where);
     const double length = beam.sections.back().station_m;
     for (std::size_t s = 0; s < beam.strips.size(); ++s) {
       const Strip& st = beam.strips[s];

@@ -25,6 +25,26 @@ struct Frame {
   Vector3d d, e2, e3, t;
 };
 
+// A lifting surface's axes along a direction d of its reference axis: e2
+// chordwise (body x made normal to d), e3 the normal (up; starboard for the
+// fin), t the torsion axis (d, or -d to keep the axes right-handed).
+Frame surface_frame(Vector3d d, BeamRole role) {
+  Frame f;
+  f.d = d.normalized();
+  f.e2 = (Vector3d::UnitX() - Vector3d::UnitX().dot(f.d) * f.d).normalized();
+  Vector3d n = f.e2.cross(f.d);
+  double s = 1;
+  const bool vertical = role == BeamRole::VerticalTail;
+  if ((vertical && n.y() < 0) || (!vertical && n.z() < 0)) {
+    n = -n;
+    s = -1;
+  }
+  f.e3 = n;
+  f.t = s * f.d;
+  return f;
+}
+
+// The axes of a straight beam (fuselage along body x; a surface from its sweep and dihedral).
 Frame beam_frame(const Beam& b) {
   Frame f;
   if (is_fuselage(b.role)) {
@@ -36,24 +56,25 @@ Frame beam_frame(const Beam& b) {
   }
   const double sl = std::sin(b.sweep_rad), cl = std::cos(b.sweep_rad);
   const double sd = std::sin(b.dihedral_rad), cd = std::cos(b.dihedral_rad);
-  if (b.role == BeamRole::VerticalTail) {
-    f.d = Vector3d(sl, 0, cl);
-  } else {
-    const double side = (b.role == BeamRole::LeftWing || b.role == BeamRole::LeftHorizontalTail) ? -1 : 1;
-    f.d = Vector3d(sl * cd, side * cl * cd, sd);
+  if (b.role == BeamRole::VerticalTail) return surface_frame(Vector3d(sl, 0, cl), b.role);
+  const double side = (b.role == BeamRole::LeftWing || b.role == BeamRole::LeftHorizontalTail) ? -1 : 1;
+  return surface_frame(Vector3d(sl * cd, side * cl * cd, sd), b.role);
+}
+
+// Each element's axes: the beam's for a straight axis; along each element
+// of a polyline (its nodes lie on the polyline, kinks at nodes).
+std::vector<Frame> element_frames(const Beam& b) {
+  const std::size_t elements = b.sections.size() - 1;
+  if (b.reference_axis_m.empty()) return std::vector<Frame>(elements, beam_frame(b));
+  const std::vector<double> at = polyline_stations_m(b.reference_axis_m);
+  std::vector<Frame> out;
+  for (std::size_t e = 0; e < elements; ++e) {
+    const double mid = 0.5 * (b.sections[e].station_m + b.sections[e + 1].station_m);
+    std::size_t k = 0;
+    while (k + 2 < at.size() && at[k + 1] < mid) ++k;
+    out.push_back(surface_frame(b.reference_axis_m[k + 1] - b.reference_axis_m[k], b.role));
   }
-  f.d.normalize();
-  f.e2 = (Vector3d::UnitX() - Vector3d::UnitX().dot(f.d) * f.d).normalized();
-  Vector3d n = f.e2.cross(f.d);
-  double s = 1;
-  const bool vertical = b.role == BeamRole::VerticalTail;
-  if ((vertical && n.y() < 0) || (!vertical && n.z() < 0)) {
-    n = -n;
-    s = -1;
-  }
-  f.e3 = n;
-  f.t = s * f.d;
-  return f;
+  return out;
 }
 
 // 6 x n kinematics of the rigid body at point r: translation and rotation.
@@ -142,7 +163,8 @@ struct LinearModel::Assembly {
   const std::vector<Beam>* beams = nullptr;
   double qdyn = 0;
   int nb = 0;
-  std::vector<Frame> frames;
+  std::vector<std::vector<Frame>> frames;  ///< per beam, per element
+  std::vector<std::vector<double>> polyline_at;  ///< per beam: stations of its polyline's points (empty: straight)
   std::vector<DofInfo> full;
   std::vector<std::vector<int>> first_dof;
   int n = 0;
@@ -170,6 +192,43 @@ struct LinearModel::Assembly {
   MatrixXd bgfull;
   MatrixXd pdfull;
 
+  /// A node's axes: those of the element inboard of it (outboard at the root).
+  const Frame& node_frame(int b, std::size_t i) const { return frames[b][i == 0 ? 0 : i - 1]; }
+
+  /// The point of beam b's reference axis at a station [m] from its root.
+  Vector3d axis_point(int b, double station) const {
+    const auto& beam = (*beams)[b];
+    if (beam.reference_axis_m.empty()) return beam.attach_m + station * frames[b][0].d;
+    const auto& at = polyline_at[b];
+    std::size_t k = 0;
+    while (k + 2 < at.size() && at[k + 1] < station) ++k;
+    const double xi = (station - at[k]) / (at[k + 1] - at[k]);
+    return beam.reference_axis_m[k] + xi * (beam.reference_axis_m[k + 1] - beam.reference_axis_m[k]);
+  }
+
+  /// The station of the reference axis point nearest to a point.
+  double station_of(int b, const Vector3d& point) const {
+    const auto& beam = (*beams)[b];
+    if (beam.reference_axis_m.empty()) return (point - beam.attach_m).dot(frames[b][0].d);
+    const auto& p = beam.reference_axis_m;
+    const auto& at = polyline_at[b];
+    double best = std::numeric_limits<double>::infinity(), station = 0;
+    for (std::size_t k = 0; k + 1 < p.size(); ++k) {
+      const Vector3d seg = p[k + 1] - p[k];
+      const double len = at[k + 1] - at[k];
+      double along = (point - p[k]).dot(seg) / len;
+      // The first and last segments run on past the polyline's ends.
+      if (k > 0) along = std::max(along, 0.0);
+      if (k + 2 < p.size()) along = std::min(along, len);
+      const double dist = (point - (p[k] + along / len * seg)).norm();
+      if (dist < best) {
+        best = dist;
+        station = at[k] + along;
+      }
+    }
+    return station;
+  }
+
   SpanPoint span_point(int b, double station) const {
     const auto& beam = (*beams)[b];
     SpanPoint p;
@@ -178,7 +237,7 @@ struct LinearModel::Assembly {
     const double s0 = beam.sections[k].station_m, s1 = beam.sections[k + 1].station_m;
     p.xi = std::clamp((station - s0) / (s1 - s0), 0.0, 1.0);
     p.k = static_cast<int>(k);
-    p.r = beam.attach_m + station * frames[b].d;
+    p.r = axis_point(b, station);
     p.js = (1 - p.xi) * jel[b][k] + p.xi * jel[b][k + 1] + rigid_kinematics(p.r, n);
     return p;
   }
@@ -204,7 +263,10 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   ws.beams = &aircraft_.beams;
   ws.qdyn = 0.5 * rho_ * v_ * v_;
   ws.nb = static_cast<int>(aircraft_.beams.size());
-  for (const Beam& beam : aircraft_.beams) ws.frames.push_back(beam_frame(beam));
+  for (const Beam& beam : aircraft_.beams) {
+    ws.frames.push_back(element_frames(beam));
+    ws.polyline_at.push_back(polyline_stations_m(beam.reference_axis_m));
+  }
   number_dofs(ws);
   attach_surfaces(ws);
   build_node_kinematics(ws);
@@ -232,9 +294,9 @@ void LinearModel::number_dofs(Assembly& ws) {
   ws.first_dof.assign(ws.nb, {});
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     ws.first_dof[b].assign(beam.sections.size(), -1);
     for (std::size_t i = 1; i < beam.sections.size(); ++i) {
+      const Frame& f = ws.node_frame(b, i);
       ws.first_dof[b][i] = static_cast<int>(ws.full.size());
       const std::string p = beam.name + "/" + std::to_string(i) + "/";
       if (is_fuselage(beam.role)) {
@@ -265,7 +327,7 @@ void LinearModel::attach_surfaces(Assembly& ws) {
     for (int p = 0; p < ws.nb; ++p) {
       if (!is_fuselage(beams[p].role)) continue;
       for (std::size_t i = 0; i < beams[p].sections.size(); ++i) {
-        const Vector3d r = beams[p].attach_m + beams[p].sections[i].station_m * ws.frames[p].d;
+        const Vector3d r = ws.axis_point(p, beams[p].sections[i].station_m);
         const double dist = (r - beams[b].attach_m).norm();
         if (dist < best) {
           best = dist;
@@ -287,13 +349,14 @@ void LinearModel::build_node_kinematics(Assembly& ws) {
   ws.node_count = 0;
   auto build_beam = [&](int b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     const std::size_t ns = beam.sections.size();
+    const bool kinked = !beam.reference_axis_m.empty();
     ws.jel[b].resize(ns);
     ws.pos[b].resize(ns);
     ws.node_id[b].resize(ns);
+    MatrixXd own = MatrixXd::Zero(6, ws.n);  // the beam's own deformation at the node before
     for (std::size_t i = 0; i < ns; ++i) {
-      ws.pos[b][i] = beam.attach_m + beam.sections[i].station_m * f.d;
+      ws.pos[b][i] = ws.axis_point(b, beam.sections[i].station_m);
       ws.node_id[b][i] = ws.node_count++;
       node_position_.push_back(ws.pos[b][i]);
       MatrixXd j = MatrixXd::Zero(6, ws.n);
@@ -304,13 +367,31 @@ void LinearModel::build_node_kinematics(Assembly& ws) {
         const auto& pp = ws.parent[b];
         j = shifted(ws.jel[pp.beam][pp.node], ws.pos[b][i] - ws.pos[pp.beam][pp.node]);
       }
-      if (i > 0) {
-        for (int k = ws.first_dof[b][i]; k < ws.n && ws.full[k].beam == b && ws.full[k].node == int(i); ++k) {
-          if (ws.full[k].type == DofType::Translation) j.block<3, 1>(0, k) = ws.full[k].axis;
-          else j.block<3, 1>(3, k) = ws.full[k].axis;
-        }
+      if (i == 0) {
+        ws.jel[b][i] = j;
+        continue;
       }
-      ws.jel[b][i] = j;
+      MatrixXd mine = MatrixXd::Zero(6, ws.n);
+      if (kinked) {
+        // Elements are rigid axially and in their plane: across element
+        // i-1 the node before's rotation about the element's normal carries
+        // on, turning the element in its plane, and the node's own
+        // translation along the normal is its DOF. On a straight or planar
+        // axis this adds nothing; past a dihedral kink it is what keeps
+        // the chain rigid in plane (docs/loads.md, "Polyline axes").
+        const Frame& f = ws.frames[b][i - 1];
+        const double l = beam.sections[i].station_m - beam.sections[i - 1].station_m;
+        const Eigen::RowVectorXd spin = f.e3.transpose() * own.bottomRows<3>();
+        const Eigen::Matrix3d in_plane = Eigen::Matrix3d::Identity() - f.e3 * f.e3.transpose();
+        mine.topRows<3>() = in_plane * (own.topRows<3>() + l * f.e3.cross(f.d) * spin);
+        mine.bottomRows<3>() = f.e3 * spin;
+      }
+      for (int k = ws.first_dof[b][i]; k < ws.n && ws.full[k].beam == b && ws.full[k].node == int(i); ++k) {
+        if (ws.full[k].type == DofType::Translation) mine.block<3, 1>(0, k) = ws.full[k].axis;
+        else mine.block<3, 1>(3, k) = ws.full[k].axis;
+      }
+      own = mine;
+      ws.jel[b][i] = j + mine;
     }
   };
   for (int b = 0; b < ws.nb; ++b) if (is_fuselage(beams[b].role)) build_beam(b);
@@ -382,9 +463,9 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
   ws.maft = MatrixXd::Zero(ws.n, ws.n);
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     const std::size_t ns = beam.sections.size();
     for (std::size_t i = 0; i < ns; ++i) {
+      const Frame& f = ws.frames[b][std::min(i, ns - 2)];  // the cut's element (the last at the tip)
       LoadStation st;
       st.beam = b;
       st.node = static_cast<int>(i);
@@ -399,9 +480,9 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
     int station = 0;
     for (int b = 0; b < ws.nb; ++b) {
       const auto& beam = beams[b];
-      const Frame& f = ws.frames[b];
       const std::size_t ns = beam.sections.size();
       for (std::size_t i = 0; i + 1 < ns; ++i, ++station) {
+        const Frame& f = ws.frames[b][i];
         const auto& s0 = beam.sections[i];
         const auto& s1 = beam.sections[i + 1];
         const double l = s1.station_m - s0.station_m;
@@ -445,6 +526,54 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
   }
 }
 
+// One section's mass (or the `share` of it) at its node, offsets and
+// inertias in the axes f: its inertia, its gravity, and the same for force summation.
+void LinearModel::add_section_mass(Assembly& ws, int b, std::size_t i, const Eigen::Matrix3d& axes,
+                                   const Vector3d& torsion_axis, double share) {
+  Frame f;
+  f.d = axes.col(0);
+  f.e2 = axes.col(1);
+  f.e3 = axes.col(2);
+  f.t = torsion_axis;
+  Section s = aircraft_.beams[b].sections[i];
+  s.mass_kg *= share;
+  s.inertia_xx_kg_m2 *= share;
+  s.inertia_yy_kg_m2 *= share;
+  s.inertia_zz_kg_m2 *= share;
+  const Vector3d delta = s.cg_offset_y_m * f.e2 + s.cg_offset_z_m * f.e3;
+  const Vector3d cg = ws.pos[b][i] + delta;
+  const MatrixXd& je = ws.jel[b][i];
+  const MatrixXd torsion = f.t * (f.t.transpose() * je.bottomRows<3>());
+  MatrixXd j = rigid_kinematics(cg, ws.n);
+  j.topRows<3>() += je.topRows<3>() - skew(delta) * torsion;
+  j.bottomRows<3>() += torsion;
+  Eigen::Matrix3d r;
+  r << f.d, f.e2, f.e3;
+  const double ixx_cg = s.inertia_xx_kg_m2 - s.mass_kg * delta.squaredNorm();
+  const Eigen::Matrix3d inertia =
+      r * Eigen::Vector3d(ixx_cg, s.inertia_yy_kg_m2, s.inertia_zz_kg_m2).asDiagonal() * r.transpose();
+  Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
+  body.topLeftCorner<3, 3>() = s.mass_kg * Eigen::Matrix3d::Identity();
+  body.bottomRightCorner<3, 3>() = inertia;
+  if (b == ws.aft && i > 0) {
+    MatrixXd jelastic = j;
+    jelastic -= rigid_kinematics(cg, ws.n);
+    jelastic.bottomRows<3>() = torsion;
+    ws.maft += jelastic.transpose() * body * jelastic;
+    if (ws.overridden) return;  // replaced by the override's mass
+  }
+  ws.mfull += j.transpose() * body * j;
+  inertia_.push_back({ws.node_id[b][i], delta, body, j});
+  const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
+  ws.q0full += j.topRows<3>().transpose() * weight;
+  mass_kg_ += s.mass_kg;
+  NodalApplication app;
+  app.node = ws.node_id[b][i];
+  app.force0 = weight;
+  app.moment0 = f.t * f.t.dot(delta.cross(weight));
+  applications_.push_back(app);
+}
+
 // Lumped masses, their inertia and gravity.
 void LinearModel::assemble_mass(Assembly& ws) {
   const auto& beams = aircraft_.beams;
@@ -453,41 +582,24 @@ void LinearModel::assemble_mass(Assembly& ws) {
   ws.q0full = Eigen::VectorXd::Zero(ws.n);
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     for (std::size_t i = 0; i < beam.sections.size(); ++i) {
-      const auto& s = beam.sections[i];
-      const Vector3d delta = s.cg_offset_y_m * f.e2 + s.cg_offset_z_m * f.e3;
-      const Vector3d cg = ws.pos[b][i] + delta;
-      const MatrixXd& je = ws.jel[b][i];
-      const MatrixXd torsion = f.t * (f.t.transpose() * je.bottomRows<3>());
-      MatrixXd j = rigid_kinematics(cg, ws.n);
-      j.topRows<3>() += je.topRows<3>() - skew(delta) * torsion;
-      j.bottomRows<3>() += torsion;
-      Eigen::Matrix3d r;
-      r << f.d, f.e2, f.e3;
-      const double ixx_cg = s.inertia_xx_kg_m2 - s.mass_kg * delta.squaredNorm();
-      const Eigen::Matrix3d inertia =
-          r * Eigen::Vector3d(ixx_cg, s.inertia_yy_kg_m2, s.inertia_zz_kg_m2).asDiagonal() * r.transpose();
-      Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
-      body.topLeftCorner<3, 3>() = s.mass_kg * Eigen::Matrix3d::Identity();
-      body.bottomRightCorner<3, 3>() = inertia;
-      if (b == ws.aft && i > 0) {
-        MatrixXd jelastic = j;
-        jelastic -= rigid_kinematics(cg, ws.n);
-        jelastic.bottomRows<3>() = torsion;
-        ws.maft += jelastic.transpose() * body * jelastic;
-        if (ws.overridden) continue;  // replaced by the override's mass
+      // A section at a kink is lumped half on each side, each half with its
+      // offsets and inertias in that side's element axes (its torsional
+      // inertia then acts about both elements' axes, as the distributed
+      // mass it stands for does); elsewhere whole, in the node's axes.
+      const bool kink = i > 0 && i + 1 < beam.sections.size() &&
+                        (ws.frames[b][i - 1].d - ws.frames[b][i].d).norm() > 1e-12;
+      auto add = [&](const Frame& f, double share) {
+        Eigen::Matrix3d axes;
+        axes << f.d, f.e2, f.e3;
+        add_section_mass(ws, b, i, axes, f.t, share);
+      };
+      if (kink) {
+        add(ws.frames[b][i - 1], 0.5);
+        add(ws.frames[b][i], 0.5);
+      } else {
+        add(ws.node_frame(b, i), 1.0);
       }
-      ws.mfull += j.transpose() * body * j;
-      inertia_.push_back({ws.node_id[b][i], delta, body, j});
-      const Vector3d weight(0, 0, -s.mass_kg * kGravity_m_per_s2);
-      ws.q0full += j.topRows<3>().transpose() * weight;
-      mass_kg_ += s.mass_kg;
-      NodalApplication app;
-      app.node = ws.node_id[b][i];
-      app.force0 = weight;
-      app.moment0 = f.t * f.t.dot(delta.cross(weight));
-      applications_.push_back(app);
     }
   }
   weight_N_ = mass_kg_ * kGravity_m_per_s2;
@@ -519,7 +631,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
                          const Vector3d& angle_point, double area, bool carry_through = false) {
     const auto& beam = beams[b];
     const Strip& strip = beam.strips[strip_index];
-    const Frame& f = ws.frames[b];
+    const Frame& f = ws.frames[b][sp.k];
     ElementGeometry g;
     g.js = sp.js;
     g.k = sp.k;
@@ -557,19 +669,20 @@ void LinearModel::build_aero_elements(Assembly& ws) {
   // in the order that makes a positive circulation lift along the normal.
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
                         bool carry_through) {
-    const Frame& f = ws.frames[b];
-    if (Vector3d::UnitX().cross(le.back() - le.front()).dot(f.e3) < 0) std::reverse(le.begin(), le.end());
+    const double strip_station = carry_through ? 0.0 : beams[b].strips[strip_index].span_station_m;
+    const Vector3d normal = ws.frames[b][ws.span_point(b, strip_station).k].e3;
+    if (Vector3d::UnitX().cross(le.back() - le.front()).dot(normal) < 0) std::reverse(le.begin(), le.end());
     for (LatticePanel p : surface_panels(le, chords, aircraft_.aerodynamics.chordwise_panels)) {
-      p.normal = f.e3;  // the beam's normal, as the kinematics see it
       const Vector3d force_point = 0.5 * (p.bound_a_m + p.bound_b_m);
-      const double station = carry_through ? 0.0 : (force_point - beams[b].attach_m).dot(f.d);
-      add_element(b, strip_index, ws.span_point(b, station), force_point, p.control_m, p.area_m2, carry_through);
+      const double station = carry_through ? 0.0 : ws.station_of(b, force_point);
+      const SpanPoint sp = ws.span_point(b, station);
+      p.normal = ws.frames[b][sp.k].e3;  // the element's normal, as the kinematics see it
+      add_element(b, strip_index, sp, force_point, p.control_m, p.area_m2, carry_through);
       ws.panels.push_back(p);
     }
   };
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     const bool paired = beam.role == BeamRole::LeftWing || beam.role == BeamRole::RightWing ||
                         beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
     if (ws.lattice && paired && aircraft_.aerodynamics.carry_through && !beam.strips.empty() &&
@@ -593,6 +706,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
       if (!ws.lattice) {
         const SpanPoint sp = ws.span_point(b, strip.span_station_m);
+        const Frame& f = ws.frames[b][sp.k];
         add_element(b, static_cast<int>(si), sp, sp.r - (fr - 0.25) * c * f.e2, sp.r + (0.75 - fr) * c * f.e2,
                     c * strip.span_width_m);
         continue;
@@ -605,7 +719,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
       std::vector<double> chords;
       for (int j = 0; j <= m; ++j) {
         const double s = strip.span_station_m + strip.span_width_m * (static_cast<double>(j) / m - 0.5);
-        le.push_back(beam.attach_m + s * f.d - fr * c * Vector3d::UnitX());
+        le.push_back(ws.axis_point(b, s) - fr * c * Vector3d::UnitX());
         chords.push_back(c);
       }
       add_panels(b, static_cast<int>(si), le, chords, false);
@@ -700,9 +814,9 @@ void LinearModel::assemble_aero_forces(Assembly& ws) {
   // kinematics do (force at the node, moment of the offset).
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
-    const Frame& f = ws.frames[b];
     for (const Strip& strip : beam.strips) {
       const SpanPoint sp = ws.span_point(b, strip.span_station_m);
+      const Frame& f = ws.frames[b][sp.k];
       const double c = strip.chord_m, fr = strip.ref_axis_chord_fraction;
       const Vector3d off_ac = -(fr - 0.25) * c * f.e2;
       const MatrixXd jac = shifted(sp.js, off_ac);
@@ -867,7 +981,12 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
     const bool massless = small(ws.mfull, k);
     const bool unloaded = small(ws.kafull, k) && small(ws.cafull, k) && small(ws.bufull, k) && small(ws.bgfull, k) &&
                           std::abs(ws.q0full(k)) <= 1e-12 * qscale;
-    if (ws.full[k].type == DofType::Slope && massless && unloaded) drop.push_back(k);
+    // On a kinked axis the kink's slope also turns the outboard element
+    // about its own axis, so strip moments reach it: it is still massless,
+    // and condensed (Guyan: the kept DOFs' statics stay exact, the slope's
+    // own local rotation under those moments, load / K_ss, is left out).
+    const bool kinked = ws.full[k].beam >= 0 && !aircraft_.beams[ws.full[k].beam].reference_axis_m.empty();
+    if (ws.full[k].type == DofType::Slope && massless && (unloaded || kinked)) drop.push_back(k);
     else keep.push_back(k);
   }
   if (!aircraft_.options.include_elastic) {
@@ -890,6 +1009,13 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
     for (int a = 0; a < nd; ++a) r.row(drop[a]) = x.row(a);
   }
   for (int k : keep) dofs_.push_back(ws.full[k]);
+  node_kinematics_.assign(ws.node_count, MatrixXd());
+  beam_nodes_ = ws.node_id;
+  for (int b = 0; b < ws.nb; ++b) {
+    for (std::size_t i = 0; i < ws.jel[b].size(); ++i) {
+      node_kinematics_[ws.node_id[b][i]] = (ws.jel[b][i] + rigid_kinematics(ws.pos[b][i], ws.n)) * r;
+    }
+  }
   m_ = r.transpose() * ws.mfull * r;
   k_ = r.transpose() * ws.kfull * r;
   ka_ = r.transpose() * ws.kafull * r;
@@ -939,6 +1065,23 @@ LinearModel::AeroSummary LinearModel::aero_summary() const {
   const double qdyn = 0.5 * rho_ * v_ * v_;
   if (out.reference_area_m2 > 0 && size() > 3) out.lift_slope_per_rad = ka_(1, 3) / (qdyn * out.reference_area_m2);
   return out;
+}
+
+Eigen::MatrixXd LinearModel::point_kinematics(int beam, double station_m) const {
+  if (beam < 0 || beam >= static_cast<int>(aircraft_.beams.size())) {
+    throw InvalidInput("point_kinematics: beam " + std::to_string(beam) + " is outside [0, " +
+                       std::to_string(aircraft_.beams.size()) + ")");
+  }
+  const auto& sections = aircraft_.beams[beam].sections;
+  if (!(station_m >= 0 && station_m <= sections.back().station_m)) {
+    throw InvalidInput("point_kinematics: station_m = " + format_value(station_m) + " is off beam '" +
+                       aircraft_.beams[beam].name + "': allowed [0, " + format_value(sections.back().station_m) + "] m");
+  }
+  std::size_t k = 0;
+  while (k + 2 < sections.size() && sections[k + 1].station_m < station_m) ++k;
+  const double xi = (station_m - sections[k].station_m) / (sections[k + 1].station_m - sections[k].station_m);
+  const auto& nodes = beam_nodes_[beam];
+  return (1 - xi) * node_kinematics_[nodes[k]] + xi * node_kinematics_[nodes[k + 1]];
 }
 
 MatrixOverride LinearModel::aft_fuselage_matrices() const { return own_aft_; }

@@ -11,9 +11,26 @@
 namespace flexmdo::loads {
 namespace {
 
-Aircraft example() {
+Aircraft example(const std::string& name = "bizjet.yaml") {
   const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
-  return read_case_file(std::string(src != nullptr ? src : ".") + "/examples/bizjet.yaml");
+  return read_case_file(std::string(src != nullptr ? src : ".") + "/examples/" + name);
+}
+
+// A polyline axis travels point by point (its x, y and z all differ, so a
+// swap of two coordinates shows), and the model built from it is the same.
+TEST(LoadsTranslator, APolylineAxisTravelsPointByPoint) {
+  const Aircraft a = example("kinked-wing.yaml");
+  const Aircraft b = translate::from_idl(translate::to_idl(a));
+  ASSERT_EQ(a.beams.size(), b.beams.size());
+  int polylines = 0;
+  for (std::size_t k = 0; k < a.beams.size(); ++k) {
+    EXPECT_EQ(a.beams[k].reference_axis_m, b.beams[k].reference_axis_m) << a.beams[k].name;
+    polylines += a.beams[k].reference_axis_m.empty() ? 0 : 1;
+  }
+  EXPECT_EQ(polylines, 2);
+  const LinearModel ma(a), mb(b);
+  EXPECT_DOUBLE_EQ((ma.stiffness() - mb.stiffness()).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_DOUBLE_EQ((ma.mass() - mb.mass()).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(LoadsTranslator, RequestRoundTripKeepsTheAircraft) {

@@ -64,8 +64,14 @@ struct Beam {
   std::string name;
   BeamRole role = BeamRole::AftFuselage;
   Eigen::Vector3d attach_m = Eigen::Vector3d::Zero();  ///< root point, body axes
-  double sweep_rad = 0;          ///< surfaces: reference-axis sweep, aft positive
-  double dihedral_rad = 0;       ///< surfaces: dihedral, up positive
+  double sweep_rad = 0;          ///< surfaces: reference-axis sweep, aft positive (straight axis only)
+  double dihedral_rad = 0;       ///< surfaces: dihedral, up positive (straight axis only)
+  /// Lifting surfaces: the reference axis as a polyline, root first, body
+  /// axes [m] (kinks in sweep and dihedral exact). Empty: a straight axis
+  /// from attach_m along sweep_rad and dihedral_rad. When given, the first
+  /// point is attach_m, sweep and dihedral are 0, section and strip stations
+  /// are arc lengths along it and every inner point is a section's station.
+  std::vector<Eigen::Vector3d> reference_axis_m;
   double incidence_rad = 0;      ///< surfaces: root incidence to the body x axis
   double downwash_gradient = 0;  ///< horizontal tails: d(epsilon)/d(alpha) of the wing, [0, 1)
   std::vector<Section> sections; ///< >= 2, the first at the root (station 0)
@@ -178,6 +184,9 @@ void validate(const Aircraft& aircraft);
 /// The stations of the aft fuselage beam, root (0) first; InvalidInput when
 /// the aircraft has none.
 std::vector<double> aft_fuselage_stations_m(const Aircraft& aircraft);
+
+/// The length along a polyline reference axis to each of its points (0 first).
+std::vector<double> polyline_stations_m(const std::vector<Eigen::Vector3d>& points);
 
 /// Checks that the station's beam exists and the cut lies on it; `at` names it in the message.
 void validate_monitoring_station(const std::vector<Beam>& beams, const MonitoringStation& m, const std::string& at);

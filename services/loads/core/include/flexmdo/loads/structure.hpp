@@ -128,6 +128,12 @@ class LinearModel {
   /// Generalized force of the trim thrust (along -x at the thrust line).
   Eigen::VectorXd thrust_force(double thrust_N) const;
 
+  /// Kinematics (6 x size()) of the reference axis point of beam `beam` at
+  /// `station_m` from its root: its translation (rows 0-2) and rotation
+  /// (rows 3-5) in body axes per generalized coordinate, the rigid-body
+  /// motion included; between nodes, linear. InvalidInput off the beam.
+  Eigen::MatrixXd point_kinematics(int beam, double station_m) const;
+
   const std::vector<LoadStation>& stations() const { return stations_; }
   /// Internal loads of every station from q (6 rows per station, spring
   /// forces: stiffness x relative deformation). Rows of components that the
@@ -168,6 +174,9 @@ class LinearModel {
   void check_override(Assembly& workspace);
   void assemble_stiffness(Assembly& workspace);
   void assemble_mass(Assembly& workspace);
+  /// `axes`: columns d (along the axis), e2 (chordwise), e3 (normal); t the torsion axis.
+  void add_section_mass(Assembly& workspace, int beam, std::size_t node, const Eigen::Matrix3d& axes,
+                        const Eigen::Vector3d& torsion_axis, double share);
   void build_aero_elements(Assembly& workspace);
   void build_aero_influence(Assembly& workspace);
   void assemble_aero_forces(Assembly& workspace);
@@ -220,6 +229,8 @@ class LinearModel {
   std::vector<char> override_rotation_;
   std::vector<std::vector<char>> outboard_;  // per station: global node ids outboard
   std::vector<Eigen::Vector3d> node_position_;
+  std::vector<Eigen::MatrixXd> node_kinematics_;  // per node: 6 x n, rigid part included
+  std::vector<std::vector<int>> beam_nodes_;      // per beam: global node ids, root first
   MatrixOverride own_aft_;                   // the aft beam's own matrices, label layout
 };
 
