@@ -148,6 +148,10 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
 }
 
 flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
+  if (a.stick) {
+    throw InvalidInput("aircraft '" + a.name + "': its structure is Nastran bulk data (" + a.stick->model.source +
+                       "), which a LoadsRequest cannot carry yet; analyse it offline with flexmdo-loads analyze CASE");
+  }
   flexmdo::LoadsRequest r;
   r.aircraft_name(a.name);
   for (const auto& beam : a.beams) {

@@ -40,6 +40,11 @@ StudyCase read_study_case(const std::string& path) {
   // Parsed once, the aircraft read once; every discipline gets its part.
   const YAML::Node root = load_yaml(c.text, path);
   c.aircraft = loads::read_case_yaml(root, path);
+  if (c.aircraft.stick) {
+    throw InvalidInput(path + ": aircraft.nastran_bulk_data: the closed loop replaces the aft fuselage's stiffness "
+                       "and mass with the condensation's, which a Nastran structure does not take yet; run the "
+                       "loads alone with flexmdo-loads analyze " + path + " (docs/loads.md#nastran-aircraft)");
+  }
   c.sections = section::read_section_case(root, c.aircraft, path);
   c.condensation = condensation::request_from_case(root, loads::aft_fuselage_stations_m(c.aircraft), path);
   if (root["study"]) {

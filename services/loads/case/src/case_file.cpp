@@ -1,4 +1,5 @@
 #include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 
 #include "flexmdo/util/errors.hpp"
 
@@ -9,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -198,6 +200,20 @@ std::vector<Strip> generate_strips(MapReader& r) {
   return out;
 }
 
+void read_strips(MapReader& r, const std::string& source, Beam& b) {
+  if (!r.has("strips")) return;
+  const YAML::Node list = r.child("strips");
+  if (list.IsSequence()) {
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      MapReader sr(list[i], r.path("strips") + "[" + std::to_string(i) + "]", source);
+      b.strips.push_back(read_strip(sr));
+    }
+  } else {
+    MapReader gr(list, r.path("strips"), source);
+    b.strips = generate_strips(gr);
+  }
+}
+
 Beam read_beam(const YAML::Node& node, const std::string& path, const std::string& source) {
   MapReader r(node, path, source);
   Beam b;
@@ -264,18 +280,64 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
     b.sections = generate_sections(dr, polyline_stations_m(b.reference_axis_m));
   }
   if (r.has("point_masses")) add_point_masses(r.child("point_masses"), r.path("point_masses"), source, b.sections);
-  if (r.has("strips")) {
-    const YAML::Node list = r.child("strips");
-    if (list.IsSequence()) {
-      for (std::size_t i = 0; i < list.size(); ++i) {
-        MapReader sr(list[i], r.path("strips") + "[" + std::to_string(i) + "]", source);
-        b.strips.push_back(read_strip(sr));
-      }
-    } else {
-      MapReader gr(list, r.path("strips"), source);
-      b.strips = generate_strips(gr);
+  read_strips(r, source, b);
+  return b;
+}
+
+// A beam of a Nastran aircraft: a chain of the deck's GRIDs with its strips;
+// its stations are the arc lengths along the GRIDs, mass and stiffness the deck's.
+Beam read_chain_beam(const YAML::Node& node, const std::string& path, const std::string& source, const StickModel& deck) {
+  MapReader r(node, path, source);
+  Beam b;
+  b.name = r.text("name");
+  const std::string role = r.text("role");
+  const auto parsed = beam_role_from_string(role);
+  if (!parsed) {
+    r.fail(r.child("role"), r.path("role") + " = '" + role +
+                                "' is not a beam role; allowed: fore_fuselage, aft_fuselage, left_wing, "
+                                "right_wing, left_horizontal_tail, right_horizontal_tail, vertical_tail");
+  }
+  b.role = *parsed;
+  for (const char* key : {"sections", "distribution", "point_masses", "attach_m", "sweep_deg", "dihedral_deg",
+                          "reference_axis_m"}) {
+    if (r.has(key)) {
+      r.fail(r.child(key), r.path(key) + " is given, but the aircraft's structure is nastran_bulk_data: a beam is a "
+                               "chain of its GRIDs ('grids'), which set its axis, mass and stiffness");
     }
   }
+  b.incidence_rad = r.number("incidence_deg", 0) * M_PI / 180;
+  b.downwash_gradient = r.number("downwash_gradient", 0);
+  const YAML::Node list = r.child("grids");
+  if (!list.IsSequence() || list.size() < 2) r.fail(list, r.path("grids") + " must be a list of at least 2 GRID ids, root first");
+  std::map<int, const StickNode*> by_id;
+  for (const auto& n : deck.nodes) by_id[n.id] = &n;
+  double station = 0;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string at = r.path("grids") + "[" + std::to_string(i) + "]";
+    int id = 0;
+    try {
+      id = list[i].as<int>();
+    } catch (const YAML::Exception&) {
+      r.fail(list[i], at + " = '" + list[i].as<std::string>("?") + "' is not a GRID id (a whole number)");
+    }
+    const auto it = by_id.find(id);
+    if (it == by_id.end()) r.fail(list[i], at + " = " + std::to_string(id) + " is not a GRID of " + deck.source);
+    const Eigen::Vector3d p = it->second->position_m;
+    if (i > 0) {
+      const double step = (p - b.reference_axis_m.back()).norm();
+      if (!(step > 1e-6)) {
+        r.fail(list[i], at + " = GRID " + std::to_string(id) + " is at the previous GRID's point; a chain's GRIDs are apart");
+      }
+      station += step;
+    }
+    b.grids.push_back(id);
+    b.reference_axis_m.push_back(p);
+    Section s;
+    s.station_m = station;
+    b.sections.push_back(s);
+  }
+  b.attach_m = b.reference_axis_m.front();
+  read_strips(r, source, b);
   return b;
 }
 
@@ -364,10 +426,35 @@ Aircraft read_case_yaml(const YAML::Node& root, const std::string& source) {
     r.text("description", "");
     const YAML::Node beams = r.child("beams");
     if (!beams.IsSequence()) r.fail(beams, "aircraft.beams must be a list of beams");
-    for (std::size_t i = 0; i < beams.size(); ++i) {
-      a.beams.push_back(read_beam(beams[i], "aircraft.beams[" + std::to_string(i) + "]", source));
+    if (r.has("nastran_bulk_data")) {
+      // The structure from a Nastran stick model, its path from the case file's folder.
+      std::string deck = r.text("nastran_bulk_data");
+      const auto slash = source.find_last_of('/');
+      if (!deck.empty() && deck[0] != '/' && slash != std::string::npos) deck = source.substr(0, slash + 1) + deck;
+      StickStructure st;
+      try {
+        st.model = read_bulk_data(deck);
+      } catch (const InvalidInput& e) {
+        r.fail(r.child("nastran_bulk_data"), std::string("aircraft.nastran_bulk_data: ") + e.what());
+      }
+      const double ref = r.number("reference_grid");
+      if (ref != std::floor(ref) || ref < 1 || ref > 1e8) {
+        r.fail(r.child("reference_grid"), "aircraft.reference_grid = " + format_value(ref) + " must be a GRID id (a whole number)");
+      }
+      st.reference_grid = static_cast<int>(ref);
+      for (std::size_t i = 0; i < beams.size(); ++i) {
+        a.beams.push_back(read_chain_beam(beams[i], "aircraft.beams[" + std::to_string(i) + "]", source, st.model));
+      }
+      a.stick = std::move(st);
+    } else {
+      if (r.has("reference_grid")) {
+        r.fail(r.child("reference_grid"), "aircraft.reference_grid is given without nastran_bulk_data (the deck it is a GRID of)");
+      }
+      for (std::size_t i = 0; i < beams.size(); ++i) {
+        a.beams.push_back(read_beam(beams[i], "aircraft.beams[" + std::to_string(i) + "]", source));
+      }
+      check_attachments(a.beams, beams, r);
     }
-    check_attachments(a.beams, beams, r);
   }
   {
     MapReader r(top.child("flight"), "flight", source);

@@ -75,10 +75,12 @@ std::string describe(const LinearModel& model, const VectorXd& shape) {
     if (d.type == DofType::Torsion) torsion += e;
     else bending += e;
     if (d.type == DofType::Translation && is_fuselage(beams[d.beam].role)) {
-      (std::abs(d.axis.y()) > 0.5 ? lateral : vertical) += e;
+      if (std::abs(d.axis.y()) > 0.5) lateral += e;
+      else if (std::abs(d.axis.z()) > 0.5) vertical += e;  // not axial (a Nastran fuselage's x)
     }
-    if (d.type == DofType::Translation && beams[d.beam].role == BeamRole::RightWing) right_tip = shape(k);
-    if (d.type == DofType::Translation && beams[d.beam].role == BeamRole::LeftWing) left_tip = shape(k);
+    const bool normal = d.type == DofType::Translation && std::abs(d.axis.z()) > 0.5;
+    if (normal && beams[d.beam].role == BeamRole::RightWing) right_tip = shape(k);
+    if (normal && beams[d.beam].role == BeamRole::LeftWing) left_tip = shape(k);
   }
   std::string best = "rigid body";
   double best_e = rigid;

@@ -196,6 +196,7 @@ void validate(const Aircraft& a) {
                            format_value(beam.sections[s - 1].station_m));
       }
       require_finite(at, "station_m", sec.station_m);
+      if (a.stick) continue;  // stations only: the deck has the mass and stiffness
       require_positive(at, "mass_kg", sec.mass_kg);
       require_in_range(at, "mass_kg", sec.mass_kg, 0.0, 1e7);
       require_finite(at, "cg_offset_y_m", sec.cg_offset_y_m);
@@ -226,7 +227,17 @@ void validate(const Aircraft& a) {
       throw InvalidInput(where + ": a fuselage beam carries no aerodynamic strips (has " +
                          std::to_string(beam.strips.size()) + ")");
     }
-    if (!beam.reference_axis_m.empty()) validate_reference_axis(beam, where);
+    if (a.stick) {
+      if (beam.grids.size() != beam.sections.size() || beam.reference_axis_m.size() != beam.grids.size()) {
+        throw InvalidInput(where + ": a beam of a Nastran structure has one section and one reference_axis_m point per "
+                           "GRID of its chain (has " + std::to_string(beam.grids.size()) + " GRIDs, " +
+                           std::to_string(beam.sections.size()) + " sections, " +
+                           std::to_string(beam.reference_axis_m.size()) + " points)");
+      }
+    } else if (!beam.grids.empty()) {
+      throw InvalidInput(where + ": grids are given but the aircraft has no Nastran structure (nastran_bulk_data)");
+    }
+    if (!beam.reference_axis_m.empty() && !(a.stick && is_fuselage(beam.role))) validate_reference_axis(beam, where);
     const double length = beam.sections.back().station_m;
     for (std::size_t s = 0; s < beam.strips.size(); ++s) {
       const Strip& st = beam.strips[s];

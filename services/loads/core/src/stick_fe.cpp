@@ -288,6 +288,8 @@ StickMatrices assemble_stick(const StickModel& model) {
   out.mass = tt_t * mf * out.expansion;
   out.stiffness.prune(0.0);
   out.mass.prune(0.0);
+  out.full_stiffness = std::move(kf);
+  out.full_mass = std::move(mf);
   return out;
 }
 

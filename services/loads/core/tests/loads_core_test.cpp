@@ -579,7 +579,8 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
   const std::string tail = "flight: {true_airspeed_m_per_s: 100, altitude_m: 0}\ngust: {design_velocity_eas_m_per_s: 10}\n";
   EXPECT_NO_THROW(read_case_text("aircraft:\n  name: a\n  beams:\n" + good_beam + tail, "case.yaml"));
   EXPECT_EQ(error_of("aircraft:\n  name: a\n  wingspan_m: 3\n  beams:\n" + good_beam + tail),
-            "case.yaml:3: unknown key 'wingspan_m' in aircraft (allowed here: beams, description, name)");
+            "case.yaml:3: unknown key 'wingspan_m' in aircraft (allowed here: beams, description, name, nastran_bulk_data, "
+            "reference_grid)");
   EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + good_beam + "flight: {altitude_m: 0}\n"
                      "gust: {design_velocity_eas_m_per_s: 10}\n").find("case.yaml:9: missing key flight.true_airspeed_m_per_s"),
             std::string::npos);

@@ -264,5 +264,17 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
   }
 }
 
+
+// A Nastran aircraft does not travel in a LoadsRequest yet: refused, naming the offline route.
+TEST(LoadsTranslator, ANastranAircraftIsRefusedNamingTheOfflineRoute) {
+  const Aircraft a = example("stick-aircraft.yaml");
+  try {
+    (void)translate::to_idl(a);
+    FAIL() << "a Nastran aircraft was put in a LoadsRequest";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("flexmdo-loads analyze"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace flexmdo::loads

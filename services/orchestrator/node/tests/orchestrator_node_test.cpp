@@ -209,6 +209,19 @@ TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.2);
 }
 
+// A Nastran aircraft is a loads-only case: the loop's aft-fuselage
+// override does not apply to it, and the case is refused saying what to run.
+TEST(Study, ANastranAircraftIsRefusedNamingTheLoadsOnlyRoute) {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  const std::string path = std::string(src != nullptr ? src : ".") + "/examples/stick-aircraft.yaml";
+  try {
+    read_study_case(path);
+    FAIL() << "a Nastran aircraft was accepted for a study";
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("run the loads alone with flexmdo-loads analyze"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Study, BadStudyKeysAndAnImpossibleStructuralShareAreNamed) {
   const std::string dir = temp_dir("bad");
   try {

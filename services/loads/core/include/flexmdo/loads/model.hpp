@@ -7,6 +7,7 @@
 // and aft fuselage beams: x aft, y starboard, z up. Fuselage beams report in
 // body axes; lifting surfaces in their beam axes (span, chord aft, normal).
 #include "flexmdo/domain/structural.hpp"
+#include "flexmdo/loads/stick_model.hpp"
 
 #include <Eigen/Dense>
 
@@ -72,6 +73,11 @@ struct Beam {
   /// point is attach_m, sweep and dihedral are 0, section and strip stations
   /// are arc lengths along it and every inner point is a section's station.
   std::vector<Eigen::Vector3d> reference_axis_m;
+  /// With a Nastran structure (Aircraft::stick): the beam's chain of GRID
+  /// ids, root first, consecutive ones joined by a CBAR or CBEAM. Its
+  /// sections are then only stations (the arc lengths along the GRIDs, which
+  /// are also its reference_axis_m); mass and stiffness are the deck's.
+  std::vector<int> grids;
   double incidence_rad = 0;      ///< surfaces: root incidence to the body x axis
   double downwash_gradient = 0;  ///< horizontal tails: d(epsilon)/d(alpha) of the wing, [0, 1)
   std::vector<Section> sections; ///< >= 2, the first at the root (station 0)
@@ -167,6 +173,17 @@ using domain::DofLabel;
 /// RotationY and RotationZ; the mass includes non-structural masses.
 using MatrixOverride = domain::StructuralMatrices;
 
+/// The structure as a Nastran stick model (bulk data) instead of the beams'
+/// sections: its elements, masses and rigid links, free-free; the beams
+/// are chains of its GRIDs that carry the strips and report the loads.
+/// Basic coordinates are the body axes (x aft, y starboard, z up).
+struct StickStructure {
+  StickModel model;
+  /// Held to the body frame in its 6 DOFs (the elastic DOFs are relative to
+  /// it): the GRID at O_f, where the fore and aft fuselage chains start.
+  int reference_grid = 0;
+};
+
 struct Aircraft {
   std::string name;
   std::vector<Beam> beams;
@@ -176,6 +193,7 @@ struct Aircraft {
   AerodynamicsOptions aerodynamics;
   std::vector<MonitoringStation> monitoring_stations;
   std::optional<MatrixOverride> aft_fuselage_override;
+  std::optional<StickStructure> stick;  ///< the structure from bulk data (docs/loads.md#nastran-aircraft)
 };
 
 /// Checks every field; throws flexmdo::InvalidInput naming the beam, section

@@ -28,6 +28,10 @@ struct StickMatrices {
   /// Full (6 per node, node order) DOFs from the independent ones: u = T q.
   Eigen::SparseMatrix<double> expansion;
   std::vector<int> node_ids;                ///< node order of the full DOFs
+  /// Before constraints and rigid links: 6 per node (node order, each
+  /// node's DOFs in its displacement axes); the mass is block diagonal
+  /// (lumped, and each node's rigid masses about it).
+  Eigen::SparseMatrix<double> full_stiffness, full_mass;
   double total_mass_kg = 0;                 ///< beams (structural and non-structural) and point masses
   /// GRIDs no element, mass or rigid link uses (aerodynamic grids, spline
   /// or orientation points of a loads deck): their DOFs are left out.

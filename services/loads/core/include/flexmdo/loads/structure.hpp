@@ -169,6 +169,14 @@ class LinearModel {
   // Construction in named stages over one workspace (structure.cpp).
   struct Assembly;
   void number_dofs(Assembly& workspace);
+  // A Nastran structure instead (stick_structure.cpp).
+  void stick_number_dofs(Assembly& workspace);
+  void stick_node_kinematics(Assembly& workspace);
+  void stick_stiffness(Assembly& workspace);
+  void stick_mass(Assembly& workspace);
+  /// Each GRID's DOFs turned to its mass's principal axes (basis: full ->
+  /// turned), so a rotation without inertia is a DOF of its own to condense.
+  void stick_mass_axes(const Assembly& workspace, Eigen::MatrixXd& basis, std::vector<DofInfo>& info) const;
   void attach_surfaces(Assembly& workspace);
   void build_node_kinematics(Assembly& workspace);
   void check_override(Assembly& workspace);

@@ -1,0 +1,411 @@
+// A whole aircraft whose structure is a Nastran stick model (Aircraft::stick)
+// against the same aircraft built from case-file beams, a formulation
+// written independently (the paper's reduced beams: rigid axially and in
+// plane, tails hung on rigid arms). The deck is a plain 3-D frame of 12-DOF
+// beams whose axial and in-plane stiffness is a penalty times the bending
+// stiffness, CONM2 masses and RBE2 arms; as the penalty grows its free modes,
+// trim and root loads converge to the case-file model's.
+#include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/loads/stick_fe.hpp"
+#include "flexmdo/util/errors.hpp"
+
+#include <Eigen/Dense>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+
+namespace flexmdo::loads {
+namespace {
+
+using Eigen::Vector3d;
+
+struct BeamSpec {
+  std::string name;
+  BeamRole role;
+  Vector3d root;
+  Vector3d direction;  // unit, along the reference axis
+  double length_m;
+  int elements;
+  double mass_kg, ixx_kg_m2;  // per node
+  double ei_normal, ei_y, ei_z, gj;
+  int strips = 0;
+  double chord_m = 0;
+  double incidence_rad = 0;
+  double downwash = 0;
+  double control = 0;
+};
+
+Vector3d dir(double sweep, double dihedral, double side) {
+  return Vector3d(std::sin(sweep) * std::cos(dihedral), side * std::cos(sweep) * std::cos(dihedral), std::sin(dihedral));
+}
+
+std::vector<BeamSpec> small_jet() {
+  std::vector<BeamSpec> s;
+  s.push_back({"fore", BeamRole::ForeFuselage, Vector3d::Zero(), -Vector3d::UnitX(), 6, 4, 120, 15, 0, 6e7, 4e7, 3e7});
+  s.push_back({"aft", BeamRole::AftFuselage, Vector3d::Zero(), Vector3d::UnitX(), 7.5, 5, 90, 12, 0, 5e7, 3.5e7, 2.5e7});
+  for (double side : {1.0, -1.0}) {
+    s.push_back({side > 0 ? "rw" : "lw", side > 0 ? BeamRole::RightWing : BeamRole::LeftWing,
+                 Vector3d(0.2, 0.9 * side, -0.5), dir(0.2, 0.07, side), 6, 6, 50, 6, 2e7, 0, 0, 1e7, 6, 1.8, 0.03, 0,
+                 0.3});
+  }
+  for (double side : {1.0, -1.0}) {
+    s.push_back({side > 0 ? "rh" : "lh", side > 0 ? BeamRole::RightHorizontalTail : BeamRole::LeftHorizontalTail,
+                 Vector3d(7.3, 0.3 * side, 0.6), dir(0.4, 0.05, side), 2.4, 3, 8, 0.8, 4e6, 0, 0, 3e6, 3, 1.0, -0.03,
+                 0.35, 0.5});
+  }
+  s.push_back({"fin", BeamRole::VerticalTail, Vector3d(7.0, 0, 0.8), Vector3d(std::sin(0.6), 0, std::cos(0.6)), 2.0, 3,
+               10, 1.0, 5e6, 0, 0, 3e6, 3, 1.3, 0, 0, 0.4});
+  return s;
+}
+
+std::vector<Strip> strips_of(const BeamSpec& b) {
+  std::vector<Strip> out;
+  for (int k = 0; k < b.strips; ++k) {
+    Strip st;
+    st.span_width_m = b.length_m / b.strips;
+    st.span_station_m = (k + 0.5) * st.span_width_m;
+    st.chord_m = b.chord_m;
+    st.lift_slope_per_rad = 5.2;
+    st.cl0 = b.role == BeamRole::VerticalTail ? 0.0 : 0.1;  // a symmetric aircraft: trimmed in every axis
+    st.cm0 = -0.04;
+    st.cd0 = 0.01;
+    st.control_effectiveness = b.control;
+    out.push_back(st);
+  }
+  return out;
+}
+
+Aircraft common(const std::string& name) {
+  Aircraft a;
+  a.name = name;
+  a.flight.true_airspeed_m_per_s = 140;
+  a.flight.altitude_m = 3000;
+  a.gust.gradients_m = {30};
+  a.gust.design_velocity_eas_m_per_s = 12;
+  a.options.elastic_mode_count = 12;
+  a.options.time_span_s = 1.5;
+  a.options.output_rate_hz = 100;
+  return a;
+}
+
+// The case-file aircraft: sections at the nodes, no c.g. offsets, the
+// torsional inertia only (what a CONM2 about the axis can say too).
+Aircraft beams_aircraft() {
+  Aircraft a = common("beams");
+  for (const BeamSpec& s : small_jet()) {
+    Beam b;
+    b.name = s.name;
+    b.role = s.role;
+    b.attach_m = s.root;
+    b.incidence_rad = s.incidence_rad;
+    b.downwash_gradient = s.downwash;
+    if (!is_fuselage(s.role)) b.reference_axis_m = {s.root, s.root + s.length_m * s.direction};
+    for (int i = 0; i <= s.elements; ++i) {
+      Section sec;
+      sec.station_m = s.length_m * i / s.elements;
+      sec.mass_kg = s.mass_kg;
+      sec.inertia_xx_kg_m2 = s.ixx_kg_m2;
+      sec.ei_normal_N_m2 = s.ei_normal;
+      sec.ei_y_N_m2 = s.ei_y;
+      sec.ei_z_N_m2 = s.ei_z;
+      sec.gj_N_m2 = s.gj;
+      b.sections.push_back(sec);
+    }
+    b.strips = strips_of(s);
+    a.beams.push_back(b);
+  }
+  return a;
+}
+
+// The same aircraft as bulk data: GRID 1 at O_f (the reference, where both
+// fuselage chains start), CBARs with the penalty on EA and in-plane EI,
+// CONM2s, and an RBE2 arm from the nearest fuselage GRID to each surface's root.
+Aircraft deck_aircraft(double penalty, double rotary_kg_m2 = 0) {
+  Aircraft a = common("deck");
+  StickStructure st;
+  st.reference_grid = 1;
+  st.model.source = "test deck";
+  const double e = 70e9, g = 27e9;
+  int next_grid = 2, next_element = 100, next_property = 1;
+  st.model.nodes.push_back({1, Vector3d::Zero(), Eigen::Matrix3d::Identity(), {}});
+  std::vector<std::pair<int, Vector3d>> fuselage;  // grid, position
+  fuselage.push_back({1, Vector3d::Zero()});
+  for (const BeamSpec& s : small_jet()) {
+    Beam b;
+    b.name = s.name;
+    b.role = s.role;
+    b.attach_m = s.root;
+    b.incidence_rad = s.incidence_rad;
+    b.downwash_gradient = s.downwash;
+    b.strips = strips_of(s);
+    const bool fus = is_fuselage(s.role);
+    // Element axes: y chordwise (plane 1: in plane, the penalty), z normal.
+    Vector3d chord = (Vector3d::UnitX() - Vector3d::UnitX().dot(s.direction) * s.direction).normalized();
+    BeamProperty p;
+    p.id = next_property++;
+    p.e_Pa = e;
+    p.g_Pa = g;
+    p.j_m4 = s.gj / g;
+    if (fus) {
+      chord = Vector3d::UnitY();        // plane 1 = x-y: bending about z
+      p.i1_m4 = s.ei_z / e;
+      p.i2_m4 = s.ei_y / e;
+      p.area_m2 = penalty * std::max(s.ei_y, s.ei_z) / e;
+    } else {
+      p.i1_m4 = penalty * s.ei_normal / e;
+      p.i2_m4 = s.ei_normal / e;
+      p.area_m2 = penalty * s.ei_normal / e;
+    }
+    st.model.properties.push_back(p);
+    int root_grid = 0;
+    if (fus) {
+      root_grid = 1;
+    } else {
+      root_grid = next_grid++;
+      st.model.nodes.push_back({root_grid, s.root, Eigen::Matrix3d::Identity(), {}});
+      // Hung on the nearest fuselage GRID by a rigid arm, as the case file hangs it.
+      int nearest = 1;
+      double best = 1e300;
+      for (const auto& [id, at] : fuselage) {
+        if ((at - s.root).norm() < best) {
+          best = (at - s.root).norm();
+          nearest = id;
+        }
+      }
+      RigidLink arm;
+      arm.id = 900 + root_grid;
+      arm.independent = nearest;
+      arm.components = "123456";
+      arm.dependent = {root_grid};
+      st.model.rigid_links.push_back(arm);
+    }
+    b.grids.push_back(root_grid);
+    for (int i = 0; i <= s.elements; ++i) {
+      const double station = s.length_m * i / s.elements;
+      const Vector3d at = s.root + station * s.direction;
+      int grid = root_grid;
+      if (i > 0) {
+        grid = next_grid++;
+        st.model.nodes.push_back({grid, at, Eigen::Matrix3d::Identity(), {}});
+        b.grids.push_back(grid);
+        st.model.beams.push_back({next_element++, p.id, b.grids[i - 1], grid, chord, {}});
+        if (fus) fuselage.push_back({grid, at});
+      }
+      Section sec;
+      sec.station_m = station;
+      b.sections.push_back(sec);
+      b.reference_axis_m.push_back(at);
+      // The section's mass (both fuselage beams have one at O_f, GRID 1).
+      PointMass m;
+      m.id = static_cast<int>(5000 + st.model.masses.size());
+      m.node = grid;
+      m.mass_kg = s.mass_kg;
+      m.inertia_kg_m2 = s.ixx_kg_m2 * s.direction * s.direction.transpose() + rotary_kg_m2 * Eigen::Matrix3d::Identity();
+      st.model.masses.push_back(m);
+    }
+    a.beams.push_back(b);
+  }
+  a.stick = st;
+  return a;
+}
+
+std::vector<double> elastic_frequencies(const LinearModel& m, int count) {
+  std::vector<double> out;
+  for (const Mode& mode : free_modes(m)) {
+    if (mode.frequency_hz > 0.05 && static_cast<int>(out.size()) < count) out.push_back(mode.frequency_hz);
+  }
+  return out;
+}
+
+TEST(StickAircraft, FreeModesConvergeToTheCaseFileAircraftAsThePenaltyGrows) {
+  const LinearModel reference(beams_aircraft());
+  const int count = 10;
+  const auto f0 = elastic_frequencies(reference, count);
+  const auto f5 = elastic_frequencies(LinearModel(deck_aircraft(1e5)), count);
+  const auto f6 = elastic_frequencies(LinearModel(deck_aircraft(1e6)), count);
+  ASSERT_EQ(f0.size(), static_cast<std::size_t>(count));
+  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
+  EXPECT_NEAR(LinearModel(deck_aircraft(1e6)).total_mass_kg(), reference.total_mass_kg(), 1e-9 * reference.total_mass_kg());
+  for (int k = 0; k < count; ++k) {
+    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case file " << f0[k] << " Hz, deck " << f6[k]
+                                          << " Hz at 1e6, limit " << limit << " Hz";
+  }
+}
+
+TEST(StickAircraft, TrimAndRootLoadsAreTheCaseFileAircrafts) {
+  const Aircraft beams = beams_aircraft(), deck = deck_aircraft(1e7);
+  const LinearModel mb(beams), md(deck);
+  const TrimResult tb = trim(mb), td = trim(md);
+  EXPECT_NEAR(td.angle_of_attack_rad, tb.angle_of_attack_rad, 1e-5 * std::abs(tb.angle_of_attack_rad));
+  EXPECT_NEAR(td.elevator_rad, tb.elevator_rad, 1e-5 * std::abs(tb.elevator_rad));
+  // Spring loads at every beam root and mid-span cut, in the components
+  // both models carry, against each other; and each against its own force summation.
+  const Eigen::VectorXd sb = mb.load_recovery() * tb.q, sd = md.load_recovery() * td.q;
+  const auto fb = mb.force_summation(tb.q, tb.controls), fd = md.force_summation(td.q, td.controls);
+  ASSERT_EQ(mb.stations().size(), md.stations().size());
+  for (std::size_t s = 0; s < mb.stations().size(); ++s) {
+    const auto& st = mb.stations()[s];
+    if (st.node + 1 >= static_cast<int>(beams.beams[st.beam].sections.size())) continue;  // tips carry nothing
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(beams.beams[st.beam].role));
+    const double scale = std::max(1.0, fb[s].cwiseAbs().maxCoeff());
+    for (int c = 0; c < 6; ++c) {
+      EXPECT_NEAR(fd[s](c), fb[s](c), 1e-5 * scale) << beams.beams[st.beam].name << " station " << st.node << " component " << c;
+      if (stiff(c) != 0) {
+        EXPECT_NEAR(sd(6 * s + c), sb(6 * s + c), 1e-5 * scale) << beams.beams[st.beam].name << " station " << st.node;
+      }
+    }
+  }
+}
+
+// The deck's own equilibrium: at every cut the spring forces of the part
+// beyond it equal the external forces on that part (a moderate penalty: a
+// stiff one turns round-off of the displacements into spring-force noise,
+// K u with K ~ 1e14 N/m).
+// - With rotary inertia at every GRID nothing is condensed: all six
+//   components to 1e-8.
+// - With inertia about the axis only, the rotations across it are massless
+//   and condensed (Guyan), and the strips' drag moments on the in-plane
+//   rotation are left out of the in-plane spring forces (docs/loads.md);
+//   the components the loads take from the springs (normal shear,
+//   torsion, bending) stay exact, and the reported static loads take the
+//   rest from force summation, exactly.
+TEST(StickAircraft, TheDecksSpringLoadsAreItsForceSummation) {
+  for (double rotary : {0.5, 0.0}) {
+    const Aircraft deck = deck_aircraft(1e3, rotary);
+    const LinearModel md(deck);
+    const TrimResult td = trim(md);
+    const Eigen::VectorXd sd = md.load_recovery() * td.q;
+    const auto fd = md.force_summation(td.q, td.controls);
+    for (std::size_t s = 0; s < md.stations().size(); ++s) {
+      const auto& st = md.stations()[s];
+      if (st.node + 1 >= static_cast<int>(deck.beams[st.beam].sections.size())) continue;
+      const LoadVector stiff = LinearModel::stiff_components(is_fuselage(deck.beams[st.beam].role));
+      const double scale = std::max(1.0, fd[s].cwiseAbs().maxCoeff());
+      for (int c = 0; c < 6; ++c) {
+        EXPECT_NEAR(td.loads[s](c), fd[s](c), 1e-8 * scale) << "reported static load, " << deck.beams[st.beam].name;
+        if (rotary == 0 && stiff(c) == 0) continue;
+        EXPECT_NEAR(sd(6 * s + c), fd[s](c), 1e-8 * scale)
+            << deck.beams[st.beam].name << " station " << st.node << " component " << c << " rotary " << rotary;
+      }
+    }
+  }
+}
+
+TEST(StickAircraft, AGustResponseIsTheCaseFileAircrafts) {
+  Aircraft beams = beams_aircraft(), deck = deck_aircraft(1e7);
+  const AnalysisResult rb = analyze(beams, 1), rd = analyze(deck, 1);
+  ASSERT_EQ(rb.envelope.size(), rd.envelope.size());
+  EXPECT_LT(rd.max_trim_equilibrium_error, 1e-5);  // the penalty's round-off noise (exact at 1e3, above)
+  const auto& mb = rb.motions.at(0);
+  const auto& md = rd.motions.at(0);
+  EXPECT_NEAR(md.load_factor_max, mb.load_factor_max, 1e-4 * (mb.load_factor_max - 1));
+  EXPECT_NEAR(md.load_factor_min, mb.load_factor_min, 1e-4 * std::abs(mb.load_factor_min - 1));
+  // Every station's envelope in the components both carry: the deck's is the case file's.
+  const LinearModel model(beams);
+  for (std::size_t s = 0; s < rb.envelope.size(); ++s) {
+    const auto& st = model.stations()[s];
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(beams.beams[st.beam].role));
+    double scale = 1;
+    for (const auto& p : rb.envelope[s].points) scale = std::max(scale, std::abs(p.value));
+    ASSERT_EQ(rb.envelope[s].points.size(), rd.envelope[s].points.size());
+    for (std::size_t k = 0; k < rb.envelope[s].points.size(); ++k) {
+      const auto& pb = rb.envelope[s].points[k];
+      const auto& pd = rd.envelope[s].points[k];
+      if (stiff(pb.quantity) == 0) continue;
+      EXPECT_NEAR(pd.value, pb.value, 1e-4 * scale) << beams.beams[st.beam].name << " station " << st.node
+                                                    << " quantity " << pb.quantity << (pb.maximum ? " max" : " min");
+    }
+  }
+}
+
+TEST(StickAircraft, BadChainsAreRefusedNamingTheGrids) {
+  auto message = [](const Aircraft& a) {
+    try {
+      LinearModel m(a);
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  Aircraft gap = deck_aircraft(1e6);
+  gap.beams[2].grids.erase(gap.beams[2].grids.begin() + 2);  // a straight wing: the other stations stay
+  gap.beams[2].reference_axis_m.erase(gap.beams[2].reference_axis_m.begin() + 2);
+  gap.beams[2].sections.erase(gap.beams[2].sections.begin() + 2);
+  EXPECT_NE(message(gap).find("no CBAR or CBEAM joins them"), std::string::npos) << message(gap);
+  Aircraft moved = deck_aircraft(1e6);
+  for (auto& n : moved.stick->model.nodes) {
+    if (n.id == moved.beams[2].grids[2]) n.position_m.x() += 0.25;
+  }
+  EXPECT_NE(message(moved).find("is not at GRID"), std::string::npos) << message(moved);
+  Aircraft unknown = deck_aircraft(1e6);
+  unknown.stick->reference_grid = 777;
+  EXPECT_NE(message(unknown).find("reference_grid = 777 is not a GRID"), std::string::npos) << message(unknown);
+  Aircraft overridden = deck_aircraft(1e6);
+  overridden.aft_fuselage_override = domain::StructuralMatrices{};
+  EXPECT_NE(message(overridden).find("not supported"), std::string::npos) << message(overridden);
+}
+
+
+std::string example_file(const std::string& name) {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  return std::string(src != nullptr ? src : ".") + "/examples/" + name;
+}
+
+// The shipped Nastran aircraft: the case reads (chains, stations along the
+// GRIDs), the loads model's elastic modes are the deck's own free-free
+// modes by Spectra on the sparse deck (a separate solver on the same
+// matrices; the loads model holds surge, which the deck leaves free, so
+// agreement to 0.5 %), the trim is in equilibrium and the loop stable.
+TEST(StickAircraft, TheShippedExampleIsTheDecksModesAndInEquilibrium) {
+  const Aircraft a = read_case_file(example_file("stick-aircraft.yaml"));
+  ASSERT_TRUE(a.stick.has_value());
+  EXPECT_EQ(a.beams.size(), 7u);
+  const Beam& wing = a.beams.at(2);
+  EXPECT_EQ(wing.grids.front(), 300);
+  EXPECT_NEAR(wing.sections.back().station_m, 7.15, 1e-5);  // 2.5 m + 4.65 m along the kinked GRIDs (8-character fields)
+  const LinearModel model(a);
+  const StickModes deck = stick_modes(assemble_stick(a.stick->model), 16);
+  std::vector<double> own;
+  for (double f : deck.frequencies_hz) if (f > 0.05) own.push_back(f);
+  const auto loads_model = elastic_frequencies(model, 6);
+  ASSERT_GE(own.size(), 6u);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_NEAR(loads_model[k] / own[k], 1.0, 5e-3) << "mode " << k + 1 << ": loads model " << loads_model[k]
+                                                    << " Hz, deck " << own[k] << " Hz";
+  }
+  Aircraft one = a;
+  one.gust.gradients_m = {30};
+  const AnalysisResult r = analyze(one, 1);
+  EXPECT_LT(r.max_trim_equilibrium_error, 1e-9);
+  EXPECT_TRUE(r.stability.stable) << r.stability.message;
+  EXPECT_NEAR(r.trim.lift_N / r.trim.weight_N, 1.0, 0.01);
+}
+
+TEST(StickAircraft, CaseFileMistakesAreNamed) {
+  auto error_of = [](const std::string& text) {
+    try {
+      read_case_text(text, example_file("x.yaml"));
+    } catch (const InvalidInput& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string tail = "flight: {true_airspeed_m_per_s: 100, altitude_m: 0}\ngust: {design_velocity_eas_m_per_s: 10}\n";
+  const std::string head = "aircraft:\n  name: a\n  nastran_bulk_data: stick-aircraft.bdf\n  reference_grid: 1\n  beams:\n";
+  EXPECT_NE(error_of(head + "    - {name: w, role: right_wing, grids: [300, 301, 99999]}\n" + tail)
+                .find("grids[2] = 99999 is not a GRID of"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "    - {name: w, role: right_wing, grids: [300, 301], sweep_deg: 3}\n" + tail)
+                .find("sweep_deg is given, but the aircraft's structure is nastran_bulk_data"),
+            std::string::npos);
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  nastran_bulk_data: none.bdf\n  reference_grid: 1\n  beams: []\n" + tail)
+                .find("aircraft.nastran_bulk_data: "),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace flexmdo::loads
