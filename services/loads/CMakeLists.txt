@@ -10,7 +10,7 @@ target_include_directories(flexmdo_loads_model PUBLIC core/include)
 flexmdo_core_library(flexmdo_loads_core
   SOURCES core/src/gust.cpp core/src/structure.cpp core/src/lqr.cpp
           core/src/analysis.cpp core/src/vortex_lattice.cpp core/src/stick_fe.cpp
-          core/src/stick_structure.cpp
+          core/src/stick_structure.cpp core/src/bulk_data_export.cpp
   LINK PUBLIC flexmdo::loads_model PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial Spectra::Spectra)
 
 # The loads part of a case file (YAML): outside the core, which reads no file.

@@ -5,6 +5,7 @@
 //   flexmdo-loads serve [--threads 2]
 //   flexmdo-loads request CASE.yaml --out DIR   (a client of a running serve)
 //   flexmdo-loads stick-modes DECK.bdf [--count 10]  (a Nastran stick model's modes)
+//   flexmdo-loads export-bdf CASE.yaml --out FILE.bdf  (the case's aircraft as bulk data, and FILE.yaml)
 //
 // serve reads flexmdo/loads/request, answers on flexmdo/loads/reply and
 // publishes each load set on flexmdo/loads/load_set (durable, for monitors).
@@ -17,9 +18,11 @@
 #include "flexmdo/dds/shutdown.hpp"
 #include "flexmdo/dds/topics.hpp"
 #include "flexmdo/loads/bulk_data.hpp"
+#include "flexmdo/loads/bulk_data_export.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/stick_fe.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/yaml_reader.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -150,6 +153,44 @@ int run_stick_modes(const std::string& path, int count) {
   return 0;
 }
 
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw InvalidInput("cannot write " + path + " (is its folder writable?)");
+}
+
+// Writes the case's aircraft as bulk data (FILE) and the case that reads it
+// back (FILE with .yaml), and says how far the deck's modes are from the
+// case's own (the deck's axial and in-plane stiffness is finite).
+int run_export_bdf(const std::string& case_path, const std::string& out_path, double rigid_factor) {
+  const Aircraft aircraft = read_case_file(case_path);
+  const LinearModel model(aircraft);
+  BulkDataExportOptions options;
+  options.rigid_factor = rigid_factor;
+  const BulkDataExport exported = export_bulk_data(model, options);
+  namespace fs = std::filesystem;
+  const fs::path deck(out_path);
+  if (deck.has_parent_path()) fs::create_directories(deck.parent_path());
+  fs::path yaml = deck;
+  yaml.replace_extension(".yaml");
+  if (yaml == deck) throw InvalidInput("export-bdf: --out " + out_path + " would be overwritten by its case; give it a .bdf name");
+  write_file(deck.string(), exported.deck);
+  write_file(yaml.string(), deck_case_yaml(aircraft, exported.chains, deck.filename().string(), read_text_file(case_path), case_path));
+  const LinearModel back(read_case_file(yaml.string()));
+  std::printf("flexmdo-loads export-bdf %s: wrote %s and %s (rigid factor %.3g)\n", case_path.c_str(),
+              deck.string().c_str(), yaml.string().c_str(), rigid_factor);
+  const auto original = free_modes(model), read_back = free_modes(back);
+  std::printf("  read back: %d DOFs, mass %.6g kg (the case's %.6g kg); lowest elastic modes, case / deck [Hz]:\n",
+              back.size(), back.total_mass_kg(), model.total_mass_kg());
+  std::vector<double> fa, fb;
+  for (const auto& m : original) if (m.frequency_hz > 0.05) fa.push_back(m.frequency_hz);
+  for (const auto& m : read_back) if (m.frequency_hz > 0.05) fb.push_back(m.frequency_hz);
+  for (std::size_t k = 0; k < std::min<std::size_t>(8, std::min(fa.size(), fb.size())); ++k) {
+    std::printf("  %2zu %10.4f %10.4f  %+.2e\n", k + 1, fa[k], fb[k], fb[k] / fa[k] - 1);
+  }
+  return 0;
+}
+
 }  // namespace flexmdo::loads
 
 int main(int argc, char** argv) {
@@ -180,9 +221,18 @@ int main(int argc, char** argv) {
   stick->add_option("deck", deck, "bulk data file (GRID, CBAR/CBEAM, PBAR/PBARL/PBEAM, MAT1, CONM2, RBE2, SPC1, INCLUDE)")
       ->required();
   stick->add_option("--count", count, "modes to compute")->check(CLI::Range(1, 500));
+  auto* exporter = app.add_subcommand("export-bdf", "write a case's aircraft as Nastran bulk data, and the case that reads it back (no DDS)");
+  std::string bdf_out;
+  double rigid_factor = 1e6;
+  exporter->add_option("case", case_path, "case file (YAML)")->required();
+  exporter->add_option("--out", bdf_out, "bulk data file to write (its case beside it, .yaml)")->required();
+  exporter->add_option("--rigid-factor", rigid_factor,
+                       "axial and in-plane stiffness (rigid in the case) as this many times the bending stiffness")
+      ->check(CLI::Range(1e2, 1e8));
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-loads", [&] {
     if (*stick) return flexmdo::loads::run_stick_modes(deck, count);
+    if (*exporter) return flexmdo::loads::run_export_bdf(case_path, bdf_out, rigid_factor);
     if (*analyze) return flexmdo::loads::run_analyze(case_path, out_dir, export_ss, threads);
     if (*serve) return flexmdo::loads::run_serve(popts, sopts, threads);
     if (*request) return flexmdo::loads::run_request(popts, case_path, out_dir, timeout_s);

@@ -310,7 +310,7 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
   model.source = source;
   std::map<std::string, std::vector<const RawCard*>> by;
   static const std::set<std::string> known = {"GRID", "CORD2R", "CBAR", "CBEAM", "PBAR", "PBARL", "PBEAM",
-                                              "MAT1", "CONM2", "RBE2", "SPC1"};
+                                              "MAT1", "CONM1", "CONM2", "RBE2", "SPC1"};
   for (const auto& c : reader.cards) {
     if (known.count(c.name)) by[c.name].push_back(&c);
     else model.ignored_cards[c.name]++;
@@ -481,11 +481,27 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
       } else {
         e.orientation = ga.displacement_axes * Vector3d(f.real(4), f.real(5, 0), f.real(6, 0));
       }
-      for (std::size_t k = 8; k <= 15; ++k) {
-        if (!f.blank(k) && !(k >= 10 && f.real(k) == 0) && !(k < 10 && f.integer(k, 0) == 0)) {
-          throw InvalidInput(f.where(k) + " = '" + f.raw(k) + "': pin flags and offsets are not read (leave them blank)");
-        }
+      // OFFT (CBAR) / BIT (CBEAM): offsets in GA's and GB's displacement
+      // systems (GGG, the default) are what is read.
+      const std::string offt = f.raw(7);
+      const bool bit = kind == "CBEAM" && offt.find_first_not_of("0123456789.+-EeDd") == std::string::npos;  // a real: BIT
+      if (!f.blank(7) && offt != "GGG" && !bit) {
+        throw InvalidInput(f.where(7) + " = '" + f.raw(7) + "': offsets are read in GA's and GB's displacement systems "
+                           "(OFFT = GGG, the default); leave it blank");
       }
+      auto pins = [&](std::size_t k) {
+        if (f.blank(k)) return std::string();
+        const std::string p = f.raw(k);
+        for (char ch : p) {
+          if (ch < '1' || ch > '6') throw InvalidInput(f.where(k) + " = '" + p + "' must be digits 1 to 6 (released element DOFs)");
+        }
+        return p == "0" ? std::string() : p;
+      };
+      e.pins_a = pins(8);
+      e.pins_b = pins(9);
+      const StickNode& gb = grid(e.node_b, e.source, "GB");
+      e.offset_a_m = ga.displacement_axes * Vector3d(f.real(10, 0), f.real(11, 0), f.real(12, 0));
+      e.offset_b_m = gb.displacement_axes * Vector3d(f.real(13, 0), f.real(14, 0), f.real(15, 0));
       model.beams.push_back(e);
     }
   }
@@ -509,6 +525,29 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
       m.inertia_kg_m2 = fr.axes * j * fr.axes.transpose();
     }
     model.masses.push_back(m);
+  }
+  for (const RawCard* c : by["CONM1"]) {
+    // The lower triangle, row by row: M11, M21, M22, M31, ..., M66.
+    Fields f(*c, {"EID", "G", "CID", "M11", "M21", "M22", "M31", "M32", "M33", "M41", "M42", "M43", "M44", "M51",
+                  "M52", "M53", "M54", "M55", "M61", "M62", "M63", "M64", "M65", "M66"});
+    NodeMassMatrix m;
+    m.id = f.integer(0);
+    m.source = named(*c, m.id);
+    m.node = f.integer(1);
+    const StickNode& g = grid(m.node, m.source, "G");
+    const int cid = f.integer(2, 0);
+    std::size_t k = 3;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j <= i; ++j, ++k) m.mass(i, j) = m.mass(j, i) = f.real(k, 0);
+    }
+    // CID: the system the matrix is given in (0 or blank: basic).
+    (void)g;
+    const Matrix3d axes = frame_of(cid, m.source).axes;
+    Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
+    r.topLeftCorner<3, 3>() = axes;
+    r.bottomRightCorner<3, 3>() = axes;
+    m.mass = r * m.mass * r.transpose();
+    model.mass_matrices.push_back(m);
   }
   for (const RawCard* c : by["RBE2"]) {
     Fields f(*c, {"EID", "GN", "CM"});

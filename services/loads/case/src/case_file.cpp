@@ -545,4 +545,48 @@ Aircraft read_case_yaml(const YAML::Node& root, const std::string& source) {
 
 Aircraft read_case_file(const std::string& path) { return read_case_text(read_text_file(path), path); }
 
+
+std::string deck_case_yaml(const Aircraft& a, const std::vector<std::vector<int>>& chains, const std::string& deck_file,
+                           const std::string& case_text, const std::string& source) {
+  YAML::Node root = load_yaml(case_text, source);
+  YAML::Node aircraft;
+  aircraft["name"] = a.name;
+  aircraft["nastran_bulk_data"] = deck_file;
+  aircraft["reference_grid"] = 1;
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    const Beam& beam = a.beams[b];
+    YAML::Node n;
+    n["name"] = beam.name;
+    n["role"] = to_string(beam.role);
+    if (beam.incidence_rad != 0) n["incidence_deg"] = beam.incidence_rad * 180 / M_PI;
+    if (beam.downwash_gradient != 0) n["downwash_gradient"] = beam.downwash_gradient;
+    YAML::Node grids(YAML::NodeType::Sequence);
+    for (int id : chains.at(b)) grids.push_back(id);
+    grids.SetStyle(YAML::EmitterStyle::Flow);
+    n["grids"] = grids;
+    if (!beam.strips.empty()) {
+      for (const Strip& s : beam.strips) {
+        YAML::Node st(YAML::NodeType::Map);
+        st["span_station_m"] = s.span_station_m;
+        st["span_width_m"] = s.span_width_m;
+        st["chord_m"] = s.chord_m;
+        st["lift_slope_per_rad"] = s.lift_slope_per_rad;
+        st["cl0"] = s.cl0;
+        st["cm0"] = s.cm0;
+        st["cd0"] = s.cd0;
+        st["ref_axis_chord_fraction"] = s.ref_axis_chord_fraction;
+        st["control_effectiveness"] = s.control_effectiveness;
+        st.SetStyle(YAML::EmitterStyle::Flow);
+        n["strips"].push_back(st);
+      }
+    }
+    aircraft["beams"].push_back(n);
+  }
+  root["aircraft"] = aircraft;
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Comment("flexmdo-loads export-bdf of " + source + ": the aircraft read back from " + deck_file) << root;
+  return std::string(out.c_str()) + "\n";
+}
+
 }  // namespace flexmdo::loads

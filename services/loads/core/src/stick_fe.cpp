@@ -66,6 +66,38 @@ Matrix12d local_stiffness(const BeamProperty& p, double l) {
   return k;
 }
 
+// Pin flags: the released DOFs of the element (its own axes, A then B)
+// carry no force, so they are condensed out of its stiffness.
+Matrix12d released(const Matrix12d& k, const BeamElement& e) {
+  std::vector<int> pins;
+  for (char c : e.pins_a) pins.push_back(c - '1');
+  for (char c : e.pins_b) pins.push_back(6 + c - '1');
+  if (pins.empty()) return k;
+  std::vector<int> kept;
+  for (int i = 0; i < 12; ++i) if (std::find(pins.begin(), pins.end(), i) == pins.end()) kept.push_back(i);
+  const int np = static_cast<int>(pins.size()), nk = static_cast<int>(kept.size());
+  Eigen::MatrixXd kpp(np, np), kpk(np, nk);
+  for (int i = 0; i < np; ++i) {
+    for (int j = 0; j < np; ++j) kpp(i, j) = k(pins[i], pins[j]);
+    for (int j = 0; j < nk; ++j) kpk(i, j) = k(pins[i], kept[j]);
+  }
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(kpp);
+  if (lu.rank() < np) {
+    throw InvalidInput(e.source.where() + ": pin flags PA = '" + e.pins_a + "', PB = '" + e.pins_b +
+                       "' release the element's rigid motion (a mechanism); release fewer DOFs");
+  }
+  const Eigen::MatrixXd x = lu.solve(kpk);
+  Matrix12d out = Matrix12d::Zero();
+  for (int i = 0; i < nk; ++i) {
+    for (int j = 0; j < nk; ++j) {
+      double v = k(kept[i], kept[j]);
+      for (int a = 0; a < np; ++a) v -= k(kept[i], pins[a]) * x(a, j);
+      out(kept[i], kept[j]) = v;
+    }
+  }
+  return out;
+}
+
 // The nodes' own DOF axes: u_basic = G u_node.
 Matrix6d node_frame(const StickNode& n) {
   Matrix6d g = Matrix6d::Zero();
@@ -142,9 +174,10 @@ StickMatrices assemble_stick(const StickModel& model) {
     }
     const BeamProperty& p = *pit->second;
     const int a = node_of(e.node_a, e.source, "GA"), b = node_of(e.node_b, e.source, "GB");
-    const Vector3d d = model.nodes[b].position_m - model.nodes[a].position_m;
+    // The element runs between its ends, each a rigid offset from its GRID.
+    const Vector3d d = (model.nodes[b].position_m + e.offset_b_m) - (model.nodes[a].position_m + e.offset_a_m);
     const double l = d.norm();
-    if (!(l > 0)) throw InvalidInput(e.source.where() + ": GA and GB are at the same point (zero length)");
+    if (!(l > 0)) throw InvalidInput(e.source.where() + ": its ends are at the same point (zero length)");
     const Vector3d ex = d / l;
     Vector3d ez = ex.cross(e.orientation);
     if (ez.norm() <= 1e-9 * std::max(1.0, e.orientation.norm())) {
@@ -161,17 +194,39 @@ StickMatrices assemble_stick(const StickModel& model) {
     Matrix12d g = Matrix12d::Zero();
     g.topLeftCorner<6, 6>() = node_frame(model.nodes[a]);
     g.bottomRightCorner<6, 6>() = node_frame(model.nodes[b]);
-    const Matrix12d kb = g.transpose() * t.transpose() * local_stiffness(p, l) * t * g;
+    // End motion from the GRID's: u_end = u + theta x w (basic).
+    Matrix12d offsets = Matrix12d::Identity();
+    offsets.block<3, 3>(0, 3) = -skew(e.offset_a_m);
+    offsets.block<3, 3>(6, 9) = -skew(e.offset_b_m);
+    const Matrix12d kb = g.transpose() * offsets.transpose() * t.transpose() * released(local_stiffness(p, l), e) * t *
+                         offsets * g;
     const int at[2] = {6 * a, 6 * b};
     for (int i = 0; i < 2; ++i) {
       for (int j = 0; j < 2; ++j) add_block(kt, at[i], at[j], kb.block<6, 6>(6 * i, 6 * j));
     }
-    // Lumped: half the element's mass on each node's translations.
+    // Lumped: half the element's mass at each end (on the GRID's
+    // translations; a rigid mass about it where the end is offset).
     const double half = 0.5 * (p.density_kg_per_m3 * p.area_m2 + p.nonstructural_mass_kg_per_m) * l;
+    const Vector3d end_offset[2] = {e.offset_a_m, e.offset_b_m};
+    const int end_node[2] = {a, b};
     for (int i = 0; i < 2; ++i) {
-      for (int c = 0; c < 3; ++c) mt.emplace_back(at[i] + c, at[i] + c, half);
+      if (end_offset[i].isZero(0.0)) {
+        for (int c = 0; c < 3; ++c) mt.emplace_back(at[i] + c, at[i] + c, half);
+      } else {
+        PointMass end;
+        end.mass_kg = half;
+        end.offset_m = end_offset[i];
+        const Matrix6d gn = node_frame(model.nodes[end_node[i]]);
+        add_block(mt, at[i], at[i], gn.transpose() * rigid_mass_about_node(end) * gn);
+      }
     }
     out.total_mass_kg += 2 * half;
+  }
+  for (const auto& mm : model.mass_matrices) {
+    const int n = node_of(mm.node, mm.source, "G");
+    const Matrix6d g = node_frame(model.nodes[n]);
+    add_block(mt, 6 * n, 6 * n, g.transpose() * mm.mass * g);
+    out.total_mass_kg += mm.mass.topLeftCorner<3, 3>().trace() / 3;
   }
   for (const auto& pm : model.masses) {
     const int n = node_of(pm.node, pm.source, "G");
@@ -241,6 +296,7 @@ StickMatrices assemble_stick(const StickModel& model) {
   std::vector<char> used(nn, 0);
   for (const auto& e : model.beams) used[index.at(e.node_a)] = used[index.at(e.node_b)] = 1;
   for (const auto& pm : model.masses) used[index.at(pm.node)] = 1;
+  for (const auto& mm : model.mass_matrices) used[index.at(mm.node)] = 1;
   for (const auto& rl : model.rigid_links) {
     used[index.at(rl.independent)] = 1;
     for (int id : rl.dependent) used[index.at(id)] = 1;

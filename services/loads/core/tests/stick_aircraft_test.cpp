@@ -6,6 +6,7 @@
 // stiffness, CONM2 masses and RBE2 arms; as the penalty grows its free modes,
 // trim and root loads converge to the case-file model's.
 #include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/bulk_data_export.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/stick_fe.hpp"
 #include "flexmdo/util/errors.hpp"
@@ -14,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <cstdlib>
 #include <functional>
 
@@ -405,6 +408,49 @@ TEST(StickAircraft, CaseFileMistakesAreNamed) {
   EXPECT_NE(error_of("aircraft:\n  name: a\n  nastran_bulk_data: none.bdf\n  reference_grid: 1\n  beams: []\n" + tail)
                 .find("aircraft.nastran_bulk_data: "),
             std::string::npos);
+}
+
+
+// export-bdf's round trip: the case-file aircraft written as bulk data and
+// its case, read back as a Nastran aircraft. The deck's axial and in-plane
+// stiffness is the rigid factor times the bending stiffness, so its free
+// modes converge to the case's as the factor grows; their Richardson limit
+// (1e5, 1e6) is the case's to 1e-6, and the mass is the case's.
+TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
+  const Aircraft original = beams_aircraft();
+  const LinearModel model(original);
+  const std::string dir = ::testing::TempDir() + "/export_bdf";
+  std::filesystem::create_directories(dir);
+  const std::string others =
+      "aircraft: {name: small, beams: []}\n"
+      "flight: {true_airspeed_m_per_s: 140, altitude_m: 3000}\n"
+      "gust: {gradients_m: [30], design_velocity_eas_m_per_s: 12}\n"
+      "loads_options: {elastic_mode_count: 12, time_span_s: 1.5, output_rate_hz: 100}\n";
+  auto read_back = [&](double factor) {
+    BulkDataExportOptions o;
+    o.rigid_factor = factor;
+    const BulkDataExport e = export_bulk_data(model, o);
+    std::ofstream(dir + "/small.bdf") << e.deck;
+    std::ofstream(dir + "/small.yaml") << deck_case_yaml(original, e.chains, "small.bdf", others, "small-original.yaml");
+    return read_case_file(dir + "/small.yaml");
+  };
+  const Aircraft a5 = read_back(1e5), a6 = read_back(1e6);
+  ASSERT_TRUE(a6.stick.has_value());
+  EXPECT_EQ(a6.beams.size(), original.beams.size());
+  EXPECT_EQ(a6.beams[2].strips.size(), original.beams[2].strips.size());
+  const LinearModel m6(a6);
+  EXPECT_NEAR(m6.total_mass_kg(), model.total_mass_kg(), 1e-9 * model.total_mass_kg());
+  const int count = 10;
+  const auto f0 = elastic_frequencies(model, count);
+  const auto f5 = elastic_frequencies(LinearModel(a5), count);
+  const auto f6 = elastic_frequencies(m6, count);
+  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case " << f0[k] << " Hz, deck " << f6[k] << " Hz";
+  }
+  // The trim reads back too.
+  EXPECT_NEAR(trim(m6).angle_of_attack_rad, trim(model).angle_of_attack_rad, 1e-5 * std::abs(trim(model).angle_of_attack_rad));
 }
 
 }  // namespace

@@ -374,5 +374,84 @@ TEST(StickModel, GridsNothingUsesAreLeftOutAndAMechanismIsNamed) {
   }
 }
 
+
+// Pin flags: a beam clamped at both ends against the same beam whose left
+// end is released in bending (PA = 5 on the first element): the midspan
+// deflection under a midspan load is P L^3 / (192 E I) clamped-clamped and
+// 7 P L^3 / (768 E I) propped (pinned-clamped), the textbook values.
+TEST(StickModel, PinFlagsGiveTheProppedCantileverOfTheTextbook) {
+  const double l = 3.0, i2 = 4.0e-7, p = 800;
+  auto deck = [&](const std::string& pa) {
+    std::ostringstream d;
+    d << "GRID,1,,0.,0.,0.\nGRID,2,,1.5,0.,0.\nGRID,3,,3.,0.,0.\n"
+      << "CBAR,101,7,1,2,0.,1.,0.,\n," << pa << "\nCBAR,102,7,2,3,0.,1.,0.\n"
+      << "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1," << kE << "," << kG << "\nSPC1,1,123456,1,3\n";
+    return assemble_stick(read_bulk_data_text(d.str(), "pins.bdf"));
+  };
+  auto midspan = [&](const StickMatrices& m) {
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(m.expansion.rows());
+    f(6 * 1 + 2) = p;
+    return stick_static_response(m, f)(6 * 1 + 2);
+  };
+  const double clamped = p * l * l * l / (192 * kE * i2), propped = 7 * p * l * l * l / (768 * kE * i2);
+  EXPECT_NEAR(midspan(deck("")), clamped, 1e-9 * clamped);
+  EXPECT_NEAR(midspan(deck("5")), propped, 1e-9 * propped);
+  // Releasing the twist at both ends of one element is a mechanism, named.
+  try {
+    assemble_stick(read_bulk_data_text("GRID,1,,0.,0.,0.\nGRID,2,,1.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,\n,4,4\n"
+                                       "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1,7.e10,2.6e10\n", "m.bdf"));
+    FAIL() << "a released rigid twist was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("m.bdf:3: CBAR 101: pin flags"), std::string::npos) << e.what();
+  }
+}
+
+// Offsets: a cantilever whose element runs a distance e above its GRIDs
+// (WA = WB = (0, 0, e)). An axial tip force on the GRID is eccentric by e:
+// the tip moves F L / E A along x plus e^2 F L / E I2 from the rotation,
+// and F e L^2 / (2 E I2) across; a transverse force is not affected.
+TEST(StickModel, OffsetsMakeAnAxialForceEccentric) {
+  const double l = 2.0, a = 1.2e-3, i2 = 4.0e-7, e = 0.15, f = 2000;
+  const std::string deck = "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,\n,,,0.,0.,0.15,0.,0.,0.15\n"
+                           "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1,7.e10,2.6e10\nSPC1,1,123456,1\n";
+  const StickMatrices m = assemble_stick(read_bulk_data_text(deck, "offset.bdf"));
+  auto tip = [&](int load, int read) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(m.expansion.rows());
+    v(6 + load - 1) = f;
+    return stick_static_response(m, v)(6 + read - 1);
+  };
+  const double axial = f * l / (7e10 * a) + e * e * f * l / (7e10 * i2);
+  EXPECT_NEAR(tip(1, 1), axial, 1e-9 * axial);
+  EXPECT_NEAR(std::abs(tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2));
+  EXPECT_NEAR(tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2));
+}
+
+// CONM1, a general 6 x 6 mass at a GRID, equal to the CONM2 it stands for.
+TEST(StickModel, ACONM1IsTheRigidMassItWrites) {
+  PointMass pm;
+  pm.mass_kg = 12.5;
+  pm.offset_m = Eigen::Vector3d(0.1, 0.2, -0.1);
+  pm.inertia_kg_m2 << 1.1, -0.1, -0.05, -0.1, 2.2, -0.02, -0.05, -0.02, 3.3;
+  const auto m6 = rigid_mass_about_node(pm);
+  std::ostringstream d;
+  d.precision(17);
+  d << "GRID,1,,0.,0.,0.\nCONM1,9,1,0";
+  int on_line = 3;  // fields 1-8 of each line: EID, G, CID, then the 21 values
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j <= i; ++j) {
+      if (on_line == 8) {
+        d << "\n";
+        on_line = 0;
+      }
+      d << "," << m6(i, j);
+      ++on_line;
+    }
+  }
+  d << "\n";
+  const StickMatrices m = assemble_stick(read_bulk_data_text(d.str(), "conm1.bdf"));
+  EXPECT_LT((Eigen::MatrixXd(m.mass) - Eigen::MatrixXd(m6)).norm(), 1e-12 * m6.norm()) << d.str();
+  EXPECT_NEAR(m.total_mass_kg, 12.5, 1e-12);
+}
+
 }  // namespace
 }  // namespace flexmdo::loads

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <string>
+#include <vector>
 
 namespace flexmdo::loads {
 
@@ -17,5 +18,13 @@ Aircraft read_case_file(const std::string& path);
 Aircraft read_case_text(const std::string& yaml, const std::string& source);
 /// The same from a parsed document (a study parses its case once).
 Aircraft read_case_yaml(const YAML::Node& root, const std::string& source);
+
+/// The case that reads an exported deck back (flexmdo-loads export-bdf):
+/// the original case text with its aircraft replaced by
+/// {name, nastran_bulk_data: deck_file, reference_grid: 1, beams with their
+/// GRID chains, incidence, downwash and every strip}; the other keys as
+/// they were. Numbers to full precision.
+std::string deck_case_yaml(const Aircraft& aircraft, const std::vector<std::vector<int>>& chains,
+                           const std::string& deck_file, const std::string& case_text, const std::string& source);
 
 }  // namespace flexmdo::loads

@@ -53,6 +53,12 @@ struct BeamElement {
   int property = 0;
   int node_a = 0, node_b = 0;
   Eigen::Vector3d orientation = Eigen::Vector3d::Zero();
+  /// Rigid offsets of the element's ends from GA and GB (WA, WB), basic:
+  /// the element runs between GA + offset_a and GB + offset_b.
+  Eigen::Vector3d offset_a_m = Eigen::Vector3d::Zero(), offset_b_m = Eigen::Vector3d::Zero();
+  /// Pin flags (PA, PB): digits 1-6 of the element's own DOFs at that end
+  /// that carry no force (released), e.g. "456" for a hinge.
+  std::string pins_a, pins_b;
   CardSource source;
 };
 
@@ -64,6 +70,15 @@ struct PointMass {
   double mass_kg = 0;
   Eigen::Vector3d offset_m = Eigen::Vector3d::Zero();         ///< centre of gravity from the node, basic
   Eigen::Matrix3d inertia_kg_m2 = Eigen::Matrix3d::Zero();    ///< about the centre of gravity, basic
+  CardSource source;
+};
+
+/// CONM1: a general 6 x 6 mass matrix at a node (translation, rotation),
+/// about the node, basic.
+struct NodeMassMatrix {
+  int id = 0;
+  int node = 0;
+  Eigen::Matrix<double, 6, 6> mass = Eigen::Matrix<double, 6, 6>::Zero();
   CardSource source;
 };
 
@@ -90,6 +105,7 @@ struct StickModel {
   std::vector<BeamProperty> properties;
   std::vector<BeamElement> beams;
   std::vector<PointMass> masses;
+  std::vector<NodeMassMatrix> mass_matrices;  ///< CONM1
   std::vector<RigidLink> rigid_links;
   std::vector<Constraint> constraints;
   /// Cards the model does not use, with their count (listed once, not errors).
