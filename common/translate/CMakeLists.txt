@@ -14,7 +14,7 @@ flexmdo_add_test(NAME translate_round_trip AREA dds KIND unit TIMEOUT 60 COMMAND
 # own types need (the condensation does not link CVODE).
 add_library(flexmdo_translate_loads src/loads.cpp)
 add_library(flexmdo::translate_loads ALIAS flexmdo_translate_loads)
-target_link_libraries(flexmdo_translate_loads PUBLIC flexmdo::translate flexmdo::loads_core PRIVATE flexmdo::dds)
+target_link_libraries(flexmdo_translate_loads PUBLIC flexmdo::translate flexmdo::loads_core PRIVATE flexmdo::loads_case flexmdo::dds)
 target_compile_options(flexmdo_translate_loads PRIVATE ${FLEXMDO_WARNINGS})
 
 add_library(flexmdo_translate_section src/section.cpp)

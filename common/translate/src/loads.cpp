@@ -2,6 +2,7 @@
 
 #include "flexmdo/loads/structure.hpp"
 #include "flexmdo/dds/validate.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/util/errors.hpp"
 
 namespace flexmdo::translate {
@@ -11,6 +12,8 @@ using loads::AeroMethod;
 using loads::Aircraft;
 using loads::AnalysisResult;
 using loads::Beam;
+using loads::StickStructure;
+using loads::read_bulk_data_text;
 using loads::BeamRole;
 using loads::ControlLaw;
 using loads::EnvelopePoint;
@@ -75,6 +78,7 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
     beam.incidence_rad = in.incidence_rad();
     beam.downwash_gradient = in.downwash_gradient();
     for (const auto& p : in.reference_axis_m()) beam.reference_axis_m.emplace_back(p.x_m(), p.y_m(), p.z_m());
+    for (int id : in.grids()) beam.grids.push_back(id);
     for (const auto& s : in.sections()) {
       beam.sections.push_back({s.station_m(), s.mass_kg(), s.cg_offset_y_m(), s.cg_offset_z_m(),
                                s.inertia_xx_kg_m2(), s.inertia_yy_kg_m2(), s.inertia_zz_kg_m2(), s.ei_y_N_m2(),
@@ -130,6 +134,12 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
   a.aerodynamics.spanwise_panels_per_strip = aero.spanwise_panels_per_strip();
   a.aerodynamics.carry_through = aero.carry_through();
   a.aerodynamics.unsteady = aero.unsteady();
+  if (!r.nastran_bulk_data().empty()) {
+    StickStructure st;
+    st.model = read_bulk_data_text(r.nastran_bulk_data(), "LoadsRequest.nastran_bulk_data");
+    st.reference_grid = r.reference_grid();
+    a.stick = std::move(st);
+  }
   if (!r.aft_fuselage_override().empty()) {
     const auto& m = r.aft_fuselage_override()[0];
     dds::validate_structural_matrices(m, "LoadsRequest.aft_fuselage_override[0]");
@@ -148,10 +158,6 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
 }
 
 flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
-  if (a.stick) {
-    throw InvalidInput("aircraft '" + a.name + "': its structure is Nastran bulk data (" + a.stick->model.source +
-                       "), which a LoadsRequest cannot carry yet; analyse it offline with flexmdo-loads analyze CASE");
-  }
   flexmdo::LoadsRequest r;
   r.aircraft_name(a.name);
   for (const auto& beam : a.beams) {
@@ -172,6 +178,7 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
       x.z_m(p.z());
       b.reference_axis_m().push_back(x);
     }
+    for (int id : beam.grids) b.grids().push_back(id);
     for (const auto& s : beam.sections) {
       flexmdo::BeamSection x;
       x.station_m(s.station_m);
@@ -245,6 +252,11 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
     r.monitoring_stations().push_back(x);
   }
   if (a.aft_fuselage_override) r.aft_fuselage_override().push_back(to_idl(*a.aft_fuselage_override));
+  if (a.stick) {
+    // The deck as read, written back whole (INCLUDEs resolved).
+    r.nastran_bulk_data(loads::write_bulk_data(a.stick->model));
+    r.reference_grid(a.stick->reference_grid);
+  }
   return r;
 }
 

@@ -70,6 +70,26 @@ TEST(LoadsService, AnswersPublishesAndSurvivesBadRequests) {
             std::string::npos) << error.status().message();
   const LoadsReply again = client.call(req, call);
   EXPECT_EQ(again.status().code(), REPLY_OK);
+
+  // A Nastran aircraft travels as its deck: the service's loads are the
+  // in-process analysis's; a deck with a bad card is refused naming it.
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  loads::Aircraft deck = loads::read_case_file(std::string(src != nullptr ? src : ".") + "/examples/stick-aircraft.yaml");
+  deck.gust.gradients_m = {30};
+  deck.options.time_span_s = 2;
+  const LoadsReply nastran = client.call(translate::to_idl(deck), call);
+  ASSERT_EQ(nastran.status().code(), REPLY_OK) << nastran.status().message();
+  const LoadSet here = translate::to_idl(deck, loads::analyze(deck), "", 0);
+  EXPECT_NEAR(nastran.load_set().components()[2].static_loads()[0].bending_moment_y_N_m(),
+              here.components()[2].static_loads()[0].bending_moment_y_N_m(), 1e-6);
+  LoadsRequest broken = translate::to_idl(deck);
+  std::string text = broken.nastran_bulk_data();
+  text.insert(text.rfind("ENDDATA"), "CBAR,9999,77,1,101,0.,1.,0.\n");  // before ENDDATA, or it is not read
+  broken.nastran_bulk_data(text);
+  const LoadsReply refused = client.call(broken, call);
+  EXPECT_EQ(refused.status().code(), REPLY_INVALID_REQUEST);
+  EXPECT_NE(refused.status().message().find("CBAR 9999: PID = 77 has no PBAR"), std::string::npos)
+      << refused.status().message();
   EXPECT_TRUE(service.running());
   EXPECT_EQ(service.stop(), 0);
 }

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <cstdio>
 #include <map>
 #include <set>
 #include <sstream>
@@ -579,6 +580,109 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
     model.constraints.push_back(k);
   }
   return model;
+}
+
+
+namespace {
+
+std::string full_real(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17G", x);
+  std::string s = buf;
+  const auto e = s.find('E');
+  const std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e);
+  return (mantissa.find('.') == std::string::npos ? mantissa + "." : mantissa) + exponent;
+}
+
+// A free-field card: the name and 8 fields a line, continuations with a leading comma.
+class FreeCard {
+ public:
+  explicit FreeCard(std::string name) : text_(std::move(name)) {}
+  FreeCard& f(const std::string& v) {
+    if (count_ == 8) {
+      text_ += "\n";
+      count_ = 0;
+    }
+    text_ += "," + v;
+    ++count_;
+    return *this;
+  }
+  FreeCard& i(long v) { return f(std::to_string(v)); }
+  FreeCard& r(double v) { return f(full_real(v)); }
+  FreeCard& blank(int n = 1) {
+    for (int k = 0; k < n; ++k) f("");
+    return *this;
+  }
+  std::string line() const { return text_ + "\n"; }
+
+ private:
+  std::string text_;
+  int count_ = 0;
+};
+
+}  // namespace
+
+std::string write_bulk_data(const StickModel& model) {
+  std::string out = "$ flexmdo: " + model.source + " as read (free field, SI)\nBEGIN BULK\n";
+  // Displacement systems other than basic: a CORD2R each (origin, z, x in basic).
+  std::map<int, int> cd_of;  // node index -> CORD2R id
+  int next_cord = 900000;
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+    const Matrix3d& a = model.nodes[n].displacement_axes;
+    if ((a - Matrix3d::Identity()).cwiseAbs().maxCoeff() == 0) continue;
+    const int id = next_cord++;
+    cd_of[static_cast<int>(n)] = id;
+    const Vector3d z = a.col(2), x = a.col(0);
+    out += FreeCard("CORD2R").i(id).i(0).r(0).r(0).r(0).r(z.x()).r(z.y()).r(z.z()).r(x.x()).r(x.y()).r(x.z()).line();
+  }
+  std::map<int, const StickNode*> by_id;
+  for (std::size_t n = 0; n < model.nodes.size(); ++n) {
+    const StickNode& g = model.nodes[n];
+    by_id[g.id] = &g;
+    FreeCard c("GRID");
+    c.i(g.id).blank().r(g.position_m.x()).r(g.position_m.y()).r(g.position_m.z());
+    if (cd_of.count(static_cast<int>(n))) c.i(cd_of[static_cast<int>(n)]);
+    out += c.line();
+  }
+  for (const BeamProperty& p : model.properties) {
+    out += FreeCard("MAT1").i(p.id).r(p.e_Pa).r(p.g_Pa).blank().r(p.density_kg_per_m3).line();
+    out += FreeCard("PBAR").i(p.id).i(p.id).r(p.area_m2).r(p.i1_m4).r(p.i2_m4).r(p.j_m4).r(p.nonstructural_mass_kg_per_m)
+               .blank().blank(8).r(p.k1).r(p.k2).r(p.i12_m4).line();
+  }
+  for (const BeamElement& e : model.beams) {
+    const Matrix3d& ga = by_id.at(e.node_a)->displacement_axes;
+    const Matrix3d& gb = by_id.at(e.node_b)->displacement_axes;
+    const Vector3d v = ga.transpose() * e.orientation;  // X1-X3 are in GA's displacement system
+    const Vector3d wa = ga.transpose() * e.offset_a_m, wb = gb.transpose() * e.offset_b_m;
+    out += FreeCard("CBAR").i(e.id).i(e.property).i(e.node_a).i(e.node_b).r(v.x()).r(v.y()).r(v.z()).blank()
+               .f(e.pins_a).f(e.pins_b).r(wa.x()).r(wa.y()).r(wa.z()).r(wb.x()).r(wb.y()).r(wb.z()).line();
+  }
+  for (const PointMass& m : model.masses) {
+    const Matrix3d& j = m.inertia_kg_m2;  // Nastran's signs: I21 = -J_yx, ...
+    out += FreeCard("CONM2").i(m.id).i(m.node).i(0).r(m.mass_kg).r(m.offset_m.x()).r(m.offset_m.y()).r(m.offset_m.z())
+               .blank().r(j(0, 0)).r(-j(1, 0)).r(j(1, 1)).r(-j(2, 0)).r(-j(2, 1)).r(j(2, 2)).line();
+  }
+  for (const NodeMassMatrix& m : model.mass_matrices) {
+    FreeCard c("CONM1");
+    c.i(m.id).i(m.node).i(0);
+    for (int i = 0; i < 6; ++i)
+      for (int k = 0; k <= i; ++k) c.r(m.mass(i, k));
+    out += c.line();
+  }
+  for (const RigidLink& r : model.rigid_links) {
+    FreeCard c("RBE2");
+    c.i(r.id).i(r.independent).f(r.components);
+    for (int d : r.dependent) c.i(d);
+    out += c.line();
+  }
+  int sid = 1;
+  for (const Constraint& k : model.constraints) {
+    FreeCard c("SPC1");
+    c.i(sid).f(k.components);
+    for (int n : k.nodes) c.i(n);
+    out += c.line();
+  }
+  return out + "ENDDATA\n";
 }
 
 }  // namespace flexmdo::loads

@@ -194,7 +194,13 @@ Aircraft deck_aircraft(double penalty, double rotary_kg_m2 = 0) {
         grid = next_grid++;
         st.model.nodes.push_back({grid, at, Eigen::Matrix3d::Identity(), {}});
         b.grids.push_back(grid);
-        st.model.beams.push_back({next_element++, p.id, b.grids[i - 1], grid, chord, {}});
+        BeamElement element;
+        element.id = next_element++;
+        element.property = p.id;
+        element.node_a = b.grids[i - 1];
+        element.node_b = grid;
+        element.orientation = chord;
+        st.model.beams.push_back(element);
         if (fus) fuselage.push_back({grid, at});
       }
       Section sec;

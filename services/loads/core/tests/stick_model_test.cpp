@@ -453,5 +453,28 @@ TEST(StickModel, ACONM1IsTheRigidMassItWrites) {
   EXPECT_NEAR(m.total_mass_kg, 12.5, 1e-12);
 }
 
+
+// The model written back as bulk data reads as the same model: the shipped
+// decks (CORD2R systems, PBARL, RBE2, SPC1, CONM2 with offsets, three field
+// formats, the aircraft's pylons) give the same matrices to round-off.
+TEST(BulkData, WrittenBackADeckReadsAsTheSameModel) {
+  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
+  for (const char* name : {"stick-model.bdf", "stick-aircraft.bdf"}) {
+    const std::string path = std::string(src != nullptr ? src : ".") + "/examples/" + name;
+    const StickModel first = read_bulk_data(path);
+    const StickModel second = read_bulk_data_text(write_bulk_data(first), "written.bdf");
+    EXPECT_EQ(second.nodes.size(), first.nodes.size());
+    EXPECT_EQ(second.beams.size(), first.beams.size());
+    EXPECT_EQ(second.masses.size(), first.masses.size());
+    EXPECT_EQ(second.rigid_links.size(), first.rigid_links.size());
+    EXPECT_TRUE(second.ignored_cards.empty());
+    const StickMatrices a = assemble_stick(first), b = assemble_stick(second);
+    ASSERT_EQ(a.dofs.size(), b.dofs.size()) << name;
+    const Eigen::MatrixXd ka(a.stiffness), kb(b.stiffness), ma(a.mass), mb(b.mass);
+    EXPECT_LE((ka - kb).cwiseAbs().maxCoeff(), 1e-13 * ka.cwiseAbs().maxCoeff()) << name;
+    EXPECT_LE((ma - mb).cwiseAbs().maxCoeff(), 1e-13 * ma.cwiseAbs().maxCoeff()) << name;
+  }
+}
+
 }  // namespace
 }  // namespace flexmdo::loads

@@ -265,16 +265,23 @@ TEST(LoadsTranslator, AftFuselageOverrideTravelsWithItsLabels) {
 }
 
 
-// A Nastran aircraft does not travel in a LoadsRequest yet: refused, naming the offline route.
-TEST(LoadsTranslator, ANastranAircraftIsRefusedNamingTheOfflineRoute) {
+// A Nastran aircraft travels as its deck written back (bulk data text),
+// the reference GRID and the chains: the model built from it is the same.
+TEST(LoadsTranslator, ANastranAircraftTravelsAsItsDeck) {
   const Aircraft a = example("stick-aircraft.yaml");
-  try {
-    (void)translate::to_idl(a);
-    FAIL() << "a Nastran aircraft was put in a LoadsRequest";
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("flexmdo-loads analyze"), std::string::npos) << e.what();
-  }
+  const auto request = translate::to_idl(a);
+  EXPECT_FALSE(request.nastran_bulk_data().empty());
+  EXPECT_EQ(request.reference_grid(), 1);
+  const Aircraft b = translate::from_idl(request);
+  ASSERT_TRUE(b.stick.has_value());
+  ASSERT_EQ(b.beams.size(), a.beams.size());
+  for (std::size_t k = 0; k < a.beams.size(); ++k) EXPECT_EQ(b.beams[k].grids, a.beams[k].grids) << a.beams[k].name;
+  const LinearModel ma(a), mb(b);
+  ASSERT_EQ(ma.size(), mb.size());
+  EXPECT_LE((ma.stiffness() - mb.stiffness()).cwiseAbs().maxCoeff(), 1e-12 * ma.stiffness().cwiseAbs().maxCoeff());
+  EXPECT_LE((ma.mass() - mb.mass()).cwiseAbs().maxCoeff(), 1e-12 * ma.mass().cwiseAbs().maxCoeff());
+  EXPECT_LE((ma.load_recovery() - mb.load_recovery()).cwiseAbs().maxCoeff(),
+            1e-12 * ma.load_recovery().cwiseAbs().maxCoeff());
 }
-
 }  // namespace
 }  // namespace flexmdo::loads

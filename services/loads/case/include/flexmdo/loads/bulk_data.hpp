@@ -20,6 +20,13 @@ StickModel read_bulk_data(const std::string& path);
 /// relative to `directory`.
 StickModel read_bulk_data_text(const std::string& text, const std::string& source, const std::string& directory = ".");
 
+/// The model written back as bulk data (free field, 17 digits), so that
+/// read_bulk_data_text gives the same model: every property with its own
+/// MAT1, displacement systems as CORD2Rs, CONM2 and CONM1 in basic; cards
+/// the model did not read are not written. How a Nastran aircraft travels
+/// in a LoadsRequest.
+std::string write_bulk_data(const StickModel& model);
+
 /// A Nastran real field: "1.5", "-2.", ".5", "1.5E3", "1.5+3" (= 1.5E3),
 /// "1.-4", "2.5D-2". InvalidInput naming `where` when it is none.
 double nastran_real(const std::string& field, const std::string& where);
