@@ -79,6 +79,7 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
     beam.downwash_gradient = in.downwash_gradient();
     for (const auto& p : in.reference_axis_m()) beam.reference_axis_m.emplace_back(p.x_m(), p.y_m(), p.z_m());
     for (int id : in.grids()) beam.grids.push_back(id);
+    for (int id : in.caero()) beam.caero.push_back(id);
     for (const auto& s : in.sections()) {
       beam.sections.push_back({s.station_m(), s.mass_kg(), s.cg_offset_y_m(), s.cg_offset_z_m(),
                                s.inertia_xx_kg_m2(), s.inertia_yy_kg_m2(), s.inertia_zz_kg_m2(), s.ei_y_N_m2(),
@@ -179,6 +180,7 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
       b.reference_axis_m().push_back(x);
     }
     for (int id : beam.grids) b.grids().push_back(id);
+    for (int id : beam.caero) b.caero().push_back(id);
     for (const auto& s : beam.sections) {
       flexmdo::BeamSection x;
       x.station_m(s.station_m);

@@ -1,4 +1,5 @@
 #include "flexmdo/loads/bulk_data.hpp"
+#include "flexmdo/loads/free_field.hpp"
 
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
@@ -311,7 +312,8 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
   model.source = source;
   std::map<std::string, std::vector<const RawCard*>> by;
   static const std::set<std::string> known = {"GRID", "CORD2R", "CBAR", "CBEAM", "PBAR", "PBARL", "PBEAM",
-                                              "MAT1", "CONM1", "CONM2", "RBE2", "SPC1"};
+                                              "MAT1", "CONM1", "CONM2", "RBE2", "SPC1",
+                                              "CAERO1", "PAERO1", "AEFACT"};
   for (const auto& c : reader.cards) {
     if (known.count(c.name)) by[c.name].push_back(&c);
     else model.ignored_cards[c.name]++;
@@ -550,6 +552,55 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
     m.mass = r * m.mass * r.transpose();
     model.mass_matrices.push_back(m);
   }
+  // AEFACT lists (CAERO1's LSPAN); PAERO1 carries nothing a flat lattice uses.
+  std::map<int, std::vector<double>> aefact;
+  for (const RawCard* c : by["AEFACT"]) {
+    Fields f(*c, {"SID"});
+    std::vector<double>& list = aefact[f.integer(0)];
+    for (std::size_t k = 1; k < f.size(); ++k) {
+      if (!f.blank(k)) list.push_back(f.real(k));
+    }
+  }
+  for (const RawCard* c : by["CAERO1"]) {
+    Fields f(*c, {"EID", "PID", "CP", "NSPAN", "NCHORD", "LSPAN", "LCHORD", "IGID", "X1", "Y1", "Z1", "X12", "X4", "Y4",
+                  "Z4", "X43"});
+    AeroPanels p;
+    p.id = f.integer(0);
+    p.source = named(*c, p.id);
+    const Frame& cp = frame_of(f.integer(2, 0), p.source);
+    p.root_leading_edge_m = cp.origin + cp.axes * Vector3d(f.real(8), f.real(9), f.real(10));
+    p.tip_leading_edge_m = cp.origin + cp.axes * Vector3d(f.real(12), f.real(13), f.real(14));
+    p.root_chord_m = f.real(11);
+    p.tip_chord_m = f.real(15);
+    if (!(p.root_chord_m >= 0) || !(p.tip_chord_m >= 0) || !(p.root_chord_m + p.tip_chord_m > 0)) {
+      throw InvalidInput(p.source.where() + ": X12 = " + format_value(p.root_chord_m) + " and X43 = " +
+                         format_value(p.tip_chord_m) + " must be >= 0 and not both 0 (the chords)");
+    }
+    const int nspan = f.integer(3, 0), nchord = f.integer(4, 0), lspan = f.integer(5, 0), lchord = f.integer(6, 0);
+    if (lchord != 0) throw InvalidInput(f.where(6) + " = " + std::to_string(lchord) + ": chordwise AEFACT divisions are not read; give NCHORD");
+    if (nchord < 1 || nchord > 50) throw InvalidInput(f.where(4) + " = " + std::to_string(nchord) + " must be in [1, 50]");
+    if (lspan != 0) {
+      const auto it = aefact.find(lspan);
+      if (it == aefact.end()) throw InvalidInput(f.where(5) + " = " + std::to_string(lspan) + " has no AEFACT");
+      p.span_fractions = it->second;
+      for (std::size_t k = 0; k < p.span_fractions.size(); ++k) {
+        const bool rising = k == 0 || p.span_fractions[k] > p.span_fractions[k - 1];
+        if (!rising || p.span_fractions[k] < 0 || p.span_fractions[k] > 1) {
+          throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(lspan) +
+                             " must rise from 0 to 1 (span fractions), has " + format_value(p.span_fractions[k]) +
+                             " at position " + std::to_string(k + 1));
+        }
+      }
+      if (p.span_fractions.size() < 2 || p.span_fractions.front() != 0 || p.span_fractions.back() != 1) {
+        throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(lspan) + " must start at 0 and end at 1");
+      }
+    } else {
+      if (nspan < 1 || nspan > 200) throw InvalidInput(f.where(3) + " = " + std::to_string(nspan) + " must be in [1, 200]");
+      for (int k = 0; k <= nspan; ++k) p.span_fractions.push_back(static_cast<double>(k) / nspan);
+    }
+    p.chordwise = nchord;
+    model.aero_panels.push_back(p);
+  }
   for (const RawCard* c : by["RBE2"]) {
     Fields f(*c, {"EID", "GN", "CM"});
     RigidLink r;
@@ -583,44 +634,7 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
 }
 
 
-namespace {
-
-std::string full_real(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17G", x);
-  std::string s = buf;
-  const auto e = s.find('E');
-  const std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e);
-  return (mantissa.find('.') == std::string::npos ? mantissa + "." : mantissa) + exponent;
-}
-
-// A free-field card: the name and 8 fields a line, continuations with a leading comma.
-class FreeCard {
- public:
-  explicit FreeCard(std::string name) : text_(std::move(name)) {}
-  FreeCard& f(const std::string& v) {
-    if (count_ == 8) {
-      text_ += "\n";
-      count_ = 0;
-    }
-    text_ += "," + v;
-    ++count_;
-    return *this;
-  }
-  FreeCard& i(long v) { return f(std::to_string(v)); }
-  FreeCard& r(double v) { return f(full_real(v)); }
-  FreeCard& blank(int n = 1) {
-    for (int k = 0; k < n; ++k) f("");
-    return *this;
-  }
-  std::string line() const { return text_ + "\n"; }
-
- private:
-  std::string text_;
-  int count_ = 0;
-};
-
-}  // namespace
+using free_field::Card;
 
 std::string write_bulk_data(const StickModel& model) {
   std::string out = "$ flexmdo: " + model.source + " as read (free field, SI)\nBEGIN BULK\n";
@@ -633,20 +647,20 @@ std::string write_bulk_data(const StickModel& model) {
     const int id = next_cord++;
     cd_of[static_cast<int>(n)] = id;
     const Vector3d z = a.col(2), x = a.col(0);
-    out += FreeCard("CORD2R").i(id).i(0).r(0).r(0).r(0).r(z.x()).r(z.y()).r(z.z()).r(x.x()).r(x.y()).r(x.z()).line();
+    out += Card("CORD2R").i(id).i(0).r(0).r(0).r(0).r(z.x()).r(z.y()).r(z.z()).r(x.x()).r(x.y()).r(x.z()).line();
   }
   std::map<int, const StickNode*> by_id;
   for (std::size_t n = 0; n < model.nodes.size(); ++n) {
     const StickNode& g = model.nodes[n];
     by_id[g.id] = &g;
-    FreeCard c("GRID");
+    Card c("GRID");
     c.i(g.id).blank().r(g.position_m.x()).r(g.position_m.y()).r(g.position_m.z());
     if (cd_of.count(static_cast<int>(n))) c.i(cd_of[static_cast<int>(n)]);
     out += c.line();
   }
   for (const BeamProperty& p : model.properties) {
-    out += FreeCard("MAT1").i(p.id).r(p.e_Pa).r(p.g_Pa).blank().r(p.density_kg_per_m3).line();
-    out += FreeCard("PBAR").i(p.id).i(p.id).r(p.area_m2).r(p.i1_m4).r(p.i2_m4).r(p.j_m4).r(p.nonstructural_mass_kg_per_m)
+    out += Card("MAT1").i(p.id).r(p.e_Pa).r(p.g_Pa).blank().r(p.density_kg_per_m3).line();
+    out += Card("PBAR").i(p.id).i(p.id).r(p.area_m2).r(p.i1_m4).r(p.i2_m4).r(p.j_m4).r(p.nonstructural_mass_kg_per_m)
                .blank().blank(8).r(p.k1).r(p.k2).r(p.i12_m4).line();
   }
   for (const BeamElement& e : model.beams) {
@@ -654,30 +668,42 @@ std::string write_bulk_data(const StickModel& model) {
     const Matrix3d& gb = by_id.at(e.node_b)->displacement_axes;
     const Vector3d v = ga.transpose() * e.orientation;  // X1-X3 are in GA's displacement system
     const Vector3d wa = ga.transpose() * e.offset_a_m, wb = gb.transpose() * e.offset_b_m;
-    out += FreeCard("CBAR").i(e.id).i(e.property).i(e.node_a).i(e.node_b).r(v.x()).r(v.y()).r(v.z()).blank()
+    out += Card("CBAR").i(e.id).i(e.property).i(e.node_a).i(e.node_b).r(v.x()).r(v.y()).r(v.z()).blank()
                .f(e.pins_a).f(e.pins_b).r(wa.x()).r(wa.y()).r(wa.z()).r(wb.x()).r(wb.y()).r(wb.z()).line();
   }
   for (const PointMass& m : model.masses) {
     const Matrix3d& j = m.inertia_kg_m2;  // Nastran's signs: I21 = -J_yx, ...
-    out += FreeCard("CONM2").i(m.id).i(m.node).i(0).r(m.mass_kg).r(m.offset_m.x()).r(m.offset_m.y()).r(m.offset_m.z())
+    out += Card("CONM2").i(m.id).i(m.node).i(0).r(m.mass_kg).r(m.offset_m.x()).r(m.offset_m.y()).r(m.offset_m.z())
                .blank().r(j(0, 0)).r(-j(1, 0)).r(j(1, 1)).r(-j(2, 0)).r(-j(2, 1)).r(j(2, 2)).line();
   }
   for (const NodeMassMatrix& m : model.mass_matrices) {
-    FreeCard c("CONM1");
+    Card c("CONM1");
     c.i(m.id).i(m.node).i(0);
     for (int i = 0; i < 6; ++i)
       for (int k = 0; k <= i; ++k) c.r(m.mass(i, k));
     out += c.line();
   }
   for (const RigidLink& r : model.rigid_links) {
-    FreeCard c("RBE2");
+    Card c("RBE2");
     c.i(r.id).i(r.independent).f(r.components);
     for (int d : r.dependent) c.i(d);
     out += c.line();
   }
+  int factors = 800000;
+  for (const AeroPanels& p : model.aero_panels) {
+    const int list = factors++;
+    Card a("AEFACT");
+    a.i(list);
+    for (double e : p.span_fractions) a.r(e);
+    out += a.line();
+    out += Card("CAERO1").i(p.id).blank().i(0).blank().i(p.chordwise).i(list).blank().blank()
+               .r(p.root_leading_edge_m.x()).r(p.root_leading_edge_m.y()).r(p.root_leading_edge_m.z()).r(p.root_chord_m)
+               .r(p.tip_leading_edge_m.x()).r(p.tip_leading_edge_m.y()).r(p.tip_leading_edge_m.z()).r(p.tip_chord_m)
+               .line();
+  }
   int sid = 1;
   for (const Constraint& k : model.constraints) {
-    FreeCard c("SPC1");
+    Card c("SPC1");
     c.i(sid).f(k.components);
     for (int n : k.nodes) c.i(n);
     out += c.line();

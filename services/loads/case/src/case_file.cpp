@@ -200,6 +200,17 @@ std::vector<Strip> generate_strips(MapReader& r) {
   return out;
 }
 
+BeamRole read_role(MapReader& r) {
+  const std::string role = r.text("role");
+  const auto parsed = beam_role_from_string(role);
+  if (!parsed) {
+    r.fail(r.child("role"), r.path("role") + " = '" + role +
+                                "' is not a beam role; allowed: fore_fuselage, aft_fuselage, left_wing, "
+                                "right_wing, left_horizontal_tail, right_horizontal_tail, vertical_tail");
+  }
+  return *parsed;
+}
+
 void read_strips(MapReader& r, const std::string& source, Beam& b) {
   if (!r.has("strips")) return;
   const YAML::Node list = r.child("strips");
@@ -218,14 +229,7 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
   MapReader r(node, path, source);
   Beam b;
   b.name = r.text("name");
-  const std::string role = r.text("role");
-  const auto parsed = beam_role_from_string(role);
-  if (!parsed) {
-    r.fail(r.child("role"), r.path("role") + " = '" + role +
-                                "' is not a beam role; allowed: fore_fuselage, aft_fuselage, left_wing, "
-                                "right_wing, left_horizontal_tail, right_horizontal_tail, vertical_tail");
-  }
-  b.role = *parsed;
+  b.role = read_role(r);
   if (r.has("attach_m")) {
     const auto v = r.numbers("attach_m");
     if (v.size() != 3) r.fail(r.child("attach_m"), r.path("attach_m") + " must be [x, y, z]");
@@ -290,14 +294,7 @@ Beam read_chain_beam(const YAML::Node& node, const std::string& path, const std:
   MapReader r(node, path, source);
   Beam b;
   b.name = r.text("name");
-  const std::string role = r.text("role");
-  const auto parsed = beam_role_from_string(role);
-  if (!parsed) {
-    r.fail(r.child("role"), r.path("role") + " = '" + role +
-                                "' is not a beam role; allowed: fore_fuselage, aft_fuselage, left_wing, "
-                                "right_wing, left_horizontal_tail, right_horizontal_tail, vertical_tail");
-  }
-  b.role = *parsed;
+  b.role = read_role(r);
   for (const char* key : {"sections", "distribution", "point_masses", "attach_m", "sweep_deg", "dihedral_deg",
                           "reference_axis_m"}) {
     if (r.has(key)) {
@@ -337,6 +334,23 @@ Beam read_chain_beam(const YAML::Node& node, const std::string& path, const std:
     b.sections.push_back(s);
   }
   b.attach_m = b.reference_axis_m.front();
+  if (r.has("caero")) {
+    const YAML::Node ids = r.child("caero");
+    if (!ids.IsSequence()) r.fail(ids, r.path("caero") + " must be a list of CAERO1 ids");
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const std::string at = r.path("caero") + "[" + std::to_string(i) + "]";
+      int id = 0;
+      try {
+        id = ids[i].as<int>();
+      } catch (const YAML::Exception&) {
+        r.fail(ids[i], at + " = '" + ids[i].as<std::string>("?") + "' is not a CAERO1 id (a whole number)");
+      }
+      bool known = false;
+      for (const auto& c : deck.aero_panels) known = known || c.id == id;
+      if (!known) r.fail(ids[i], at + " = " + std::to_string(id) + " is not a CAERO1 of " + deck.source);
+      b.caero.push_back(id);
+    }
+  }
   read_strips(r, source, b);
   return b;
 }
@@ -564,6 +578,12 @@ std::string deck_case_yaml(const Aircraft& a, const std::vector<std::vector<int>
     for (int id : chains.at(b)) grids.push_back(id);
     grids.SetStyle(YAML::EmitterStyle::Flow);
     n["grids"] = grids;
+    if (!beam.caero.empty()) {
+      YAML::Node ids(YAML::NodeType::Sequence);
+      for (int id : beam.caero) ids.push_back(id);
+      ids.SetStyle(YAML::EmitterStyle::Flow);
+      n["caero"] = ids;
+    }
     if (!beam.strips.empty()) {
       for (const Strip& s : beam.strips) {
         YAML::Node st(YAML::NodeType::Map);

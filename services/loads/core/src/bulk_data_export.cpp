@@ -1,4 +1,5 @@
 #include "flexmdo/loads/bulk_data_export.hpp"
+#include "flexmdo/loads/free_field.hpp"
 
 #include "flexmdo/util/errors.hpp"
 
@@ -14,39 +15,8 @@ namespace {
 using Eigen::Matrix3d;
 using Eigen::Vector3d;
 
-// A Nastran real to full precision: always a '.' before any exponent.
-std::string real(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17G", x);
-  std::string s = buf;
-  const auto e = s.find('E');
-  const std::string mantissa = s.substr(0, e), exponent = e == std::string::npos ? "" : s.substr(e);
-  return (mantissa.find('.') == std::string::npos ? mantissa + "." : mantissa) + exponent;
-}
-
-// One free-field card: the name and 8 fields on the first line, 8 on each
-// continuation line (a leading comma).
-class Card {
- public:
-  explicit Card(std::string name) : text_(std::move(name)) {}
-  Card& field(const std::string& f) {
-    if (count_ == 8) {
-      text_ += "\n";
-      count_ = 0;
-    }
-    text_ += "," + f;
-    ++count_;
-    return *this;
-  }
-  Card& i(long v) { return field(std::to_string(v)); }
-  Card& r(double v) { return field(real(v)); }
-  Card& blank() { return field(""); }
-  const std::string& text() const { return text_; }
-
- private:
-  std::string text_;
-  int count_ = 0;
-};
+using free_field::Card;
+using free_field::real;
 
 struct Axes {
   Vector3d d, e2, e3;
@@ -95,8 +65,8 @@ BulkDataExport export_bulk_data(const LinearModel& model, const BulkDataExportOp
     << "$ Axial and in-plane stiffness, rigid in the case file, are " << real(o.rigid_factor)
     << " times the bending stiffness.\n$ Read back with aircraft: {nastran_bulk_data, reference_grid: 1, beams: [{grids}]}.\n"
     << "BEGIN BULK\n";
-  d << Card("MAT1").i(1).r(o.e_Pa).r(o.g_Pa).text() << "\n";
-  d << Card("GRID").i(1).blank().r(origin.x()).r(origin.y()).r(origin.z()).text() << "\n";
+  d << Card("MAT1").i(1).r(o.e_Pa).r(o.g_Pa).line();
+  d << Card("GRID").i(1).blank().r(origin.x()).r(origin.y()).r(origin.z()).line();
   out.chains.assign(nb, {});
   int property = 0, element = 0, mass = 0, link = 0;
   for (int b = 0; b < nb; ++b) {
@@ -108,7 +78,7 @@ BulkDataExport export_bulk_data(const LinearModel& model, const BulkDataExportOp
       out.chains[b].push_back(id);
       if (id == 1) continue;
       const Vector3d p = position(b, i);
-      d << Card("GRID").i(id).blank().r(p.x()).r(p.y()).r(p.z()).text() << "\n";
+      d << Card("GRID").i(id).blank().r(p.x()).r(p.y()).r(p.z()).line();
     }
     if (!fus) {
       // Hung on the nearest fuselage node by a rigid arm (GRID 1 at a root).
@@ -123,7 +93,7 @@ BulkDataExport export_bulk_data(const LinearModel& model, const BulkDataExportOp
           }
         }
       }
-      d << Card("RBE2").i(90000 + (++link)).i(parent).i(123456).i(out.chains[b][0]).text() << "\n";
+      d << Card("RBE2").i(90000 + (++link)).i(parent).i(123456).i(out.chains[b][0]).line();
     }
     for (std::size_t e = 0; e + 1 < ns; ++e) {
       const Section& s0 = beam.sections[e];
@@ -140,10 +110,9 @@ BulkDataExport export_bulk_data(const LinearModel& model, const BulkDataExportOp
         i1 = o.rigid_factor * i2;
         area = o.rigid_factor * i2;
       }
-      d << Card("PBAR").i(++property).i(1).r(area).r(i1).r(i2).r(gj / o.g_Pa).text() << "\n";
+      d << Card("PBAR").i(++property).i(1).r(area).r(i1).r(i2).r(gj / o.g_Pa).line();
       d << Card("CBAR").i(++element).i(property).i(out.chains[b][e]).i(out.chains[b][e + 1]).r(x.e2.x()).r(x.e2.y())
-               .r(x.e2.z()).text()
-        << "\n";
+               .r(x.e2.z()).line();
     }
     // Sections as CONM2s: offsets and inertias in the node's axes (the
     // inboard element's), half in each side's at a kink.
@@ -163,8 +132,7 @@ BulkDataExport export_bulk_data(const LinearModel& model, const BulkDataExportOp
                            r.transpose();
         // Nastran's signs of the products of inertia: I21 = -J_yx, ...
         d << Card("CONM2").i(++mass).i(out.chains[b][i]).i(0).r(m).r(offset.x()).r(offset.y()).r(offset.z()).blank()
-                 .r(j(0, 0)).r(-j(1, 0)).r(j(1, 1)).r(-j(2, 0)).r(-j(2, 1)).r(j(2, 2)).text()
-          << "\n";
+                 .r(j(0, 0)).r(-j(1, 0)).r(j(1, 1)).r(-j(2, 0)).r(-j(2, 1)).r(j(2, 2)).line();
       }
     }
   }

@@ -234,7 +234,14 @@ void validate(const Aircraft& a) {
                            std::to_string(beam.sections.size()) + " sections, " +
                            std::to_string(beam.reference_axis_m.size()) + " points)");
       }
-    } else if (!beam.grids.empty()) {
+      if (!beam.caero.empty() && a.aerodynamics.method != AeroMethod::VortexLattice) {
+        throw InvalidInput(where + ": caero is given but aerodynamics.method is strip; CAERO1 boxes are the vortex "
+                           "lattice's planform (method: vortex_lattice)");
+      }
+      if (!beam.caero.empty() && beam.strips.empty()) {
+        throw InvalidInput(where + ": caero needs the beam's strips too (they give each box its incidence, cl0 and control)");
+      }
+    } else if (!beam.grids.empty() || !beam.caero.empty()) {
       throw InvalidInput(where + ": grids are given but the aircraft has no Nastran structure (nastran_bulk_data)");
     }
     if (!beam.reference_axis_m.empty() && !(a.stick && is_fuselage(beam.role))) validate_reference_axis(beam, where);

@@ -74,12 +74,7 @@ void LinearModel::stick_number_dofs(Assembly& ws) {
       }
     }
   }
-  const char* rigid_names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
-  const DofType rigid_types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll,
-                                  DofType::RigidPitch, DofType::RigidYaw};
-  const Vector3d rigid_axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(),
-                                  Vector3d::UnitY(), Vector3d::UnitZ()};
-  for (int k = 0; k < 5; ++k) ws.full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
+  ws.add_rigid_dofs();
   ws.first_dof.assign(ws.nb, {});
   ws.fe_column.assign(fe.dofs.size(), -1);
   for (std::size_t k = 0; k < fe.dofs.size(); ++k) {

@@ -69,12 +69,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
 void LinearModel::number_dofs(Assembly& ws) {
   const auto& beams = aircraft_.beams;
   // ---- DOFs: 5 rigid, then per beam, per non-root node.
-  const char* rigid_names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
-  const DofType rigid_types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll,
-                                  DofType::RigidPitch, DofType::RigidYaw};
-  const Vector3d rigid_axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(),
-                                  Vector3d::UnitY(), Vector3d::UnitZ()};
-  for (int k = 0; k < 5; ++k) ws.full.push_back({rigid_types[k], -1, -1, rigid_axes[k], rigid_names[k]});
+  ws.add_rigid_dofs();
   ws.first_dof.assign(ws.nb, {});
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
@@ -452,11 +447,11 @@ void LinearModel::build_aero_elements(Assembly& ws) {
   // Lattice panels from leading-edge points (chords along x); sections put
   // in the order that makes a positive circulation lift along the normal.
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
-                        bool carry_through) {
+                        bool carry_through, int chordwise) {
     const double strip_station = carry_through ? 0.0 : beams[b].strips[strip_index].span_station_m;
     const Vector3d normal = ws.frames[b][ws.span_point(b, strip_station).k].e3;
     if (Vector3d::UnitX().cross(le.back() - le.front()).dot(normal) < 0) std::reverse(le.begin(), le.end());
-    for (LatticePanel p : surface_panels(le, chords, aircraft_.aerodynamics.chordwise_panels)) {
+    for (LatticePanel p : surface_panels(le, chords, chordwise)) {
       const Vector3d force_point = 0.5 * (p.bound_a_m + p.bound_b_m);
       const double station = carry_through ? 0.0 : ws.station_of(b, force_point);
       const SpanPoint sp = ws.span_point(b, station);
@@ -469,6 +464,37 @@ void LinearModel::build_aero_elements(Assembly& ws) {
     const auto& beam = beams[b];
     const bool paired = beam.role == BeamRole::LeftWing || beam.role == BeamRole::RightWing ||
                         beam.role == BeamRole::LeftHorizontalTail || beam.role == BeamRole::RightHorizontalTail;
+    if (ws.lattice && !beam.caero.empty()) {
+      // A Nastran surface's CAERO1 boxes: each spanwise row rides on the
+      // beam, with the sectional data of the strip nearest its span station.
+      for (int id : beam.caero) {
+        const AeroPanels* set = nullptr;
+        for (const auto& c : aircraft_.stick->model.aero_panels) if (c.id == id) set = &c;
+        if (set == nullptr) {
+          throw InvalidInput("beams[" + std::to_string(b) + "] '" + beam.name + "': caero " + std::to_string(id) +
+                             " is not a CAERO1 of " + aircraft_.stick->model.source);
+        }
+        const auto& eta = set->span_fractions;
+        for (std::size_t j = 0; j + 1 < eta.size(); ++j) {
+          std::vector<Vector3d> le;
+          std::vector<double> chords;
+          for (double e : {eta[j], eta[j + 1]}) {
+            le.push_back(set->root_leading_edge_m + e * (set->tip_leading_edge_m - set->root_leading_edge_m));
+            chords.push_back(set->root_chord_m + e * (set->tip_chord_m - set->root_chord_m));
+          }
+          const Vector3d middle = 0.5 * (le[0] + le[1]) + 0.25 * 0.5 * (chords[0] + chords[1]) * Vector3d::UnitX();
+          const double station = ws.station_of(b, middle);
+          std::size_t nearest = 0;
+          for (std::size_t si = 1; si < beam.strips.size(); ++si) {
+            if (std::abs(beam.strips[si].span_station_m - station) < std::abs(beam.strips[nearest].span_station_m - station)) {
+              nearest = si;
+            }
+          }
+          add_panels(b, static_cast<int>(nearest), le, chords, false, set->chordwise);
+        }
+      }
+      continue;
+    }
     if (ws.lattice && paired && aircraft_.aerodynamics.carry_through && !beam.strips.empty() &&
         std::abs(beam.attach_m.y()) > 1e-9) {
       // Carry-through: the surface continued across the fuselage to the
@@ -483,7 +509,8 @@ void LinearModel::build_aero_elements(Assembly& ws) {
       const int m = std::max(1, static_cast<int>(std::lround(std::abs(beam.attach_m.y()) / root.span_width_m)));
       std::vector<Vector3d> le;
       for (int j = 0; j <= m; ++j) le.push_back(plane + (beam.attach_m - plane) * (static_cast<double>(j) / m) + lead);
-      add_panels(b, static_cast<int>(first), le, std::vector<double>(le.size(), root.chord_m), true);
+      add_panels(b, static_cast<int>(first), le, std::vector<double>(le.size(), root.chord_m), true,
+                 aircraft_.aerodynamics.chordwise_panels);
     }
     for (std::size_t si = 0; si < beam.strips.size(); ++si) {
       const Strip& strip = beam.strips[si];
@@ -506,7 +533,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
         le.push_back(ws.axis_point(b, s) - fr * c * Vector3d::UnitX());
         chords.push_back(c);
       }
-      add_panels(b, static_cast<int>(si), le, chords, false);
+      add_panels(b, static_cast<int>(si), le, chords, false, aircraft_.aerodynamics.chordwise_panels);
     }
   }
 }

@@ -203,6 +203,16 @@ struct LinearModel::Assembly {
   std::vector<Vector3d> fe_pos;       ///< per FE node: position
   std::vector<std::pair<int, int>> fe_chain;  ///< per FE node: (beam, index) of its chain (first), or (-1, -1)
 
+  /// The 5 rigid-body DOFs of the body frame, first in every model.
+  void add_rigid_dofs() {
+    const char* names[5] = {"rigid/lateral", "rigid/plunge", "rigid/roll", "rigid/pitch", "rigid/yaw"};
+    const DofType types[5] = {DofType::RigidLateral, DofType::RigidPlunge, DofType::RigidRoll, DofType::RigidPitch,
+                              DofType::RigidYaw};
+    const Vector3d axes[5] = {Vector3d::UnitY(), Vector3d::UnitZ(), Vector3d::UnitX(), Vector3d::UnitY(),
+                              Vector3d::UnitZ()};
+    for (int k = 0; k < 5; ++k) full.push_back({types[k], -1, -1, axes[k], names[k]});
+  }
+
   /// A node's axes: those of the element inboard of it (outboard at the root).
   const Frame& node_frame(int b, std::size_t i) const { return frames[b][i == 0 ? 0 : i - 1]; }
 

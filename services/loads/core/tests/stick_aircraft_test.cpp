@@ -6,6 +6,7 @@
 // stiffness, CONM2 masses and RBE2 arms; as the penalty grows its free modes,
 // trim and root loads converge to the case-file model's.
 #include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/loads/bulk_data_export.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/stick_fe.hpp"
@@ -457,6 +458,58 @@ TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
   }
   // The trim reads back too.
   EXPECT_NEAR(trim(m6).angle_of_attack_rad, trim(model).angle_of_attack_rad, 1e-5 * std::abs(trim(model).angle_of_attack_rad));
+}
+
+
+// CAERO1: a Nastran surface whose lattice boxes come from the deck. Boxes
+// laid exactly on its strips' planform (one CAERO1 per strip, the strip's
+// chord, NCHORD the lattice's chordwise count) give the lattice the strips
+// give: the same aerodynamic influence and aero stiffness to round-off.
+TEST(StickAircraft, CAERO1BoxesOnTheStripsPlanformAreTheStripsLattice) {
+  Aircraft strips = deck_aircraft(1e6);
+  strips.aerodynamics.method = AeroMethod::VortexLattice;
+  strips.aerodynamics.carry_through = false;
+  Aircraft boxes = strips;
+  int id = 7000;
+  for (Beam& b : boxes.beams) {
+    if (b.strips.empty()) continue;
+    const Vector3d root = b.reference_axis_m.front();
+    const Vector3d along = (b.reference_axis_m.back() - root).normalized();
+    for (const Strip& st : b.strips) {
+      AeroPanels p;
+      p.id = ++id;
+      const Vector3d lead = -st.ref_axis_chord_fraction * st.chord_m * Vector3d::UnitX();
+      p.root_leading_edge_m = root + (st.span_station_m - 0.5 * st.span_width_m) * along + lead;
+      p.tip_leading_edge_m = root + (st.span_station_m + 0.5 * st.span_width_m) * along + lead;
+      p.root_chord_m = p.tip_chord_m = st.chord_m;
+      p.span_fractions = {0.0, 1.0};
+      p.chordwise = strips.aerodynamics.chordwise_panels;
+      boxes.stick->model.aero_panels.push_back(p);
+      b.caero.push_back(p.id);
+    }
+  }
+  const LinearModel ms(strips), mb(boxes);
+  ASSERT_EQ(ms.strips().size(), mb.strips().size());
+  const double q = ms.aero_influence().cwiseAbs().maxCoeff(), k = ms.aero_stiffness().cwiseAbs().maxCoeff();
+  EXPECT_LE((ms.aero_influence() - mb.aero_influence()).cwiseAbs().maxCoeff(), 1e-12 * q);
+  EXPECT_LE((ms.aero_stiffness() - mb.aero_stiffness()).cwiseAbs().maxCoeff(), 1e-12 * k);
+  EXPECT_LE((ms.gust_force() - mb.gust_force()).cwiseAbs().maxCoeff(), 1e-12 * ms.gust_force().cwiseAbs().maxCoeff());
+  // Read from bulk data: the cards, and an AEFACT's uneven spanwise cuts.
+  const StickModel read = read_bulk_data_text(
+      "GRID,1,,0.,0.,0.\nAEFACT,90,0.,0.25,1.\nCAERO1,5,,,,3,90\n,1.,2.,0.,2.,1.5,6.,0.1,1.\n"
+      "CAERO1,6,,,2,4\n,1.,-2.,0.,2.,1.5,-6.,0.1,1.\nPAERO1,1\n", "caero.bdf");
+  ASSERT_EQ(read.aero_panels.size(), 2u);
+  EXPECT_EQ(read.aero_panels[0].span_fractions, (std::vector<double>{0.0, 0.25, 1.0}));
+  EXPECT_EQ(read.aero_panels[0].chordwise, 3);
+  EXPECT_EQ(read.aero_panels[1].span_fractions, (std::vector<double>{0.0, 0.5, 1.0}));
+  EXPECT_EQ(read.aero_panels[1].tip_leading_edge_m, Vector3d(1.5, -6.0, 0.1));
+  EXPECT_DOUBLE_EQ(read.aero_panels[1].tip_chord_m, 1.0);
+  EXPECT_TRUE(read.ignored_cards.empty());
+  // And written back, the same boxes.
+  const StickModel again = read_bulk_data_text(write_bulk_data(read), "again.bdf");
+  ASSERT_EQ(again.aero_panels.size(), 2u);
+  EXPECT_EQ(again.aero_panels[0].span_fractions, read.aero_panels[0].span_fractions);
+  EXPECT_EQ(again.aero_panels[1].root_leading_edge_m, read.aero_panels[1].root_leading_edge_m);
 }
 
 }  // namespace

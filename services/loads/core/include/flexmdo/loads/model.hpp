@@ -78,6 +78,11 @@ struct Beam {
   /// sections are then only stations (the arc lengths along the GRIDs, which
   /// are also its reference_axis_m); mass and stiffness are the deck's.
   std::vector<int> grids;
+  /// With a Nastran structure and the vortex lattice: the CAERO1s whose
+  /// boxes are this surface's planform (instead of its strips'); the strips
+  /// still give each box its incidence, cl0 and control (the strip nearest
+  /// the box's span station).
+  std::vector<int> caero;
   double incidence_rad = 0;      ///< surfaces: root incidence to the body x axis
   double downwash_gradient = 0;  ///< horizontal tails: d(epsilon)/d(alpha) of the wing, [0, 1)
   std::vector<Section> sections; ///< >= 2, the first at the root (station 0)

@@ -99,6 +99,19 @@ struct Constraint {
   CardSource source;
 };
 
+/// CAERO1: a flat trapezoid of lattice boxes; leading-edge points 1 (root)
+/// and 4 (tip) in basic, chords along basic x; the spanwise and chordwise
+/// divisions as fractions from 0 to 1 (equal from NSPAN, NCHORD, or the
+/// spanwise ones from an AEFACT).
+struct AeroPanels {
+  int id = 0;
+  Eigen::Vector3d root_leading_edge_m = Eigen::Vector3d::Zero(), tip_leading_edge_m = Eigen::Vector3d::Zero();
+  double root_chord_m = 0, tip_chord_m = 0;
+  std::vector<double> span_fractions;
+  int chordwise = 1;
+  CardSource source;
+};
+
 struct StickModel {
   std::string source;                       ///< the main file
   std::vector<StickNode> nodes;             ///< in file order
@@ -108,6 +121,7 @@ struct StickModel {
   std::vector<NodeMassMatrix> mass_matrices;  ///< CONM1
   std::vector<RigidLink> rigid_links;
   std::vector<Constraint> constraints;
+  std::vector<AeroPanels> aero_panels;        ///< CAERO1: the vortex lattice's boxes
   /// Cards the model does not use, with their count (listed once, not errors).
   std::map<std::string, int> ignored_cards;
 };
