@@ -537,14 +537,13 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
     m.id = f.integer(0);
     m.source = named(*c, m.id);
     m.node = f.integer(1);
-    const StickNode& g = grid(m.node, m.source, "G");
+    grid(m.node, m.source, "G");  // the GRID must exist
     const int cid = f.integer(2, 0);
     std::size_t k = 3;
     for (int i = 0; i < 6; ++i) {
       for (int j = 0; j <= i; ++j, ++k) m.mass(i, j) = m.mass(j, i) = f.real(k, 0);
     }
     // CID: the system the matrix is given in (0 or blank: basic).
-    (void)g;
     const Matrix3d axes = frame_of(cid, m.source).axes;
     Eigen::Matrix<double, 6, 6> r = Eigen::Matrix<double, 6, 6>::Zero();
     r.topLeftCorner<3, 3>() = axes;

@@ -286,7 +286,6 @@ void LinearModel::stick_mass(Assembly& ws) {
 // rotation parts separately, and a part of full rank not at all.
 void LinearModel::stick_mass_axes(const Assembly& ws, MatrixXd& basis, std::vector<DofInfo>& info) const {
   const auto& fe = ws.fe;
-  const StickStructure& st = *aircraft_.stick;
   std::unordered_map<int, std::vector<int>> columns;  // GRID id -> model columns
   std::vector<int> order;
   for (std::size_t k = 0; k < fe.dofs.size(); ++k) {
@@ -338,7 +337,6 @@ void LinearModel::stick_mass_axes(const Assembly& ws, MatrixXd& basis, std::vect
       turn(cols);
     }
   }
-  (void)st;
 }
 
 }  // namespace flexmdo::loads
