@@ -65,6 +65,23 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
           {"wall_s", wall}, {"model_build_s", build}, {"cvode_steps", steps}, {"stable", r.stability.stable}};
 }
 
+// One example case file (its structure from sections, a polyline, or a
+// Nastran deck), one 60 m up gust: model build and whole analysis.
+nlohmann::json run_example(const std::string& path) {
+  Aircraft a = read_case_file(path);
+  a.gust.up_and_down = false;
+  a.gust.gradients_m = {60.0};
+  const auto b0 = Clock::now();
+  const LinearModel model(a);
+  const double build = std::chrono::duration<double>(Clock::now() - b0).count();
+  const auto t0 = Clock::now();
+  const AnalysisResult r = analyze(a, 1);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  return {{"case", std::filesystem::path(path).filename().string()}, {"structure", a.stick ? "Nastran deck" : "sections"},
+          {"model_dofs", model.size()}, {"model_build_s", build}, {"wall_s", wall},
+          {"first_wing_bending_hz", r.first_wing_bending_hz}, {"stable", r.stability.stable}};
+}
+
 // A transport-like stick deck of `nodes` GRIDs: a fuselage chain with two
 // swept, dihedralled wings and a tail as branches, a CONM2 on every node and
 // the engines on RBE2-tied pylons; free-free (no SPC).
@@ -191,6 +208,21 @@ int main(int argc, char** argv) {
     std::printf("%-24s %7d %8d %12ld %18.3f %14.3f %11.1f\n", j["case"].get<std::string>().c_str(), j["nodes"].get<int>(),
                 j["dofs"].get<int>(), j["stiffness_nonzeros"].get<long>(), j["import_assembly_s"].get<double>(),
                 j["modes_20_s"].get<double>(), j["peak_rss_MiB"].get<double>());
+  }
+  std::printf("\nThe example aircraft by its three structures (one 60 m gust, 1 thread)\n");
+  std::printf("%-24s %14s %6s %10s %10s %12s %11s\n", "case", "structure", "DOFs", "build [s]", "wall [s]",
+              "wing f1 [Hz]", "peak [MiB]");
+  for (const char* name : {"bizjet.yaml", "kinked-wing.yaml", "stick-aircraft.yaml"}) {
+    const std::string example = std::string(FLEXMDO_SOURCE_DIR) + "/examples/" + name;
+    const auto j = in_child_run(name, [&] { return run_example(example); });
+    all["example_structures"].push_back(j);
+    if (j.contains("error")) {
+      std::printf("%-24s error: %s\n", name, j["error"].get<std::string>().c_str());
+      continue;
+    }
+    std::printf("%-24s %14s %6d %10.4f %10.3f %12.3f %11.1f\n", name, j["structure"].get<std::string>().c_str(),
+                j["model_dofs"].get<int>(), j["model_build_s"].get<double>(), j["wall_s"].get<double>(),
+                j["first_wing_bending_hz"].get<double>(), j["peak_rss_MiB"].get<double>());
   }
   std::filesystem::create_directories(FLEXMDO_BENCH_DIR);
   const std::string out = std::string(FLEXMDO_BENCH_DIR) + "/loads.json";
