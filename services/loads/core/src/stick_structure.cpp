@@ -13,6 +13,7 @@
 #include "flexmdo/util/errors.hpp"
 
 #include <deque>
+#include <set>
 #include <unordered_map>
 
 namespace flexmdo::loads {
@@ -176,7 +177,12 @@ void LinearModel::stick_stiffness(Assembly& ws) {
     next[a].push_back(b);
     next[b].push_back(a);
   };
-  for (const auto& e : st.model.beams) join(index.at(e.node_a), index.at(e.node_b));
+  std::set<std::pair<int, int>> elements;  // the node pairs an element joins, lower index first
+  for (const auto& e : st.model.beams) {
+    const int a = index.at(e.node_a), b = index.at(e.node_b);
+    join(a, b);
+    elements.insert({std::min(a, b), std::max(a, b)});
+  }
   for (const auto& r : st.model.rigid_links) {
     for (int d : r.dependent) join(index.at(r.independent), index.at(d));
   }
@@ -200,12 +206,7 @@ void LinearModel::stick_stiffness(Assembly& ws) {
       const int a = index.at(grids[i]), c = index.at(grids[i + 1]);
       const std::string cut = "beams[" + std::to_string(b) + "] '" + beams[b].name + "': the cut between GRID " +
                               std::to_string(grids[i]) + " and GRID " + std::to_string(grids[i + 1]);
-      bool element = false;
-      for (const auto& e : st.model.beams) {
-        element = element || (index.at(e.node_a) == a && index.at(e.node_b) == c) ||
-                  (index.at(e.node_a) == c && index.at(e.node_b) == a);
-      }
-      if (!element) {
+      if (elements.count({std::min(a, c), std::max(a, c)}) == 0) {
         throw InvalidInput(cut + ": no CBAR or CBEAM joins them; consecutive GRIDs of a chain are an element's ends "
                            "(a rigid link carries no spring force to report)");
       }
