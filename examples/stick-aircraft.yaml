@@ -7,9 +7,12 @@
 #
 #   build/bin/flexmdo-loads analyze examples/stick-aircraft.yaml --out DIR
 #
-# The loads only: the closed loop (flexmdo-orchestrator) needs an aft
-# fuselage it can replace with the condensation's matrices, which a Nastran
-# structure does not take yet.
+# The closed loop runs on it as on bizjet.yaml (its materials, sections and
+# study blocks below): the aft fuselage chain (GRIDs 1, 201 .. 210) is what
+# the condensation's matrices replace, its elements keeping only E A
+# (docs/orchestrator.md, "A Nastran aircraft"):
+#
+#   build/bin/flexmdo-orchestrator run examples/stick-aircraft.yaml --out DIR --in-process
 aircraft:
   name: bizjet-stick
   description: the example twin-jet, structure from Nastran bulk data
@@ -134,3 +137,47 @@ loads_options:
 # Materials of the aft fuselage panels: the paper's Table 2 moduli and
 # densities, with ASSUMED ply thickness and strengths (the paper gives none):
 # ply 0.25 mm, X = Y = 600 MPa, S = 90 MPa; foam 1.0 MPa compression, 0.8 MPa shear.
+materials:
+  ply: {name: carbon fabric, e1_Pa: 45.0e9, e2_Pa: 45.0e9, g12_Pa: 4.0e9, nu12: 0.03,
+        density_kg_per_m3: 1561, ply_thickness_m: 0.25e-3,
+        xt_Pa: 600.0e6, xc_Pa: 600.0e6, yt_Pa: 600.0e6, yc_Pa: 600.0e6, s12_Pa: 90.0e6}
+  core: {name: foam, e_Pa: 75.0e6, g_Pa: 24.0e6, density_kg_per_m3: 52,
+         compressive_strength_Pa: 1.0e6, shear_strength_Pa: 0.8e6}
+
+# Section sizing (flexmdo-section-sizer, docs/section.md). ASSUMED outline: a
+# 1.6 m cabin section for the first 2 m of the aft fuselage, tapering to
+# 0.7 m at the tail cone (the deck's aft CBAR properties fall as radius^3).
+sections:
+  outline:
+    panel_count: 12
+    station_m: [0, 2.0, 7.1]
+    half_width_m: [0.80, 0.80, 0.35]
+    half_height_m: [0.80, 0.80, 0.35]
+  min_frame_pitch_m: 0.1
+  safety_factor: 1.5
+  frame: {model: shanley}
+  concepts:
+    - {concept: sandwich}                        # Lmax: the length left (the paper)
+    - {concept: stiffened, max_frame_pitch_m: 2.0}
+
+# The closed loop (flexmdo-orchestrator, docs/orchestrator.md). ASSUMED:
+# 100 kg of the CONM2 masses on the aft GRIDs 201 .. 210 are its structure
+# (skins and frames); the condensed structure of each design replaces it,
+# the rest (systems, furnishing) stays. The engines hang on their own GRIDs
+# (RBE2 pylons) and stay as the deck has them.
+#
+# The sandwich concept converges in 3 iterations. The stiffened one (add it
+# to concepts) does not within 6 here: its designs of equal mass and layout
+# differ in stiffness by 4 to 23 %, and the aft root's axial force, a
+# dynamic load in the deck (engines and tails rocking fore and aft on the
+# bending aft fuselage; the case-file beams are rigid axially), moves 3 to
+# 19 % with them (docs/orchestrator.md, "A Nastran aircraft").
+study:
+  concepts: [sandwich]
+  max_iterations: 6
+  mass_tolerance: 0.01
+  root_load_tolerance: 0.02
+  layout_tolerance_m: 0.02
+  layout_keep_tolerance: 0.02     # keep last iteration's pitch if at most 2 % heavier per length
+  loads_reuse_tolerance: 0.005
+  structural_mass_in_beam_kg: 100

@@ -31,6 +31,21 @@ inline std::string write_example_case(const std::string& dir, const std::string&
   return path;
 }
 
+/// DIR/case.in.yaml: examples/stick-aircraft.yaml (the Nastran aircraft)
+/// with its `study:` replaced by `study`, naming its deck where it is.
+inline std::string write_stick_case(const std::string& dir, const std::string& study) {
+  const std::string examples = std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/";
+  std::string text = read_text_file(examples + "stick-aircraft.yaml");
+  text = text.substr(0, text.find("\nstudy:")) + "\nstudy:\n" + study;
+  const std::string key = "nastran_bulk_data: stick-aircraft.bdf";
+  const auto at = text.find(key);
+  EXPECT_NE(at, std::string::npos) << key;
+  text.replace(at, key.size(), "nastran_bulk_data: " + examples + "stick-aircraft.bdf");
+  const std::string path = dir + "/case.in.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
 inline nlohmann::json results(const std::string& dir) {
   return nlohmann::json::parse(read_text_file(dir + "/results.json"));
 }

@@ -4,6 +4,8 @@
 #include "flexmdo/dds/service_main.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
+#include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/structure.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
@@ -89,7 +91,18 @@ int serve_studies(const RunOptions& o) {
             if (std::filesystem::exists(run.study_dir + "/study.sqlite")) {
               throw InvalidInput("StudyRequest.study_dir = " + run.study_dir + " already holds a study; set resume");
             }
-            std::ofstream(run.case_path) << req.case_yaml();
+            // A Nastran case's deck travels in the request; the case reads it
+            // from the study folder, never a path of this host the case names.
+            std::string text = req.case_yaml();
+            if (case_names_deck(text)) {
+              if (req.nastran_bulk_data().empty()) {
+                throw InvalidInput("StudyRequest.nastran_bulk_data is empty, but case_yaml names a nastran_bulk_data "
+                                   "deck; the deck travels in the request (flexmdo-orchestrator submit sends it)");
+              }
+              std::ofstream(run.study_dir + "/" + kStudyDeckFile) << req.nastran_bulk_data();
+              text = case_text_naming_deck(text, kStudyDeckFile, "StudyRequest.case_yaml");
+            }
+            std::ofstream(run.case_path) << text;
           }
           const StudyResult r = study(run, *disciplines);
           rep.study_id(r.study_id);
@@ -113,7 +126,16 @@ int check_case(const std::string& case_path) {
 
 int submit_study(const RunOptions& o, double timeout_s) {
   StudyRequest req;
-  req.case_yaml(read_text_file(o.case_path));
+  std::string text = read_text_file(o.case_path);
+  if (case_names_deck(text)) {
+    // The deck as the loads service gets it too: written back, one text.
+    const loads::Aircraft aircraft = loads::read_case_file(o.case_path);
+    if (aircraft.stick) {
+      req.nastran_bulk_data(loads::write_bulk_data(aircraft.stick->model));
+      text = case_text_naming_deck(text, kStudyDeckFile, o.case_path);
+    }
+  }
+  req.case_yaml(text);
   req.case_name(o.case_path);
   req.study_dir(o.study_dir);  // the serve takes a relative folder below its studies root
   req.resume(o.resume);

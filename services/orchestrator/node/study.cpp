@@ -5,6 +5,7 @@
 #include "loads_node.hpp"
 
 #include "flexmdo/loads/analysis.hpp"
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/structure.hpp"
 #include "flexmdo/dds/request_reply.hpp"
@@ -25,6 +26,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <set>
 
 namespace flexmdo::orchestrator {
@@ -33,6 +35,24 @@ namespace fs = std::filesystem;
 
 // ---------------------------------------------------------------- the case
 
+namespace {
+// The key and its value: plain, or quoted (block or flow style).
+const std::regex kDeckKey(R"((nastran_bulk_data\s*:[ \t]*)("[^"\n]*"|'[^'\n]*'|[^\s,}#]+))");
+}  // namespace
+
+bool case_names_deck(const std::string& text) { return std::regex_search(text, kDeckKey); }
+
+std::string case_text_naming_deck(const std::string& text, const std::string& deck_file, const std::string& where) {
+  const auto begin = std::sregex_iterator(text.begin(), text.end(), kDeckKey);
+  const auto count = std::distance(begin, std::sregex_iterator());
+  if (count != 1) {
+    throw InvalidInput(where + ": the key nastran_bulk_data appears " + std::to_string(count) +
+                       " times in the case's text; a Nastran aircraft names its deck once (aircraft.nastran_bulk_data)");
+  }
+  const std::smatch m = *begin;
+  return text.substr(0, m.position(2)) + deck_file + text.substr(m.position(2) + m.length(2));
+}
+
 StudyCase read_study_case(const std::string& path) {
   StudyCase c;
   c.path = path;
@@ -40,11 +60,6 @@ StudyCase read_study_case(const std::string& path) {
   // Parsed once, the aircraft read once; every discipline gets its part.
   const YAML::Node root = load_yaml(c.text, path);
   c.aircraft = loads::read_case_yaml(root, path);
-  if (c.aircraft.stick) {
-    throw InvalidInput(path + ": aircraft.nastran_bulk_data: the closed loop replaces the aft fuselage's stiffness "
-                       "and mass with the condensation's, which a Nastran structure does not take yet; run the "
-                       "loads alone with flexmdo-loads analyze " + path + " (docs/loads.md#nastran-aircraft)");
-  }
   c.sections = section::read_section_case(root, c.aircraft, path);
   c.condensation = condensation::request_from_case(root, loads::aft_fuselage_stations_m(c.aircraft), path);
   if (root["study"]) {
@@ -595,10 +610,16 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
     }
     if (auto id = record.get("study_id")) result.study_id = *id;
   } else {
-    record.set("case_text", c.text);
+    // A Nastran aircraft's deck goes into the folder, and its case names it there.
+    std::string stored = c.text;
+    if (c.aircraft.stick) {
+      std::ofstream(s.study_dir + "/" + kStudyDeckFile) << loads::write_bulk_data(c.aircraft.stick->model);
+      stored = case_text_naming_deck(c.text, kStudyDeckFile, c.path);
+    }
+    record.set("case_text", stored);
     record.set("case_path", c.path);
     record.set("study_id", result.study_id);
-    std::ofstream(s.study_dir + "/case.yaml") << c.text;
+    std::ofstream(s.study_dir + "/case.yaml") << stored;
   }
   record.set("transport", disciplines.transport());
   if (s.print) {

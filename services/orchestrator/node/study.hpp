@@ -31,6 +31,17 @@ struct StudyCase {
 /// the defaults of StudyOptions). Strict: names file, line, key and range.
 StudyCase read_study_case(const std::string& path);
 
+/// A Nastran aircraft's deck in a study folder, beside case.yaml: written
+/// there (INCLUDEs resolved) when the study starts, and sent in a
+/// StudyRequest, so the folder resumes and a remote serve runs it alone.
+inline constexpr const char* kStudyDeckFile = "aircraft.bdf";
+/// Whether the case's text has the key aircraft.nastran_bulk_data.
+bool case_names_deck(const std::string& text);
+/// The case's text with the value of its nastran_bulk_data key replaced by
+/// `deck_file` (comments and layout kept). InvalidInput naming `where` if
+/// the key is not there exactly once.
+std::string case_text_naming_deck(const std::string& text, const std::string& deck_file, const std::string& where);
+
 struct StudySettings {
   std::string study_dir;
   std::string study_id;  ///< default: the study folder's name

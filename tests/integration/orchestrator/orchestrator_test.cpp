@@ -167,6 +167,19 @@ TEST_F(StudyOverDds, ServeRunsASubmittedStudy) {
   EXPECT_EQ(again.wait(60), 2) << again.output();
   EXPECT_NE(again.output().find("already holds a study"), std::string::npos) << again.output();
   EXPECT_TRUE(serve.running());
+  // A Nastran aircraft: submit sends the deck with the case (the serve's
+  // host need not have it), the serve puts it in the study folder, and the
+  // study is the in-process one's.
+  const std::string nastran_dir = temp_dir("nastran-case");
+  const std::string stick = flexmdo::testing::write_stick_case(nastran_dir, kSandwich);
+  ChildProcess local({bin("flexmdo-orchestrator"), "run", stick, "--out", nastran_dir + "/in-process", "--in-process", "--quiet"});
+  ASSERT_EQ(local.wait(120), 0) << local.output();
+  ChildProcess nastran = orchestrator({"submit", stick, "--out", "nastran"});
+  ASSERT_EQ(nastran.wait(120), 0) << nastran.output() << serve.output();
+  EXPECT_TRUE(fs::exists(dir_ + "/nastran/aircraft.bdf"));
+  EXPECT_NE(flexmdo::read_text_file(dir_ + "/nastran/case.yaml").find("nastran_bulk_data: aircraft.bdf"), std::string::npos);
+  expect_same_design(results(nastran_dir + "/in-process"), results(dir_ + "/nastran"));
+  fs::remove_all(nastran_dir);
 }
 
 TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {

@@ -636,7 +636,9 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
 using free_field::Card;
 
 std::string write_bulk_data(const StickModel& model) {
-  std::string out = "$ flexmdo: " + model.source + " as read (free field, SI)\nBEGIN BULK\n";
+  // No file name: the same model gives the same text wherever it was read from
+  // (a study folder's copy of a deck is the same LoadsRequest as the deck).
+  std::string out = "$ flexmdo: a stick model written back as read (free field, SI)\nBEGIN BULK\n";
   // Displacement systems other than basic: a CORD2R each (origin, z, x in basic).
   std::map<int, int> cd_of;  // node index -> CORD2R id
   int next_cord = 900000;

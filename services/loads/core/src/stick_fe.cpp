@@ -143,7 +143,7 @@ Eigen::Matrix<double, 6, 6> rigid_mass_about_node(const PointMass& pm) {
   return t.transpose() * cg * t;
 }
 
-StickMatrices assemble_stick(const StickModel& model) {
+StickMatrices assemble_stick(const StickModel& model, const StickAssemblyOptions& options) {
   StickMatrices out;
   const int nn = static_cast<int>(model.nodes.size());
   if (nn == 0) throw InvalidInput(model.source + ": the model has no GRID");
@@ -198,8 +198,16 @@ StickMatrices assemble_stick(const StickModel& model) {
     Matrix12d offsets = Matrix12d::Identity();
     offsets.block<3, 3>(0, 3) = -skew(e.offset_a_m);
     offsets.block<3, 3>(6, 9) = -skew(e.offset_b_m);
-    const Matrix12d kb = g.transpose() * offsets.transpose() * t.transpose() * released(local_stiffness(p, l), e) * t *
-                         offsets * g;
+    Matrix12d kl = released(local_stiffness(p, l), e);
+    if (options.axial_only_elements.count(e.id) != 0) {
+      // Axial terms stay as the pin flags left them (uncoupled from the rest).
+      const double k00 = kl(0, 0), k06 = kl(0, 6), k66 = kl(6, 6);
+      kl.setZero();
+      kl(0, 0) = k00;
+      kl(6, 6) = k66;
+      kl(0, 6) = kl(6, 0) = k06;
+    }
+    const Matrix12d kb = g.transpose() * offsets.transpose() * t.transpose() * kl * t * offsets * g;
     const int at[2] = {6 * a, 6 * b};
     for (int i = 0; i < 2; ++i) {
       for (int j = 0; j < 2; ++j) add_block(kt, at[i], at[j], kb.block<6, 6>(6 * i, 6 * j));

@@ -35,7 +35,24 @@ const char* const kComponent[6] = {"T1", "T2", "T3", "R1", "R2", "R3"};
 void LinearModel::stick_number_dofs(Assembly& ws) {
   const StickStructure& st = *aircraft_.stick;
   const auto& beams = aircraft_.beams;
+  // The aft chain's elements (between its consecutive GRIDs): an override
+  // of the aft fuselage replaces their bending, shear and torsion, and they
+  // keep their E A, which the override (no axial DOF) does not give.
+  StickAssemblyOptions axial_only;
+  if (ws.aft >= 0) {
+    const auto& g = beams[ws.aft].grids;
+    std::set<std::pair<int, int>> pairs;
+    for (std::size_t i = 0; i + 1 < g.size(); ++i) pairs.insert(std::minmax(g[i], g[i + 1]));
+    for (const auto& e : st.model.beams) {
+      if (pairs.count(std::minmax(e.node_a, e.node_b)) != 0) axial_only.axial_only_elements.insert(e.id);
+    }
+  }
   ws.fe = assemble_stick(st.model);
+  if (ws.aft >= 0) {
+    StickMatrices rest = assemble_stick(st.model, axial_only);
+    ws.fe_aft_springs = ws.fe.stiffness - rest.stiffness;
+    if (ws.overridden) ws.fe = std::move(rest);
+  }
   const auto& fe = ws.fe;
   const int nn = static_cast<int>(fe.node_ids.size());
   std::unordered_map<int, int> index;
@@ -196,6 +213,7 @@ void LinearModel::stick_stiffness(Assembly& ws) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(kt_sparse, c); it; ++it) kt(it.row(), mc) += it.value();
   }
   for (int n = 0; n < nn; ++n) kt.middleRows(6 * n, 6) = node_axes(st.model.nodes[n]) * kt.middleRows(6 * n, 6);
+  stick_aft_fuselage(ws, kt);
 
   outboard_.assign(stations_.size(), std::vector<char>(nn, 0));
   ws.lrfull = MatrixXd::Zero(6 * static_cast<int>(stations_.size()), ws.n);
@@ -243,6 +261,66 @@ void LinearModel::stick_stiffness(Assembly& ws) {
   }
 }
 
+// The aft chain's own springs in the override layout (stations 1 .. n-1 x
+// TY, TZ, RX, RY, RZ at its GRIDs, root held). With an override, its
+// stiffness acts on the GRIDs' motion relative to the root GRID's rigid
+// motion (self-equilibrated), and `spring_forces` (6 per GRID, body axes)
+// gets the forces it puts on each labelled GRID and their reaction at the root.
+void LinearModel::stick_aft_fuselage(Assembly& ws, MatrixXd& spring_forces) {
+  if (ws.aft < 0) return;
+  const auto& beams = aircraft_.beams;
+  const Beam& aft = beams[ws.aft];
+  own_aft_.source = "Nastran bulk data";
+  for (std::size_t i = 1; i < aft.sections.size(); ++i) {
+    for (DofKind k : kAftLayout) own_aft_.labels.push_back({static_cast<int>(i), aft.sections[i].station_m, k});
+  }
+  if (ws.overridden) {
+    // Each labelled GRID: 6 independent DOFs of its own, so the labels are its motion.
+    std::unordered_map<int, int> free_dofs;
+    for (const auto& d : ws.fe.dofs) ++free_dofs[d.node];
+    std::set<int> dependent;
+    for (const auto& r : aircraft_.stick->model.rigid_links) dependent.insert(r.dependent.begin(), r.dependent.end());
+    for (std::size_t i = 1; i < aft.grids.size(); ++i) {
+      const int id = aft.grids[i];
+      if (free_dofs[id] != 6 || dependent.count(id) != 0) {
+        throw InvalidInput("aft_fuselage_override: GRID " + std::to_string(id) + " of beam '" + aft.name + "' (grids[" +
+                           std::to_string(i) + "]) is " + (dependent.count(id) != 0 ? "dependent in an RBE2" : "constrained") +
+                           "; the override's labels are the motion of its GRIDs after the root, each with its 6 DOFs "
+                           "free and independent");
+      }
+    }
+  }
+  MatrixXd kaft = MatrixXd::Zero(ws.n, ws.n);
+  for (int c = 0; c < ws.fe_aft_springs.outerSize(); ++c) {
+    const int mc = ws.fe_column[c];
+    if (mc < 0) continue;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(ws.fe_aft_springs, c); it; ++it) {
+      const int mr = ws.fe_column[it.row()];
+      if (mr >= 0) kaft(mr, mc) += it.value();
+    }
+  }
+  const MatrixXd rows = ws.label_rows(own_aft_.labels, Assembly::LabelMotion::Elastic);
+  own_aft_.stiffness = rows * kaft * rows.transpose();
+  if (!ws.overridden) return;
+  const auto& ov = *aircraft_.aft_fuselage_override;
+  const MatrixXd rel_rows = ws.label_rows(ov.labels, Assembly::LabelMotion::RelativeToRoot);
+  const MatrixXd ksym = 0.5 * (ov.stiffness + ov.stiffness.transpose());
+  ws.kov_full = rel_rows.transpose() * ksym * rel_rows;
+  ws.kfull += ws.kov_full;
+  const MatrixXd g = ksym * rel_rows;  // the spring force on each label
+  const int root = ws.node_id[ws.aft][0];
+  for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+    const auto& l = ov.labels[k];
+    const int node = ws.node_id[ws.aft][l.station_id];
+    const Vector3d axis = label_axis(l.kind);
+    const MatrixXd f = axis * g.row(static_cast<int>(k));
+    const int part = label_is_rotation(l.kind) ? 3 : 0;
+    spring_forces.middleRows(6 * node + part, 3) += f;
+    spring_forces.middleRows(6 * root + part, 3) -= f;
+    if (part == 0) spring_forces.middleRows(6 * root + 3, 3) -= skew(ws.fe_pos[node] - ws.fe_pos[root]) * f;
+  }
+}
+
 // Each GRID's masses (lumped and rigid, about the GRID) with their full
 // kinematics, their gravity, and the same for force summation.
 void LinearModel::stick_mass(Assembly& ws) {
@@ -251,6 +329,13 @@ void LinearModel::stick_mass(Assembly& ws) {
   const int nn = static_cast<int>(fe.node_ids.size());
   ws.mfull = MatrixXd::Zero(ws.n, ws.n);
   ws.q0full = Eigen::VectorXd::Zero(ws.n);
+  // The aft chain's GRIDs after its root: their masses are the aft
+  // fuselage's own (label layout), which an override's mass replaces.
+  std::vector<char> aft_node(nn, 0);
+  if (ws.aft >= 0) {
+    for (std::size_t i = 1; i < ws.node_id[ws.aft].size(); ++i) aft_node[ws.node_id[ws.aft][i]] = 1;
+  }
+  MatrixXd maft = MatrixXd::Zero(ws.n, ws.n);
   std::vector<Eigen::Matrix<double, 6, 6>> blocks(nn, Eigen::Matrix<double, 6, 6>::Zero());  // block diagonal
   for (int c = 0; c < fe.full_mass.outerSize(); ++c) {
     for (Eigen::SparseMatrix<double>::InnerIterator it(fe.full_mass, c); it; ++it) {
@@ -261,6 +346,10 @@ void LinearModel::stick_mass(Assembly& ws) {
     const Eigen::Matrix<double, 6, 6> g = node_axes(st.model.nodes[n]);
     const Eigen::Matrix<double, 6, 6> body = g * blocks[n] * g.transpose();
     if (body.cwiseAbs().maxCoeff() == 0) continue;
+    if (aft_node[n]) {
+      maft += ws.fe_jel[n].transpose() * body * ws.fe_jel[n];
+      if (ws.overridden) continue;
+    }
     const MatrixXd j = rigid_kinematics(ws.fe_pos[n], ws.n) + ws.fe_jel[n];
     ws.mfull += j.transpose() * body * j;
     inertia_.push_back({n, Vector3d::Zero(), body, j});
@@ -274,6 +363,34 @@ void LinearModel::stick_mass(Assembly& ws) {
     app.force0 = wrench.head<3>();
     app.moment0 = wrench.tail<3>();
     applications_.push_back(app);
+  }
+  if (ws.aft >= 0) {
+    const MatrixXd rows = ws.label_rows(own_aft_.labels, Assembly::LabelMotion::Elastic);
+    own_aft_.mass = rows * maft * rows.transpose();
+  }
+  if (ws.overridden) {
+    add_override_mass(ws);
+    // The override has no axial DOF, but the deck's aft GRIDs move along x
+    // (with an elastic root, or off the pitch axis): each carries the
+    // override's heave mass of its station (its TZ rows' sum, what a rigid
+    // heave of the labels gives) along x too, as a rigid body would.
+    const auto& ov = *aircraft_.aft_fuselage_override;
+    std::vector<double> heave(aircraft_.beams[ws.aft].sections.size(), 0.0);
+    for (std::size_t r = 0; r < ov.labels.size(); ++r) {
+      if (ov.labels[r].kind != DofKind::TranslationZ) continue;
+      for (std::size_t c = 0; c < ov.labels.size(); ++c) {
+        if (ov.labels[c].kind == DofKind::TranslationZ) heave[ov.labels[r].station_id] += 0.5 * (ov.mass(r, c) + ov.mass(c, r));
+      }
+    }
+    for (std::size_t i = 1; i < heave.size(); ++i) {
+      if (!(heave[i] > 0)) continue;
+      const int n = ws.node_id[ws.aft][i];
+      Eigen::Matrix<double, 6, 6> body = Eigen::Matrix<double, 6, 6>::Zero();
+      body(0, 0) = heave[i];
+      const MatrixXd j = rigid_kinematics(ws.fe_pos[n], ws.n) + ws.fe_jel[n];
+      ws.mfull += j.transpose() * body * j;
+      inertia_.push_back({n, Vector3d::Zero(), body, j});
+    }
   }
   weight_N_ = mass_kg_ * kGravity_m_per_s2;
 }

@@ -37,10 +37,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   }
   if (aircraft_.stick) {
     // The structure from bulk data (stick_structure.cpp).
-    if (aircraft_.aft_fuselage_override) {
-      throw InvalidInput("aft_fuselage_override: the aircraft's structure is Nastran bulk data; an override of its aft "
-                         "fuselage (the condensation's matrices) is not supported for it yet");
-    }
+    check_override(ws);
     stick_number_dofs(ws);
     stick_node_kinematics(ws);
     stick_stiffness(ws);
@@ -59,8 +56,6 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
   if (!aircraft_.stick) {
     build_aft_fuselage_matrices(ws);
     build_outboard_sets(ws);
-  } else {
-    own_aft_.source = "Nastran bulk data";
   }
   condense_massless_slopes(ws);
 }
@@ -697,42 +692,49 @@ void LinearModel::build_aft_fuselage_matrices(Assembly& ws) {
     for (std::size_t i = 1; i < beams[ws.aft].sections.size(); ++i) {
       for (DofKind k : kAftLayout) own_aft_.labels.push_back({static_cast<int>(i), beams[ws.aft].sections[i].station_m, k});
     }
-    const MatrixXd rows = ws.label_rows(own_aft_.labels, false);
+    const MatrixXd rows = ws.label_rows(own_aft_.labels, Assembly::LabelMotion::Elastic);
     // Own DOFs map one to one onto labels (+-1 entries): rows^T selects them back.
     own_aft_.stiffness = rows * ws.kaft * rows.transpose();
     own_aft_.mass = rows * ws.maft * rows.transpose();
   }
   if (ws.overridden) {
     const auto& ov = *aircraft_.aft_fuselage_override;
-    const MatrixXd jel_rows = ws.label_rows(ov.labels, false);
-    const MatrixXd jtot_rows = ws.label_rows(ov.labels, true);
+    const MatrixXd rel_rows = ws.label_rows(ov.labels, Assembly::LabelMotion::RelativeToRoot);
     const MatrixXd ksym = 0.5 * (ov.stiffness + ov.stiffness.transpose());
-    const MatrixXd msym = 0.5 * (ov.mass + ov.mass.transpose());
-    ws.kov_full = jel_rows.transpose() * ksym * jel_rows;
+    ws.kov_full = rel_rows.transpose() * ksym * rel_rows;
     ws.kfull += ws.kov_full;
-    ws.mfull += jtot_rows.transpose() * msym * jtot_rows;
-    Eigen::VectorXd accel = Eigen::VectorXd::Zero(ov.labels.size());
-    for (std::size_t k = 0; k < ov.labels.size(); ++k) {
-      if (ov.labels[k].kind == DofKind::TranslationZ) accel(k) = -kGravity_m_per_s2;
-    }
-    override_rows_ = jtot_rows;
-    override_mass_ = msym;
-    for (const auto& l : ov.labels) {
-      override_node_.push_back(ws.node_id[ws.aft][l.station_id]);
-      override_axis_.push_back(label_axis(l.kind));
-      override_rotation_.push_back(label_is_rotation(l.kind) ? 1 : 0);
-    }
-    const Eigen::VectorXd fgrav = msym * accel;  // generalized gravity on the labelled DOFs
-    ws.q0full += jtot_rows.transpose() * fgrav;
-    for (std::size_t k = 0; k < ov.labels.size(); ++k) {
-      if (ov.labels[k].kind == DofKind::TranslationZ) mass_kg_ += -fgrav(k) / kGravity_m_per_s2;
-      NodalApplication app;
-      app.node = ws.node_id[ws.aft][ov.labels[k].station_id];
-      const Vector3d axis = label_axis(ov.labels[k].kind);
-      if (label_is_rotation(ov.labels[k].kind)) app.moment0 = axis * fgrav(k);
-      else app.force0 = axis * fgrav(k);
-      applications_.push_back(app);
-    }
+    add_override_mass(ws);
+  }
+}
+
+// The override's mass on its labelled DOFs (their whole motion), its gravity
+// and the same for force summation.
+void LinearModel::add_override_mass(Assembly& ws) {
+  const auto& ov = *aircraft_.aft_fuselage_override;
+  const MatrixXd jtot_rows = ws.label_rows(ov.labels, Assembly::LabelMotion::Total);
+  const MatrixXd msym = 0.5 * (ov.mass + ov.mass.transpose());
+  ws.mfull += jtot_rows.transpose() * msym * jtot_rows;
+  Eigen::VectorXd accel = Eigen::VectorXd::Zero(ov.labels.size());
+  for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+    if (ov.labels[k].kind == DofKind::TranslationZ) accel(k) = -kGravity_m_per_s2;
+  }
+  override_rows_ = jtot_rows;
+  override_mass_ = msym;
+  for (const auto& l : ov.labels) {
+    override_node_.push_back(ws.node_id[ws.aft][l.station_id]);
+    override_axis_.push_back(label_axis(l.kind));
+    override_rotation_.push_back(label_is_rotation(l.kind) ? 1 : 0);
+  }
+  const Eigen::VectorXd fgrav = msym * accel;  // generalized gravity on the labelled DOFs
+  ws.q0full += jtot_rows.transpose() * fgrav;
+  for (std::size_t k = 0; k < ov.labels.size(); ++k) {
+    if (ov.labels[k].kind == DofKind::TranslationZ) mass_kg_ += -fgrav(k) / kGravity_m_per_s2;
+    NodalApplication app;
+    app.node = ws.node_id[ws.aft][ov.labels[k].station_id];
+    const Vector3d axis = label_axis(ov.labels[k].kind);
+    if (label_is_rotation(ov.labels[k].kind)) app.moment0 = axis * fgrav(k);
+    else app.force0 = axis * fgrav(k);
+    applications_.push_back(app);
   }
 }
 
@@ -915,7 +917,8 @@ Eigen::MatrixXd LinearModel::point_kinematics(int beam, double station_m) const 
 MatrixOverride LinearModel::aft_fuselage_matrices() const { return own_aft_; }
 
 std::string LinearModel::aft_fuselage_source() const {
-  return aircraft_.aft_fuselage_override ? aircraft_.aft_fuselage_override->source : "beam sections";
+  if (aircraft_.aft_fuselage_override) return aircraft_.aft_fuselage_override->source;
+  return own_aft_.source.empty() ? "beam sections" : own_aft_.source;  // the case's sections, or the deck
 }
 
 Eigen::VectorXd LinearModel::thrust_force(double thrust_N) const {

@@ -202,6 +202,7 @@ struct LinearModel::Assembly {
   std::vector<MatrixXd> fe_jel;       ///< per FE node: 6 x n elastic kinematics, basic (body) axes
   std::vector<Vector3d> fe_pos;       ///< per FE node: position
   std::vector<std::pair<int, int>> fe_chain;  ///< per FE node: (beam, index) of its chain (first), or (-1, -1)
+  Eigen::SparseMatrix<double> fe_aft_springs;  ///< the aft chain's bending, shear and torsion (FE DOFs)
 
   /// The 5 rigid-body DOFs of the body frame, first in every model.
   void add_rigid_dofs() {
@@ -263,12 +264,18 @@ struct LinearModel::Assembly {
     return p;
   }
 
-  MatrixXd label_rows(const std::vector<DofLabel>& labels, bool with_rigid) const {
+  /// How a labelled DOF of the aft fuselage moves: its elastic motion, the
+  /// same relative to the rigid motion of the beam's root node (what its
+  /// springs strain; equal where the root is the frame), or all of it.
+  enum class LabelMotion { Elastic, RelativeToRoot, Total };
+
+  MatrixXd label_rows(const std::vector<DofLabel>& labels, LabelMotion motion) const {
     MatrixXd rows(labels.size(), n);
     for (std::size_t k = 0; k < labels.size(); ++k) {
       const auto& l = labels[k];
       MatrixXd j = jel[aft][l.station_id];
-      if (with_rigid) j += rigid_kinematics(pos[aft][l.station_id], n);
+      if (motion == LabelMotion::Total) j += rigid_kinematics(pos[aft][l.station_id], n);
+      if (motion == LabelMotion::RelativeToRoot) j -= shifted(jel[aft][0], pos[aft][l.station_id] - pos[aft][0]);
       const Vector3d axis = label_axis(l.kind);
       rows.row(static_cast<int>(k)) = axis.transpose() * (label_is_rotation(l.kind) ? j.bottomRows<3>() : j.topRows<3>());
     }

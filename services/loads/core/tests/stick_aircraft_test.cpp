@@ -354,9 +354,191 @@ TEST(StickAircraft, BadChainsAreRefusedNamingTheGrids) {
   Aircraft unknown = deck_aircraft(1e6);
   unknown.stick->reference_grid = 777;
   EXPECT_NE(message(unknown).find("reference_grid = 777 is not a GRID"), std::string::npos) << message(unknown);
-  Aircraft overridden = deck_aircraft(1e6);
-  overridden.aft_fuselage_override = domain::StructuralMatrices{};
-  EXPECT_NE(message(overridden).find("not supported"), std::string::npos) << message(overridden);
+  Aircraft empty = deck_aircraft(1e6);
+  empty.aft_fuselage_override = domain::StructuralMatrices{};
+  EXPECT_NE(message(empty).find("has 0 DOF labels; the aft fuselage's 5 stations after the root need 25"),
+            std::string::npos) << message(empty);
+  // An override's labels are the aft GRIDs' own motion: one made dependent
+  // in an RBE2 is refused by name.
+  Aircraft linked = deck_aircraft(1e6);
+  linked.aft_fuselage_override = LinearModel(linked).aft_fuselage_matrices();
+  const int aft_grid = linked.beams[1].grids[3];
+  linked.stick->model.rigid_links.push_back({9990, linked.beams[1].grids[2], "123456", {aft_grid}, {}});
+  EXPECT_NE(message(linked).find("GRID " + std::to_string(aft_grid) + " of beam 'aft' (grids[3]) is dependent in an RBE2"),
+            std::string::npos) << message(linked);
+}
+
+// ---- The aft fuselage override (the condensation's matrices) on a deck.
+
+// A design's matrices unlike the beam's own: softer, heavier, and dense
+// (every label coupled to every other, as a condensed shell's are), still
+// symmetric and positive (semi-)definite as the condensation's are.
+MatrixOverride a_design(const MatrixOverride& own) {
+  MatrixOverride ov = own;
+  ov.source = "test design";
+  const int n = static_cast<int>(own.labels.size());
+  Eigen::MatrixXd r(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) r(i, j) = std::sin(1.0 + 0.7 * i + 1.3 * j);
+  const Eigen::MatrixXd dense = r * r.transpose() / n;
+  ov.stiffness = 0.6 * own.stiffness + 0.02 * own.stiffness.diagonal().mean() * dense;
+  ov.mass = 1.25 * own.mass;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      if (own.labels[i].kind == DofKind::TranslationZ && own.labels[j].kind == DofKind::TranslationZ) {
+        ov.mass(i, j) += 4.0 * dense(i, j);  // kg, coupled heave
+      }
+    }
+  }
+  return ov;
+}
+
+// The deck's root GRID made elastic: the body frame held at a GRID below
+// O_f, joined to GRID 1 (both fuselages' root) by a flexible post.
+Aircraft with_elastic_root(Aircraft a) {
+  StickStructure& st = *a.stick;
+  st.model.nodes.push_back({999, Vector3d(0, 0, -0.6), Eigen::Matrix3d::Identity(), {}});
+  BeamProperty post;
+  post.id = 999;
+  post.e_Pa = 70e9;
+  post.g_Pa = 27e9;
+  post.area_m2 = 1e-2;
+  post.i1_m4 = post.i2_m4 = 2e-5;  // the post's root rotation: a few per cent of the fuselage bending
+  post.j_m4 = 4e-5;
+  st.model.properties.push_back(post);
+  BeamElement e;
+  e.id = 999;
+  e.property = 999;
+  e.node_a = 999;
+  e.node_b = 1;
+  e.orientation = Vector3d::UnitY();
+  st.model.beams.push_back(e);
+  st.reference_grid = 999;
+  return a;
+}
+
+// The deck's own aft matrices are the case-file beam's (same Euler-Bernoulli
+// bending and torsion, same masses), and a design's override acts on the
+// deck as on the case-file beams: the free modes' Richardson limit in the
+// penalty, the trim and the gust's envelope at every cut agree.
+TEST(StickAircraft, AnAftFuselageOverrideActsOnTheDeckAsOnTheCaseFileBeams) {
+  Aircraft beams = beams_aircraft();
+  const MatrixOverride own = LinearModel(beams).aft_fuselage_matrices();
+  const MatrixOverride deck_own = LinearModel(deck_aircraft(1e6)).aft_fuselage_matrices();
+  EXPECT_EQ(deck_own.source, "Nastran bulk data");
+  ASSERT_EQ(deck_own.labels.size(), own.labels.size());
+  for (std::size_t k = 0; k < own.labels.size(); ++k) {
+    EXPECT_EQ(deck_own.labels[k].station_id, own.labels[k].station_id);
+    EXPECT_EQ(deck_own.labels[k].kind, own.labels[k].kind);
+    EXPECT_NEAR(deck_own.labels[k].station_m, own.labels[k].station_m, 1e-12);
+  }
+  // (1e-10: the deck's own springs are the whole chain's less its axial
+  // part, E A ~ 1e6 E I, whose round-off the difference keeps.)
+  EXPECT_LT((deck_own.stiffness - own.stiffness).norm(), 1e-10 * own.stiffness.norm());
+  EXPECT_LT((deck_own.mass - own.mass).norm(), 1e-12 * own.mass.norm());
+
+  const MatrixOverride design = a_design(own);
+  beams.aft_fuselage_override = design;
+  auto overridden = [&](double penalty) {
+    Aircraft a = deck_aircraft(penalty);
+    a.aft_fuselage_override = design;
+    return a;
+  };
+  const LinearModel reference(beams);
+  EXPECT_NEAR(LinearModel(overridden(1e6)).total_mass_kg(), reference.total_mass_kg(), 1e-9 * reference.total_mass_kg());
+  EXPECT_GT(reference.total_mass_kg(), LinearModel(beams_aircraft()).total_mass_kg() + 100);  // the design's mass counts
+  const int count = 10;
+  const auto f0 = elastic_frequencies(reference, count);
+  const auto f5 = elastic_frequencies(LinearModel(overridden(1e5)), count);
+  const auto f6 = elastic_frequencies(LinearModel(overridden(1e6)), count);
+  const auto plain = elastic_frequencies(LinearModel(beams_aircraft()), count);
+  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
+  int moved = 0;
+  for (int k = 0; k < count; ++k) {
+    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case file " << f0[k] << " Hz, deck " << f6[k]
+                                          << " Hz at 1e6, limit " << limit << " Hz";
+    moved += std::abs(f0[k] / plain[k] - 1) > 0.01 ? 1 : 0;
+  }
+  EXPECT_GE(moved, 2) << "the design's matrices hardly move the modes: the test would not see a lost override";
+
+  const Aircraft deck = overridden(1e7);
+  const AnalysisResult rb = analyze(beams, 1), rd = analyze(deck, 1);
+  EXPECT_EQ(rd.aft_fuselage_source, "test design");
+  EXPECT_NEAR(rd.trim.angle_of_attack_rad, rb.trim.angle_of_attack_rad, 1e-5 * std::abs(rb.trim.angle_of_attack_rad));
+  EXPECT_NEAR(rd.motions.at(0).load_factor_max, rb.motions.at(0).load_factor_max, 1e-4 * (rb.motions.at(0).load_factor_max - 1));
+  ASSERT_EQ(rb.envelope.size(), rd.envelope.size());
+  for (std::size_t s = 0; s < rb.envelope.size(); ++s) {
+    const auto& st = reference.stations()[s];
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(beams.beams[st.beam].role));
+    double scale = 1;
+    for (const auto& p : rb.envelope[s].points) scale = std::max(scale, std::abs(p.value));
+    for (std::size_t k = 0; k < rb.envelope[s].points.size(); ++k) {
+      const auto& pb = rb.envelope[s].points[k];
+      if (stiff(pb.quantity) == 0) continue;
+      EXPECT_NEAR(rd.envelope[s].points[k].value, pb.value, 1e-4 * scale)
+          << beams.beams[st.beam].name << " station " << st.node << " quantity " << pb.quantity;
+    }
+  }
+}
+
+// The override's springs act on the aft GRIDs' motion relative to the root
+// GRID's rigid motion: with the root elastic (the frame held elsewhere),
+// the deck's own matrices given back as an override are the deck itself,
+// while the same springs on the aft GRIDs' absolute motion would clamp the
+// aft fuselage to the frame, and without the heave mass along x the post's
+// fore-and-aft rocking would lose the aft fuselage's mass (17 % on mode 1).
+// A moderate penalty: the difference is round-off growing as the penalty
+// (1.8e-8 at 1e4, 1.3e-6 at 1e6, 3e-5 at 1e7).
+TEST(StickAircraft, AnOverrideRidesOnAnElasticRootGrid) {
+  const Aircraft deck = with_elastic_root(deck_aircraft(1e4));
+  Aircraft back = deck;
+  back.aft_fuselage_override = LinearModel(deck).aft_fuselage_matrices();
+  const LinearModel md(deck), mb(back);
+  EXPECT_NEAR(mb.total_mass_kg(), md.total_mass_kg(), 1e-12 * md.total_mass_kg());
+  const auto fd = elastic_frequencies(md, 10), fb = elastic_frequencies(mb, 10);
+  ASSERT_EQ(fb.size(), 10u);
+  for (int k = 0; k < 10; ++k) EXPECT_NEAR(fb[k] / fd[k], 1.0, 1e-7) << "mode " << k + 1;
+  const TrimResult td = trim(md), tb = trim(mb);
+  EXPECT_NEAR(tb.angle_of_attack_rad, td.angle_of_attack_rad, 1e-6 * std::abs(td.angle_of_attack_rad));
+  ASSERT_EQ(td.loads.size(), tb.loads.size());
+  for (std::size_t s = 0; s < td.loads.size(); ++s) {
+    const double scale = std::max(1.0, td.loads[s].cwiseAbs().maxCoeff());
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(tb.loads[s](c), td.loads[s](c), 1e-6 * scale) << "station " << s << " component " << c;
+  }
+  // The root does move: the same aircraft with its frame at GRID 1 is another one.
+  const auto clamped = elastic_frequencies(LinearModel(deck_aircraft(1e4)), 10);
+  double most = 0;
+  for (int k = 0; k < 10; ++k) most = std::max(most, std::abs(clamped[k] / fd[k] - 1));
+  EXPECT_GT(most, 0.01);
+}
+
+// The deck's equilibrium with a design's override and an elastic root: at
+// every cut the spring forces (the override's at the aft fuselage cuts)
+// equal force summation in the components the springs carry, and the
+// reported static loads in all six.
+TEST(StickAircraft, AnOverriddenDecksSpringLoadsAreItsForceSummation) {
+  Aircraft deck = with_elastic_root(deck_aircraft(1e3, 0.5));
+  deck.aft_fuselage_override = a_design(LinearModel(deck).aft_fuselage_matrices());
+  const LinearModel md(deck);
+  const TrimResult td = trim(md);
+  const Eigen::VectorXd sd = md.load_recovery() * td.q;
+  const auto fd = md.force_summation(td.q, td.controls);
+  int aft_cuts = 0;
+  for (std::size_t s = 0; s < md.stations().size(); ++s) {
+    const auto& st = md.stations()[s];
+    if (st.node + 1 >= static_cast<int>(deck.beams[st.beam].sections.size())) continue;
+    const LoadVector stiff = LinearModel::stiff_components(is_fuselage(deck.beams[st.beam].role));
+    const double scale = std::max(1.0, fd[s].cwiseAbs().maxCoeff());
+    aft_cuts += deck.beams[st.beam].role == BeamRole::AftFuselage ? 1 : 0;
+    for (int c = 0; c < 6; ++c) {
+      EXPECT_NEAR(td.loads[s](c), fd[s](c), 1e-8 * scale) << "reported static load, " << deck.beams[st.beam].name;
+      if (stiff(c) == 0) continue;
+      EXPECT_NEAR(sd(6 * s + c), fd[s](c), 1e-8 * scale)
+          << deck.beams[st.beam].name << " station " << st.node << " component " << c;
+    }
+  }
+  EXPECT_EQ(aft_cuts, 5);
 }
 
 

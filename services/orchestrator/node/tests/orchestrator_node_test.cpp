@@ -6,10 +6,12 @@
 #include "orchestrator_node.hpp"
 #include "plots.hpp"
 
+#include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
 #include "same_numbers.hpp"
+#include "study_files.hpp"
 
 #include <gtest/gtest.h>
 #include <sqlite3.h>
@@ -209,16 +211,65 @@ TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.2);
 }
 
-// A Nastran aircraft is a loads-only case: the loop's aft-fuselage
-// override does not apply to it, and the case is refused saying what to run.
-TEST(Study, ANastranAircraftIsRefusedNamingTheLoadsOnlyRoute) {
-  const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
-  const std::string path = std::string(src != nullptr ? src : ".") + "/examples/stick-aircraft.yaml";
+// A Nastran aircraft closes the loop on its aft chain (GRIDs 1, 201 ..
+// 210 of stick-aircraft.bdf): the first loads see the deck's own aft
+// fuselage, every later one the condensed structure; the mass the loads
+// get is the deck's masses on the aft GRIDs (summed here from the deck
+// itself) less the 100 kg structural share plus the condensed structure.
+TEST(Study, ANastranAircraftClosesTheLoopOnItsAftChain) {
+  const std::string dir = temp_dir("nastran");
+  const std::string src = std::getenv("FLEXMDO_SOURCE_DIR");
+  const StudyResult r = run(flexmdo::testing::write_stick_case(
+                                dir, "  concepts: [sandwich]\n  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n"),
+                            dir + "/study");
+  const auto& c = r.concepts.at(0);
+  EXPECT_EQ(c.verdict, Verdict::Converged) << c.message;
+  ASSERT_GE(c.iterations.size(), 2u);
+  EXPECT_EQ(c.iterations[0]["loads"]["aft_fuselage_matrices_source"], "Nastran bulk data");
+  EXPECT_EQ(c.iterations[1]["loads"]["aft_fuselage_matrices_source"], "flexmdo-condensation");
+  EXPECT_TRUE(c.iterations.back()["stability"]["stable"].get<bool>());
+  double aft_grids_kg = 0;
+  const flexmdo::loads::StickModel deck = flexmdo::loads::read_bulk_data(src + "/examples/stick-aircraft.bdf");
+  for (const auto& m : deck.masses) aft_grids_kg += (m.node >= 201 && m.node <= 210) ? m.mass_kg : 0.0;
+  EXPECT_GT(aft_grids_kg, 1000);
+  // (The condensed mass on the labels is the design's structure less what
+  // sits at the held root and what the shell's consistent mass puts
+  // elsewhere: within 15 % of it, where one GRID's mass, 31 kg or more,
+  // counted wrongly would be far outside.)
+  for (const auto& it : c.iterations) {
+    if (!it.contains("condensation")) continue;
+    const double structure = it["condensation"]["structural_mass_kg"].get<double>();
+    EXPECT_NEAR(it["condensation"]["aft_fuselage_mass_for_loads_kg"].get<double>(), aft_grids_kg - 100 + structure,
+                0.15 * structure);
+  }
+  // The condensed aft fuselage is another structure: the aircraft's first
+  // elastic frequency moves between the first loads and the second.
+  const double f1 = c.iterations[0]["loads"]["frequencies_hz"][0].get<double>();
+  const double f2 = c.iterations[1]["loads"]["frequencies_hz"][0].get<double>();
+  EXPECT_GT(std::abs(f2 / f1 - 1), 0.05) << f1 << " Hz -> " << f2 << " Hz";
+  // The folder holds the deck its case.yaml names, so it resumes alone:
+  // every step from the record, the same design.
+  EXPECT_TRUE(fs::exists(dir + "/study/" + kStudyDeckFile));
+  EXPECT_NE(flexmdo::read_text_file(dir + "/study/case.yaml").find(std::string("nastran_bulk_data: ") + kStudyDeckFile),
+            std::string::npos);
+  const StudyResult again = run(dir + "/study/case.yaml", dir + "/study", true);
+  EXPECT_EQ(again.counters.steps_computed, 0);
+  expect_same_design(r.results, again.results);
+}
+
+TEST(Study, TheDeckKeyOfACaseIsRenamedInPlace) {
+  const std::string block = "aircraft:\n  name: a  # the deck\n  nastran_bulk_data: ../decks/jet.bdf   # comment\n  x: 1\n";
+  EXPECT_TRUE(case_names_deck(block));
+  EXPECT_EQ(case_text_naming_deck(block, "aircraft.bdf", "c.yaml"),
+            "aircraft:\n  name: a  # the deck\n  nastran_bulk_data: aircraft.bdf   # comment\n  x: 1\n");
+  EXPECT_EQ(case_text_naming_deck("aircraft: {nastran_bulk_data: 'my deck.bdf', reference_grid: 1}", "aircraft.bdf", "c"),
+            "aircraft: {nastran_bulk_data: aircraft.bdf, reference_grid: 1}");
+  EXPECT_FALSE(case_names_deck("aircraft:\n  name: a\n"));
   try {
-    read_study_case(path);
-    FAIL() << "a Nastran aircraft was accepted for a study";
+    case_text_naming_deck("aircraft:\n  name: a\n", "aircraft.bdf", "c.yaml");
+    FAIL();
   } catch (const flexmdo::InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("run the loads alone with flexmdo-loads analyze"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("c.yaml: the key nastran_bulk_data appears 0 times"), std::string::npos) << e.what();
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -38,12 +39,19 @@ struct StickMatrices {
   std::vector<int> unused_nodes;
 };
 
+struct StickAssemblyOptions {
+  /// Elements (CBAR/CBEAM ids) that keep only their axial stiffness E A / L
+  /// (torsion, bending and shear left out), their masses as they are: the
+  /// aft fuselage chain whose bending and torsion an override replaces.
+  std::set<int> axial_only_elements;
+};
+
 /// Assembles the model. InvalidInput naming the card (file:line: CARD id),
 /// the field and its value for: an element whose node or property is
 /// missing, a zero-length element, an orientation along the element, a
 /// property without positive A, I1, I2, J, E, G, a rigid link whose
 /// dependent node is also dependent in another link's same component.
-StickMatrices assemble_stick(const StickModel& model);
+StickMatrices assemble_stick(const StickModel& model, const StickAssemblyOptions& options = {});
 
 /// Static response K q = f for a load on the full DOFs (6 per node, node
 /// order); the full displacements. InvalidInput when K is singular (a

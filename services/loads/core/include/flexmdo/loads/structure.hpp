@@ -158,7 +158,7 @@ class LinearModel {
   /// what an override must look like. Rigid-body-only inertias (I_yy, I_zz
   /// of sections) and c.g. offsets along x have no place in it.
   MatrixOverride aft_fuselage_matrices() const;
-  /// "beam sections", or the source of the override in use.
+  /// "beam sections" (or "Nastran bulk data"), or the source of the override in use.
   std::string aft_fuselage_source() const;
   double airspeed_m_per_s() const { return v_; }
   /// The longest wing-to-tail convection delay of the tail's downwash [s].
@@ -189,6 +189,10 @@ class LinearModel {
   void build_aero_influence(Assembly& workspace);
   void assemble_aero_forces(Assembly& workspace);
   void build_aft_fuselage_matrices(Assembly& workspace);
+  void add_override_mass(Assembly& workspace);
+  /// A Nastran structure's aft chain: its own matrices in the label layout,
+  /// and an override's springs and the forces they put on each GRID.
+  void stick_aft_fuselage(Assembly& workspace, Eigen::MatrixXd& spring_forces);
   void build_outboard_sets(Assembly& workspace);
   void condense_massless_slopes(Assembly& workspace);
 
