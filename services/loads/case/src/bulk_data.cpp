@@ -479,19 +479,39 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
       e.node_a = f.integer(2);
       e.node_b = f.integer(3);
       const StickNode& ga = grid(e.node_a, e.source, "GA");
+      const StickNode& gb = grid(e.node_b, e.source, "GB");
+      // OFFT (CBAR; CBEAM's field 8 may be BIT, a real, read as GGG): the
+      // system of v (G: GA's displacement system, B: basic), then of the
+      // offsets at A and at B (G: that GRID's displacement system, O: the
+      // element's, its x from GA to GB and v, as before the offsets move it).
+      std::string offt = f.blank(7) ? "GGG" : f.raw(7);
+      for (char& ch : offt) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      const bool bit = kind == "CBEAM" && offt.find_first_not_of("0123456789.+-EeDd") == std::string::npos;
+      if (bit) offt = "GGG";
+      if (offt.size() != 3 || (offt[0] != 'G' && offt[0] != 'B') || (offt[1] != 'G' && offt[1] != 'O') ||
+          (offt[2] != 'G' && offt[2] != 'O')) {
+        throw InvalidInput(f.where(7) + " = '" + f.raw(7) + "': allowed GGG (blank), BGG, GGO, BGO, GOG, BOG, GOO, BOO "
+                           "(v in GA's displacement system or basic; each end's offset in its GRID's or the element's)");
+      }
       if (f.is_integer(4)) {
         e.orientation = grid(f.integer(4), e.source, "G0").position_m - ga.position_m;
       } else {
-        e.orientation = ga.displacement_axes * Vector3d(f.real(4), f.real(5, 0), f.real(6, 0));
+        const Vector3d v(f.real(4), f.real(5, 0), f.real(6, 0));
+        e.orientation = offt[0] == 'B' ? v : Vector3d(ga.displacement_axes * v);
       }
-      // OFFT (CBAR) / BIT (CBEAM): offsets in GA's and GB's displacement
-      // systems (GGG, the default) are what is read.
-      const std::string offt = f.raw(7);
-      const bool bit = kind == "CBEAM" && offt.find_first_not_of("0123456789.+-EeDd") == std::string::npos;  // a real: BIT
-      if (!f.blank(7) && offt != "GGG" && !bit) {
-        throw InvalidInput(f.where(7) + " = '" + f.raw(7) + "': offsets are read in GA's and GB's displacement systems "
-                           "(OFFT = GGG, the default); leave it blank");
-      }
+      auto element_axes = [&]() {
+        const Vector3d d = gb.position_m - ga.position_m;
+        const Vector3d z = d.cross(e.orientation);
+        if (!(d.norm() > 0) || z.norm() <= 1e-9 * d.norm() * std::max(1.0, e.orientation.norm())) {
+          throw InvalidInput(e.source.where() + ": OFFT = " + offt + " gives offsets in the element's system, but GA and "
+                             "GB coincide or v lies along GA-GB; give v across the element");
+        }
+        Eigen::Matrix3d axes;
+        axes.col(0) = d.normalized();
+        axes.col(2) = z.normalized();
+        axes.col(1) = axes.col(2).cross(axes.col(0));
+        return axes;
+      };
       auto pins = [&](std::size_t k) {
         if (f.blank(k)) return std::string();
         const std::string p = f.raw(k);
@@ -502,9 +522,9 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
       };
       e.pins_a = pins(8);
       e.pins_b = pins(9);
-      const StickNode& gb = grid(e.node_b, e.source, "GB");
-      e.offset_a_m = ga.displacement_axes * Vector3d(f.real(10, 0), f.real(11, 0), f.real(12, 0));
-      e.offset_b_m = gb.displacement_axes * Vector3d(f.real(13, 0), f.real(14, 0), f.real(15, 0));
+      const Vector3d wa(f.real(10, 0), f.real(11, 0), f.real(12, 0)), wb(f.real(13, 0), f.real(14, 0), f.real(15, 0));
+      e.offset_a_m = offt[1] == 'O' ? Vector3d(element_axes() * wa) : Vector3d(ga.displacement_axes * wa);
+      e.offset_b_m = offt[2] == 'O' ? Vector3d(element_axes() * wb) : Vector3d(gb.displacement_axes * wb);
       model.beams.push_back(e);
     }
   }
@@ -576,28 +596,40 @@ StickModel read_bulk_data_text(const std::string& text, const std::string& sourc
                          format_value(p.tip_chord_m) + " must be >= 0 and not both 0 (the chords)");
     }
     const int nspan = f.integer(3, 0), nchord = f.integer(4, 0), lspan = f.integer(5, 0), lchord = f.integer(6, 0);
-    if (lchord != 0) throw InvalidInput(f.where(6) + " = " + std::to_string(lchord) + ": chordwise AEFACT divisions are not read; give NCHORD");
-    if (nchord < 1 || nchord > 50) throw InvalidInput(f.where(4) + " = " + std::to_string(nchord) + " must be in [1, 50]");
-    if (lspan != 0) {
-      const auto it = aefact.find(lspan);
-      if (it == aefact.end()) throw InvalidInput(f.where(5) + " = " + std::to_string(lspan) + " has no AEFACT");
-      p.span_fractions = it->second;
-      for (std::size_t k = 0; k < p.span_fractions.size(); ++k) {
-        const bool rising = k == 0 || p.span_fractions[k] > p.span_fractions[k - 1];
-        if (!rising || p.span_fractions[k] < 0 || p.span_fractions[k] > 1) {
-          throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(lspan) +
-                             " must rise from 0 to 1 (span fractions), has " + format_value(p.span_fractions[k]) +
-                             " at position " + std::to_string(k + 1));
+    // LSPAN / LCHORD: an AEFACT of fractions rising from 0 to 1 (then
+    // NSPAN / NCHORD are not read), or NSPAN / NCHORD equal divisions.
+    auto divisions = [&](int list, std::size_t list_field, int count, std::size_t count_field, int most,
+                         const char* what) {
+      std::vector<double> out;
+      if (list != 0) {
+        const auto it = aefact.find(list);
+        if (it == aefact.end()) throw InvalidInput(f.where(list_field) + " = " + std::to_string(list) + " has no AEFACT");
+        out = it->second;
+        for (std::size_t k = 0; k < out.size(); ++k) {
+          const bool rising = k == 0 || out[k] > out[k - 1];
+          if (!rising || out[k] < 0 || out[k] > 1) {
+            throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(list) + " must rise from 0 to 1 (" + what +
+                               " fractions), has " + format_value(out[k]) + " at position " + std::to_string(k + 1));
+          }
         }
+        if (out.size() < 2 || out.front() != 0 || out.back() != 1) {
+          throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(list) + " must start at 0 and end at 1");
+        }
+        if (static_cast<int>(out.size()) - 1 > most) {
+          throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(list) + " gives " +
+                             std::to_string(out.size() - 1) + " " + what + " divisions; at most " + std::to_string(most));
+        }
+      } else {
+        if (count < 1 || count > most) {
+          throw InvalidInput(f.where(count_field) + " = " + std::to_string(count) + " must be in [1, " +
+                             std::to_string(most) + "]");
+        }
+        for (int k = 0; k <= count; ++k) out.push_back(static_cast<double>(k) / count);
       }
-      if (p.span_fractions.size() < 2 || p.span_fractions.front() != 0 || p.span_fractions.back() != 1) {
-        throw InvalidInput(p.source.where() + ": AEFACT " + std::to_string(lspan) + " must start at 0 and end at 1");
-      }
-    } else {
-      if (nspan < 1 || nspan > 200) throw InvalidInput(f.where(3) + " = " + std::to_string(nspan) + " must be in [1, 200]");
-      for (int k = 0; k <= nspan; ++k) p.span_fractions.push_back(static_cast<double>(k) / nspan);
-    }
-    p.chordwise = nchord;
+      return out;
+    };
+    p.span_fractions = divisions(lspan, 5, nspan, 3, 200, "span");
+    p.chord_fractions = divisions(lchord, 6, nchord, 4, 50, "chord");
     model.aero_panels.push_back(p);
   }
   for (const RawCard* c : by["RBE2"]) {
@@ -692,12 +724,15 @@ std::string write_bulk_data(const StickModel& model) {
   }
   int factors = 800000;
   for (const AeroPanels& p : model.aero_panels) {
-    const int list = factors++;
-    Card a("AEFACT");
+    const int list = factors++, chord_list = factors++;
+    Card a("AEFACT"), c("AEFACT");
     a.i(list);
     for (double e : p.span_fractions) a.r(e);
+    c.i(chord_list);
+    for (double e : p.chord_fractions) c.r(e);
     out += a.line();
-    out += Card("CAERO1").i(p.id).blank().i(0).blank().i(p.chordwise).i(list).blank().blank()
+    out += c.line();
+    out += Card("CAERO1").i(p.id).blank().i(0).blank().blank().i(list).i(chord_list).blank()
                .r(p.root_leading_edge_m.x()).r(p.root_leading_edge_m.y()).r(p.root_leading_edge_m.z()).r(p.root_chord_m)
                .r(p.tip_leading_edge_m.x()).r(p.tip_leading_edge_m.y()).r(p.tip_leading_edge_m.z()).r(p.tip_chord_m)
                .line();

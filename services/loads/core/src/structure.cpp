@@ -441,8 +441,12 @@ void LinearModel::build_aero_elements(Assembly& ws) {
   };
   // Lattice panels from leading-edge points (chords along x); sections put
   // in the order that makes a positive circulation lift along the normal.
+  std::vector<double> equal_chordwise;  // the case's chordwise panels, equal
+  for (int i = 0; i <= aircraft_.aerodynamics.chordwise_panels; ++i) {
+    equal_chordwise.push_back(static_cast<double>(i) / aircraft_.aerodynamics.chordwise_panels);
+  }
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
-                        bool carry_through, int chordwise) {
+                        bool carry_through, const std::vector<double>& chordwise) {
     const double strip_station = carry_through ? 0.0 : beams[b].strips[strip_index].span_station_m;
     const Vector3d normal = ws.frames[b][ws.span_point(b, strip_station).k].e3;
     if (Vector3d::UnitX().cross(le.back() - le.front()).dot(normal) < 0) std::reverse(le.begin(), le.end());
@@ -485,7 +489,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
               nearest = si;
             }
           }
-          add_panels(b, static_cast<int>(nearest), le, chords, false, set->chordwise);
+          add_panels(b, static_cast<int>(nearest), le, chords, false, set->chord_fractions);
         }
       }
       continue;
@@ -504,8 +508,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
       const int m = std::max(1, static_cast<int>(std::lround(std::abs(beam.attach_m.y()) / root.span_width_m)));
       std::vector<Vector3d> le;
       for (int j = 0; j <= m; ++j) le.push_back(plane + (beam.attach_m - plane) * (static_cast<double>(j) / m) + lead);
-      add_panels(b, static_cast<int>(first), le, std::vector<double>(le.size(), root.chord_m), true,
-                 aircraft_.aerodynamics.chordwise_panels);
+      add_panels(b, static_cast<int>(first), le, std::vector<double>(le.size(), root.chord_m), true, equal_chordwise);
     }
     for (std::size_t si = 0; si < beam.strips.size(); ++si) {
       const Strip& strip = beam.strips[si];
@@ -528,7 +531,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
         le.push_back(ws.axis_point(b, s) - fr * c * Vector3d::UnitX());
         chords.push_back(c);
       }
-      add_panels(b, static_cast<int>(si), le, chords, false, aircraft_.aerodynamics.chordwise_panels);
+      add_panels(b, static_cast<int>(si), le, chords, false, equal_chordwise);
     }
   }
 }

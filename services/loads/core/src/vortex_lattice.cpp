@@ -42,13 +42,31 @@ Vector3d horseshoe_velocity(const Vector3d& p, const Vector3d& a, const Vector3d
 
 std::vector<LatticePanel> surface_panels(const std::vector<Vector3d>& le, const std::vector<double>& chord,
                                          int chordwise) {
+  if (chordwise < 1 || chordwise > 100) {
+    throw InvalidInput("vortex lattice: chordwise panels = " + std::to_string(chordwise) + " must be in [1, 100]");
+  }
+  std::vector<double> fractions;
+  for (int i = 0; i <= chordwise; ++i) fractions.push_back(static_cast<double>(i) / chordwise);
+  return surface_panels(le, chord, fractions);
+}
+
+std::vector<LatticePanel> surface_panels(const std::vector<Vector3d>& le, const std::vector<double>& chord,
+                                         const std::vector<double>& fractions) {
+  const std::size_t chordwise = fractions.size() < 2 ? 0 : fractions.size() - 1;
+  if (chordwise < 1 || chordwise > 100 || fractions.front() != 0 || fractions.back() != 1) {
+    throw InvalidInput("vortex lattice: the chordwise divisions must run from 0 to 1 with 1 to 100 panels (has " +
+                       std::to_string(fractions.size()) + " fractions)");
+  }
+  for (std::size_t i = 0; i < chordwise; ++i) {
+    if (!(fractions[i + 1] > fractions[i])) {
+      throw InvalidInput("vortex lattice: chordwise fraction " + std::to_string(i + 1) + " = " +
+                         format_value(fractions[i + 1]) + " does not rise above the one before, " + format_value(fractions[i]));
+    }
+  }
   if (le.size() < 2 || le.size() != chord.size()) {
     throw InvalidInput("vortex lattice: a surface needs at least 2 sections with one chord each (has " +
                        std::to_string(le.size()) + " leading-edge points and " + std::to_string(chord.size()) +
                        " chords)");
-  }
-  if (chordwise < 1 || chordwise > 100) {
-    throw InvalidInput("vortex lattice: chordwise panels = " + std::to_string(chordwise) + " must be in [1, 100]");
   }
   for (std::size_t k = 0; k < chord.size(); ++k) {
     if (!(chord[k] >= 0) || !std::isfinite(chord[k])) {
@@ -71,8 +89,8 @@ std::vector<LatticePanel> surface_panels(const std::vector<Vector3d>& le, const 
       throw InvalidInput("vortex lattice: the panel between sections " + std::to_string(k) + " and " +
                          std::to_string(k + 1) + " has no chord");
     }
-    for (int i = 0; i < chordwise; ++i) {
-      const double f0 = static_cast<double>(i) / chordwise, df = 1.0 / chordwise;
+    for (std::size_t i = 0; i < chordwise; ++i) {
+      const double f0 = fractions[i], df = fractions[i + 1] - fractions[i];
       auto at = [&](std::size_t s, double f) -> Vector3d { return le[s] + f * chord[s] * x; };
       LatticePanel p;
       p.bound_a_m = at(k, f0 + 0.25 * df);

@@ -665,7 +665,9 @@ TEST(StickAircraft, CAERO1BoxesOnTheStripsPlanformAreTheStripsLattice) {
       p.tip_leading_edge_m = root + (st.span_station_m + 0.5 * st.span_width_m) * along + lead;
       p.root_chord_m = p.tip_chord_m = st.chord_m;
       p.span_fractions = {0.0, 1.0};
-      p.chordwise = strips.aerodynamics.chordwise_panels;
+      const int n = strips.aerodynamics.chordwise_panels;
+      p.chord_fractions.clear();
+      for (int i = 0; i <= n; ++i) p.chord_fractions.push_back(static_cast<double>(i) / n);
       boxes.stick->model.aero_panels.push_back(p);
       b.caero.push_back(p.id);
     }
@@ -679,18 +681,30 @@ TEST(StickAircraft, CAERO1BoxesOnTheStripsPlanformAreTheStripsLattice) {
   // Read from bulk data: the cards, and an AEFACT's uneven spanwise cuts.
   const StickModel read = read_bulk_data_text(
       "GRID,1,,0.,0.,0.\nAEFACT,90,0.,0.25,1.\nCAERO1,5,,,,3,90\n,1.,2.,0.,2.,1.5,6.,0.1,1.\n"
-      "CAERO1,6,,,2,4\n,1.,-2.,0.,2.,1.5,-6.,0.1,1.\nPAERO1,1\n", "caero.bdf");
-  ASSERT_EQ(read.aero_panels.size(), 2u);
+      "CAERO1,6,,,2,4\n,1.,-2.,0.,2.,1.5,-6.,0.1,1.\nPAERO1,1\n"
+      "AEFACT,91,0.,0.1,0.4,1.\nCAERO1,7,,,2,,,91\n,6.,0.,1.,1.,6.3,0.,2.5,0.8\n", "caero.bdf");
+  ASSERT_EQ(read.aero_panels.size(), 3u);
   EXPECT_EQ(read.aero_panels[0].span_fractions, (std::vector<double>{0.0, 0.25, 1.0}));
-  EXPECT_EQ(read.aero_panels[0].chordwise, 3);
+  EXPECT_EQ(read.aero_panels[0].chord_fractions, (std::vector<double>{0.0, 1.0 / 3, 2.0 / 3, 1.0}));
+  EXPECT_EQ(read.aero_panels[2].chord_fractions, (std::vector<double>{0.0, 0.1, 0.4, 1.0}));  // LCHORD
   EXPECT_EQ(read.aero_panels[1].span_fractions, (std::vector<double>{0.0, 0.5, 1.0}));
   EXPECT_EQ(read.aero_panels[1].tip_leading_edge_m, Vector3d(1.5, -6.0, 0.1));
   EXPECT_DOUBLE_EQ(read.aero_panels[1].tip_chord_m, 1.0);
   EXPECT_TRUE(read.ignored_cards.empty());
   // And written back, the same boxes.
   const StickModel again = read_bulk_data_text(write_bulk_data(read), "again.bdf");
-  ASSERT_EQ(again.aero_panels.size(), 2u);
+  ASSERT_EQ(again.aero_panels.size(), 3u);
   EXPECT_EQ(again.aero_panels[0].span_fractions, read.aero_panels[0].span_fractions);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(again.aero_panels[k].chord_fractions, read.aero_panels[k].chord_fractions);
+  // A chordwise AEFACT that does not rise is named.
+  try {
+    read_bulk_data_text("GRID,1,,0.,0.,0.\nAEFACT,92,0.,0.5,0.4,1.\nCAERO1,8,,,2,,,92\n,6.,0.,1.,1.,6.3,0.,2.5,0.8\n",
+                        "bad.bdf");
+    FAIL() << "a falling chordwise AEFACT was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("AEFACT 92 must rise from 0 to 1 (chord fractions), has 0.4 at position 3"),
+              std::string::npos) << e.what();
+  }
   EXPECT_EQ(again.aero_panels[1].root_leading_edge_m, read.aero_panels[1].root_leading_edge_m);
 }
 

@@ -424,6 +424,29 @@ TEST(StickModel, OffsetsMakeAnAxialForceEccentric) {
   EXPECT_NEAR(tip(1, 1), axial, 1e-9 * axial);
   EXPECT_NEAR(std::abs(tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2));
   EXPECT_NEAR(tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2));
+  // The same element given another way: GA's displacement system turned
+  // 90 deg about x (CORD2R 1: y' = z, z' = -y), v in basic (OFFT B..) and
+  // both offsets in the element's system (..OO), which here is basic. Read
+  // in GA's system instead, v = (0, 1, 0) would be basic z (planes 1 and 2
+  // swapped) and WA = (0, 0, e) basic -y: either fails the closed forms.
+  const std::string turned = "CORD2R,1,,0.,0.,0.,0.,-1.,0.\n,1.,0.,0.\nGRID,1,,0.,0.,0.,1\nGRID,2,,2.,0.,0.\n"
+                             "CBAR,101,7,1,2,0.,1.,0.,boo\n,,,0.,0.,0.15,0.,0.,0.15\n"
+                             "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1,7.e10,2.6e10\nSPC1,1,123456,1\n";
+  const StickMatrices t = assemble_stick(read_bulk_data_text(turned, "boo.bdf"));
+  auto turned_tip = [&](int load, int read) {
+    Eigen::VectorXd v = Eigen::VectorXd::Zero(t.expansion.rows());
+    v(6 + load - 1) = f;
+    return stick_static_response(t, v)(6 + read - 1);
+  };
+  EXPECT_NEAR(turned_tip(1, 1), axial, 1e-9 * axial);
+  EXPECT_NEAR(std::abs(turned_tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2));
+  EXPECT_NEAR(turned_tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2));
+  try {
+    read_bulk_data_text("GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,GXG\n", "x.bdf");
+    FAIL() << "OFFT = GXG was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("OFFT = 'GXG': allowed GGG (blank), BGG"), std::string::npos) << e.what();
+  }
 }
 
 // CONM1, a general 6 x 6 mass at a GRID, equal to the CONM2 it stands for.

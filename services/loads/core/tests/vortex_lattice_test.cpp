@@ -103,6 +103,41 @@ TEST(VortexLattice, TheEllipticWingApproachesLiftingLineTheoryAsTheAspectRatioGr
   EXPECT_NEAR(values[2] / values[3], 1.0, 0.002);
 }
 
+// Chordwise divisions given as fractions (CAERO1's LCHORD): equal ones are
+// the NCHORD panels, and uneven ones (fine at the leading edge, as loads
+// decks cut them) give the elliptic wing's lift slope of the equal ones
+// within 0.5 % (0.02 % here), below lifting-line theory as a lifting
+// surface's is.
+TEST(VortexLattice, UnevenChordwiseDivisionsKeepTheLiftSlope) {
+  const double a = 8;
+  double area = 0;
+  const VortexLattice equal = elliptic_wing(a, 40, 4, &area);
+  // The same planform, panels from fractions.
+  auto wing = [&](const std::vector<double>& fractions) {
+    std::vector<Vector3d> le;
+    std::vector<double> c;
+    const double c0 = 4 / (M_PI * a);  // span 1, 40 equal spanwise panels, as elliptic_wing
+    for (int k = 0; k <= 40; ++k) {
+      const double y = static_cast<double>(k) / 40 - 0.5;
+      const double chord = c0 * std::sqrt(std::max(0.0, 1 - 4 * y * y));
+      le.emplace_back(-0.25 * chord, y, 0.0);
+      c.push_back(chord);
+    }
+    return VortexLattice(surface_panels(le, c, fractions));
+  };
+  const VortexLattice same = wing({0.0, 0.25, 0.5, 0.75, 1.0});
+  const VortexLattice uneven = wing({0.0, 0.05, 0.2, 0.5, 1.0});
+  const double cla = lift_slope(equal, area), cla_same = lift_slope(same, area), cla_uneven = lift_slope(uneven, area);
+  const double lifting_line = 2 * M_PI * a / (a + 2);
+  std::printf("  A = 8, chordwise 0, .05, .2, .5, 1: C_L_alpha %.4f /rad (equal: %.4f, lifting line %.4f)\n", cla_uneven,
+              cla, lifting_line);
+  EXPECT_NEAR(cla_same / cla, 1.0, 1e-12);
+  EXPECT_LT(cla_uneven, lifting_line);
+  EXPECT_NEAR(cla_uneven / cla, 1.0, 0.005);
+  EXPECT_THROW(wing({0.0, 0.6, 0.5, 1.0}), InvalidInput);
+  EXPECT_THROW(wing({0.1, 0.5, 1.0}), InvalidInput);
+}
+
 TEST(VortexLattice, FarBehindAnEllipticWingTheDownwashIsTwiceLiftingLines) {
   // Trefftz plane: epsilon = 2 C_L / (pi A), so d epsilon / d alpha = 2 C_L_alpha / (pi A).
   const double a = 8;

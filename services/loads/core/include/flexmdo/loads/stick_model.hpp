@@ -101,14 +101,14 @@ struct Constraint {
 
 /// CAERO1: a flat trapezoid of lattice boxes; leading-edge points 1 (root)
 /// and 4 (tip) in basic, chords along basic x; the spanwise and chordwise
-/// divisions as fractions from 0 to 1 (equal from NSPAN, NCHORD, or the
-/// spanwise ones from an AEFACT).
+/// divisions as fractions from 0 to 1 (equal from NSPAN, NCHORD, or from
+/// the AEFACTs that LSPAN and LCHORD name).
 struct AeroPanels {
   int id = 0;
   Eigen::Vector3d root_leading_edge_m = Eigen::Vector3d::Zero(), tip_leading_edge_m = Eigen::Vector3d::Zero();
   double root_chord_m = 0, tip_chord_m = 0;
   std::vector<double> span_fractions;
-  int chordwise = 1;
+  std::vector<double> chord_fractions = {0.0, 1.0};
   CardSource source;
 };
 

@@ -31,6 +31,11 @@ struct LatticePanel {
 /// chordwise < 1.
 std::vector<LatticePanel> surface_panels(const std::vector<Eigen::Vector3d>& leading_edge_m,
                                          const std::vector<double>& chord_m, int chordwise);
+/// The same with the chordwise divisions given as fractions of the chord,
+/// rising from 0 to 1 (CAERO1's LCHORD): panel i spans fractions[i] ..
+/// fractions[i + 1]. InvalidInput for a list that does not rise from 0 to 1.
+std::vector<LatticePanel> surface_panels(const std::vector<Eigen::Vector3d>& leading_edge_m,
+                                         const std::vector<double>& chord_m, const std::vector<double>& chord_fractions);
 
 /// Velocity induced at `point_m` by a horseshoe vortex of unit circulation
 /// [m/s per m^2/s]: trailing leg from +infinity to a, bound segment a -> b,
