@@ -77,6 +77,7 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
     beam.dihedral_rad = in.dihedral_rad();
     beam.incidence_rad = in.incidence_rad();
     beam.downwash_gradient = in.downwash_gradient();
+    beam.rigid = in.rigid();
     for (const auto& p : in.reference_axis_m()) beam.reference_axis_m.emplace_back(p.x_m(), p.y_m(), p.z_m());
     for (int id : in.grids()) beam.grids.push_back(id);
     for (int id : in.caero()) beam.caero.push_back(id);
@@ -172,6 +173,7 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
     b.dihedral_rad(beam.dihedral_rad);
     b.incidence_rad(beam.incidence_rad);
     b.downwash_gradient(beam.downwash_gradient);
+    b.rigid(beam.rigid);
     for (const auto& p : beam.reference_axis_m) {
       flexmdo::BodyPoint x;
       x.x_m(p.x());

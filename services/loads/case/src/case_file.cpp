@@ -268,6 +268,7 @@ Beam read_beam(const YAML::Node& node, const std::string& path, const std::strin
   }
   b.incidence_rad = r.number("incidence_deg", 0) * M_PI / 180;
   b.downwash_gradient = r.number("downwash_gradient", 0);
+  b.rigid = r.boolean("rigid", false);
   const bool listed = r.has("sections"), generated = r.has("distribution");
   if (listed == generated) {
     r.fail(node, path + " needs exactly one of 'sections' (a list) or 'distribution' (root-to-tip properties)");
@@ -301,6 +302,10 @@ Beam read_chain_beam(const YAML::Node& node, const std::string& path, const std:
       r.fail(r.child(key), r.path(key) + " is given, but the aircraft's structure is nastran_bulk_data: a beam is a "
                                "chain of its GRIDs ('grids'), which set its axis, mass and stiffness");
     }
+  }
+  if (r.has("rigid")) {
+    r.fail(r.child("rigid"), r.path("rigid") + " is given, but the aircraft's structure is nastran_bulk_data: make the "
+                             "chain rigid in the deck (RBE2s joining its GRIDs; those cuts then report force summation)");
   }
   b.incidence_rad = r.number("incidence_deg", 0) * M_PI / 180;
   b.downwash_gradient = r.number("downwash_gradient", 0);

@@ -221,8 +221,9 @@ TrimResult trim(const LinearModel& model) {
   for (std::size_t s = 0; s < t.loads.size(); ++s) {
     const bool fus = is_fuselage(model.aircraft().beams[model.stations()[s].beam].role);
     const LoadVector stiff = LinearModel::stiff_components(fus);
+    const bool summation = model.stations()[s].by_force_summation;  // no spring crosses it
     for (int c = 0; c < 6; ++c) {
-      t.loads[s](c) = (springs && stiff(c) > 0) ? spring(6 * static_cast<int>(s) + c) : summed[s](c);
+      t.loads[s](c) = (springs && stiff(c) > 0 && !summation) ? spring(6 * static_cast<int>(s) + c) : summed[s](c);
     }
   }
   check_trim(model, t);
@@ -737,15 +738,23 @@ Instant instant_of(const StateSpace& ss, const TrimResult& trim, const VectorXd&
 // springs), force summation of external and inertial loads outboard.
 MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
                        const Response& r, bool closed_loop) {
-  if (model.aircraft().options.include_elastic) return ss.load_output * r.states;
   const auto nst = static_cast<int>(model.stations().size());
-  MatrixXd dyn(6 * nst, r.states.cols());
+  // Stations by force summation: every one of a rigid aircraft, and those
+  // no spring crosses (a rigid component, a rigid link) of an elastic one.
+  std::vector<int> summed;
+  const bool elastic = model.aircraft().options.include_elastic;
+  for (int st = 0; st < nst; ++st) {
+    if (!elastic || model.stations()[st].by_force_summation) summed.push_back(st);
+  }
+  MatrixXd dyn = elastic ? MatrixXd(ss.load_output * r.states) : MatrixXd(6 * nst, r.states.cols());
+  if (summed.empty()) return dyn;
   const auto fixed = model.force_summation(trim.q, trim.controls);
   for (int k = 0; k < r.states.cols(); ++k) {
     const VectorXd w = gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
     const Instant in = instant_of(ss, trim, r.states.col(k), w, closed_loop);
-    const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, {}, ss.unsteady ? &in.alpha_offset : nullptr);
-    for (int st = 0; st < nst; ++st) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
+    const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, elastic ? summed : std::vector<int>{},
+                                          ss.unsteady ? &in.alpha_offset : nullptr);
+    for (int st : summed) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
   }
   return dyn;
 }
@@ -900,7 +909,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   const auto summed = model.force_summation(out.trim.q, out.trim.controls);
   const VectorXd spring = model.load_recovery() * out.trim.q;
   for (std::size_t s = 0; s < model.stations().size() && aircraft.options.include_elastic; ++s) {
-    if (model.stations()[s].node != 0) continue;
+    if (model.stations()[s].node != 0 || model.stations()[s].by_force_summation) continue;
     const bool fus = is_fuselage(aircraft.beams[model.stations()[s].beam].role);
     const LoadVector stiff = LinearModel::stiff_components(fus);
     const double scale = std::max(1.0, summed[s].cwiseAbs().maxCoeff());

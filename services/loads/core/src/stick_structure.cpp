@@ -200,8 +200,17 @@ void LinearModel::stick_stiffness(Assembly& ws) {
     join(a, b);
     elements.insert({std::min(a, b), std::max(a, b)});
   }
+  // The node pairs a rigid link joins (its independent and each dependent,
+  // and the dependents of one link among themselves), lower index first.
+  std::set<std::pair<int, int>> links;
   for (const auto& r : st.model.rigid_links) {
-    for (int d : r.dependent) join(index.at(r.independent), index.at(d));
+    std::vector<int> g = {index.at(r.independent)};
+    for (int d : r.dependent) {
+      join(g.front(), index.at(d));
+      g.push_back(index.at(d));
+    }
+    for (std::size_t i = 0; i < g.size(); ++i)
+      for (std::size_t j = i + 1; j < g.size(); ++j) links.insert(std::minmax(g[i], g[j]));
   }
   const int ref = index.at(st.reference_grid);
   // K T on the full DOFs in body axes: the spring force at each GRID.
@@ -224,9 +233,9 @@ void LinearModel::stick_stiffness(Assembly& ws) {
       const int a = index.at(grids[i]), c = index.at(grids[i + 1]);
       const std::string cut = "beams[" + std::to_string(b) + "] '" + beams[b].name + "': the cut between GRID " +
                               std::to_string(grids[i]) + " and GRID " + std::to_string(grids[i + 1]);
-      if (elements.count({std::min(a, c), std::max(a, c)}) == 0) {
-        throw InvalidInput(cut + ": no CBAR or CBEAM joins them; consecutive GRIDs of a chain are an element's ends "
-                           "(a rigid link carries no spring force to report)");
+      if (elements.count(std::minmax(a, c)) == 0 && links.count(std::minmax(a, c)) == 0) {
+        throw InvalidInput(cut + ": no CBAR, CBEAM or RBE2 joins them; consecutive GRIDs of a chain are an "
+                           "element's ends, or rigidly linked");
       }
       // The outboard part: everything reached from the next GRID without
       // passing this one; the reference GRID (the frame) must not be in it.
@@ -246,6 +255,11 @@ void LinearModel::stick_stiffness(Assembly& ws) {
         throw InvalidInput(cut + " does not split the model: the part beyond it reaches the reference GRID " +
                            std::to_string(st.reference_grid) + " by another path; a chain runs from the frame outward "
                            "and its cuts must separate what lies beyond");
+      }
+      // A rigid link across the cut (from this GRID to the part beyond)
+      // carries a force no spring shows: that cut's loads are by force summation.
+      for (int m = 0; m < nn && !stations_[station].by_force_summation; ++m) {
+        if (out[m] && links.count(std::minmax(a, m)) != 0) stations_[station].by_force_summation = true;
       }
       MatrixXd force = MatrixXd::Zero(3, ws.n), moment = MatrixXd::Zero(3, ws.n);
       for (int n = 0; n < nn; ++n) {

@@ -69,6 +69,7 @@ void LinearModel::number_dofs(Assembly& ws) {
   for (int b = 0; b < ws.nb; ++b) {
     const auto& beam = beams[b];
     ws.first_dof[b].assign(beam.sections.size(), -1);
+    if (beam.rigid) continue;  // a rigid component: no DOF of its own
     for (std::size_t i = 1; i < beam.sections.size(); ++i) {
       const Frame& f = ws.node_frame(b, i);
       ws.first_dof[b][i] = static_cast<int>(ws.full.size());
@@ -160,7 +161,7 @@ void LinearModel::build_node_kinematics(Assembly& ws) {
         mine.topRows<3>() = in_plane * (own.topRows<3>() + l * f.e3.cross(f.d) * spin);
         mine.bottomRows<3>() = f.e3 * spin;
       }
-      for (int k = ws.first_dof[b][i]; k < ws.n && ws.full[k].beam == b && ws.full[k].node == int(i); ++k) {
+      for (int k = ws.first_dof[b][i]; k >= 0 && k < ws.n && ws.full[k].beam == b && ws.full[k].node == int(i); ++k) {
         if (ws.full[k].type == DofType::Translation) mine.block<3, 1>(0, k) = ws.full[k].axis;
         else mine.block<3, 1>(3, k) = ws.full[k].axis;
       }
@@ -183,6 +184,10 @@ void LinearModel::check_override(Assembly& ws) {
     const auto& ov = *aircraft_.aft_fuselage_override;
     const std::string where = "aft_fuselage_override";
     if (ws.aft < 0) throw InvalidInput(where + ": the aircraft has no aft_fuselage beam to override");
+    if (beams[ws.aft].rigid) {
+      throw InvalidInput(where + ": the aft fuselage '" + beams[ws.aft].name + "' is rigid (rigid: true), so it has no "
+                         "stiffness or DOFs to replace; make it elastic to take the condensation's matrices");
+    }
     const std::size_t ns = beams[ws.aft].sections.size();
     const std::size_t expected = 5 * (ns - 1);
     if (ov.labels.size() != expected) {
@@ -245,6 +250,7 @@ void LinearModel::assemble_stiffness(Assembly& ws) {
       st.node = static_cast<int>(i);
       st.station_m = beam.sections[i].station_m;
       st.position_m = ws.pos[b][i];
+      st.by_force_summation = beam.rigid;
       if (!is_fuselage(beam.role)) st.axes << f.d, f.e2, f.e3;
       stations_.push_back(st);
     }

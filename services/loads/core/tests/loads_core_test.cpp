@@ -578,6 +578,12 @@ TEST(CaseFile, ErrorsNameFileLineAndKey) {
       "        - {station_m: 1, mass_kg: 10, inertia_xx_kg_m2: 1, ei_normal_N_m2: 1e6, gj_N_m2: 1e6}\n";
   const std::string tail = "flight: {true_airspeed_m_per_s: 100, altitude_m: 0}\ngust: {design_velocity_eas_m_per_s: 10}\n";
   EXPECT_NO_THROW(read_case_text("aircraft:\n  name: a\n  beams:\n" + good_beam + tail, "case.yaml"));
+  // rigid: a rigid component (docs/case-file.md), a boolean.
+  const std::string rigid_beam = good_beam + "      rigid: true\n";
+  EXPECT_TRUE(read_case_text("aircraft:\n  name: a\n  beams:\n" + rigid_beam + tail, "case.yaml").beams.at(0).rigid);
+  EXPECT_FALSE(read_case_text("aircraft:\n  name: a\n  beams:\n" + good_beam + tail, "case.yaml").beams.at(0).rigid);
+  EXPECT_NE(error_of("aircraft:\n  name: a\n  beams:\n" + good_beam + "      rigid: maybe\n" + tail).find("rigid"),
+            std::string::npos);
   EXPECT_EQ(error_of("aircraft:\n  name: a\n  wingspan_m: 3\n  beams:\n" + good_beam + tail),
             "case.yaml:3: unknown key 'wingspan_m' in aircraft (allowed here: beams, description, name, nastran_bulk_data, "
             "reference_grid)");

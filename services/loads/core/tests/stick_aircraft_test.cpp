@@ -15,6 +15,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -345,7 +346,7 @@ TEST(StickAircraft, BadChainsAreRefusedNamingTheGrids) {
   gap.beams[2].grids.erase(gap.beams[2].grids.begin() + 2);  // a straight wing: the other stations stay
   gap.beams[2].reference_axis_m.erase(gap.beams[2].reference_axis_m.begin() + 2);
   gap.beams[2].sections.erase(gap.beams[2].sections.begin() + 2);
-  EXPECT_NE(message(gap).find("no CBAR or CBEAM joins them"), std::string::npos) << message(gap);
+  EXPECT_NE(message(gap).find("no CBAR, CBEAM or RBE2 joins them"), std::string::npos) << message(gap);
   Aircraft moved = deck_aircraft(1e6);
   for (auto& n : moved.stick->model.nodes) {
     if (n.id == moved.beams[2].grids[2]) n.position_m.x() += 0.25;
@@ -366,6 +367,129 @@ TEST(StickAircraft, BadChainsAreRefusedNamingTheGrids) {
   linked.stick->model.rigid_links.push_back({9990, linked.beams[1].grids[2], "123456", {aft_grid}, {}});
   EXPECT_NE(message(linked).find("GRID " + std::to_string(aft_grid) + " of beam 'aft' (grids[3]) is dependent in an RBE2"),
             std::string::npos) << message(linked);
+}
+
+// ---- Rigid components: rigid: true on a case-file beam, RBE2s along a
+// deck's chain. No elastic DOF of their own, loads by force summation.
+
+// The lowest elastic modes and the static loads at the small jet's fore
+// fuselage cuts (all six components: force summation has them).
+struct FuselageLoads {
+  std::vector<double> modes;
+  std::vector<double> values;  // per fore cut, per component
+  double scale = 1;
+};
+FuselageLoads fore_loads(const Aircraft& a) {
+  FuselageLoads out;
+  const LinearModel m(a);
+  out.modes = elastic_frequencies(m, 8);
+  const TrimResult t = trim(m);
+  for (std::size_t s = 0; s < m.stations().size(); ++s) {
+    if (m.stations()[s].beam != 0 || m.stations()[s].node + 1 >= static_cast<int>(a.beams[0].sections.size())) continue;
+    for (int c = 0; c < 6; ++c) {
+      out.values.push_back(t.loads[s](c));
+      out.scale = std::max(out.scale, std::abs(t.loads[s](c)));
+    }
+  }
+  return out;
+}
+
+// A rigid fore fuselage is the limit of a stiff one: as its EI and GJ grow
+// (factors 1e4, 1e5; loads from its springs), the Richardson limit of the
+// free modes and of the fore cuts' trim loads equals the rigid one's
+// (force summation, a formulation of its own) to 1e-6. (Not the gust
+// envelope: a stiff fuselage's own modes lie far above any modal cut-off,
+// and spring loads without them miss its deformation; a rigid one needs none.)
+TEST(StickAircraft, ARigidFuselageIsTheLimitOfAStiffOne) {
+  auto stiff = [](double factor) {
+    Aircraft a = beams_aircraft();
+    for (auto& s : a.beams[0].sections) {
+      s.ei_y_N_m2 *= factor;
+      s.ei_z_N_m2 *= factor;
+      s.gj_N_m2 *= factor;
+    }
+    return a;
+  };
+  Aircraft rigid = beams_aircraft();
+  rigid.beams[0].rigid = true;
+  const LinearModel mr(rigid);
+  for (const auto& d : mr.dofs()) EXPECT_NE(d.beam, 0) << d.label;  // no DOF of its own
+  EXPECT_LT(mr.size(), LinearModel(beams_aircraft()).size());
+  for (const auto& st : mr.stations()) EXPECT_EQ(st.by_force_summation, st.beam == 0);
+  const FuselageLoads r = fore_loads(rigid), s4 = fore_loads(stiff(1e4)), s5 = fore_loads(stiff(1e5));
+  ASSERT_EQ(r.modes.size(), 8u);
+  for (int k = 0; k < 8; ++k) {
+    const double limit = (1e5 * s5.modes[k] - 1e4 * s4.modes[k]) / (1e5 - 1e4);
+    EXPECT_NEAR(limit / r.modes[k], 1.0, 1e-6) << "mode " << k + 1;
+  }
+  ASSERT_EQ(r.values.size(), s5.values.size());
+  ASSERT_EQ(r.values.size(), 6u * 4);
+  for (std::size_t k = 0; k < r.values.size(); ++k) {
+    const double limit = (1e5 * s5.values[k] - 1e4 * s4.values[k]) / (1e5 - 1e4);
+    EXPECT_NEAR(limit, r.values[k], 1e-6 * r.scale) << "cut " << k / 6 << " component " << k % 6;
+  }
+  // A gust on it: its cuts' dynamic loads are force summation's.
+  const AnalysisResult g = analyze(rigid, 1);
+  EXPECT_TRUE(g.stability.stable);
+  // The override has nothing to replace on a rigid aft fuselage.
+  Aircraft rigid_aft = beams_aircraft();
+  const MatrixOverride own = LinearModel(rigid_aft).aft_fuselage_matrices();
+  rigid_aft.beams[1].rigid = true;
+  rigid_aft.aft_fuselage_override = own;
+  try {
+    LinearModel refused(rigid_aft);
+    FAIL() << "an override of a rigid aft fuselage was accepted";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("is rigid (rigid: true)"), std::string::npos) << e.what();
+  }
+}
+
+// The same in a deck: the fore fuselage's CBARs replaced by a chain of
+// RBE2s. Its cuts report force summation, and the deck converges to the
+// case-file aircraft with a rigid fore fuselage as the penalty grows.
+TEST(StickAircraft, ADeckChainOfRBE2sIsARigidComponent) {
+  auto deck = [](double penalty) {
+    Aircraft a = deck_aircraft(penalty);
+    StickModel& m = a.stick->model;
+    const std::vector<int>& fore = a.beams[0].grids;
+    for (std::size_t i = 0; i + 1 < fore.size(); ++i) {
+      m.beams.erase(std::remove_if(m.beams.begin(), m.beams.end(),
+                                   [&](const BeamElement& e) { return e.node_a == fore[i] && e.node_b == fore[i + 1]; }),
+                    m.beams.end());
+      m.rigid_links.push_back({8000 + static_cast<int>(i), fore[i], "123456", {fore[i + 1]}, {}});
+    }
+    return a;
+  };
+  Aircraft rigid = beams_aircraft();
+  rigid.beams[0].rigid = true;
+  const LinearModel md(deck(1e6));
+  for (const auto& st : md.stations()) {
+    const bool fore_cut = st.beam == 0 && st.node + 1 < static_cast<int>(rigid.beams[0].sections.size());
+    EXPECT_EQ(st.by_force_summation, fore_cut) << "beam " << st.beam << " node " << st.node;
+  }
+  const auto f0 = elastic_frequencies(LinearModel(rigid), 8);
+  const auto f5 = elastic_frequencies(LinearModel(deck(1e5)), 8), f6 = elastic_frequencies(md, 8);
+  for (int k = 0; k < 8; ++k) {
+    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1;
+  }
+  const FuselageLoads r = fore_loads(rigid), d = fore_loads(deck(1e7));
+  ASSERT_EQ(r.values.size(), d.values.size());
+  for (std::size_t k = 0; k < r.values.size(); ++k) EXPECT_NEAR(d.values[k], r.values[k], 1e-5 * r.scale) << k;
+  // A gust: both by force summation at the fore cuts, every envelope point alike.
+  const Aircraft stiff_deck = deck(1e7);
+  const AnalysisResult gr = analyze(rigid, 1), gd = analyze(stiff_deck, 1);
+  const LinearModel mrigid(rigid);
+  int compared = 0;
+  for (std::size_t s = 0; s < gr.envelope.size(); ++s) {
+    if (!mrigid.stations()[s].by_force_summation) continue;
+    double scale = 1;
+    for (const auto& p : gr.envelope[s].points) scale = std::max(scale, std::abs(p.value));
+    for (std::size_t k = 0; k < gr.envelope[s].points.size(); ++k, ++compared) {
+      EXPECT_NEAR(gd.envelope[s].points[k].value, gr.envelope[s].points[k].value, 1e-4 * scale) << "station " << s;
+    }
+  }
+  EXPECT_EQ(compared, 5 * 12);  // the fore fuselage's 5 stations (its tip: nothing outboard)
 }
 
 // ---- The aft fuselage override (the condensation's matrices) on a deck.
@@ -593,6 +717,9 @@ TEST(StickAircraft, CaseFileMistakesAreNamed) {
             std::string::npos);
   EXPECT_NE(error_of(head + "    - {name: w, role: right_wing, grids: [300, 301], sweep_deg: 3}\n" + tail)
                 .find("sweep_deg is given, but the aircraft's structure is nastran_bulk_data"),
+            std::string::npos);
+  EXPECT_NE(error_of(head + "    - {name: w, role: right_wing, grids: [300, 301], rigid: true}\n" + tail)
+                .find("rigid is given, but the aircraft's structure is nastran_bulk_data: make the chain rigid in the deck"),
             std::string::npos);
   EXPECT_NE(error_of("aircraft:\n  name: a\n  nastran_bulk_data: none.bdf\n  reference_grid: 1\n  beams: []\n" + tail)
                 .find("aircraft.nastran_bulk_data: "),

@@ -78,6 +78,11 @@ struct Beam {
   /// sections are then only stations (the arc lengths along the GRIDs, which
   /// are also its reference_axis_m); mass and stiffness are the deck's.
   std::vector<int> grids;
+  /// A rigid component (case-file beams): no elastic DOF of its own; its
+  /// nodes move with its parent (the frame for a fuselage), its masses and
+  /// strips ride on that motion, and its loads are by force summation.
+  /// (A deck says it with RBE2s: a cut its chain's rigid link joins is the same.)
+  bool rigid = false;
   /// With a Nastran structure and the vortex lattice: the CAERO1s whose
   /// boxes are this surface's planform (instead of its strips'); the strips
   /// still give each box its incidence, cl0 and control (the strip nearest

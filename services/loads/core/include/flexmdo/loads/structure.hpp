@@ -40,6 +40,9 @@ struct LoadStation {
   /// Reporting axes (columns x, y, z): body axes for fuselage beams, beam axes
   /// (span, chord aft, normal) for lifting surfaces.
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  /// No spring crosses the cut (a rigid component, a rigid link): its loads,
+  /// all six, are by force summation of what acts outboard, static and dynamic.
+  bool by_force_summation = false;
 };
 
 /// Components of one internal load, in the station's reporting axes, in
