@@ -65,6 +65,28 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
           {"wall_s", wall}, {"model_build_s", build}, {"cvode_steps", steps}, {"stable", r.stability.stable}};
 }
 
+// The example's whole loads analysis as the study calls it (trim, every
+// gust up and down) by each integrator, and the discrete one's envelope
+// against CVODE's: the largest difference at any station and quantity,
+// relative to that station's largest |value| of the quantity.
+nlohmann::json run_integrator(const std::string& text, Integrator integrator, int threads) {
+  Aircraft a = read_case_text(text, "bizjet.yaml");
+  a.options.integrator = integrator;
+  const auto t0 = Clock::now();
+  const AnalysisResult r = analyze(a, threads);
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  long steps = 0;
+  for (const auto& s : r.cvode) steps += s.steps;
+  nlohmann::json j = {{"integrator", integrator == Integrator::Cvode ? "cvode" : "discrete"}, {"threads", threads},
+                      {"gust_cases", r.gusts.size()}, {"wall_s", wall}, {"steps", steps}};
+  nlohmann::json values = nlohmann::json::array();
+  for (const auto& st : r.envelope) {
+    for (const auto& p : st.points) values.push_back(p.value);
+  }
+  j["envelope"] = values;
+  return j;
+}
+
 // One example case file (its structure from sections, a polyline, or a
 // Nastran deck), one 60 m up gust: model build and whole analysis.
 nlohmann::json run_example(const std::string& path) {
@@ -194,6 +216,37 @@ int main(int argc, char** argv) {
     std::printf("%-38s %6d %7d %9d %10.3f %10.4f %12ld %11.1f\n", c.name.c_str(), j["model_dofs"].get<int>(),
                 j["states"].get<int>(), j["aero_elements"].get<int>(), j["wall_s"].get<double>(),
                 j["model_build_s"].get<double>(), j["cvode_steps"].get<long>(), j["peak_rss_MiB"].get<double>());
+  }
+  std::printf("\nThe example's loads analysis (trim, 8 gradients up and down; the study's call) by integrator\n");
+  std::printf("%-34s %8s %10s %10s %22s %11s\n", "integrator", "threads", "wall [s]", "steps", "envelope vs CVODE",
+              "peak [MiB]");
+  nlohmann::json reference;
+  for (const auto& [integrator, threads] : std::vector<std::pair<Integrator, int>>{
+           {Integrator::Cvode, 1}, {Integrator::Cvode, 2}, {Integrator::Discrete, 1}, {Integrator::Discrete, 2}}) {
+    const std::string name = integrator == Integrator::Cvode ? "CVODE (rtol 1e-6, the default)" : "discrete (e^{A h}, cubic hold)";
+    auto j = in_child_run(name, [&] { return run_integrator(text.str(), integrator, threads); });
+    if (j.contains("error")) {
+      std::printf("%-34s error: %s\n", name.c_str(), j["error"].get<std::string>().c_str());
+      continue;
+    }
+    if (reference.is_null()) reference = j["envelope"];
+    // Per station and quantity (12 points each: 6 quantities x max, min), relative to its largest.
+    double worst = 0;
+    const auto& e = j["envelope"];
+    for (std::size_t s = 0; s + 12 <= e.size() && e.size() == reference.size(); s += 12) {
+      for (int q = 0; q < 6; ++q) {
+        const double scale = std::max({1.0, std::abs(reference[s + 2 * q].get<double>()),
+                                       std::abs(reference[s + 2 * q + 1].get<double>())});
+        for (int k = 0; k < 2; ++k) {
+          worst = std::max(worst, std::abs(e[s + 2 * q + k].get<double>() - reference[s + 2 * q + k].get<double>()) / scale);
+        }
+      }
+    }
+    j["envelope_difference_vs_cvode"] = worst;
+    j.erase("envelope");
+    all["integrators"].push_back(j);
+    std::printf("%-34s %8d %10.3f %10ld %22.2e %11.1f\n", name.c_str(), threads, j["wall_s"].get<double>(),
+                j["steps"].get<long>(), worst, j["peak_rss_MiB"].get<double>());
   }
   std::printf("\nNastran stick models (free-free, a CONM2 on every node, one RBE2 engine)\n");
   std::printf("%-24s %7s %8s %12s %18s %14s %11s\n", "case", "nodes", "DOFs", "K nonzeros", "import+assembly [s]",

@@ -16,6 +16,7 @@ using loads::StickStructure;
 using loads::read_bulk_data_text;
 using loads::BeamRole;
 using loads::ControlLaw;
+using loads::Integrator;
 using loads::EnvelopePoint;
 using loads::GustCase;
 using loads::LinearModel;
@@ -109,6 +110,7 @@ loads::Aircraft from_idl(const flexmdo::LoadsRequest& r) {
   a.options.structural_damping_ratio = o.structural_damping_ratio();
   a.options.cvode_relative_tolerance = o.cvode_relative_tolerance();
   a.options.cvode_absolute_tolerance = o.cvode_absolute_tolerance();
+  a.options.integrator = o.discrete_integrator() ? Integrator::Discrete : Integrator::Cvode;
   a.options.lqr_state_weight = o.lqr_state_weight();
   a.options.lqr_control_weight = o.lqr_control_weight();
   a.options.control_law = o.lqr_enabled() ? ControlLaw::Lqr : ControlLaw::None;
@@ -231,6 +233,7 @@ flexmdo::LoadsRequest to_idl(const loads::Aircraft& a) {
   o.structural_damping_ratio(a.options.structural_damping_ratio);
   o.cvode_relative_tolerance(a.options.cvode_relative_tolerance);
   o.cvode_absolute_tolerance(a.options.cvode_absolute_tolerance);
+  o.discrete_integrator(a.options.integrator == Integrator::Discrete);
   o.lqr_state_weight(a.options.lqr_state_weight);
   o.lqr_control_weight(a.options.lqr_control_weight);
   o.lqr_enabled(a.options.control_law == ControlLaw::Lqr);

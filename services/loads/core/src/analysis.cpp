@@ -10,6 +10,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <unsupported/Eigen/MatrixFunctions>
 
 #include <atomic>
 #include <chrono>
@@ -628,6 +630,77 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, co
   return r;
 }
 
+DiscreteSystem discretise(const MatrixXd& a, const MatrixXd& b, double h) {
+  if (!(h > 0)) throw InvalidInput("discretise: the step " + format_value(h) + " s must be > 0");
+  const int n = static_cast<int>(a.rows());
+  // B on its column space (rank r <= n): the exponential is of n + 4 r, not n + 4 m.
+  const Eigen::ColPivHouseholderQR<MatrixXd> qr(b);
+  const int r = static_cast<int>(qr.rank());
+  const MatrixXd q = MatrixXd(qr.householderQ()).leftCols(r);
+  const MatrixXd rb = q.transpose() * b;  // b = q rb
+  // x' = A x + q u0, u0' = u1, u1' = u2, u2' = u3, u3' = 0: u0(s) = c0 + c1 s
+  // + c2 s^2/2 + c3 s^3/6 from u_j(0) = c_j. Its exponential over h gives
+  // x(h) = phi x(0) + sum_j e_j c_j (e_j: blocks of the top row).
+  MatrixXd m = MatrixXd::Zero(n + 4 * r, n + 4 * r);
+  m.topLeftCorner(n, n) = a * h;
+  m.block(0, n, n, r) = q * h;
+  for (int j = 0; j < 3; ++j) m.block(n + j * r, n + (j + 1) * r, r, r) = MatrixXd::Identity(r, r) * h;
+  const MatrixXd e = m.exp();
+  DiscreteSystem d;
+  d.step_s = h;
+  d.phi = e.topLeftCorner(n, n);
+  // The cubic through w(0), w(h/3), w(2h/3), w(h) in the basis s^j / j!.
+  Eigen::Matrix4d v;
+  for (int i = 0; i < 4; ++i) {
+    const double s = i * h / 3;
+    for (int j = 0; j < 4; ++j) v(i, j) = std::pow(s, j) / std::tgamma(j + 1.0);
+  }
+  const Eigen::Matrix4d vinv = v.inverse();  // c = vinv w
+  for (int i = 0; i < 4; ++i) {
+    MatrixXd hold = MatrixXd::Zero(n, r);
+    for (int j = 0; j < 4; ++j) hold += e.block(0, n + j * r, n, r) * vinv(j, i);
+    d.hold[i] = hold * rb;
+  }
+  return d;
+}
+
+Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, double v, const IntegrationOptions& o,
+                                 const DiscreteSystem* system) {
+  Response r;
+  r.time_s = output_times(o);
+  const MatrixXd& a = o.closed_loop ? ss.a_closed : ss.a;
+  const int n = static_cast<int>(a.rows());
+  r.states = MatrixXd::Zero(n, r.time_s.size());
+  const double h = 1.0 / o.output_rate_hz;
+  DiscreteSystem own;
+  if (system == nullptr) {
+    own = discretise(a, ss.b_gust, h);
+    system = &own;
+  }
+  if (std::abs(system->step_s - h) > 1e-12 * h || system->phi.rows() != n) {
+    throw InvalidInput("integrate_gust_discrete: the discrete system's step " + format_value(system->step_s) +
+                       " s or size " + std::to_string(system->phi.rows()) + " is not the output step " +
+                       format_value(h) + " s and the " + std::to_string(n) + " states");
+  }
+  VectorXd x = VectorXd::Zero(n), next(n);
+  VectorXd w0 = gust_inputs(ss, gust, v, 0.0);
+  for (std::size_t k = 1; k < r.time_s.size(); ++k) {
+    const double t = r.time_s[k - 1];
+    const VectorXd w1 = gust_inputs(ss, gust, v, t + h / 3), w2 = gust_inputs(ss, gust, v, t + 2 * h / 3);
+    const VectorXd w3 = gust_inputs(ss, gust, v, t + h);
+    next.noalias() = system->phi * x;
+    next.noalias() += system->hold[0] * w0;
+    next.noalias() += system->hold[1] * w1;
+    next.noalias() += system->hold[2] * w2;
+    next.noalias() += system->hold[3] * w3;
+    x.swap(next);
+    r.states.col(k) = x;
+    w0 = w3;
+    r.stats.steps++;
+  }
+  return r;
+}
+
 Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double v,
                             const IntegrationOptions& o, double h) {
   Response r;
@@ -675,13 +748,19 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
     if (mirror_of[g] < 0) to_integrate.push_back(static_cast<int>(g));
   }
   std::vector<Response> responses(gusts.size());
+  // The discrete integrator's matrices: once for every gust.
+  DiscreteSystem discrete;
+  if (io.integrator == Integrator::Discrete && !to_integrate.empty()) {
+    discrete = discretise(io.closed_loop ? ss.a_closed : ss.a, ss.b_gust, 1.0 / io.output_rate_hz);
+  }
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(std::max(1, threads));
   auto work = [&](int w) {
     try {
       for (std::size_t i = next++; i < to_integrate.size(); i = next++) {
         const int g = to_integrate[i];
-        responses[g] = integrate_gust(ss, gusts[g], v, io);
+        responses[g] = io.integrator == Integrator::Discrete ? integrate_gust_discrete(ss, gusts[g], v, io, &discrete)
+                                                              : integrate_gust(ss, gusts[g], v, io);
       }
     } catch (...) {
       errors[w] = std::current_exception();
@@ -926,6 +1005,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   io.time_span_s = aircraft.options.time_span_s;
   io.output_rate_hz = aircraft.options.output_rate_hz;
   io.relative_tolerance = aircraft.options.cvode_relative_tolerance;
+  io.integrator = aircraft.options.integrator;
   io.absolute_tolerance = aircraft.options.cvode_absolute_tolerance;
   const std::size_t nst = model.stations().size();
   std::vector<int> roots;

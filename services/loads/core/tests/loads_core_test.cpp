@@ -563,6 +563,49 @@ TEST(Integrator, CvodeConvergesToTheRk4ReferenceAndRk4AtFourthOrder) {
   }
 }
 
+// The exact discretisation against the RK4 reference (a step of 1.25e-4 s,
+// 40 per output step): the example with its 30 modes, the shortest gust
+// (H = 9 m, 22 output steps per gust period) and a long one, open and
+// closed loop. The only error is the cubic hold of the gust within a step:
+// 7e-6 of the largest state at 200 Hz for H = 9 m, 9e-7 for H = 50 m, and
+// it falls 6.9-fold (H = 9 m) to 10-fold from 100 to 200 Hz: the hold is
+// of fourth order where the gust is smooth, less in the steps where a
+// strip's gust starts or ends (w'' jumps there).
+TEST(Integrator, TheExactDiscretisationIsTheRk4Reference) {
+  Aircraft a = read_case_file(example());
+  const LinearModel model(a);
+  const TrimResult t = trim(model);
+  const StateSpace ss = state_space(model, t);
+  const double v = model.airspeed_m_per_s();
+  for (double gradient : {9.0, 50.0}) {
+    for (bool closed : {true, false}) {
+      GustCase g{gradient, 1, 10};
+      IntegrationOptions io;
+      io.time_span_s = 0.6;
+      io.closed_loop = closed;
+      io.output_rate_hz = 200;
+      const Response ref = integrate_gust_rk4(ss, g, v, io, 1.25e-4);
+      const double scale = ref.states.cwiseAbs().maxCoeff();
+      const Response d200 = integrate_gust_discrete(ss, g, v, io);
+      io.output_rate_hz = 100;
+      const Response ref100 = integrate_gust_rk4(ss, g, v, io, 1.25e-4);
+      const Response d100 = integrate_gust_discrete(ss, g, v, io);
+      const double e200 = (d200.states - ref.states).cwiseAbs().maxCoeff() / scale;
+      const double e100 = (d100.states - ref100.states).cwiseAbs().maxCoeff() / scale;
+      std::printf("  H = %2.0f m, %s loop: discrete vs RK4 %.2e at 200 Hz, %.2e at 100 Hz\n", gradient,
+                  closed ? "closed" : "open", e200, e100);
+      EXPECT_LT(e200, 1e-5) << "H = " << gradient;
+      EXPECT_GT(e100 / e200, 6.0) << "H = " << gradient;
+      EXPECT_EQ(d200.stats.steps, static_cast<long>(d200.time_s.size()) - 1);
+    }
+  }
+  // A system of another step is refused, not used.
+  const DiscreteSystem other = discretise(ss.a_closed, ss.b_gust, 0.01);
+  IntegrationOptions io;
+  io.time_span_s = 0.1;
+  EXPECT_THROW(integrate_gust_discrete(ss, GustCase{9, 1, 10}, v, io, &other), InvalidInput);
+}
+
 TEST(CaseFile, ErrorsNameFileLineAndKey) {
   auto error_of = [](const std::string& text) {
     try {

@@ -141,6 +141,7 @@ struct IntegrationOptions {
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-9;
   bool closed_loop = true;
+  Integrator integrator = Integrator::Cvode;
 };
 
 /// Integrates the gust response with SUNDIALS CVODE (BDF, dense direct solver,
@@ -152,6 +153,23 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double airsp
 /// for CVODE's convergence test).
 Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s,
                             const IntegrationOptions& options, double step_s);
+
+/// The linear time-invariant system x' = A x + B w(t) discretised exactly
+/// over one output step h: x(t + h) = phi x(t) + sum_i hold[i] w(t + i h / 3),
+/// the gust inputs w held within the step as the cubic through those four
+/// points (error about 5e-4 (Omega h)^4 of the gust's amplitude, Omega its
+/// angular frequency). phi = e^{A h}; the holds from one matrix exponential.
+struct DiscreteSystem {
+  double step_s = 0;
+  Eigen::MatrixXd phi;
+  Eigen::MatrixXd hold[4];
+};
+DiscreteSystem discretise(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double step_s);
+
+/// The gust response by a DiscreteSystem of the state space over the output
+/// step (computed once and given, or made here when `system` is null).
+Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s,
+                                 const IntegrationOptions& options, const DiscreteSystem* system = nullptr);
 
 /// Strip gust velocities at time t (penetration delays applied).
 Eigen::VectorXd gust_inputs(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s, double t);

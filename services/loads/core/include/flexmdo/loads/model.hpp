@@ -123,12 +123,19 @@ struct RigidDofs {
 
 enum class ControlLaw { None, Lqr };
 
+/// How the gust responses are integrated: SUNDIALS CVODE (BDF, the
+/// tolerances below; the reference), or the exact discretisation of the
+/// linear time-invariant system over each output step (e^{A h}, the gust
+/// held as a cubic within the step; docs/loads.md, "Integrators").
+enum class Integrator { Cvode, Discrete };
+
 struct LoadsOptions {
   double time_span_s = 10.0;             ///< (0, 600]
   double output_rate_hz = 200.0;         ///< (0, 1e5]
   double structural_damping_ratio = 0.02;  ///< [0, 1)
   double cvode_relative_tolerance = 1e-6;  ///< (0, 1e-2]
   double cvode_absolute_tolerance = 1e-9;  ///< > 0
+  Integrator integrator = Integrator::Cvode;
   ControlLaw control_law = ControlLaw::Lqr;
   double lqr_state_weight = 1.0;         ///< > 0, on rigid-body states
   double lqr_control_weight = 1.0;       ///< > 0, on control inputs [1/rad^2]
