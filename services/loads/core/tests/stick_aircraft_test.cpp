@@ -428,7 +428,7 @@ TEST(StickAircraft, ARigidFuselageIsTheLimitOfAStiffOne) {
     const double limit = (1e5 * s5.values[k] - 1e4 * s4.values[k]) / (1e5 - 1e4);
     EXPECT_NEAR(limit, r.values[k], 1e-6 * r.scale) << "cut " << k / 6 << " component " << k % 6;
   }
-  // A gust on it: its cuts' dynamic loads are force summation's.
+  // A gust on it runs and stays stable (its envelope against a deck's: the next test).
   const AnalysisResult g = analyze(rigid, 1);
   EXPECT_TRUE(g.stability.stable);
   // The override has nothing to replace on a rigid aft fuselage.

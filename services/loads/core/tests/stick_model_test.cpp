@@ -414,16 +414,6 @@ TEST(StickModel, OffsetsMakeAnAxialForceEccentric) {
   const double l = 2.0, a = 1.2e-3, i2 = 4.0e-7, e = 0.15, f = 2000;
   const std::string deck = "GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,\n,,,0.,0.,0.15,0.,0.,0.15\n"
                            "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1,7.e10,2.6e10\nSPC1,1,123456,1\n";
-  const StickMatrices m = assemble_stick(read_bulk_data_text(deck, "offset.bdf"));
-  auto tip = [&](int load, int read) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(m.expansion.rows());
-    v(6 + load - 1) = f;
-    return stick_static_response(m, v)(6 + read - 1);
-  };
-  const double axial = f * l / (7e10 * a) + e * e * f * l / (7e10 * i2);
-  EXPECT_NEAR(tip(1, 1), axial, 1e-9 * axial);
-  EXPECT_NEAR(std::abs(tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2));
-  EXPECT_NEAR(tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2));
   // The same element given another way: GA's displacement system turned
   // 90 deg about x (CORD2R 1: y' = z, z' = -y), v in basic (OFFT B..) and
   // both offsets in the element's system (..OO), which here is basic. Read
@@ -432,15 +422,18 @@ TEST(StickModel, OffsetsMakeAnAxialForceEccentric) {
   const std::string turned = "CORD2R,1,,0.,0.,0.,0.,-1.,0.\n,1.,0.,0.\nGRID,1,,0.,0.,0.,1\nGRID,2,,2.,0.,0.\n"
                              "CBAR,101,7,1,2,0.,1.,0.,boo\n,,,0.,0.,0.15,0.,0.,0.15\n"
                              "PBAR,7,1,1.2-3,2.5-7,4.0-7,3.1-7\nMAT1,1,7.e10,2.6e10\nSPC1,1,123456,1\n";
-  const StickMatrices t = assemble_stick(read_bulk_data_text(turned, "boo.bdf"));
-  auto turned_tip = [&](int load, int read) {
-    Eigen::VectorXd v = Eigen::VectorXd::Zero(t.expansion.rows());
-    v(6 + load - 1) = f;
-    return stick_static_response(t, v)(6 + read - 1);
-  };
-  EXPECT_NEAR(turned_tip(1, 1), axial, 1e-9 * axial);
-  EXPECT_NEAR(std::abs(turned_tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2));
-  EXPECT_NEAR(turned_tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2));
+  for (const auto& [text, name] : {std::pair{deck, "offset.bdf"}, std::pair{turned, "boo.bdf"}}) {
+    const StickMatrices m = assemble_stick(read_bulk_data_text(text, name));
+    auto tip = [&](int load, int read) {
+      Eigen::VectorXd v = Eigen::VectorXd::Zero(m.expansion.rows());
+      v(6 + load - 1) = f;
+      return stick_static_response(m, v)(6 + read - 1);
+    };
+    const double axial = f * l / (7e10 * a) + e * e * f * l / (7e10 * i2);
+    EXPECT_NEAR(tip(1, 1), axial, 1e-9 * axial) << name;
+    EXPECT_NEAR(std::abs(tip(1, 3)), f * e * l * l / (2 * 7e10 * i2), 1e-9 * f * e * l * l / (2 * 7e10 * i2)) << name;
+    EXPECT_NEAR(tip(3, 3), f * l * l * l / (3 * 7e10 * i2), 1e-9 * f * l * l * l / (3 * 7e10 * i2)) << name;
+  }
   try {
     read_bulk_data_text("GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,GXG\n", "x.bdf");
     FAIL() << "OFFT = GXG was accepted";
