@@ -951,9 +951,19 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   SweepEnvelope out;
   const std::size_t nst = model.stations().size();
   out.stations.assign(nst, empty_envelope());
+  // A mirrored response (the opposite-sign gust's states negated) has the
+  // negated spring loads, bitwise: the previous case's are reused when it is
+  // the partner (force summation has constant terms, so not with it).
+  bool summation = !model.aircraft().options.include_elastic;
+  for (const auto& st : model.stations()) summation = summation || st.by_force_summation;
+  MatrixXd previous;
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
-    const MatrixXd dyn = dynamic_loads(model, ss, trim, gusts[g], r, closed_loop);
+    const bool partner = g > 0 && r.stats.mirrored && !summation && previous.cols() == r.states.cols() &&
+                         gusts[g - 1].gradient_m == gusts[g].gradient_m &&
+                         gusts[g - 1].amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
+                         gusts[g - 1].sign == -gusts[g].sign && !responses[g - 1].stats.mirrored;
+    MatrixXd dyn = partner ? MatrixXd(-previous) : dynamic_loads(model, ss, trim, gusts[g], r, closed_loop);
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
     for (std::size_t s = 0; s < nst; ++s) {
@@ -963,6 +973,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
       }
     }
     each(g, dyn, out.motions.back(), end);
+    previous = std::move(dyn);
   }
   return out;
 }
