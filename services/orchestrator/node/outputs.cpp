@@ -83,6 +83,21 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
   const auto* aft = aft_component(cs.loads.load_set());
   if (cs.has_design && aft) {
     const AlongFuselage a = along(*aft);
+    // A load that is round-off of its group (a vertical gust on a symmetric
+    // aircraft leaves Fy, Mx and Mz there) is reported as zero, not plotted.
+    double group_scale[2] = {0, 0};
+    std::array<std::vector<double>, 6> values;
+    for (std::size_t i = 0; i < a.station_m.size(); ++i) {
+      for (int c = 0; c < domain::kLoadComponents; ++c) {
+        const auto q = static_cast<domain::LoadComponent>(c);
+        for (double v : {a.static_loads[i][q], a.maximum[i][q], a.minimum[i][q]}) {
+          values[c].push_back(v);
+          group_scale[c / 3] = std::max(group_scale[c / 3], std::abs(v));
+        }
+      }
+    }
+    std::array<bool, 6> zero{};
+    for (int c = 0; c < domain::kLoadComponents; ++c) zero[c] = is_round_off(values[c], group_scale[c / 3]);
     std::ofstream f(dir + "/aft_fuselage_loads.csv");
     f << "station_m";
     for (const char* q : domain::kLoadKey) f << ",static_" << q << ",max_" << q << ",min_" << q;
@@ -91,22 +106,18 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
       f << a.station_m[i];
       for (int c = 0; c < domain::kLoadComponents; ++c) {
         const auto q = static_cast<domain::LoadComponent>(c);
-        f << "," << a.static_loads[i][q] << "," << a.maximum[i][q] << "," << a.minimum[i][q];
+        if (zero[c]) f << ",0,0,0";  // round-off: reported as zero
+        else f << "," << a.static_loads[i][q] << "," << a.maximum[i][q] << "," << a.minimum[i][q];
       }
       f << "\n";
     }
     using domain::Fy, domain::Fz, domain::Mx, domain::My, domain::Mz;
     const std::array<std::string, 6> titles = {"axial force", "lateral shear force Fy", "vertical shear force Fz",
                                                 "torsion Mx", "bending moment My", "bending moment Mz"};
-    // Lateral loads only when there are any (a vertical gust on a symmetric
-    // aircraft leaves them at round-off).
-    double vertical = 0, lateral = 0;
-    for (std::size_t i = 0; i < a.station_m.size(); ++i) {
-      vertical = std::max({vertical, std::abs(a.maximum[i][Fz]), std::abs(a.minimum[i][Fz])});
-      lateral = std::max({lateral, std::abs(a.maximum[i][Fy]), std::abs(a.minimum[i][Fy])});
+    std::vector<domain::LoadComponent> shown;
+    for (const domain::LoadComponent q : {Fz, My, Fy, Mz, Mx}) {
+      if (!zero[q]) shown.push_back(q);
     }
-    std::vector<domain::LoadComponent> shown = {Fz, My, Mx};
-    if (lateral > 1e-6 * vertical) shown = {Fz, My, Fy, Mz, Mx};
     for (const domain::LoadComponent q : shown) {
       Series st{"1 g static", a.station_m, {}}, mx{"gust max", a.station_m, {}, true}, mn{"gust min", a.station_m, {}, true};
       for (std::size_t i = 0; i < a.station_m.size(); ++i) {
@@ -138,9 +149,17 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
       }
       my.push_back(std::move(s));
     }
+    // The part of the time span where the response happens (2 % of the
+    // largest excursion and a margin); the csv has the whole span.
+    const double span = active_span_s(my);
+    double whole = 0;
+    for (const auto& s : my) whole = std::max(whole, s.x.empty() ? 0.0 : s.x.back());
+    const std::string x_label = span < whole ? "time [s] (the first " + fixed(span, 2) + " s of " + fixed(whole, 1) +
+                                                   " s; after it every gust is within 2 % of its rest)"
+                                             : std::string("time [s]");
     write_text(dir + "/aft_root_bending_y_history.svg",
-               svg_line_plot(cs.concept + ": bending moment My at the aft fuselage root", "time [s]",
-                             "My, 1 g + gust [N m]", my));
+               svg_line_plot(cs.concept + ": bending moment My at the aft fuselage root", x_label,
+                             "My, 1 g + gust [N m]", my, 640, 380, span));
     plots.push_back(fs::path(dir).filename().string() + "/aft_root_bending_y_history.svg");
   }
   if (cs.has_condensation) {
@@ -181,7 +200,18 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
         lengths += (lengths.empty() ? "" : ", ") + fixed(s.frame_pitch_m(), 4);
         wpl += (wpl.empty() ? "" : ", ") + fixed(s.mass_per_length_kg_per_m(), 2);
       }
-      if (cs.design.sections().size() > 12) lengths = std::to_string(cs.design.sections().size()) + " sections (see sections.csv)", wpl = "";
+      if (cs.design.sections().size() > 12) {
+        // Too many to list: their range (sections.csv has each).
+        double lmin = 1e300, lmax = 0, wmin = 1e300, wmax = 0;
+        for (const auto& s : cs.design.sections()) {
+          lmin = std::min(lmin, s.frame_pitch_m());
+          lmax = std::max(lmax, s.frame_pitch_m());
+          wmin = std::min(wmin, s.mass_per_length_kg_per_m());
+          wmax = std::max(wmax, s.mass_per_length_kg_per_m());
+        }
+        lengths = fixed(lmin, 3) + " to " + fixed(lmax, 3) + " (each in sections.csv)";
+        wpl = fixed(wmin, 2) + " to " + fixed(wmax, 2);
+      }
       o << "<tr><td class=l>" << cs.concept << "</td><td class=l>flexmdo</td><td>" << cs.design.sections().size()
         << "</td><td class=l>" << lengths << "</td><td class=l>" << wpl << "</td><td>"
         << fixed(cs.design.total_mass_kg(), 2) << "</td></tr>\n";

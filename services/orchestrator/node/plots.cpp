@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <sstream>
 
@@ -34,6 +35,31 @@ std::string xml_escape(const std::string& s) {
   return out;
 }
 
+bool is_round_off(const std::vector<double>& values, double group_scale) {
+  double largest = 0;
+  for (double v : values) largest = std::max(largest, std::abs(v));
+  return largest <= 1e-6 * group_scale;
+}
+
+double active_span_s(const std::vector<Series>& series) {
+  double span = 0, last = 0;
+  for (const auto& s : series) {
+    if (s.x.empty() || s.y.empty()) continue;
+    span = std::max(span, s.x.back());
+    double excursion = 0;
+    for (double y : s.y) excursion = std::max(excursion, std::abs(y - s.y.front()));
+    for (std::size_t i = std::min(s.x.size(), s.y.size()); i-- > 0;) {
+      if (std::abs(s.y[i] - s.y.front()) > 0.02 * excursion) {
+        last = std::max(last, s.x[i]);
+        break;
+      }
+    }
+  }
+  if (!(last > 0)) return span;
+  const auto t = nice_ticks(0, 1.25 * last, 6);
+  return std::min(span, t.back());
+}
+
 std::vector<double> nice_ticks(double lo, double hi, int count) {
   if (!(hi > lo)) {
     const double d = std::max(std::abs(lo) * 0.1, 1.0);
@@ -57,11 +83,12 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
 }
 
 std::string svg_line_plot(const std::string& title, const std::string& x_label, const std::string& y_label,
-                          const std::vector<Series>& series, int width, int height) {
+                          const std::vector<Series>& series, int width, int height, double x_max) {
   double x0 = std::numeric_limits<double>::infinity(), x1 = -x0, y0 = x0, y1 = -x0;
+  auto shown = [&](double x, double y) { return std::isfinite(x) && std::isfinite(y) && x <= x_max; };
   for (const auto& s : series) {
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+      if (!shown(s.x[i], s.y[i])) continue;
       x0 = std::min(x0, s.x[i]);
       x1 = std::max(x1, s.x[i]);
       y0 = std::min(y0, s.y[i]);
@@ -100,11 +127,12 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
     o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.6\""
       << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
     for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) o << px(s.x[i]) << "," << py(s.y[i]) << " ";
+      if (shown(s.x[i], s.y[i])) o << px(s.x[i]) << "," << py(s.y[i]) << " ";
     }
     o << "\"/>\n";
     if (s.markers) {
       for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+        if (!shown(s.x[i], s.y[i])) continue;
         o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"3\" fill=\"" << color << "\"/>\n";
       }
     }
@@ -140,14 +168,23 @@ std::string svg_layout(const std::string& title, const std::vector<double>& stat
     for (std::size_t i = stations.size(); i-- > 0;) o << px(stations[i]) << "," << mid + scale * half_height[i] << " ";
     o << "\"/>\n";
     const auto& b = rows[r].boundaries_m;
+    // Length labels on two staggered lines below the outline, each placed
+    // on the first line where it clears the label before it (10 px font:
+    // about 6 px a character), or left out (sections.csv has them all).
+    double line_end[2] = {-1e9, -1e9};
     for (std::size_t i = 0; i < b.size(); ++i) {
       o << "<line x1=\"" << px(b[i]) << "\" y1=\"" << mid - 0.45 * row_h << "\" x2=\"" << px(b[i]) << "\" y2=\""
         << mid + 0.45 * row_h << "\" stroke=\"#c00\" stroke-width=\"1.5\"/>\n";
-      if (i + 1 < b.size() && px(b[i + 1]) - px(b[i]) > 28) {
-        char t[32];
-        std::snprintf(t, sizeof t, "%.2f m", b[i + 1] - b[i]);
-        o << "<text x=\"" << 0.5 * (px(b[i]) + px(b[i + 1])) << "\" y=\"" << mid + 0.45 * row_h - 2
+      if (i + 1 >= b.size()) continue;
+      char t[32];
+      std::snprintf(t, sizeof t, "%.2f m", b[i + 1] - b[i]);
+      const double centre = 0.5 * (px(b[i]) + px(b[i + 1])), half = 3.0 * static_cast<double>(std::strlen(t));
+      for (int line = 0; line < 2; ++line) {
+        if (centre - half < line_end[line] + 3) continue;
+        line_end[line] = centre + half;
+        o << "<text x=\"" << centre << "\" y=\"" << mid + 0.45 * row_h - 2 - 12 * line
           << "\" text-anchor=\"middle\" font-size=\"10\">" << t << "</text>\n";
+        break;
       }
     }
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Small self-contained SVG line plots for the study report (no plotting
 // library on the machines): linear axes with rounded ticks, a legend.
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -13,12 +14,24 @@ struct Series {
   bool markers = false;  ///< a dot at every point (few points: iterations)
 };
 
-/// An SVG document (width x height px) plotting the series.
+/// An SVG document (width x height px) plotting the series; with x_max
+/// finite, only the part of the x axis up to it.
 std::string svg_line_plot(const std::string& title, const std::string& x_label, const std::string& y_label,
-                          const std::vector<Series>& series, int width = 640, int height = 380);
+                          const std::vector<Series>& series, int width = 640, int height = 380,
+                          double x_max = std::numeric_limits<double>::infinity());
 
 /// Text for XML and HTML: <, > and & escaped.
 std::string xml_escape(const std::string& text);
+
+/// Whether values are round-off of a load whose group (forces, or moments)
+/// reaches `group_scale`: all below 1e-6 of it. Such a load is reported as
+/// zero and not plotted (a symmetric gust's torsion, say).
+bool is_round_off(const std::vector<double>& values, double group_scale);
+
+/// The time up to which a history plot is worth drawing: the last time any
+/// series is more than 2 % of its largest excursion from its first value,
+/// plus a quarter of that, rounded up to a tick; the whole span if later.
+double active_span_s(const std::vector<Series>& series);
 
 /// "Nice" tick values covering [lo, hi], about `count` of them (1, 2, 5 x 10^k steps).
 std::vector<double> nice_ticks(double lo, double hi, int count);

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 
 namespace fs = std::filesystem;
@@ -135,6 +136,59 @@ TEST(Plots, TicksCoverTheDataAndPointsStayInThePlot) {
     ++n;
   }
   EXPECT_EQ(n, 3);
+}
+
+// Round-off is not a load: 5e-8 N m of torsion beside 2e5 N m of bending
+// is reported as zero; 1 N m beside it is a load.
+TEST(Plots, RoundOffIsNotPlottedAndHistoriesShowWhereTheResponseIs) {
+  EXPECT_TRUE(is_round_off({5e-8, -3e-8}, 2e5));
+  EXPECT_FALSE(is_round_off({1.0, -0.5}, 2e5));
+  EXPECT_TRUE(is_round_off({0.0}, 0.0));
+  // A response that rings down by 1.2 s in a 10 s span: the plot shows
+  // the first 1.5 s (1.25 x 1.2 s, rounded up to a tick), and no point
+  // of it lies beyond its frame.
+  Series s{"gust", {}, {}};
+  for (int k = 0; k <= 2000; ++k) {
+    const double t = k * 0.005;
+    s.x.push_back(t);
+    s.y.push_back(1e5 + (t < 1.2 ? 4e4 * std::sin(10 * t) * (1.2 - t) : 0.0));
+  }
+  const double span = active_span_s({s});
+  EXPECT_GT(span, 1.2);
+  EXPECT_LE(span, 2.0);
+  const std::string svg = svg_line_plot("t", "time [s]", "My", {s}, 640, 380, span);
+  const std::regex point(R"(([0-9.]+),([0-9.]+) )");
+  const auto line = svg.substr(svg.find("points=\""));
+  int n = 0;
+  for (auto it = std::sregex_iterator(line.begin(), line.begin() + line.find("\"/>"), point); it != std::sregex_iterator(); ++it) {
+    EXPECT_LE(std::stod((*it)[1]), 470 + 1e-9);
+    ++n;
+  }
+  EXPECT_EQ(n, static_cast<int>(std::floor(span / 0.005 + 1e-9)) + 1);
+  // A flat history keeps its whole span.
+  EXPECT_DOUBLE_EQ(active_span_s({Series{"flat", {0, 5, 10}, {1, 1, 1}}}), 10.0);
+}
+
+// The layout's length labels never overlap: 24 sections of about 0.3 m on
+// 7.1 m (the stiffened concept) get labels on two staggered lines where
+// they fit; each label (about 6 px a character) clears its neighbours.
+TEST(Plots, LayoutLabelsDoNotOverlap) {
+  std::vector<double> b = {0};
+  for (int i = 0; i < 24; ++i) b.push_back(b.back() + (i % 3 == 0 ? 0.25 : 0.31));
+  const std::string svg = svg_layout("layout", {0, 2.0, b.back()}, {0.8, 0.8, 0.35}, {{"stiffened", b}});
+  const std::regex label(R"re(<text x="([0-9.]+)" y="([0-9.]+)" text-anchor="middle" font-size="10">([^<]+)</text>)re");
+  std::map<std::string, std::vector<std::pair<double, double>>> lines;  // y -> [left, right]
+  int labels = 0;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), label); it != std::sregex_iterator(); ++it, ++labels) {
+    const double x = std::stod((*it)[1]), half = 3.0 * (*it)[3].str().size();
+    lines[(*it)[2]].push_back({x - half, x + half});
+  }
+  EXPECT_GE(labels, 12);  // at least every other section is labelled
+  EXPECT_EQ(lines.size(), 2u);
+  for (auto& [y, spans] : lines) {
+    std::sort(spans.begin(), spans.end());
+    for (std::size_t k = 1; k < spans.size(); ++k) EXPECT_GT(spans[k].first, spans[k - 1].second) << "line y = " << y;
+  }
 }
 
 TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
