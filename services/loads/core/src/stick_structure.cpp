@@ -29,6 +29,21 @@ Eigen::Matrix<double, 6, 6> node_axes(const StickNode& n) {
 
 const char* const kComponent[6] = {"T1", "T2", "T3", "R1", "R2", "R3"};
 
+// A matrix on the deck's DOFs as a dense one on the model's (the reference
+// GRID's DOFs, held, left out).
+Eigen::MatrixXd on_model_dofs(const Eigen::SparseMatrix<double>& k, const std::vector<int>& column, int n) {
+  Eigen::MatrixXd out = Eigen::MatrixXd::Zero(n, n);
+  for (int c = 0; c < k.outerSize(); ++c) {
+    const int mc = column[c];
+    if (mc < 0) continue;
+    for (Eigen::SparseMatrix<double>::InnerIterator it(k, c); it; ++it) {
+      const int mr = column[it.row()];
+      if (mr >= 0) out(mr, mc) += it.value();
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 // The DOFs: 5 rigid, then every free DOF of the deck but the reference GRID's.
@@ -38,17 +53,15 @@ void LinearModel::stick_number_dofs(Assembly& ws) {
   // The aft chain's elements (between its consecutive GRIDs): an override
   // of the aft fuselage replaces their bending, shear and torsion, and they
   // keep their E A, which the override (no axial DOF) does not give.
-  StickAssemblyOptions axial_only;
+  ws.fe = assemble_stick(st.model);
   if (ws.aft >= 0) {
+    StickAssemblyOptions axial_only;
     const auto& g = beams[ws.aft].grids;
     std::set<std::pair<int, int>> pairs;
     for (std::size_t i = 0; i + 1 < g.size(); ++i) pairs.insert(std::minmax(g[i], g[i + 1]));
     for (const auto& e : st.model.beams) {
       if (pairs.count(std::minmax(e.node_a, e.node_b)) != 0) axial_only.axial_only_elements.insert(e.id);
     }
-  }
-  ws.fe = assemble_stick(st.model);
-  if (ws.aft >= 0) {
     StickMatrices rest = assemble_stick(st.model, axial_only);
     ws.fe_aft_springs = ws.fe.stiffness - rest.stiffness;
     if (ws.overridden) ws.fe = std::move(rest);
@@ -162,15 +175,7 @@ void LinearModel::stick_stiffness(Assembly& ws) {
   const auto& beams = aircraft_.beams;
   const auto& fe = ws.fe;
   const int nn = static_cast<int>(fe.node_ids.size());
-  ws.kfull = MatrixXd::Zero(ws.n, ws.n);
-  for (int c = 0; c < fe.stiffness.outerSize(); ++c) {
-    const int mc = ws.fe_column[c];
-    if (mc < 0) continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(fe.stiffness, c); it; ++it) {
-      const int mr = ws.fe_column[it.row()];
-      if (mr >= 0) ws.kfull(mr, mc) += it.value();
-    }
-  }
+  ws.kfull = on_model_dofs(fe.stiffness, ws.fe_column, ws.n);
   for (int b = 0; b < ws.nb; ++b) {
     const std::size_t ns = beams[b].sections.size();
     for (std::size_t i = 0; i < ns; ++i) {
@@ -304,15 +309,7 @@ void LinearModel::stick_aft_fuselage(Assembly& ws, MatrixXd& spring_forces) {
       }
     }
   }
-  MatrixXd kaft = MatrixXd::Zero(ws.n, ws.n);
-  for (int c = 0; c < ws.fe_aft_springs.outerSize(); ++c) {
-    const int mc = ws.fe_column[c];
-    if (mc < 0) continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(ws.fe_aft_springs, c); it; ++it) {
-      const int mr = ws.fe_column[it.row()];
-      if (mr >= 0) kaft(mr, mc) += it.value();
-    }
-  }
+  const MatrixXd kaft = on_model_dofs(ws.fe_aft_springs, ws.fe_column, ws.n);
   const MatrixXd rows = ws.label_rows(own_aft_.labels, Assembly::LabelMotion::Elastic);
   own_aft_.stiffness = rows * kaft * rows.transpose();
   if (!ws.overridden) return;

@@ -447,10 +447,7 @@ void LinearModel::build_aero_elements(Assembly& ws) {
   };
   // Lattice panels from leading-edge points (chords along x); sections put
   // in the order that makes a positive circulation lift along the normal.
-  std::vector<double> equal_chordwise;  // the case's chordwise panels, equal
-  for (int i = 0; i <= aircraft_.aerodynamics.chordwise_panels; ++i) {
-    equal_chordwise.push_back(static_cast<double>(i) / aircraft_.aerodynamics.chordwise_panels);
-  }
+  const std::vector<double> equal_chordwise = equal_fractions(aircraft_.aerodynamics.chordwise_panels);
   auto add_panels = [&](int b, int strip_index, std::vector<Vector3d> le, const std::vector<double>& chords,
                         bool carry_through, const std::vector<double>& chordwise) {
     const double strip_station = carry_through ? 0.0 : beams[b].strips[strip_index].span_station_m;

@@ -45,9 +45,13 @@ std::vector<LatticePanel> surface_panels(const std::vector<Vector3d>& le, const 
   if (chordwise < 1 || chordwise > 100) {
     throw InvalidInput("vortex lattice: chordwise panels = " + std::to_string(chordwise) + " must be in [1, 100]");
   }
-  std::vector<double> fractions;
-  for (int i = 0; i <= chordwise; ++i) fractions.push_back(static_cast<double>(i) / chordwise);
-  return surface_panels(le, chord, fractions);
+  return surface_panels(le, chord, equal_fractions(chordwise));
+}
+
+std::vector<double> equal_fractions(int n) {
+  std::vector<double> out;
+  for (int i = 0; i <= n; ++i) out.push_back(static_cast<double>(i) / n);
+  return out;
 }
 
 std::vector<LatticePanel> surface_panels(const std::vector<Vector3d>& le, const std::vector<double>& chord,

@@ -31,6 +31,9 @@ struct LatticePanel {
 /// chordwise < 1.
 std::vector<LatticePanel> surface_panels(const std::vector<Eigen::Vector3d>& leading_edge_m,
                                          const std::vector<double>& chord_m, int chordwise);
+/// Equal divisions as fractions: 0, 1/n, ..., 1.
+std::vector<double> equal_fractions(int n);
+
 /// The same with the chordwise divisions given as fractions of the chord,
 /// rising from 0 to 1 (CAERO1's LCHORD): panel i spans fractions[i] ..
 /// fractions[i + 1]. InvalidInput for a list that does not rise from 0 to 1.
