@@ -74,6 +74,15 @@ double shear_buckling(const PlateD& d, double b) {
   return std::min({best, f1, f2});
 }
 
+double shear_buckling_lower_bound(const PlateD& d, double b) {
+  // With t = tan(alpha): 2 sqrt(D11 (D11 t^4 + 2 H t^2 + D22)) / t >= 2 sqrt(D11) sqrt(D11 t^2 + D22 / t^2)
+  // >= 2 sqrt(2) D11^(3/4) D22^(1/4), and 6 D11 t + 2 H / t >= 2 sqrt(12 D11 H).
+  const double h = std::max(0.0, d.d12 + 2 * d.d66);
+  const double first = 2 * std::sqrt(2.0) * std::pow(d.d11, 0.75) * std::pow(d.d22, 0.25);
+  const double second = 2 * std::sqrt(12 * d.d11 * h);
+  return (1 - 1e-12) * M_PI * M_PI / (2 * b * b) * (first + second);
+}
+
 double combined_reserve_factor(double nx_c, double nx_cr, double nxy, double nxy_cr) {
   const double rc = std::max(0.0, nx_c) / nx_cr;
   const double rs = std::abs(nxy) / nxy_cr;

@@ -6,6 +6,7 @@
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <array>
 #include <exception>
 #include <cmath>
 #include <limits>
@@ -273,6 +274,18 @@ std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s) {
   return maps;
 }
 
+// The maps less their exact repeats (plies of one angle in a laminate
+// without bending-extension coupling): the largest index over them is the same.
+std::vector<Eigen::Matrix3d> distinct(const std::vector<Eigen::Matrix3d>& maps) {
+  std::vector<Eigen::Matrix3d> out;
+  for (const auto& m : maps) {
+    if (std::none_of(out.begin(), out.end(), [&](const Eigen::Matrix3d& o) { return (o.array() == m.array()).all(); })) {
+      out.push_back(m);
+    }
+  }
+  return out;
+}
+
 StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies) {
   StiffenedChoice x;
   x.skin = make_laminate(s.ply, skin_layup);
@@ -285,8 +298,8 @@ StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_
   x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
   x.skin_d = {x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
   x.skin_shear_constant = shear_buckling(x.skin_d, 1.0);
-  x.skin_maps = stress_maps(x.skin, x.skin_abd);
-  x.stiffener_maps = stress_maps(x.stiffener, st);
+  x.skin_maps = distinct(stress_maps(x.skin, x.skin_abd));
+  x.stiffener_maps = distinct(stress_maps(x.stiffener, st));
   return x;
 }
 
@@ -315,46 +328,97 @@ double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& m
   return fi;
 }
 
+// What one geometry's reserve factors need besides the load cases: its
+// section and every allowable but the panel's shear buckling (the one
+// search; see min_reserve).
+struct GeometryAllowables {
+  SectionProperties sp;
+  double skin_nx_cr = 0, skin_nxy_cr = 0, web_allowable = 0, column = 0;
+  PlateD panel_d;
+  double panel_shear_span_m = 0;
+};
+
+GeometryAllowables allowables(const PanelSpec& s, const StiffenedChoice& x, const StiffenedGeometry& g,
+                              const SizingOptions& o) {
+  GeometryAllowables a;
+  a.sp = section_properties(x, g);
+  const double clear = g.spacing_m - g.flange_width_m;
+  a.skin_nx_cr = o.buckling_knockdown * compression_buckling(x.skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
+  const double span = std::min(clear, s.frame_pitch_m);
+  a.skin_nxy_cr = o.buckling_knockdown * x.skin_shear_constant / (span * span);
+  // Web: a one-edge-free flange on a foam foundation; the better of crippling
+  // (no foam) and wrinkling on the foam.
+  a.web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
+                             o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
+  a.column = o.buckling_knockdown * column_buckling_N_per_m(a.sp.ei_per_width, s.frame_pitch_m);
+  a.panel_d = {a.sp.ei_per_width, x.skin_d.d12, x.skin_d.d22, x.skin_d.d66};
+  a.panel_shear_span_m = std::min(s.width_m, s.frame_pitch_m);
+  return a;
+}
+
+// The reserve factors 0 to 4 (tsai_hill_skin, tsai_hill_stiffener,
+// skin_buckling, web_local_buckling, column_buckling) of one load case; the
+// panel's shear buckling (5) is panel_shear / (sf |Nxy|).
+std::array<double, 5> case_reserves(const PanelSpec& s, const StiffenedChoice& x, const GeometryAllowables& a,
+                                    const LoadCase& c, const SizingOptions& o) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const double sf = o.safety_factor;
+  const double strain = sf * c.nx_N_per_m / a.sp.ea_per_width;  // common axial strain
+  const double skin_nx = strain * x.e_skin_x * x.t1;
+  const double fi = max_tsai_hill(s.ply, x.skin_maps, {skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m});
+  const double fs = max_tsai_hill(s.ply, x.stiffener_maps, {strain * x.e_stiffener * x.t2, 0, 0});
+  const double skin_compression = std::max(0.0, -skin_nx);
+  const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
+  const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
+  return {fi > 0 ? 1 / std::sqrt(fi) : inf, fs > 0 ? 1 / std::sqrt(fs) : inf,
+          combined_reserve_factor(skin_compression, a.skin_nx_cr, sf * std::abs(c.nxy_N_per_m), a.skin_nxy_cr),
+          web_stress > 0 ? a.web_allowable / web_stress : inf, compression > 0 ? a.column / compression : inf};
+}
+
+double panel_shear_allowable(const GeometryAllowables& a, const SizingOptions& o) {
+  return o.buckling_knockdown * shear_buckling(a.panel_d, a.panel_shear_span_m);
+}
+
+// A reserve that is not a number is no reserve: never feasible.
+double not_nan(double v) { return std::isnan(v) ? 0.0 : v; }
+
 std::vector<ReserveFactor> reserve_factors(const PanelSpec& s, const StiffenedChoice& x, const StiffenedGeometry& g,
                                            const SizingOptions& o) {
-  const SectionProperties sp = section_properties(x, g);
+  const GeometryAllowables a = allowables(s, x, g, o);
+  const double panel_shear = panel_shear_allowable(a, o);
   const double inf = std::numeric_limits<double>::infinity();
   std::vector<ReserveFactor> worst = {{"tsai_hill_skin", inf, ""},      {"tsai_hill_stiffener", inf, ""},
                                       {"skin_buckling", inf, ""},       {"web_local_buckling", inf, ""},
                                       {"column_buckling", inf, ""},     {"panel_shear_buckling", inf, ""}};
-  auto keep = [&](int k, double v, const std::string& c) {
-    if (std::isnan(v)) v = 0;  // a reserve that is not a number is no reserve: never feasible
+  auto keep = [&](std::size_t k, double v, const std::string& c) {
+    v = not_nan(v);
     if (v < worst[k].value) worst[k] = {worst[k].constraint, v, c};
   };
-  const double clear = g.spacing_m - g.flange_width_m;
-  const double skin_nx_cr = o.buckling_knockdown * compression_buckling(x.skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
-  const double span = std::min(clear, s.frame_pitch_m);
-  const double skin_nxy_cr = o.buckling_knockdown * x.skin_shear_constant / (span * span);
-  // Web: a one-edge-free flange on a foam foundation; the better of crippling
-  // (no foam) and wrinkling on the foam.
-  const double web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
-                                        o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
-  const double column = o.buckling_knockdown * column_buckling_N_per_m(sp.ei_per_width, s.frame_pitch_m);
-  const PlateD panel_d{sp.ei_per_width, x.skin_d.d12, x.skin_d.d22, x.skin_d.d66};
-  const double panel_shear = o.buckling_knockdown * shear_buckling(panel_d, std::min(s.width_m, s.frame_pitch_m));
   for (const auto& c : s.load_cases) {
-    const double sf = o.safety_factor;
-    const double strain = sf * c.nx_N_per_m / sp.ea_per_width;  // common axial strain
-    const double skin_nx = strain * x.e_skin_x * x.t1;
-    const double fi = max_tsai_hill(s.ply, x.skin_maps, {skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m});
-    keep(0, fi > 0 ? 1 / std::sqrt(fi) : inf, c.name);
-    const double fs = max_tsai_hill(s.ply, x.stiffener_maps, {strain * x.e_stiffener * x.t2, 0, 0});
-    keep(1, fs > 0 ? 1 / std::sqrt(fs) : inf, c.name);
-    const double skin_compression = std::max(0.0, -skin_nx);
-    keep(2, combined_reserve_factor(skin_compression, skin_nx_cr, sf * std::abs(c.nxy_N_per_m), skin_nxy_cr), c.name);
-    const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
-    keep(3, web_stress > 0 ? web_allowable / web_stress : inf, c.name);
-    const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
-    keep(4, compression > 0 ? column / compression : inf, c.name);
-    const double shear = std::abs(c.nxy_N_per_m) * sf;
+    const auto r = case_reserves(s, x, a, c, o);
+    for (std::size_t k = 0; k < r.size(); ++k) keep(k, r[k], c.name);
+    const double shear = std::abs(c.nxy_N_per_m) * o.safety_factor;
     keep(5, shear > 0 ? panel_shear / shear : inf, c.name);
   }
   return worst;
+}
+
+// The least reserve factor of one geometry: min_rf(reserve_factors(...)),
+// bit for bit, without building the report. The panel's shear buckling
+// search is skipped where its closed-form lower bound already clears the
+// other reserves: the minimum is then theirs. min_rf over P / s_c is
+// P / max s_c exactly, division being monotone.
+double min_reserve(const PanelSpec& s, const StiffenedChoice& x, const StiffenedGeometry& g, const SizingOptions& o) {
+  const GeometryAllowables a = allowables(s, x, g, o);
+  double m = std::numeric_limits<double>::infinity(), max_shear = 0;
+  for (const auto& c : s.load_cases) {
+    for (const double v : case_reserves(s, x, a, c, o)) m = std::min(m, not_nan(v));
+    max_shear = std::max(max_shear, std::abs(c.nxy_N_per_m) * o.safety_factor);
+  }
+  if (!(max_shear > 0)) return m;
+  const double bound = o.buckling_knockdown * shear_buckling_lower_bound(a.panel_d, a.panel_shear_span_m) / max_shear;
+  if (bound >= m) return m;
+  return std::min(m, not_nan(panel_shear_allowable(a, o) / max_shear));
 }
 
 }  // namespace
@@ -400,7 +464,7 @@ double stiffened_constraint(unsigned, const double* x, double*, void* data) {
   auto* d = static_cast<StiffenedData*>(data);
   d->evaluations++;
   try {
-    return 1.0 - min_rf(reserve_factors(*d->spec, *d->choice, with(d->geometry, x), *d->options));
+    return 1.0 - min_reserve(*d->spec, *d->choice, with(d->geometry, x), *d->options);
   } catch (const InvalidInput&) {
     return 1.0;  // COBYLA stepped outside the geometry the formulas hold for (b_m < 0): infeasible there
   } catch (...) {
@@ -461,7 +525,7 @@ struct StiffenedSearch {
     if (data.error) std::rethrow_exception(data.error);
     best.design.evaluations += data.evaluations;
     StiffenedGeometry found = with(g, x.data());
-    for (int guard = 0; guard < 40 && min_rf(reserve_factors(spec, choice, found, o)) < 1; ++guard) {
+    for (int guard = 0; guard < 40 && min_reserve(spec, choice, found, o) < 1; ++guard) {
       found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
       found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
       found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);

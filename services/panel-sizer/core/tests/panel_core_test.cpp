@@ -140,6 +140,30 @@ TEST(Buckling, ShearBucklingOfALongPlateMatchesKassapoglou) {
   EXPECT_NEAR(shear_buckling(iso, 1.0) / (M_PI * M_PI), 4 * std::sqrt(2.0), 1e-6);
 }
 
+TEST(Buckling, ShearBucklingLowerBoundIsBelowTheSearchAndUsefullyClose) {
+  // The stiffened sizer skips the shear buckling search where this bound
+  // clears the other reserves: it must never exceed the search's value.
+  double tightest = 0, loosest = 1;
+  for (double ratio : {1e-3, 1e-2, 0.1, 1.0, 10.0, 1e2, 1e3, 1e4, 1e5}) {      // D11 / D22
+    for (double h_ratio : {0.0, 0.05, 0.3, 1.0, 3.0}) {                        // H / sqrt(D11 D22)
+      for (double b : {0.05, 0.4, 2.0}) {
+        const double d22 = 7.0, d11 = ratio * d22, h = h_ratio * std::sqrt(d11 * d22);
+        const PlateD d{d11, 0.4 * h, d22, 0.3 * h};
+        const double n = shear_buckling(d, b), bound = shear_buckling_lower_bound(d, b);
+        EXPECT_LE(bound, n) << "D11/D22 " << ratio << " H " << h_ratio << " b " << b;
+        tightest = std::max(tightest, bound / n);
+        loosest = std::min(loosest, bound / n);
+      }
+    }
+  }
+  // Isotropic (D11 = D22 = H = D): k_s = N b^2 / (pi^2 D) is sqrt(2) + sqrt(12) = 4.88 for the
+  // bound, 4 sqrt(2) = 5.66 for the search.
+  const PlateD iso{1.0, 0.3, 1.0, 0.35};
+  EXPECT_NEAR(shear_buckling_lower_bound(iso, 1.0) / (M_PI * M_PI), std::sqrt(2.0) + std::sqrt(12.0), 1e-9);
+  EXPECT_GT(loosest, 0.35);  // within a factor 3 over eight decades of D11 / D22: worth computing first
+  EXPECT_LT(tightest, 1.0);
+}
+
 TEST(Sandwich, WrinklingAndCrimpingMatchHandCalculations) {
   EXPECT_NEAR(wrinkling_stress_Pa(45e9, 75e6, 24e6) / 1e6, 216.34, 0.005);
   EXPECT_NEAR(shear_crimping_N_per_m(24e6, 10e-3, 0.5e-3) / 1e3, 264.6, 1e-9);

@@ -30,6 +30,12 @@ double long_plate_compression_buckling(const PlateD& d, double b_m);
 /// angle and the wavelength ratio). About 5.7 % above the exact isotropic value.
 double shear_buckling(const PlateD& d, double b_m);
 
+/// A closed-form lower bound of shear_buckling (H = D12 + 2 D66 >= 0): the
+/// two parts of Kassapoglou's N(t), each at its own minimum over the wave
+/// angle, pi^2 / (2 b^2) [2 sqrt(2) D11^(3/4) D22^(1/4) + 2 sqrt(12 D11 H)],
+/// less 1e-12 for round-off. For skipping the search where it cannot matter.
+double shear_buckling_lower_bound(const PlateD& d, double b_m);
+
 /// Combined compression and shear: interaction Rc + Rs^2 = 1, returns the
 /// reserve factor lambda with lambda Nx / Nx_cr + (lambda Nxy / Nxy_cr)^2 = 1
 /// (compression positive; tension in x does not reduce the shear allowable).
