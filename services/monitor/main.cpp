@@ -6,12 +6,14 @@
 //                                                   each load set: study, iteration, peak root loads
 //   flexmdo-monitor progress [--study ID] [--count N] [--timeout-s S]
 //   flexmdo-monitor echo TOPIC [--count N] [--timeout-s S]   any flexmdo state topic as JSON lines
+//                                                   (flexmdo-dashboard replay shows such a file)
 //
 // State topics are durable (TRANSIENT_LOCAL), so a monitor started mid-study
 // prints the current load sets and progress at once. --timeout-s 0: until
 // SIGINT/SIGTERM. Several monitors on other workstations work the same way
 // through the discovery server (FLEXMDO_DISCOVERY_SERVER, docs/deployment.md).
 #include "loads_node.hpp"
+#include "watch.hpp"
 
 #include "flexmdo/dds/cli.hpp"
 #include "flexmdo/dds/entities.hpp"
@@ -32,33 +34,9 @@ namespace flexmdo::monitor {
 
 namespace {
 
-const char* state_name(flexmdo::ServiceState s) {
-  switch (s) {
-    case flexmdo::SERVICE_STARTING: return "starting";
-    case flexmdo::SERVICE_IDLE: return "idle";
-    case flexmdo::SERVICE_BUSY: return "busy";
-    case flexmdo::SERVICE_STOPPING: return "stopping";
-    case flexmdo::SERVICE_STALLED: return "stalled";
-  }
-  return "?";
-}
-
-using loads::to_json;  // the load set's JSON, beside the two below
-
-nlohmann::json to_json(const flexmdo::ServiceStatus& s) {
-  return {{"instance_id", s.instance_id()}, {"service_kind", s.service_kind()}, {"implementation", s.implementation()},
-          {"version", s.version()}, {"host", s.host()}, {"pid", s.pid()}, {"state", state_name(s.state())},
-          {"queue_length", s.queue_length()}, {"requests_served", s.requests_served()},
-          {"requests_failed", s.requests_failed()}, {"lease_s", s.lease_s()}, {"request_topic", s.request_topic()},
-          {"time_stamp_unix_ns", s.time_stamp_unix_ns()}};
-}
-
-nlohmann::json to_json(const flexmdo::StudyProgress& p) {
-  return {{"study_id", p.study_id()}, {"outer_iteration", p.outer_iteration()}, {"discipline", p.discipline()},
-          {"phase", p.phase()}, {"sections_done", p.sections_done()}, {"sections_total", p.sections_total()},
-          {"elapsed_s", p.elapsed_s()}, {"finished", p.finished()}, {"verdict", p.verdict()},
-          {"time_stamp_unix_ns", p.time_stamp_unix_ns()}};
-}
+using loads::to_json;  // the load set's JSON, beside the samples' (watch.hpp)
+using watch::state_name;
+using watch::to_json;
 
 /// Runs `take` until count samples (0: no limit) or timeout (0: until a signal).
 template <class F>
@@ -75,26 +53,7 @@ int follow(int count, double timeout_s, F take) {
   return count > 0 && seen < count ? 4 : 0;  // 4: fewer samples than asked for within the timeout
 }
 
-void print_load_set(const flexmdo::LoadSet& set) {
-  std::printf("load set: study '%s' iteration %d, aircraft %s, %s (max real eigenvalue %.3f 1/s), aft fuselage matrices: %s\n",
-              set.study_id().c_str(), set.outer_iteration(), set.aircraft_name().c_str(),
-              set.stable() ? "stable" : "UNSTABLE", set.max_real_eigenvalue_per_s(),
-              set.aft_fuselage_matrices_source().c_str());
-  for (const auto& c : set.components()) {
-    if (c.static_loads().empty()) continue;
-    const auto& root = c.static_loads().front();
-    double mmin = root.bending_moment_y_N_m(), mmax = mmin, smax = 0, tmax = 0;
-    for (const auto& e : c.envelope()) {
-      if (e.station_m() != root.station_m()) continue;
-      mmin = std::min(mmin, e.correlated().bending_moment_y_N_m());
-      mmax = std::max(mmax, e.correlated().bending_moment_y_N_m());
-      smax = std::max(smax, std::abs(e.correlated().shear_z_N()));
-      tmax = std::max(tmax, std::abs(e.correlated().torsion_N_m()));
-    }
-    std::printf("  %-22s root: My 1 g %11.0f N m, envelope [%11.0f, %11.0f] N m, |Sz| <= %9.0f N, |T| <= %9.0f N m\n",
-                c.beam_name().c_str(), root.bending_moment_y_N_m(), mmin, mmax, smax, tmax);
-  }
-}
+void print_load_set(const flexmdo::LoadSet& set) { std::printf("%s", watch::load_set_text(loads::to_json(set)).c_str()); }
 
 }  // namespace
 
@@ -140,9 +99,7 @@ int run_progress(const dds::ParticipantOptions& popts, const std::string& study,
   return follow(count, timeout_s, [&](double t) {
     auto p = reader.take_data(t);
     if (!p || (!study.empty() && p->study_id() != study)) return false;
-    std::printf("study '%s' iteration %d: %s, %s (%d/%d sections) at %.1f s%s%s\n", p->study_id().c_str(),
-                p->outer_iteration(), p->discipline().c_str(), p->phase().c_str(), p->sections_done(), p->sections_total(),
-                p->elapsed_s(), p->finished() ? ", finished: " : "", p->verdict().c_str());
+    std::printf("%s\n", watch::progress_text(watch::to_json(*p)).c_str());
     std::fflush(stdout);
     return true;
   });
@@ -173,8 +130,13 @@ int run_echo(const dds::ParticipantOptions& popts, const std::string& topic, int
     return echo_json<StudyProgressPubSubType>(popts, dds::kStudyProgressTopic, dds::profile::kStateReader, count,
                                               timeout_s);
   }
+  if (topic == dds::kStudySummaryTopic) {
+    return echo_json<StudySummaryPubSubType>(popts, dds::kStudySummaryTopic, dds::profile::kStateReader, count,
+                                             timeout_s);
+  }
   throw InvalidInput("echo: topic '" + topic + "' is not one it can print; allowed: " +
-                     std::string(dds::kStatusTopic) + ", " + dds::kStudyProgressTopic + ", " + dds::kLoadSetTopic +
+                     std::string(dds::kStatusTopic) + ", " + dds::kStudyProgressTopic + ", " + dds::kStudySummaryTopic +
+                     ", " + dds::kLoadSetTopic +
                      " (request/reply topics carry one study's traffic: see docs/topics.md)");
 }
 
@@ -203,7 +165,7 @@ int main(int argc, char** argv) {
   progress->add_option("--study", study, "only this study");
   add_follow(progress);
   auto* echo = app.add_subcommand("echo", "print a topic's samples as JSON lines");
-  echo->add_option("topic", topic, "flexmdo/status, flexmdo/study/progress or flexmdo/loads/load_set")->required();
+  echo->add_option("topic", topic, "flexmdo/status, flexmdo/study/progress, flexmdo/study/summary or flexmdo/loads/load_set")->required();
   add_follow(echo);
   CLI11_PARSE(app, argc, argv);
   popts.super_client = true;  // with a discovery server: hear of every topic, as a monitor must

@@ -68,6 +68,7 @@ class InProcess final : public Disciplines {
   }
 
   void progress(const StudyProgress&) override {}
+  void summary(const StudySummary&) override {}
   void on_section(SectionListener listener) override { listener_ = std::move(listener); }
 
  private:
@@ -86,7 +87,8 @@ class OverDds final : public Disciplines {
         sections_(participant_, dds::service_topics("section-sizer"), self_, tracker_),
         condensation_(participant_, dds::service_topics("condensation"), self_, tracker_),
         progress_writer_(participant_, dds::kStudyProgressTopic, dds::profile::kStateWriter),
-        progress_reader_(participant_, dds::kStudyProgressTopic, dds::profile::kStateReader) {}
+        progress_reader_(participant_, dds::kStudyProgressTopic, dds::profile::kStateReader),
+        summary_writer_(participant_, dds::kStudySummaryTopic, dds::profile::kStateWriter) {}
 
   std::string transport() const override { return "dds"; }
 
@@ -127,6 +129,13 @@ class OverDds final : public Disciplines {
       // Progress is for monitors; a full history never stops the study.
     }
   }
+  void summary(const StudySummary& s) override {
+    try {
+      summary_writer_.write(s);
+    } catch (const dds::DdsError&) {
+      // Like progress: for dashboards; never stops the study.
+    }
+  }
   void on_section(SectionListener listener) override { listener_ = std::move(listener); }
 
  private:
@@ -147,6 +156,7 @@ class OverDds final : public Disciplines {
   dds::RequestClient<CondensationRequestPubSubType, CondensationReplyPubSubType> condensation_;
   dds::Writer<StudyProgressPubSubType> progress_writer_;
   dds::Reader<StudyProgressPubSubType> progress_reader_;
+  dds::Writer<StudySummaryPubSubType> summary_writer_;
   SectionListener listener_;
 };
 

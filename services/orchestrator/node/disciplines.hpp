@@ -10,6 +10,7 @@
 
 #include "condensationPubSubTypes.h"
 #include "loadsPubSubTypes.h"
+#include "orchestratorPubSubTypes.h"
 #include "sectionPubSubTypes.h"
 #include "statusPubSubTypes.h"
 
@@ -32,6 +33,9 @@ class Disciplines {
   virtual flexmdo::CondensationReply condense(const flexmdo::CondensationRequest& request) = 0;
   /// Publishes the study's progress (DDS: on flexmdo/study/progress).
   virtual void progress(const flexmdo::StudyProgress& progress) = 0;
+  /// Publishes the study's history so far (DDS: on flexmdo/study/summary;
+  /// in-process: nowhere).
+  virtual void summary(const flexmdo::StudySummary& summary) = 0;
   /// Called while sections() runs, as each section is designed: how many
   /// are done and section::progress_phase of the last one.
   using SectionListener = std::function<void(int sections_done, const std::string& phase)>;

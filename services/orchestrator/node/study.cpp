@@ -209,6 +209,8 @@ class Loop {
   bool convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it, const Clock& iteration_clock);
   /// Ends the concept's loop with verdict v (false, for `return fail(...)`).
   bool fail(ConceptStudy& out, Verdict v, const std::string& message);
+  /// Keeps iteration k's section layout (from `design`, when it is that iteration's) for the summary.
+  void remember_layout(const ConceptStudy& out, const flexmdo::SectionDesign& design, int k);
 
   // A step: taken from the record when its request was completed before,
   // otherwise computed and recorded. `source` says which.
@@ -284,6 +286,14 @@ class Loop {
   StudyResult& result_;
   std::set<std::string> session_;
   Clock clock_;
+  /// Per concept (result_.concepts' order), per iteration: the section
+  /// layout designed in it, for the study summary.
+  std::vector<std::vector<std::vector<flexmdo::SectionSummary>>> layouts_;
+
+ public:
+  /// The study's history so far as one StudySummary sample (DDS: on
+  /// flexmdo/study/summary), and the same once more when it ends.
+  void publish_summary(bool finished, const std::string& verdict);
 };
 
 void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
@@ -311,13 +321,83 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
     const Clock iteration_clock;
     out.iterations.push_back({{"iteration", k + 1}});
     nlohmann::json& it = out.iterations.back();  // filled as the steps complete
-    if (!loads_step(s, out, k, it) || !sections_step(s, run, out, k, it) || !condensation_step(s, out, k, it) ||
-        !convergence_step(s, out, k, it, iteration_clock)) {
-      return;
-    }
+    const bool go_on = loads_step(s, out, k, it) && sections_step(s, run, out, k, it) &&
+                       condensation_step(s, out, k, it) && convergence_step(s, out, k, it, iteration_clock);
+    remember_layout(out, s.design, k);
+    publish_summary(false, "");
+    if (!go_on) return;
   }
   say(out.concept, static_cast<int>(out.iterations.size()) - 1, "orchestrator",
       std::string(verdict_name(out.verdict)) + ": " + out.message);
+}
+
+void Loop::remember_layout(const ConceptStudy& out, const flexmdo::SectionDesign& design, int k) {
+  const std::size_t c = static_cast<std::size_t>(&out - result_.concepts.data());
+  if (layouts_.size() <= c) layouts_.resize(c + 1);
+  auto& per_iteration = layouts_[c];
+  per_iteration.resize(static_cast<std::size_t>(k) + 1);
+  const auto& it = out.iterations.back();
+  if (!it.contains("sections") || !it["sections"].contains("count")) return;  // no design this iteration
+  std::vector<flexmdo::SectionSummary>& layout = per_iteration[static_cast<std::size_t>(k)];
+  layout.clear();
+  for (const auto& r : design.sections()) {
+    flexmdo::SectionSummary x;
+    x.section_index(r.section_index());
+    x.start_station_m(r.start_station_m());
+    x.length_m(r.frame_pitch_m());
+    x.mass_per_length_kg_per_m(r.mass_per_length_kg_per_m());
+    x.half_width_m(r.half_width_m());
+    x.half_height_m(r.half_height_m());
+    x.feasible(r.feasible());
+    x.limiting(r.limiting());
+    layout.push_back(std::move(x));
+  }
+}
+
+void Loop::publish_summary(bool finished, const std::string& verdict) {
+  auto number = [](const nlohmann::json& j, std::initializer_list<const char*> path) {
+    const nlohmann::json* at = &j;
+    for (const char* key : path) {
+      if (!at->is_object() || !at->contains(key)) return 0.0;
+      at = &(*at)[key];
+    }
+    return at->is_number() ? at->get<double>() : 0.0;
+  };
+  flexmdo::StudySummary sum;
+  sum.study_id(result_.study_id);
+  sum.case_name(case_.path);
+  sum.finished(finished);
+  sum.verdict(verdict);
+  sum.elapsed_s(clock_.elapsed_s());
+  for (std::size_t c = 0; c < result_.concepts.size(); ++c) {
+    const ConceptStudy& cs = result_.concepts[c];
+    flexmdo::ConceptSummary x;
+    x.concept(cs.concept);
+    x.verdict(verdict_name(cs.verdict));
+    x.message(cs.message);
+    for (std::size_t k = 0; k < cs.iterations.size(); ++k) {
+      const nlohmann::json& it = cs.iterations[k];
+      flexmdo::IterationSummary i;
+      i.outer_iteration(static_cast<int>(k));
+      i.structural_mass_kg(number(it, {"sections", "total_mass_kg"}));
+      i.root_bending_moment_y_N_m(number(it, {"loads", "design_root_loads", "bending_moment_y_N_m"}));
+      i.root_shear_z_N(number(it, {"loads", "design_root_loads", "shear_z_N"}));
+      i.root_axial_N(number(it, {"loads", "design_root_loads", "shear_x_N"}));
+      i.mass_change(number(it, {"convergence", "mass_change"}));
+      i.root_load_change(number(it, {"convergence", "root_load_change"}));
+      i.converged(it.contains("convergence") && it["convergence"].value("converged", false));
+      i.stable(it.contains("stability") && it["stability"].value("stable", false));
+      if (it.contains("convergence")) i.convergence(it["convergence"].value("summary", ""));
+      if (it.contains("loads") && it["loads"].contains("frequencies_hz")) {
+        i.frequencies_hz(it["loads"]["frequencies_hz"].get<std::vector<double>>());
+      }
+      if (c < layouts_.size() && k < layouts_[c].size()) i.sections(layouts_[c][k]);
+      x.iterations().push_back(std::move(i));
+    }
+    sum.concepts().push_back(std::move(x));
+  }
+  sum.time_stamp_unix_ns(unix_time_ns());
+  disciplines_.summary(sum);
 }
 
 bool Loop::fail(ConceptStudy& out, Verdict v, const std::string& message) {
@@ -689,6 +769,7 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
     }
     j["concepts"].push_back(cj);
   }
+  loop.publish_summary(true, verdict_name(result.verdict()));
   flexmdo::StudyProgress p;
   p.study_id(result.study_id);
   p.outer_iteration(-1);

@@ -198,23 +198,16 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) 
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call, int min_chunks) {
   return [&client, &tracker, concept, safety_factor, call, min_chunks](const std::vector<domain::PanelSpec>& specs) {
-    const std::size_t workers = std::max<std::size_t>(1, tracker.live("panel-sizer").size());
-    const std::size_t chunks = std::min(specs.size(), std::max<std::size_t>(workers, static_cast<std::size_t>(min_chunks)));
-    std::vector<std::future<flexmdo::PanelBatchReply>> replies;
+    auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
+    // Units of work handed out as workers free up (pull), not a split at
+    // send time: about four units per worker, so that the last unit, not a
+    // share, is what a fast worker may wait for at the end of a batch.
+    const std::size_t units = std::min(
+        specs.size(), std::max<std::size_t>(kUnitsPerWorker * live_workers(), static_cast<std::size_t>(min_chunks)));
     std::vector<std::pair<std::size_t, std::size_t>> ranges;
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const std::size_t from = specs.size() * c / chunks, to = specs.size() * (c + 1) / chunks;
-      flexmdo::PanelBatchRequest r;
-      r.safety_factor(safety_factor);
-      for (std::size_t i = from; i < to; ++i) {
-        r.panels().push_back(translate::to_idl(specs[i], concept));
-      }
-      ranges.emplace_back(from, to);
-      replies.push_back(client.call_async(std::move(r), call));
-    }
+    for (std::size_t c = 0; c < units; ++c) ranges.emplace_back(specs.size() * c / units, specs.size() * (c + 1) / units);
     std::vector<SizedPanel> out(specs.size());
-    for (std::size_t c = 0; c < chunks; ++c) {
-      const flexmdo::PanelBatchReply rep = replies[c].get();
+    auto take = [&](std::size_t c, const flexmdo::PanelBatchReply& rep) {
       const auto& st = rep.status();
       if (st.code() != flexmdo::REPLY_OK) {
         const std::string what = "panel-sizer " + rep.header().sender_instance() + " answered " +
@@ -237,6 +230,34 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
                                    domain::concept_name(concept) + " panel");
         }
       }
+    };
+    // At most kInFlightPerWorker units per live worker are out at once (one
+    // computing, one queued behind it so no worker waits for a round trip);
+    // the client gives each new unit to the worker with the fewest in flight.
+    std::vector<std::pair<std::size_t, std::future<flexmdo::PanelBatchReply>>> pending;
+    std::size_t next = 0;
+    while (next < units || !pending.empty()) {
+      const std::size_t limit = kInFlightPerWorker * live_workers();
+      while (next < units && pending.size() < limit) {
+        flexmdo::PanelBatchRequest r;
+        r.safety_factor(safety_factor);
+        for (std::size_t i = ranges[next].first; i < ranges[next].second; ++i) {
+          r.panels().push_back(translate::to_idl(specs[i], concept));
+        }
+        pending.emplace_back(next++, client.call_async(std::move(r), call));
+      }
+      // The first unit to finish, whichever it is.
+      auto done = pending.end();
+      while (done == pending.end()) {
+        for (auto it = pending.begin(); it != pending.end() && done == pending.end(); ++it) {
+          if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) done = it;
+        }
+        if (done == pending.end()) pending.front().second.wait_for(std::chrono::microseconds(200));
+      }
+      const std::size_t c = done->first;
+      const flexmdo::PanelBatchReply rep = done->second.get();
+      pending.erase(done);
+      take(c, rep);
     }
     return out;
   };

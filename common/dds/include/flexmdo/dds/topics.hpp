@@ -6,6 +6,7 @@ namespace flexmdo::dds {
 
 inline constexpr const char* kStatusTopic = "flexmdo/status";
 inline constexpr const char* kStudyProgressTopic = "flexmdo/study/progress";
+inline constexpr const char* kStudySummaryTopic = "flexmdo/study/summary";
 inline constexpr const char* kLoadSetTopic = "flexmdo/loads/load_set";
 inline constexpr const char* kMatrixSnapshotTopic = "flexmdo/diagnostics/matrix_snapshot";
 
