@@ -18,7 +18,7 @@ add_custom_command(OUTPUT ${page_cpp}
 
 # Debian's libcpp-httplib-dev: the header and its compiled part (libcpp-httplib.so).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 flexmdo_executable(flexmdo_dashboard flexmdo-dashboard INSTALL SOURCES main.cpp ${page_cpp}
   LINK flexmdo::dashboard_view flexmdo::loads_node flexmdo::watch flexmdo::dds CLI11::CLI11 nlohmann_json::nlohmann_json
   PkgConfig::CPP_HTTPLIB Threads::Threads)

@@ -85,6 +85,9 @@ int serve_http(View& view, const Listen& listen, const std::string& source) {
     for (const auto& e : view.snapshot()) j["parts"][e.part][e.key] = e.data;
     res.set_content(j.dump(), "application/json");
   });
+  server.Get("/stats", [&view](const httplib::Request&, httplib::Response& res) {
+    res.set_content(nlohmann::json{{"sequence", view.sequence()}, {"samples", view.counts()}}.dump(), "application/json");
+  });
   server.Get("/events", [&view](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-cache");
     auto last = std::make_shared<std::uint64_t>(0);

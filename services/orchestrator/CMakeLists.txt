@@ -14,7 +14,8 @@ add_library(flexmdo_orchestrator_node node/disciplines.cpp node/study.cpp node/s
 add_library(flexmdo::orchestrator_node ALIAS flexmdo_orchestrator_node)
 target_include_directories(flexmdo_orchestrator_node PUBLIC node)
 target_link_libraries(flexmdo_orchestrator_node PUBLIC flexmdo::orchestrator_core flexmdo::loads_node
-  flexmdo::section_node flexmdo::condensation_node flexmdo::dds nlohmann_json::nlohmann_json PRIVATE SQLite::SQLite3)
+  flexmdo::section_node flexmdo::condensation_node flexmdo::watch flexmdo::dds nlohmann_json::nlohmann_json
+  PRIVATE SQLite::SQLite3)
 target_compile_options(flexmdo_orchestrator_node PRIVATE ${FLEXMDO_WARNINGS})
 
 flexmdo_executable(flexmdo_orchestrator flexmdo-orchestrator INSTALL SOURCES main.cpp

@@ -26,8 +26,8 @@ flexmdo_executable(flexmdo_bench_condensation flexmdo-bench-condensation SOURCES
 target_compile_definitions(flexmdo_bench_condensation PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}")
 
 flexmdo_executable(flexmdo_bench_study flexmdo-bench-study SOURCES bench_study.cpp
-  LINK flexmdo::orchestrator_node flexmdo::test_support nlohmann_json::nlohmann_json)
+  LINK flexmdo::orchestrator_node flexmdo::test_support nlohmann_json::nlohmann_json PkgConfig::CPP_HTTPLIB)
 target_compile_definitions(flexmdo_bench_study PRIVATE FLEXMDO_BENCH_DIR="${FLEXMDO_BENCH_DIR}"
   FLEXMDO_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLEXMDO_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
 add_dependencies(flexmdo_bench_study flexmdo_orchestrator flexmdo_loads flexmdo_panel_sizer flexmdo_section_sizer
-  flexmdo_condensation)
+  flexmdo_condensation flexmdo_dashboard)

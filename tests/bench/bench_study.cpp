@@ -2,7 +2,8 @@
 // DDS with 1 and 2 panel-sizer workers (each service its own process on
 // this host), and with 2 workers under DDS Security (deploy/security init:
 // every process its own certified identity, everything encrypted): wall time, loads calls made and saved, panels sized, and the
-// DDS / in-process time ratio. Prints a table and writes
+// DDS / in-process time ratio; and with flexmdo-dashboard and one browser's event
+// stream beside the 2-worker run (its samples and CPU time). Prints a table and writes
 // build/bench/study.json. Not a test.
 //
 //   flexmdo-bench-study [--case CASE.yaml] [--concept sandwich|stiffened]
@@ -13,6 +14,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <httplib.h>
+
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -62,13 +66,16 @@ int main(int argc, char** argv) {
   const bool have_security =
       std::system((std::string(FLEXMDO_SOURCE_DIR) + "/deploy/security init " + sec + " >/dev/null").c_str()) == 0;
   const std::string secure_files = std::string(FLEXMDO_SOURCE_DIR) + "/deploy/profiles/qos.xml:" + sec + "/profiles.xml";
-  std::vector<std::pair<int, bool>> plan = {{0, false}, {1, false}, {2, false}};
-  if (have_security) plan.push_back({2, true});
-  for (const auto& [workers, secure] : plan) {
+  // (panel workers, DDS Security, a dashboard with one browser's event stream)
+  std::vector<std::tuple<int, bool, bool>> plan = {{0, false, false}, {1, false, false}, {2, false, false},
+                                                   {2, false, true}};
+  if (have_security) plan.push_back({2, true, false});
+  for (const auto& [workers, secure, dashboard] : plan) {
     std::vector<std::unique_ptr<testing::ChildProcess>> services;
+    std::vector<std::string> service_names;
     RunOptions o;
     o.case_path = bench_case;
-    o.study_dir = work + "/study-" + std::to_string(workers) + (secure ? "-secure" : "");
+    o.study_dir = work + "/study-" + std::to_string(workers) + (secure ? "-secure" : "") + (dashboard ? "-dashboard" : "");
     if (secure) {
       o.dds.participant.profiles_file = secure_files;
       o.dds.participant.participant_profile = "flexmdo_secure_orchestrator";
@@ -83,6 +90,7 @@ int main(int argc, char** argv) {
           const std::string who = fs::path(command[0]).filename().string().substr(std::strlen("flexmdo-"));
           env = {"FLEXMDO_DDS_PROFILES=" + secure_files, "FLEXMDO_DDS_PROFILE=flexmdo_secure_" + who};
         }
+        service_names.push_back(fs::path(command[0]).filename().string());
         services.push_back(std::make_unique<testing::ChildProcess>(std::move(command), env));
         if (!services.back()->wait_for_output("serving as", 30)) {
           std::fprintf(stderr, "a service did not start:\n%s\n", services.back()->output().c_str());
@@ -93,6 +101,33 @@ int main(int argc, char** argv) {
       for (int w = 0; w < workers; ++w) start({testing::bin("flexmdo-panel-sizer"), "serve"});
       start({testing::bin("flexmdo-section-sizer"), "serve"});
       start({testing::bin("flexmdo-condensation"), "serve"});
+    }
+    // The dashboard and a client that reads its event stream as a browser does.
+    std::unique_ptr<testing::ChildProcess> dash;
+    std::unique_ptr<httplib::Client> browser;
+    std::thread stream;
+    std::atomic<long> event_bytes{0};
+    std::atomic<bool> done{false};
+    int port = 0;
+    if (dashboard) {
+      dash = std::make_unique<testing::ChildProcess>(
+          std::vector<std::string>{testing::bin("flexmdo-dashboard"), "serve", "--listen", "127.0.0.1:0"});
+      if (!dash->wait_for_output("serving on http://127.0.0.1:", 30)) {
+        std::fprintf(stderr, "the dashboard did not start:\n%s\n", dash->output().c_str());
+        std::exit(1);
+      }
+      const std::string out = dash->output();
+      port = std::stoi(out.substr(out.find("http://127.0.0.1:") + 17));
+      browser = std::make_unique<httplib::Client>("127.0.0.1", port);
+      browser->set_read_timeout(5, 0);
+      stream = std::thread([&] {
+        while (!done) {
+          browser->Get("/events", [&](const char*, std::size_t n) {
+            event_bytes += static_cast<long>(n);
+            return !done.load();
+          });
+        }
+      });
     }
     const auto t0 = std::chrono::steady_clock::now();
     std::unique_ptr<Disciplines> d = o.in_process ? in_process_disciplines(o.in_process_options) : dds_disciplines(o.dds);
@@ -109,14 +144,47 @@ int main(int argc, char** argv) {
       verdicts += (verdicts.empty() ? "" : ", ") + cs.concept + " " + verdict_name(cs.verdict);
     }
     const auto& k = r.counters;
-    const std::string name = workers == 0 ? "in-process"
-                                          : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
-                                                " panel sizer" + (workers > 1 ? "s" : "");
+    std::string name = workers == 0 ? "in-process"
+                                    : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
+                                          " panel sizer" + (workers > 1 ? "s" : "");
+    nlohmann::json dashboard_stats;
+    if (dashboard) {
+      name += " + dashboard";
+      std::this_thread::sleep_for(std::chrono::seconds(1));  // the last samples reach it
+      httplib::Client c("127.0.0.1", port);
+      if (auto res = c.Get("/stats")) dashboard_stats = nlohmann::json::parse(res->body);
+      done = true;
+      stream.join();
+      dashboard_stats["cpu_s"] = testing::cpu_seconds(dash->pid());
+      dashboard_stats["event_stream_bytes"] = event_bytes.load();
+      dash->stop();
+    }
     std::printf("%-22s %9.2f %8d %8d %7d %10llu %10s %9.3f  %s\n", name.c_str(), wall, k.loads_calls, k.loads_reused,
                 k.steps_computed, static_cast<unsigned long long>(k.panels_sized), iterations.c_str(),
                 wall / local_s, verdicts.c_str());
+    if (dashboard) {
+      std::printf("%22s the dashboard: %s samples, %.2f s of CPU (%.2f %% of the study's wall time on one core), "
+                  "%.1f MB streamed\n", "", dashboard_stats["samples"].dump().c_str(),
+                  dashboard_stats["cpu_s"].get<double>(), 100 * dashboard_stats["cpu_s"].get<double>() / wall,
+                  event_bytes.load() / 1e6);
+    }
+    // Peak memory of each process of the run (in-process: this one, so far).
+    nlohmann::json memory;
+    std::string memory_line;
+    if (workers == 0) {
+      memory["flexmdo-bench-study (in-process)"] = testing::peak_memory_mib(::getpid());
+    }
+    for (std::size_t i = 0; i < services.size(); ++i) {
+      std::string who = service_names[i];
+      if (memory.contains(who)) who += " #2";
+      memory[who] = testing::peak_memory_mib(services[i]->pid());
+    }
+    for (const auto& [who, mib] : memory.items()) {
+      memory_line += (memory_line.empty() ? "" : ", ") + who + " " + std::to_string(static_cast<int>(mib.get<double>() + 0.5)) + " MiB";
+    }
+    std::printf("%22s peak memory: %s\n", "", memory_line.c_str());
     std::fflush(stdout);
-    runs.push_back({{"disciplines", name}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"wall_time_s", wall},
+    runs.push_back({{"disciplines", name}, {"dashboard", dashboard_stats}, {"peak_memory_mib", memory}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"wall_time_s", wall},
                     {"loads_calls", k.loads_calls}, {"loads_reused", k.loads_reused},
                     {"steps_computed", k.steps_computed}, {"panels_sized", k.panels_sized},
                     {"ratio_to_in_process", wall / local_s}, {"verdict", verdict_name(r.verdict())},

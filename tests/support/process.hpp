@@ -57,4 +57,9 @@ class ChildProcess {
   std::thread reader_;
 };
 
+/// User + system CPU seconds a running process has used so far (/proc/PID/stat); -1 when unreadable.
+double cpu_seconds(pid_t pid);
+/// Peak resident memory of a running process so far (VmHWM of /proc/PID/status) [MiB]; -1 when unreadable.
+double peak_memory_mib(pid_t pid);
+
 }  // namespace flexmdo::testing

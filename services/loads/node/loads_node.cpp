@@ -45,6 +45,9 @@ void fill_reply(const Aircraft& a, const AnalysisResult& r, const std::string& s
     for (std::size_t t = 0; t < n; t += stride) {
       h.time_s().push_back(r.time_s[t]);
       h.increments().push_back(translate::to_idl(domain::InternalLoads::from(m.row(static_cast<Eigen::Index>(t)).transpose()), 0.0));
+      if (static_cast<std::size_t>(g) < r.motions.size()) {
+        h.load_factor().push_back(r.motions[g].history(static_cast<Eigen::Index>(t), kLoadFactor));
+      }
     }
     reply.aft_root_histories().push_back(std::move(h));
   }

@@ -3,6 +3,9 @@
 #include "plots.hpp"
 #include "study.hpp"
 
+#include "loads_node.hpp"
+#include "watch.hpp"
+
 #include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/matrix_market.hpp"
 
@@ -77,7 +80,45 @@ const PaperRow kPaper[] = {
     {"stiffened", 5, "1.2237, 1.6119, 1.8059, 2.000, 0.465", "115.13, 66.46, 62.79, 62.56, 32.31", 339.25},
 };
 
-void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<std::string>& plots) {
+// Correlated loads at the aft root (a loads department's "potato"): every
+// gust's trajectory of (x, y) = (load a, load b), static + increment; the
+// envelope points at the root with their correlated pairs; the hull of it all.
+std::string correlated_plot(const ConceptStudy& cs, const flexmdo::ComponentLoads& aft, domain::LoadComponent a,
+                            domain::LoadComponent b, const std::string& a_name, const std::string& b_name) {
+  const domain::InternalLoads root = translate::from_idl(aft.static_loads().front());
+  std::vector<Series> series;
+  std::vector<double> all_x = {root[a]}, all_y = {root[b]};
+  for (const auto& r : cs.loads.aft_root_histories()) {
+    Series s{"H " + fixed(r.gust_gradient_m(), 1) + " m " + (r.gust_sign() > 0 ? "up" : "down"), {}, {}};
+    for (const auto& inc : r.increments()) {
+      const domain::InternalLoads d = translate::from_idl(inc);
+      s.x.push_back(root[a] + d[a]);
+      s.y.push_back(root[b] + d[b]);
+    }
+    all_x.insert(all_x.end(), s.x.begin(), s.x.end());
+    all_y.insert(all_y.end(), s.y.begin(), s.y.end());
+    series.push_back(std::move(s));
+  }
+  Series points{"envelope points", {}, {}};
+  points.line = false;
+  for (const auto& e : aft.envelope()) {
+    if (e.station_m() != aft.static_loads().front().station_m()) continue;
+    const domain::InternalLoads c = translate::from_idl(e.correlated());
+    points.x.push_back(c[a]);
+    points.y.push_back(c[b]);
+  }
+  Series one_g{"1 g", {root[a]}, {root[b]}};
+  one_g.line = false;
+  series.push_back(convex_hull("hull of all", all_x, all_y));
+  series.push_back(points);
+  series.push_back(one_g);
+  return svg_line_plot(cs.concept + ": correlated " + b_name + " against " + a_name + " at the aft root",
+                       a_name + " [" + domain::kLoadUnit[a] + "]", b_name + " [" + domain::kLoadUnit[b] + "]", series,
+                       700, 460);
+}
+
+void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<std::string>& plots,
+                   std::vector<std::string>& notes) {
   fs::create_directories(dir);
   if (cs.has_design) section::write_outputs(dir, {section::to_json(cs.section_request, cs.design)});
   const auto* aft = aft_component(cs.loads.load_set());
@@ -161,6 +202,39 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
                svg_line_plot(cs.concept + ": bending moment My at the aft fuselage root", x_label,
                              "My, 1 g + gust [N m]", my, 640, 380, span));
     plots.push_back(fs::path(dir).filename().string() + "/aft_root_bending_y_history.svg");
+    // The load factor at the c.g. in each of those gusts, over the same span.
+    std::vector<Series> nz;
+    for (const auto& r : cs.loads.aft_root_histories()) {
+      if (r.load_factor().size() != r.time_s().size()) continue;
+      nz.push_back({"H " + fixed(r.gust_gradient_m(), 1) + " m " + (r.gust_sign() > 0 ? "up" : "down"), r.time_s(),
+                    r.load_factor()});
+    }
+    if (!nz.empty()) {
+      write_text(dir + "/load_factor_history.svg",
+                 svg_line_plot(cs.concept + ": load factor n_z at the c.g.", x_label, "n_z, 1 g + gust [-]", nz, 640,
+                               380, span));
+      plots.push_back(fs::path(dir).filename().string() + "/load_factor_history.svg");
+    }
+    // Correlated loads at the aft root; a pair whose second load is round-off is not plotted.
+    double moments = 0;
+    std::vector<double> mx_values;
+    const domain::InternalLoads root_static = translate::from_idl(root);
+    for (const auto& r : cs.loads.aft_root_histories()) {
+      for (const auto& inc : r.increments()) {
+        const domain::InternalLoads d = translate::from_idl(inc);
+        mx_values.push_back(root_static[Mx] + d[Mx]);
+        moments = std::max({moments, std::abs(root_static[My] + d[My]), std::abs(root_static[Mx] + d[Mx])});
+      }
+    }
+    write_text(dir + "/aft_root_correlated_My_Fz.svg", correlated_plot(cs, *aft, Fz, My, "Fz", "My"));
+    plots.push_back(fs::path(dir).filename().string() + "/aft_root_correlated_My_Fz.svg");
+    if (!is_round_off(mx_values, moments)) {
+      write_text(dir + "/aft_root_correlated_My_Mx.svg", correlated_plot(cs, *aft, Mx, My, "Mx", "My"));
+      plots.push_back(fs::path(dir).filename().string() + "/aft_root_correlated_My_Mx.svg");
+    } else {
+      notes.push_back(cs.concept + ": no My against Mx plot at the aft root: Mx there is round-off in these gusts "
+                      "(every value below 1e-6 of the largest moment; a vertical gust on a symmetric aircraft).");
+    }
   }
   if (cs.has_condensation) {
     condensation::Implementation impl = cs.condensation.matrices().implementation() ==
@@ -174,7 +248,38 @@ void write_concept(const std::string& dir, const ConceptStudy& cs, std::vector<s
   }
 }
 
-std::string report_html(const StudyCase& c, const StudyResult& r, const std::vector<std::string>& plots) {
+// The component roots of a concept's last load set (the wings' and tails'
+// among them), in the watchers' formatting (watch.hpp).
+std::string root_loads_table(const ConceptStudy& cs) {
+  if (cs.loads.load_set().components().empty()) return "";
+  std::ostringstream o;
+  const nlohmann::json roots = watch::root_loads(loads::to_json(cs.loads.load_set()));
+  o << "<table><tr><th class=l>" << cs.concept << ": component root</th><th class=l>load</th><th>1 g</th>"
+       "<th>max</th><th class=l>set by</th><th>min</th><th class=l>set by</th></tr>\n";
+  const std::pair<const char*, const char*> shown[] = {
+      {"shear_z_N", "Fz"}, {"bending_moment_y_N_m", "My"}, {"torsion_N_m", "Mx"}};
+  for (const auto& r : roots) {
+    for (const auto& [key, name] : shown) {
+      auto cell = [&](const char* side, const char* what) {
+        return r.contains(side) && r[side].contains(key) ? xml_escape(r[side][key][what].get<std::string>())
+                                                         : std::string("&ndash;");
+      };
+      o << "<tr><td class=l>" << xml_escape(r.value("beam", "")) << "</td><td class=l>" << name << "</td><td>"
+        << xml_escape(r["static"][key]["text"].get<std::string>()) << "</td><td>" << cell("max", "text")
+        << "</td><td class=l>" << cell("max", "gust") << "</td><td>" << cell("min", "text") << "</td><td class=l>"
+        << cell("min", "gust") << "</td></tr>\n";
+    }
+  }
+  o << "</table>\n";
+  return o.str();
+}
+
+std::string iteration_file(const std::string& concept, int iteration) {
+  return "iterations/" + concept + "-" + std::to_string(iteration) + ".json";
+}
+
+std::string report_html(const StudyCase& c, const StudyResult& r, const std::vector<std::string>& plots,
+                        const std::vector<std::string>& notes) {
   std::ostringstream o;
   const Verdict v = r.verdict();
   const char* color = v == Verdict::Converged ? "#2a7" : "#c33";
@@ -245,7 +350,8 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
       std::string loads = l.value("reused", false) ? "reused from it " + std::to_string(l.value("reused_from_iteration", 0))
                                                    : l.value("source", "") + " (" + l.value("aft_fuselage_matrices_source", "") + ")";
       const auto f = cd.value("frequencies_hz", std::vector<double>{});
-      o << "<tr><td class=l>" << cs.concept << "</td><td>" << it.value("iteration", 0) << "</td><td class=l>"
+      o << "<tr><td class=l>" << cs.concept << "</td><td><a href=\"" << iteration_file(cs.concept, it.value("iteration", 0))
+        << "\">" << it.value("iteration", 0) << "</a></td><td class=l>"
         << xml_escape(loads) << "</td><td>"
         << (l.contains("design_root_loads") ? fixed(l["design_root_loads"].value("bending_moment_y_N_m", 0.0), 0) : "")
         << "</td><td>" << s.value("count", 0) << "</td><td>" << num(s, "total_mass_kg", 2) << "</td><td>"
@@ -262,7 +368,12 @@ std::string report_html(const StudyCase& c, const StudyResult& r, const std::vec
     << " reused (they are reused when the structure changes by less than study.loads_reuse_tolerance = "
     << c.options.loads_reuse_tolerance << "). Steps: " << k.steps_computed << " computed, " << k.steps_recorded << " from the study record, "
     << k.steps_repeated << " repeats of an earlier request. Panels sized: " << k.panels_sized << ".</p>\n";
+  o << "<p>Each iteration's number links to its entry of results.json (iterations/).</p>\n";
+  o << "<h2>Loads at the component roots</h2>\n<p>The last loads analysis of each concept: the 1 g loads and the "
+       "gust envelope at each component's root, with the gust that set each extreme.</p>\n";
+  for (const auto& cs : r.concepts) o << root_loads_table(cs);
   o << "<h2>Plots</h2>\n";
+  for (const auto& n : notes) o << "<p>" << xml_escape(n) << "</p>\n";
   for (const auto& p : plots) o << "<p><img src=\"" << p << "\" alt=\"" << p << "\"></p>\n";
   o << "<h2>Files</h2><p><code>results.json</code> (every iteration), <code>sections.csv</code> (Table 3 layout, "
        "every concept), per concept <code>sections.csv</code>, <code>aft_fuselage_loads.csv</code>, "
@@ -278,12 +389,16 @@ void write_study_outputs(const StudyCase& c, const StudySettings& s, const Study
   fs::create_directories(dir);
   write_text(dir + "/results.json", r.results.dump(1) + "\n");
   std::vector<nlohmann::json> runs;
-  std::vector<std::string> plots = {"convergence_mass.svg", "convergence_root_loads.svg", "layout.svg"};
+  std::vector<std::string> plots = {"convergence_mass.svg", "convergence_root_loads.svg", "layout.svg"}, notes;
+  fs::create_directories(dir + "/iterations");
   std::vector<Series> mass, root;
   std::vector<LayoutRow> rows;
   for (const auto& cs : r.concepts) {
     if (cs.has_design) runs.push_back(section::to_json(cs.section_request, cs.design));
-    write_concept(dir + "/" + cs.concept, cs, plots);
+    write_concept(dir + "/" + cs.concept, cs, plots, notes);
+    for (const auto& it : cs.iterations) {
+      write_text(dir + "/" + iteration_file(cs.concept, it.value("iteration", 0)), it.dump(1) + "\n");
+    }
     Series m{cs.concept, {}, {}, false, true}, my{cs.concept + " My", {}, {}, false, true};
     for (const auto& it : cs.iterations) {
       const double k = it.value("iteration", 0);
@@ -312,7 +427,7 @@ void write_study_outputs(const StudyCase& c, const StudySettings& s, const Study
                            root));
   write_text(dir + "/layout.svg", svg_layout("sections along the aft fuselage", c.sections.outline.profile_station_m,
                                              c.sections.outline.half_height_m, rows));
-  write_text(dir + "/report.html", report_html(c, r, plots));
+  write_text(dir + "/report.html", report_html(c, r, plots, notes));
 }
 
 }  // namespace flexmdo::orchestrator

@@ -124,13 +124,15 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
     const char* color = kColors[k % (sizeof kColors / sizeof *kColors)];
-    o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.6\""
-      << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
-    for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
-      if (shown(s.x[i], s.y[i])) o << px(s.x[i]) << "," << py(s.y[i]) << " ";
+    if (s.line) {
+      o << "<polyline fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.6\""
+        << (s.dashed ? " stroke-dasharray=\"6,4\"" : "") << " points=\"";
+      for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+        if (shown(s.x[i], s.y[i])) o << px(s.x[i]) << "," << py(s.y[i]) << " ";
+      }
+      o << "\"/>\n";
     }
-    o << "\"/>\n";
-    if (s.markers) {
+    if (s.markers || !s.line) {
       for (std::size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
         if (!shown(s.x[i], s.y[i])) continue;
         o << "<circle cx=\"" << px(s.x[i]) << "\" cy=\"" << py(s.y[i]) << "\" r=\"3\" fill=\"" << color << "\"/>\n";
@@ -143,6 +145,38 @@ std::string svg_line_plot(const std::string& title, const std::string& x_label, 
   }
   o << "</svg>\n";
   return o.str();
+}
+
+Series convex_hull(const std::string& name, const std::vector<double>& x, const std::vector<double>& y) {
+  // Andrew's monotone chain.
+  std::vector<std::pair<double, double>> p;
+  for (std::size_t i = 0; i < std::min(x.size(), y.size()); ++i) {
+    if (std::isfinite(x[i]) && std::isfinite(y[i])) p.emplace_back(x[i], y[i]);
+  }
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
+  Series hull{name, {}, {}, true};
+  if (p.size() < 3) {
+    for (const auto& [a, b] : p) hull.x.push_back(a), hull.y.push_back(b);
+    return hull;
+  }
+  auto cross = [](const std::pair<double, double>& o, const std::pair<double, double>& a,
+                  const std::pair<double, double>& b) {
+    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+  };
+  std::vector<std::pair<double, double>> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k);  // closed: the last point is the first
+  for (const auto& [a, b] : h) hull.x.push_back(a), hull.y.push_back(b);
+  return hull;
 }
 
 std::string svg_layout(const std::string& title, const std::vector<double>& stations,

@@ -12,6 +12,7 @@ struct Series {
   std::vector<double> x, y;
   bool dashed = false;
   bool markers = false;  ///< a dot at every point (few points: iterations)
+  bool line = true;      ///< false: the dots alone (points, not a curve)
 };
 
 /// An SVG document (width x height px) plotting the series; with x_max
@@ -19,6 +20,10 @@ struct Series {
 std::string svg_line_plot(const std::string& title, const std::string& x_label, const std::string& y_label,
                           const std::vector<Series>& series, int width = 640, int height = 380,
                           double x_max = std::numeric_limits<double>::infinity());
+
+/// The convex hull of points (x, y), counter-clockwise, closed (the first
+/// point repeated at the end): the "potato" around correlated loads.
+Series convex_hull(const std::string& name, const std::vector<double>& x, const std::vector<double>& y);
 
 /// Text for XML and HTML: <, > and & escaped.
 std::string xml_escape(const std::string& text);

@@ -169,6 +169,31 @@ TEST(Plots, RoundOffIsNotPlottedAndHistoriesShowWhereTheResponseIs) {
   EXPECT_DOUBLE_EQ(active_span_s({Series{"flat", {0, 5, 10}, {1, 1, 1}}}), 10.0);
 }
 
+// The correlated-loads hull: the convex hull of a square's corners and
+// points inside it is the four corners, counter-clockwise, closed.
+TEST(Plots, TheHullOfCorrelatedLoadsIsConvexAndHoldsEveryPoint) {
+  const Series h = convex_hull("hull", {0, 2, 2, 0, 1, 0.5, 2, 1}, {0, 0, 2, 2, 1, 1.5, 1, 0});
+  ASSERT_EQ(h.x.size(), 5u);
+  EXPECT_EQ(h.x.front(), h.x.back());
+  EXPECT_EQ(h.y.front(), h.y.back());
+  double area = 0;
+  for (std::size_t i = 0; i + 1 < h.x.size(); ++i) area += h.x[i] * h.y[i + 1] - h.x[i + 1] * h.y[i];
+  EXPECT_DOUBLE_EQ(area / 2, 4.0);  // counter-clockwise: positive
+  // A cloud of points: each lies inside or on the hull (every edge has it on its left).
+  std::vector<double> x, y;
+  for (int k = 0; k < 200; ++k) {
+    x.push_back(std::sin(0.37 * k) * (1 + 0.3 * std::cos(1.1 * k)));
+    y.push_back(std::cos(0.53 * k) * 2);
+  }
+  const Series c = convex_hull("c", x, y);
+  for (std::size_t p = 0; p < x.size(); ++p) {
+    for (std::size_t i = 0; i + 1 < c.x.size(); ++i) {
+      const double cross = (c.x[i + 1] - c.x[i]) * (y[p] - c.y[i]) - (c.y[i + 1] - c.y[i]) * (x[p] - c.x[i]);
+      EXPECT_GE(cross, -1e-12) << "point " << p << " outside edge " << i;
+    }
+  }
+}
+
 // The layout's length labels never overlap: 24 sections of about 0.3 m on
 // 7.1 m (the stiffened concept) get labels on two staggered lines where
 // they fit; each label (about 6 px a character) clears its neighbours.
@@ -214,8 +239,28 @@ TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
   for (const char* f : {"results.json", "report.html", "sections.csv", "layout.svg", "convergence_mass.svg",
                         "sandwich/sections.csv", "sandwich/aft_fuselage_loads.csv", "sandwich/aft_root_histories.csv",
                         "sandwich/condensation/stiffness.mtx", "sandwich/condensation/mass_for_loads.mtx",
-                        "sandwich/aft_fuselage_bending_moment_y_N_m.svg", "case.yaml", "study.sqlite"}) {
+                        "sandwich/aft_fuselage_bending_moment_y_N_m.svg", "case.yaml", "study.sqlite",
+                        "sandwich/load_factor_history.svg", "sandwich/aft_root_correlated_My_Fz.svg",
+                        "iterations/sandwich-1.json"}) {
     EXPECT_TRUE(fs::exists(dir + "/full/" + f)) << f;
+  }
+  {
+    // The report: every iteration linked to its entry, the wings' and tails' root loads, and no
+    // My-Mx plot of a symmetric gust (Mx round-off) but a note saying why.
+    const std::string report = flexmdo::read_text_file(dir + "/full/report.html");
+    for (std::size_t k = 1; k <= c.iterations.size(); ++k) {
+      const std::string file = "iterations/sandwich-" + std::to_string(k) + ".json";
+      EXPECT_NE(report.find("href=\"" + file + "\""), std::string::npos) << file;
+      EXPECT_EQ(nlohmann::json::parse(flexmdo::read_text_file(dir + "/full/" + file)), c.iterations[k - 1]);
+    }
+    for (const char* beam : {"right_wing", "left_wing", "right_horizontal_tail", "vertical_tail", "aft_fuselage"}) {
+      EXPECT_NE(report.find("<td class=l>" + std::string(beam) + "</td>"), std::string::npos) << beam;
+    }
+    EXPECT_FALSE(fs::exists(dir + "/full/sandwich/aft_root_correlated_My_Mx.svg"));
+    EXPECT_NE(report.find("no My against Mx plot at the aft root"), std::string::npos);
+    // The load factor history starts at 1 g.
+    const std::string nz = flexmdo::read_text_file(dir + "/full/sandwich/load_factor_history.svg");
+    EXPECT_NE(nz.find("load factor n_z"), std::string::npos);
   }
   // Lose the last two steps as a kill would (each step is its own row), resume.
   fs::copy(dir + "/full/study.sqlite", dir + "/cut.sqlite");
