@@ -114,12 +114,19 @@ std::map<std::string, std::uint64_t> View::counts() const {
   return counts_;
 }
 
+namespace {
+std::string header_line(const nlohmann::json& set) {
+  const std::string text = watch::load_set_text(set);
+  return text.substr(0, text.find('\n'));
+}
+}  // namespace
+
 nlohmann::json load_set_view(const nlohmann::json& set) {
   nlohmann::json v = {{"study_id", set.value("study_id", "")},
                       {"outer_iteration", set.value("outer_iteration", 0)},
                       {"aircraft", set.value("aircraft", "")},
                       {"stable", set.value("stable", false)},
-                      {"header", watch::load_set_text(set).substr(0, watch::load_set_text(set).find('\n'))},
+                      {"header", header_line(set)},
                       {"frequencies_hz", set.value("frequencies_hz", std::vector<double>{})},
                       {"roots", watch::root_loads(set)},
                       {"components", nlohmann::json::array()}};
@@ -142,7 +149,8 @@ nlohmann::json load_set_view(const nlohmann::json& set) {
       for (const auto& s : c["static"]) st.push_back(s.value(key, 0.0));
       cv["static"][key] = st;
       for (const char* side : {"max", "min"}) {
-        cv[side][key] = std::vector<double>(stations.size(), st.empty() ? 0.0 : 0.0);
+        // A station without an envelope point of this load keeps its 1 g value (as the report's plots do).
+        cv[side][key] = st;
         cv[std::string(side) + "_gust"][key] = std::vector<std::string>(stations.size(), "");
         cv[std::string(side) + "_text"][key] = std::vector<std::string>(stations.size(), "");
       }

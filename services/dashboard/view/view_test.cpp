@@ -53,6 +53,7 @@ TEST(View, TheLoadSetViewCarriesTheEnvelopeWithItsGustsAndTheMonitorsTexts) {
   EXPECT_EQ(c["station_m"], (std::vector<double>{0.0, 2.0}));
   EXPECT_EQ(c["max"]["bending_moment_y_N_m"], (std::vector<double>{208600.0, 70000.0}));
   EXPECT_EQ(c["min"]["bending_moment_y_N_m"][0], 31400.0);
+  EXPECT_EQ(c["min"]["bending_moment_y_N_m"][1], 40000.0);  // no envelope point there: its 1 g value
   EXPECT_EQ(c["static"]["shear_z_N"], (std::vector<double>{30000.0, 15000.0}));
   EXPECT_EQ(c["max_gust"]["bending_moment_y_N_m"][0], "H 9 m up at 0.42 s");
   EXPECT_EQ(c["min_gust"]["bending_moment_y_N_m"][0], "H 107 m down at 0.42 s");
