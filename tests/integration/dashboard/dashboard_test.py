@@ -13,6 +13,8 @@ Starts the four discipline services, the dashboard and a study over DDS
     topics and the dashboard's snapshot);
   - no JavaScript error in the browser's console, on the dashboard nor on
     the study's report.html (opened in the same browser).
+The dashboard's refusals (another address than loopback without DDS
+Security, a bad port, a bad recording) exit 2 naming what to fix.
 Screenshots go to OUT (argument 1): dashboard-*.png, report.png.
 
 Bounded: every process started is stopped in `finally`, with timeouts.
@@ -149,6 +151,19 @@ def main():
     if n != 1:
         fail("examples/bizjet.yaml has no study.concepts line to restrict")
     open(case, "w").write(text)
+    # Refusals, each naming what to fix: another address than loopback
+    # without DDS Security, a port out of range, a recording that is no samples.
+    bad = os.path.join(work, "bad.jsonl")
+    open(bad, "w").write('{"service_kind": "loads", "instance_id": "h/1"}\nnot json\n')
+    for argv, needle in (
+            (["serve", "--listen", "0.0.0.0:0"], "allowed only with a DDS Security participant profile"),
+            (["serve", "--listen", "127.0.0.1:99999"], "port 99999 is outside [0, 65535]"),
+            (["replay", bad, "--listen", "127.0.0.1:0"], bad + ":2: not a JSON sample")):
+        r = subprocess.run([BIN + "/flexmdo-dashboard"] + argv, capture_output=True, text=True, timeout=30,
+                           stdin=subprocess.DEVNULL)
+        if r.returncode != 2 or needle not in r.stdout + r.stderr:
+            fail("flexmdo-dashboard %s: exit %d, expected 2 and '%s'; said: %s" % (" ".join(argv), r.returncode,
+                                                                                 needle, r.stdout + r.stderr))
     procs, drivers = [], []
     try:
         for name, argv in (("loads", [BIN + "/flexmdo-loads", "serve", "--threads", "2"]),
