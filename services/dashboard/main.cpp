@@ -169,12 +169,13 @@ int run_serve(const dds::ParticipantOptions& popts, const std::string& listen_te
   std::thread reader([&] {
     auto last_services = std::chrono::steady_clock::now() - std::chrono::seconds(1);
     while (!dds::shutdown_requested()) {
-      bool any = false;
-      while (auto p = progress.take_data(0.0)) view.apply_progress(watch::to_json(*p)), any = true;
-      while (auto s = summary.take_data(0.0)) view.apply_summary(watch::to_json(*s)), any = true;
-      while (auto l = load_sets.take_data(0.0)) view.apply_load_set(loads::to_json(*l)), any = true;
+      // Blocks on the most frequent topic (up to 0.1 s: the other topics' latency), then takes what else came.
+      if (auto p = progress.take_data(0.1)) view.apply_progress(watch::to_json(*p));
+      while (auto p = progress.take_data(0.0)) view.apply_progress(watch::to_json(*p));
+      while (auto s = summary.take_data(0.0)) view.apply_summary(watch::to_json(*s));
+      while (auto l = load_sets.take_data(0.0)) view.apply_load_set(loads::to_json(*l));
       const auto now = std::chrono::steady_clock::now();
-      if (now - last_services > std::chrono::milliseconds(250)) {
+      if (now - last_services > std::chrono::milliseconds(500)) {
         last_services = now;
         nlohmann::json list = nlohmann::json::array();
         for (const auto& [s, live] : tracker.all()) {
@@ -185,7 +186,6 @@ int run_serve(const dds::ParticipantOptions& popts, const std::string& listen_te
         }
         view.set_services(std::move(list));
       }
-      if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   });
   int rc = 0;
