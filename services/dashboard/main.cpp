@@ -216,8 +216,7 @@ int run_replay(const std::string& path, const std::string& listen_text, double i
     } catch (const nlohmann::json::exception& e) {
       throw InvalidInput(path + ":" + std::to_string(number) + ": not a JSON sample (" + e.what() + ")");
     }
-    View probe;
-    if (!probe.apply_any(samples.back())) {
+    if (part_of(samples.back()).empty()) {
       throw InvalidInput(path + ":" + std::to_string(number) +
                          ": a JSON object that is no status, progress, summary or load set sample");
     }

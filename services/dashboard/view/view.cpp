@@ -50,15 +50,24 @@ void View::apply_load_set(const nlohmann::json& set) {
   publish_locked("load_set", study, std::move(view));
 }
 
+std::string part_of(const nlohmann::json& j) {
+  if (!j.is_object()) return "";
+  if (j.contains("components")) return "load_set";
+  if (j.contains("concepts")) return "summary";
+  if (j.contains("phase")) return "progress";
+  if (j.contains("service_kind")) return "services";
+  return "";
+}
+
 bool View::apply_any(const nlohmann::json& j) {
-  if (!j.is_object()) return false;
-  if (j.contains("components")) {
+  const std::string part = part_of(j);
+  if (part == "load_set") {
     apply_load_set(j);
-  } else if (j.contains("concepts")) {
+  } else if (part == "summary") {
     apply_summary(j);
-  } else if (j.contains("phase")) {
+  } else if (part == "progress") {
     apply_progress(j);
-  } else if (j.contains("service_kind")) {
+  } else if (part == "services") {
     // A status sample on its own (a recording): the services part gains or updates it.
     std::lock_guard<std::mutex> lock(mutex_);
     nlohmann::json list = nlohmann::json::array();

@@ -59,6 +59,11 @@ class View {
   std::map<std::string, std::uint64_t> counts_;
 };
 
+/// Which part a sample (a line of `flexmdo-monitor echo`) feeds, told apart
+/// by its fields: "load_set", "summary", "progress", "services", or "" for
+/// none of them.
+std::string part_of(const nlohmann::json& sample);
+
 /// The page's view of a load set: per component, the stations and, per load
 /// quantity, the 1 g loads and the envelope's maximum and minimum at each
 /// station with the gust that set each; the roots (watch::root_loads); the

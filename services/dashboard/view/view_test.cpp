@@ -81,6 +81,9 @@ TEST(View, EventsSnapshotAndTheLatestIterationWin) {
   EXPECT_TRUE(view.apply_any({{"study_id", "s1"}, {"concepts", nlohmann::json::array()}}));
   EXPECT_TRUE(view.apply_any({{"instance_id", "h/1/a"}, {"service_kind", "loads"}}));
   EXPECT_FALSE(view.apply_any({{"something", 1}}));
+  EXPECT_EQ(part_of(a_load_set(1)), "load_set");
+  EXPECT_EQ(part_of({{"service_kind", "loads"}}), "services");
+  EXPECT_EQ(part_of(nlohmann::json::array()), "");
   const auto snap = view.snapshot();
   ASSERT_EQ(snap.size(), 4u);
   bool stale = true;
