@@ -7,6 +7,7 @@
 #include "flexmdo/util/checksum.hpp"
 
 #include <cstdlib>
+#include <algorithm>
 #include <random>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +48,7 @@ std::string default_profiles_files() {
 // Participant ids of one domain on one host: ports 7410 + 250 domain + 2 id
 // stay below the next domain's for id < 120.
 constexpr std::uint32_t kParticipantIds = 120;
+const char* const kShmDirectory = "/dev/shm";
 
 std::mutex g_profiles_mutex;
 std::set<std::string> g_loaded_profiles;
@@ -165,18 +167,27 @@ Participant::Participant(const ParticipantOptions& options) : options_(resolve(o
   // free id, so a process started after a SIGKILLed one takes its id and its
   // SHM port, and in 2.9 the others keep writing to the dead process's port
   // segment: the new process hears nothing (measured: 6 of 8 restarts deaf
-  // after 6 s). A random id among the 120 a domain has (the profiles'
-  // maxInitialPeersRange covers them all) makes that reuse unlikely; a taken
-  // id fails creation and the next one is tried.
+  // after 6 s). A random id was not enough (CI: a serve took the id of an
+  // orchestrator killed a test before, and no client heard it for 30 s). So
+  // ids whose SHM port segment is still in /dev/shm, live or left by a
+  // killed process, come last; a taken id fails creation and the next is tried.
   const bool profile_fixed_id = qos.wire_protocol().participant_id >= 0;
-  std::random_device rd;
-  std::mt19937 pick(rd());
-  for (int attempt = 0; attempt < 40 && participant_ == nullptr; ++attempt) {
-    if (!profile_fixed_id) {
-      qos.wire_protocol().participant_id = static_cast<int32_t>(attempt < 30 ? pick() % kParticipantIds : attempt - 30);
-    }
+  std::vector<int> ids;
+  if (!profile_fixed_id) {
+    const auto& port = qos.wire_protocol().port;
+    ShmPortRule rule;
+    rule.base = port.portBase;
+    rule.domain_gain = port.domainIDGain;
+    rule.participant_gain = port.participantIDGain;
+    rule.offsets = {port.offsetd1, port.offsetd3};
+    std::random_device rd;
+    ids = participant_id_order(static_cast<std::uint32_t>(options_.domain_id), rule, kShmDirectory, rd());
+  } else {
+    ids = {qos.wire_protocol().participant_id};
+  }
+  for (std::size_t attempt = 0; attempt < ids.size() && participant_ == nullptr; ++attempt) {
+    qos.wire_protocol().participant_id = ids[attempt];
     participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
-    if (profile_fixed_id) break;
   }
   if (participant_ == nullptr) {
     throw DdsError("could not create a DDS participant on domain " +
@@ -188,6 +199,34 @@ Participant::Participant(const ParticipantOptions& options) : options_(resolve(o
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     throw DdsError("could not create the DDS publisher or subscriber");
   }
+}
+
+std::string shm_port_file(const std::string& shm_directory, std::uint32_t port) {
+  return shm_directory + "/fastrtps_port" + std::to_string(port);
+}
+
+std::vector<int> participant_id_order(std::uint32_t domain_id, const ShmPortRule& rule,
+                                      const std::string& shm_directory, std::uint32_t seed) {
+  std::vector<int> free_ids;
+  std::vector<int> held_ids;
+  for (std::uint32_t id = 0; id < kParticipantIds; ++id) {
+    bool held = false;
+    for (const std::uint32_t offset : rule.offsets) {
+      const std::uint32_t port = rule.base + rule.domain_gain * domain_id + offset + rule.participant_gain * id;
+      std::error_code ec;
+      held = held || std::filesystem::exists(shm_port_file(shm_directory, port), ec);
+    }
+    (held ? held_ids : free_ids).push_back(static_cast<int>(id));
+  }
+  std::mt19937 rng(seed);
+  std::shuffle(free_ids.begin(), free_ids.end(), rng);
+  std::shuffle(held_ids.begin(), held_ids.end(), rng);
+  free_ids.insert(free_ids.end(), held_ids.begin(), held_ids.end());
+  return free_ids;
+}
+
+int Participant::participant_id() const {
+  return participant_->get_qos().wire_protocol().participant_id;
 }
 
 Participant::~Participant() {

@@ -9,7 +9,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include <unistd.h>
 #include <cstdlib>
 
 namespace flexmdo {
@@ -58,6 +64,45 @@ TEST(Profiles, WritersAndReadersGetTheDocumentedQos) {
   const auto lq = status.get()->get_qos();
   EXPECT_EQ(lq.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(lq.liveliness().lease_duration.seconds, 2);
+}
+
+TEST(ParticipantIds, IdsWithAnShmPortSegmentAreTriedLast) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("flexmdo-shm-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const dds::ShmPortRule rule;
+  // Domain 3: user-data port of id 5 and 7, metatraffic port of id 9; a port
+  // of domain 4 (id 0) must not count.
+  for (const std::uint32_t port : {7400u + 750 + 11 + 10, 7400u + 750 + 11 + 14, 7400u + 750 + 10 + 18,
+                                   7400u + 1000 + 11}) {
+    std::ofstream(dds::shm_port_file(dir.string(), port)) << "";
+  }
+  const auto order = dds::participant_id_order(3, rule, dir.string(), 1);
+  ASSERT_EQ(order.size(), 120u);
+  EXPECT_EQ(std::set<int>(order.begin(), order.end()).size(), 120u);
+  EXPECT_EQ(std::set<int>(order.end() - 3, order.end()), (std::set<int>{5, 7, 9}));
+  EXPECT_NE(std::find(order.begin(), order.end() - 3, 0), order.end() - 3);
+  // The free ids come in a random order: another seed, another first id.
+  std::set<int> first_ids;
+  for (std::uint32_t seed = 1; seed <= 20; ++seed) first_ids.insert(dds::participant_id_order(3, rule, dir.string(), seed)[0]);
+  EXPECT_GT(first_ids.size(), 10u);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ParticipantIds, ALiveParticipantsShmSegmentIsWhereTheRuleSays) {
+  dds::Participant a;
+  dds::Participant b;
+  EXPECT_NE(a.participant_id(), b.participant_id());
+  const dds::ShmPortRule rule;
+  for (const auto* p : {&a, &b}) {
+    const std::uint32_t user_port = rule.base + rule.domain_gain * p->options().domain_id + 11 +
+                                    rule.participant_gain * p->participant_id();
+    EXPECT_TRUE(std::filesystem::exists(dds::shm_port_file("/dev/shm", user_port)))
+        << "participant id " << p->participant_id() << ": no " << dds::shm_port_file("/dev/shm", user_port);
+  }
+  // Their segments make their ids go last for a third participant.
+  const auto order = dds::participant_id_order(a.options().domain_id, rule, "/dev/shm", 7);
+  EXPECT_GE(std::find(order.begin(), order.end(), a.participant_id()) - order.begin(), 118);
 }
 
 TEST(Profiles, LoopbackParticipantUsesOnlyShmAndUdpOn127) {

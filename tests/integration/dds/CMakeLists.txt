@@ -9,6 +9,7 @@ foreach(case
     LargeSample.EightMegabyteRequestAndReplyRoundTrip
     Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
     Workers.WorkerKilledMidRequestIsReplacedByAnother
+    Restart.AReplacementNeverTakesAKilledWorkersPortAndIsHeard
     Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt
     Malformed.BadRequestsAreAnsweredWithErrorsAndServingGoesOn)
   string(REPLACE "." "_" name ${case})

@@ -12,7 +12,9 @@
 
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <regex>
 
 namespace flexmdo {
@@ -195,6 +197,72 @@ TEST(Workers, WorkerKilledMidRequestIsReplacedByAnother) {
   EXPECT_EQ(rep.header().sender_instance(), instance_of(survivor));
   EXPECT_EQ(rep.payload(), req.payload());
   EXPECT_GE(client.echo.stats().resent, 1u);  // recovered by the protocol (no wall-time bound: ctest's timeout)
+}
+
+// The SHM port segments in /dev/shm of this test's domain (a killed
+// process leaves its own behind).
+std::set<std::string> shm_ports_of_domain() {
+  const int domain = dds::resolve({}).domain_id;
+  std::set<std::string> ports;
+  for (std::uint32_t port = 7400 + 250 * domain; port < 7400 + 250 * (domain + 1); ++port) {
+    const std::string file = dds::shm_port_file("/dev/shm", port);
+    if (std::filesystem::exists(file)) ports.insert(file);
+  }
+  return ports;
+}
+
+// CI caught a serve that took the participant id of a process SIGKILLed a
+// test before: Fast DDS 2.9 peers keep writing to the dead one's SHM port
+// segment, and no client heard the serve for 30 s. Eight workers are killed
+// in turn under one client; each replacement must answer it and must not sit
+// on a port a killed one left (with ids drawn at random from 120, one of the
+// eight replacements would take a dead id in about 1 run in 3).
+TEST(Restart, AReplacementNeverTakesAKilledWorkersPortAndIsHeard) {
+  Client client;
+  const auto shm_files = [] {
+    std::set<std::string> files;
+    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm")) files.insert(entry.path().string());
+    return files;
+  };
+  const auto before_workers = shm_files();
+  std::set<std::string> left_by_killed;
+  for (int round = 0; round < 8; ++round) {
+    const auto before = shm_ports_of_domain();
+    ChildProcess worker({bin("flexmdo-echo"), "serve", "--lease-s", "1"});
+    ASSERT_TRUE(worker.wait_for_output("serving as", 10)) << worker.output();
+    std::set<std::string> own;
+    for (const auto& port : shm_ports_of_domain()) {
+      if (before.count(port) == 0) own.insert(port);
+    }
+    // A worker on a killed one's id reuses its segment file: it makes none.
+    EXPECT_FALSE(own.empty()) << "round " << round << ": the worker made no new SHM port segment in /dev/shm "
+                              << "(it took the id of a killed worker)";
+    for (const auto& port : own) {
+      EXPECT_EQ(left_by_killed.count(port), 0u) << "round " << round << ": the worker took " << port
+                                                << ", left by a killed worker";
+    }
+    EchoRequest req;
+    req.payload({static_cast<double>(round)});
+    dds::CallOptions call;
+    call.timeout_s = 15;
+    const EchoReply rep = client.echo.call(req, call);
+    EXPECT_EQ(rep.status().code(), REPLY_OK) << "round " << round << ": " << rep.status().message();
+    EXPECT_EQ(rep.header().sender_instance(), instance_of(worker)) << "round " << round;
+    worker.signal(SIGKILL);
+    worker.wait(10);
+    left_by_killed.insert(own.begin(), own.end());
+    // Let the client's tracker forget it (lease 1 s), so the next call waits
+    // for the replacement instead of going to the dead one.
+    const auto killed_at = std::chrono::steady_clock::now();
+    while (!client.tracker.live("echo").empty() && elapsed_s(killed_at) < 10) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    ASSERT_TRUE(client.tracker.live("echo").empty()) << "round " << round << ": the killed worker is still live after 10 s";
+  }
+  // What the killed workers left (segments, port files, locks) is removed.
+  for (const auto& file : shm_files()) {
+    if (before_workers.count(file) == 0) std::filesystem::remove(file);
+  }
 }
 
 TEST(Absent, RequestToServiceNotRunningFailsWithinTimeoutNamingIt) {

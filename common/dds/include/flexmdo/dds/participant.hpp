@@ -8,6 +8,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -42,6 +43,27 @@ struct ParticipantOptions {
 /// Options with every default resolved (what a participant actually used).
 ParticipantOptions resolve(const ParticipantOptions& options);
 
+/// How Fast DDS numbers a participant's ports: base + domain_gain * domain +
+/// offset + participant_gain * id, for each unicast offset (metatraffic d1,
+/// user data d3). The SHM transport names a port's segment
+/// <shm directory>/fastrtps_port<port>.
+struct ShmPortRule {
+  std::uint32_t base = 7400;
+  std::uint32_t domain_gain = 250;
+  std::uint32_t participant_gain = 2;
+  std::vector<std::uint32_t> offsets = {10, 11};
+};
+
+/// The SHM segment file of `port` in `shm_directory` (/dev/shm on Linux).
+std::string shm_port_file(const std::string& shm_directory, std::uint32_t port);
+
+/// The order in which a participant of `domain_id` tries the ids 0..119:
+/// those with no SHM port segment in `shm_directory` first, shuffled by
+/// `seed`, then those with one (a live participant's, or one left by a
+/// killed process, which peers would still write to), shuffled too.
+std::vector<int> participant_id_order(std::uint32_t domain_id, const ShmPortRule& rule,
+                                      const std::string& shm_directory, std::uint32_t seed);
+
 /// Error raised when DDS entities cannot be created (bad profile, domain...).
 class DdsError : public std::runtime_error {
  public:
@@ -61,6 +83,8 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher() const { return publisher_; }
   eprosima::fastdds::dds::Subscriber* subscriber() const { return subscriber_; }
   const ParticipantOptions& options() const { return options_; }
+  /// The participant id this participant took (its ports follow from it).
+  int participant_id() const;
 
   /// Topic `name` of IDL type PubSubType (e.g. flexmdo::EchoRequestPubSubType),
   /// registered on first use. Type names are fully scoped (flexmdo::EchoRequest)
