@@ -43,6 +43,7 @@ int serve(const dds::ParticipantOptions& popts, const std::string& implementatio
   dds::StatusOptions status_options;
   status_options.lease_s = lease_s;
   status_options.period_s = std::min(0.5, lease_s / 4);
+  status_options.min_interval_s = std::min(status_options.min_interval_s, status_options.period_s);
   dds::StatusPublisher status(participant, dds::make_identity("echo", implementation),
                               topics.request_topic, status_options);
   EchoServer server(participant, topics, status, sopts);

@@ -34,6 +34,7 @@ StatusPublisher::StatusPublisher(Participant& participant, Identity identity,
       options_(options),
       writer_(participant, kStatusTopic, profile::kStatusWriter) {
   require_in_range("StatusOptions", "period_s", options_.period_s, 1e-3, 60.0);
+  require_in_range("StatusOptions", "min_interval_s", options_.min_interval_s, 0.0, options_.period_s);
   if (!(options_.lease_s > options_.period_s)) {
     throw InvalidInput("StatusOptions::lease_s = " + format_value(options_.lease_s) +
                        " must be greater than period_s = " + format_value(options_.period_s));
@@ -68,18 +69,27 @@ StatusPublisher::~StatusPublisher() {
   writer_.wait_for_acknowledgments(0.5);
 }
 
+namespace {
+
+bool is_working_state(flexmdo::ServiceState s) {
+  return s == flexmdo::SERVICE_IDLE || s == flexmdo::SERVICE_BUSY;
+}
+
+}  // namespace
+
 void StatusPublisher::set_state(flexmdo::ServiceState state) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (status_.state() == state) return;
+  const bool urgent = !is_working_state(state) || !is_working_state(status_.state());
   status_.state(state);
-  publish_locked();
+  changed_locked(urgent);
 }
 
 void StatusPublisher::set_queue_length(unsigned queue_length) {
   std::lock_guard<std::mutex> lock(mutex_);
   if (status_.queue_length() == queue_length) return;
   status_.queue_length(queue_length);
-  publish_locked();
+  changed_locked(false);
 }
 
 void StatusPublisher::count_request(bool failed) {
@@ -88,8 +98,25 @@ void StatusPublisher::count_request(bool failed) {
   if (failed) status_.requests_failed(status_.requests_failed() + 1);
 }
 
+std::uint64_t StatusPublisher::samples_written() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return samples_written_;
+}
+
+void StatusPublisher::changed_locked(bool urgent) {
+  if (urgent || std::chrono::steady_clock::now() - last_publish_ >= seconds(options_.min_interval_s)) {
+    publish_locked();
+  } else if (!pending_) {
+    pending_ = true;
+    wake_.notify_all();  // the thread publishes it at last_publish_ + min_interval_s
+  }
+}
+
 void StatusPublisher::publish_locked() {
   status_.time_stamp_unix_ns(unix_time_ns());
+  last_publish_ = std::chrono::steady_clock::now();
+  pending_ = false;
+  ++samples_written_;
   try {
     writer_.write(status_);
   } catch (const DdsError&) {
@@ -97,11 +124,17 @@ void StatusPublisher::publish_locked() {
   }
 }
 
+// Publishes every period_s after the last sample (a change is a heartbeat
+// too), and a pending change min_interval_s after the last sample.
 void StatusPublisher::run() {
   std::unique_lock<std::mutex> lock(mutex_);
   while (!stop_) {
-    wake_.wait_for(lock, seconds(options_.period_s));
-    if (!stop_) publish_locked();
+    const auto due = last_publish_ + seconds(pending_ ? options_.min_interval_s : options_.period_s);
+    if (std::chrono::steady_clock::now() >= due) {
+      publish_locked();
+      continue;
+    }
+    wake_.wait_until(lock, due);
   }
 }
 

@@ -218,6 +218,61 @@ TEST(StatusTracker, SeesAPublisherAndForgetsItWhenItStops) {
   EXPECT_TRUE(tracker.live("unit").empty());
 }
 
+// A worker of short requests flips busy/idle hundreds of times a second; each
+// flip was a sample to every reader of flexmdo/status (a study: ~10 000).
+TEST(StatusPublisher, BusyIdleFlipsAreCoalescedAndTheLastStateArrives) {
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  dds::StatusOptions o;  // period 0.5 s, min_interval 0.25 s
+  dds::StatusPublisher status(participant, dds::make_identity("flips", "dds_unit_test"), "t", o);
+  status.set_state(SERVICE_IDLE);
+  ASSERT_TRUE(tracker.wait_for("flips", 1, 5.0));
+  const std::uint64_t before = status.samples_written();
+  const auto t0 = std::chrono::steady_clock::now();
+  int flips = 0;
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(1000)) {
+    status.set_state(flips % 2 == 0 ? SERVICE_BUSY : SERVICE_IDLE);
+    status.set_queue_length(static_cast<unsigned>(flips % 3));
+    ++flips;
+    std::this_thread::sleep_for(std::chrono::microseconds(500));
+  }
+  status.set_state(SERVICE_BUSY);
+  const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::uint64_t during = status.samples_written() - before;
+  EXPECT_GT(flips, 300);
+  // At most one sample per min_interval (and the one at once after a quiet spell).
+  EXPECT_LE(during, static_cast<std::uint64_t>(elapsed_s / o.min_interval_s) + 2) << flips << " flips";
+  EXPECT_GE(during, 2u) << "the changes must still be published while they go on";
+  // The last state arrives within min_interval (plus delivery).
+  const auto t1 = std::chrono::steady_clock::now();
+  bool busy_seen = false;
+  while (!busy_seen && std::chrono::steady_clock::now() - t1 < std::chrono::seconds(2)) {
+    const auto live = tracker.live("flips");
+    busy_seen = !live.empty() && live[0].state() == SERVICE_BUSY && live[0].queue_length() == static_cast<unsigned>((flips - 1) % 3);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_TRUE(busy_seen) << "the last state (busy) did not arrive";
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), o.min_interval_s + 0.2);
+  // Stalled is published at once, however recent the last sample.
+  const std::uint64_t n = status.samples_written();
+  status.set_state(SERVICE_STALLED);
+  EXPECT_EQ(status.samples_written(), n + 1);
+  // No change: one heartbeat per period.
+  const std::uint64_t quiet = status.samples_written();
+  std::this_thread::sleep_for(std::chrono::milliseconds(1600));
+  const std::uint64_t beats = status.samples_written() - quiet;
+  EXPECT_GE(beats, 2u);
+  EXPECT_LE(beats, 4u);
+}
+
+TEST(StatusOptions, MinIntervalMustNotExceedPeriod) {
+  dds::Participant participant;
+  dds::StatusOptions o;
+  o.min_interval_s = 0.6;
+  EXPECT_EQ(error_of([&] { dds::StatusPublisher s(participant, dds::make_identity("x", "y"), "t", o); }),
+            "StatusOptions: min_interval_s = 0.6 is outside the allowed range [0, 0.5]");
+}
+
 TEST(StatusOptions, LeaseMustExceedPeriod) {
   dds::Participant participant;
   dds::StatusOptions o;

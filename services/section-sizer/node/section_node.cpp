@@ -246,13 +246,15 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
         }
         pending.emplace_back(next++, client.call_async(std::move(r), call));
       }
-      // The first unit to finish, whichever it is.
+      // The first unit to finish, whichever it is: woken when a call ends
+      // (a poll every 200 us took a core's share from the two workers).
       auto done = pending.end();
       while (done == pending.end()) {
+        const std::uint64_t seen = client.settled();
         for (auto it = pending.begin(); it != pending.end() && done == pending.end(); ++it) {
           if (it->second.wait_for(std::chrono::seconds(0)) == std::future_status::ready) done = it;
         }
-        if (done == pending.end()) pending.front().second.wait_for(std::chrono::microseconds(200));
+        if (done == pending.end()) client.wait_settled(seen, 0.1);
       }
       const std::size_t c = done->first;
       const flexmdo::PanelBatchReply rep = done->second.get();

@@ -3,6 +3,7 @@ flexmdo_test_program(dds_integration_test SOURCES dds_integration_test.cpp
 
 foreach(case
     RequestReply.TwoProcessesExchangeRequestAndReply
+    RequestReply.WaitSettledWakesWhenAnyCallEndsAndNotBefore
     StateTopic.LateJoinerReceivesTransientLocalSample
     LargeSample.EightMegabytesArriveIntactOverShm
     LargeSample.EightMegabytesArriveIntactOverUdp

@@ -72,6 +72,40 @@ TEST(RequestReply, TwoProcessesExchangeRequestAndReply) {
   EXPECT_EQ(served_of(server), 1u) << server.output();
 }
 
+// A caller of several call_async (the section sizer's panel batches) waits
+// for whichever call ends first without polling its futures.
+TEST(RequestReply, WaitSettledWakesWhenAnyCallEndsAndNotBefore) {
+  ChildProcess a({bin("flexmdo-echo"), "serve"});
+  ChildProcess b({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 2, 10.0));
+  EchoRequest slow, fast;
+  slow.payload({1.0});
+  slow.work_time_s(1.5);
+  fast.payload({2.0});
+  fast.work_time_s(0.3);
+  const std::uint64_t seen = client.echo.settled();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto f_slow = client.echo.call_async(slow);
+  auto f_fast = client.echo.call_async(fast);
+  client.echo.wait_settled(seen, 10.0);
+  const double woke_s = elapsed_s(t0);
+  EXPECT_EQ(client.echo.settled(), seen + 1);
+  EXPECT_GE(woke_s, 0.3);
+  EXPECT_LT(woke_s, 1.4) << "woke for the slow call, not the first to end";
+  ASSERT_EQ(f_fast.wait_for(std::chrono::seconds(0)), std::future_status::ready);
+  EXPECT_NE(f_slow.wait_for(std::chrono::seconds(0)), std::future_status::ready);
+  EXPECT_EQ(f_fast.get().payload(), fast.payload());
+  // Nothing else ends: the wait times out with the count unchanged.
+  const auto t1 = std::chrono::steady_clock::now();
+  client.echo.wait_settled(seen + 1, 0.2);
+  EXPECT_GE(elapsed_s(t1), 0.19);
+  EXPECT_EQ(client.echo.settled(), seen + 1);
+  EXPECT_EQ(f_slow.get().payload(), slow.payload());
+  EXPECT_EQ(client.echo.settled(), seen + 2);
+}
+
 TEST(StateTopic, LateJoinerReceivesTransientLocalSample) {
   ChildProcess publisher({bin("flexmdo-echo"), "publish-matrices", "--dofs", "40", "--id",
                           "late-joiner", "--hold-s", "30"});

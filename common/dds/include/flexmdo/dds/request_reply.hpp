@@ -119,6 +119,7 @@ class RequestClient {
     for (auto& [id, p] : pending_) {
       p.promise.set_exception(std::make_exception_ptr(
           ServiceUnavailable("call to '" + topics_.service_kind + "' abandoned: client closed")));
+      settled_locked();
     }
   }
   RequestClient(const RequestClient&) = delete;
@@ -148,6 +149,19 @@ class RequestClient {
   /// call_async(...).get().
   Rep call(Req request, const CallOptions& options = {}) {
     return call_async(std::move(request), options).get();
+  }
+
+  /// Calls ended so far (final reply or failure). A caller of several
+  /// call_async reads it, checks its futures, and when none is ready waits
+  /// with wait_settled for whichever ends next, instead of polling them.
+  std::uint64_t settled() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return settled_;
+  }
+  /// Waits up to timeout_s until settled() differs from `seen`.
+  void wait_settled(std::uint64_t seen, double timeout_s) const {
+    std::unique_lock<std::mutex> lock(mutex_);
+    settled_changed_.wait_for(lock, std::chrono::duration<double>(timeout_s), [&] { return settled_ != seen; });
   }
 
   ClientStats stats() const {
@@ -218,6 +232,11 @@ class RequestClient {
     }
   }
 
+  void settled_locked() {
+    ++settled_;
+    settled_changed_.notify_all();
+  }
+
   std::string describe_locked() const {
     std::ostringstream out;
     out << "service '" << topics_.service_kind << "' (requests on '" << topics_.request_topic
@@ -230,6 +249,7 @@ class RequestClient {
     ++stats_.failed_calls;
     p.promise.set_exception(std::make_exception_ptr(ServiceUnavailable(why)));
     pending_.erase(id);
+    settled_locked();
   }
 
   void check_deadlines_locked() {
@@ -354,6 +374,7 @@ class RequestClient {
     ++stats_.replies;
     p.promise.set_value(reply);
     pending_.erase(it);
+    settled_locked();
   }
 
   void run() {
@@ -375,6 +396,8 @@ class RequestClient {
   Writer<ReqPS> writer_;
   Reader<RepPS> reader_;
   mutable std::mutex mutex_;
+  mutable std::condition_variable settled_changed_;
+  std::uint64_t settled_ = 0;
   std::map<std::uint64_t, Pending> pending_;
   std::map<std::string, int> in_flight_;
   std::set<std::string> suspects_;  // workers that stalled a call and have not delivered since

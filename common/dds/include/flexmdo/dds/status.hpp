@@ -1,6 +1,9 @@
 #pragma once
 // Service status announcements (topic flexmdo/status) and their tracking.
-// A service publishes its status every period and on each change; a tracker
+// A service publishes its status every period and on each change, a change
+// between busy and idle (or of its queue) at most every min_interval_s, the
+// latest state then (a worker of short requests flips hundreds of times a
+// second, and every reader of the topic would take each flip); a tracker
 // keeps the live ones: a service that disposed its status, lost DDS
 // liveliness, stayed silent for longer than its lease, or announced
 // SERVICE_STALLED is not live.
@@ -45,6 +48,10 @@ struct StatusOptions {
   double period_s = 0.5;
   /// A service silent for longer than this is gone [s]; > period_s.
   double lease_s = 2.0;
+  /// Least time between two samples for a busy/idle or queue change [s], in
+  /// [0, period_s]; the change is published then, coalesced with any later
+  /// one. Starting, stalled and stopping are published at once.
+  double min_interval_s = 0.25;
 };
 
 /// Publishes this process's ServiceStatus until destroyed; the destructor
@@ -61,17 +68,23 @@ class StatusPublisher {
   void set_queue_length(unsigned queue_length);
   void count_request(bool failed);
   const Identity& identity() const { return identity_; }
+  /// Samples written so far (for tests and benchmarks).
+  std::uint64_t samples_written() const;
 
  private:
   void publish_locked();
+  void changed_locked(bool urgent);
   void run();
 
   Identity identity_;
   StatusOptions options_;
   Writer<flexmdo::ServiceStatusPubSubType> writer_;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable wake_;
   flexmdo::ServiceStatus status_;
+  std::chrono::steady_clock::time_point last_publish_{};
+  bool pending_ = false;
+  std::uint64_t samples_written_ = 0;
   bool stop_ = false;
   std::thread thread_;
 };
