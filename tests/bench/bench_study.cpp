@@ -7,6 +7,9 @@
 // build/bench/study.json. Not a test.
 //
 //   flexmdo-bench-study [--case CASE.yaml] [--concept sandwich|stiffened]
+//                       [--rows in-process,dds1,dds2,dashboard,secure] [--repeat N]
+// --repeat runs the rows N times in turn (A, B, A, B...): on a VM whose speed
+// drifts, the with/without comparisons are then taken side by side.
 #include "orchestrator_node.hpp"
 #include "process.hpp"
 
@@ -18,6 +21,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -33,10 +37,23 @@ using namespace flexmdo::orchestrator;
 
 int main(int argc, char** argv) {
   std::string case_path = std::string(FLEXMDO_SOURCE_DIR) + "/examples/bizjet.yaml", concept;
+  std::string rows = "in-process,dds1,dds2,dashboard,secure";
+  int repeat = 1;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--case")) case_path = argv[i + 1];
-    if (!std::strcmp(argv[i], "--concept")) concept = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--concept")) concept = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--rows")) rows = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "flexmdo-bench-study: unknown option '%s' (--case, --concept, --rows, --repeat)\n", argv[i]);
+      return 2;
+    }
   }
+  if (repeat < 1 || repeat > 20) {
+    std::fprintf(stderr, "flexmdo-bench-study: --repeat %d is outside [1, 20]\n", repeat);
+    return 2;
+  }
+  const auto wanted = [&rows](const std::string& row) { return ("," + rows + ",").find("," + row + ",") != std::string::npos; };
   if (!getenv("FLEXMDO_BIN_DIR")) setenv("FLEXMDO_BIN_DIR", FLEXMDO_BIN_DIR, 0);
   if (!getenv("FLEXMDO_DOMAIN_ID")) setenv("FLEXMDO_DOMAIN_ID", "91", 0);
   const std::string work = (fs::temp_directory_path() / ("flexmdo-bench-study-" + std::to_string(::getpid()))).string();
@@ -67,15 +84,26 @@ int main(int argc, char** argv) {
       std::system((std::string(FLEXMDO_SOURCE_DIR) + "/deploy/security init " + sec + " >/dev/null").c_str()) == 0;
   const std::string secure_files = std::string(FLEXMDO_SOURCE_DIR) + "/deploy/profiles/qos.xml:" + sec + "/profiles.xml";
   // (panel workers, DDS Security, a dashboard with one browser's event stream)
-  std::vector<std::tuple<int, bool, bool>> plan = {{0, false, false}, {1, false, false}, {2, false, false},
-                                                   {2, false, true}};
-  if (have_security) plan.push_back({2, true, false});
+  std::vector<std::tuple<int, bool, bool>> rows_plan;
+  if (wanted("in-process")) rows_plan.push_back({0, false, false});
+  if (wanted("dds1")) rows_plan.push_back({1, false, false});
+  if (wanted("dds2")) rows_plan.push_back({2, false, false});
+  if (wanted("dashboard")) rows_plan.push_back({2, false, true});
+  if (wanted("secure") && have_security) rows_plan.push_back({2, true, false});
+  if (rows_plan.empty()) {
+    std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, dds1, dds2, dashboard, secure\n",
+                 rows.c_str());
+    return 2;
+  }
+  std::vector<std::tuple<int, bool, bool>> plan;
+  for (int k = 0; k < repeat; ++k) plan.insert(plan.end(), rows_plan.begin(), rows_plan.end());
   for (const auto& [workers, secure, dashboard] : plan) {
     std::vector<std::unique_ptr<testing::ChildProcess>> services;
     std::vector<std::string> service_names;
     RunOptions o;
     o.case_path = bench_case;
-    o.study_dir = work + "/study-" + std::to_string(workers) + (secure ? "-secure" : "") + (dashboard ? "-dashboard" : "");
+    o.study_dir = work + "/study-" + std::to_string(runs.size()) + "-" + std::to_string(workers) + (secure ? "-secure" : "") +
+                  (dashboard ? "-dashboard" : "");
     if (secure) {
       o.dds.participant.profiles_file = secure_files;
       o.dds.participant.participant_profile = "flexmdo_secure_orchestrator";
@@ -129,6 +157,9 @@ int main(int argc, char** argv) {
         }
       });
     }
+    // The dashboard's CPU from here to the study's end: what it costs the
+    // study (joining the domain before is not part of it).
+    const double dashboard_cpu_before_s = dashboard ? testing::cpu_seconds(dash->pid()) : 0.0;
     const auto t0 = std::chrono::steady_clock::now();
     std::unique_ptr<Disciplines> d = o.in_process ? in_process_disciplines(o.in_process_options) : dds_disciplines(o.dds);
     const StudyCase c = read_study_case(o.case_path);
@@ -137,6 +168,7 @@ int main(int argc, char** argv) {
     s.print = false;
     const StudyResult r = run_study(c, s, *d);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double dashboard_cpu_during_s = dashboard ? testing::cpu_seconds(dash->pid()) - dashboard_cpu_before_s : 0.0;
     if (workers == 0) local_s = wall;
     std::string iterations, verdicts;
     for (const auto& cs : r.concepts) {
@@ -151,22 +183,24 @@ int main(int argc, char** argv) {
     if (dashboard) {
       name += " + dashboard";
       std::this_thread::sleep_for(std::chrono::seconds(1));  // the last samples reach it
-      httplib::Client c("127.0.0.1", port);
-      if (auto res = c.Get("/stats")) dashboard_stats = nlohmann::json::parse(res->body);
+      httplib::Client stats_client("127.0.0.1", port);
+      if (auto res = stats_client.Get("/stats")) dashboard_stats = nlohmann::json::parse(res->body);
       done = true;
       stream.join();
       dashboard_stats["cpu_s"] = testing::cpu_seconds(dash->pid());
+      dashboard_stats["cpu_during_study_s"] = dashboard_cpu_during_s;
       dashboard_stats["event_stream_bytes"] = event_bytes.load();
       dash->stop();
     }
     std::printf("%-22s %9.2f %8d %8d %7d %10llu %10s %9.3f  %s\n", name.c_str(), wall, k.loads_calls, k.loads_reused,
                 k.steps_computed, static_cast<unsigned long long>(k.panels_sized), iterations.c_str(),
-                wall / local_s, verdicts.c_str());
+                local_s > 0 ? wall / local_s : std::nan(""), verdicts.c_str());
     if (dashboard) {
-      std::printf("%22s the dashboard: %s samples, %.2f s of CPU (%.2f %% of the study's wall time on one core), "
-                  "%.1f MB streamed\n", "", dashboard_stats["samples"].dump().c_str(),
-                  dashboard_stats["cpu_s"].get<double>(), 100 * dashboard_stats["cpu_s"].get<double>() / wall,
-                  event_bytes.load() / 1e6);
+      std::printf("%22s the dashboard: %s samples, %.2f s of CPU during the study (%.2f %% of its wall time on "
+                  "one core, %.2f %% of the machine's %u), %.2f s in all with joining the domain, %.1f MB streamed\n",
+                  "", dashboard_stats["samples"].dump().c_str(), dashboard_cpu_during_s,
+                  100 * dashboard_cpu_during_s / wall, 100 * dashboard_cpu_during_s / (wall * threads), threads,
+                  dashboard_stats["cpu_s"].get<double>(), event_bytes.load() / 1e6);
     }
     // Peak memory of each process of the run (in-process: this one, so far).
     nlohmann::json memory;
@@ -187,7 +221,7 @@ int main(int argc, char** argv) {
     runs.push_back({{"disciplines", name}, {"dashboard", dashboard_stats}, {"peak_memory_mib", memory}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"wall_time_s", wall},
                     {"loads_calls", k.loads_calls}, {"loads_reused", k.loads_reused},
                     {"steps_computed", k.steps_computed}, {"panels_sized", k.panels_sized},
-                    {"ratio_to_in_process", wall / local_s}, {"verdict", verdict_name(r.verdict())},
+                    {"ratio_to_in_process", local_s > 0 ? wall / local_s : 0.0}, {"verdict", verdict_name(r.verdict())},
                     {"iterations", iterations}});
   }
   fs::remove_all(work);
