@@ -82,6 +82,7 @@ void StatusPublisher::set_state(flexmdo::ServiceState state) {
   if (status_.state() == state) return;
   const bool urgent = !is_working_state(state) || !is_working_state(status_.state());
   status_.state(state);
+  if (state == flexmdo::SERVICE_BUSY) busy_since_publish_ = true;
   changed_locked(urgent);
 }
 
@@ -112,16 +113,25 @@ void StatusPublisher::changed_locked(bool urgent) {
   }
 }
 
+// A worker that was busy at some time since the last sample but is idle now
+// is shown busy (it worked in that interval; requests shorter than the
+// interval would otherwise never show), and the idle goes out one interval
+// later unless it is busy again by then.
 void StatusPublisher::publish_locked() {
+  const flexmdo::ServiceState actual = status_.state();
+  const bool show_busy = busy_since_publish_ && actual == flexmdo::SERVICE_IDLE;
+  if (show_busy) status_.state(flexmdo::SERVICE_BUSY);
   status_.time_stamp_unix_ns(unix_time_ns());
   last_publish_ = std::chrono::steady_clock::now();
-  pending_ = false;
+  pending_ = show_busy;
+  busy_since_publish_ = false;
   ++samples_written_;
   try {
     writer_.write(status_);
   } catch (const DdsError&) {
     // A status sample that cannot be sent now is sent again next period.
   }
+  status_.state(actual);
 }
 
 // Publishes every period_s after the last sample (a change is a heartbeat

@@ -253,6 +253,23 @@ TEST(StatusPublisher, BusyIdleFlipsAreCoalescedAndTheLastStateArrives) {
   }
   EXPECT_TRUE(busy_seen) << "the last state (busy) did not arrive";
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count(), o.min_interval_s + 0.2);
+  // A busy spell shorter than the interval still shows: busy, then idle.
+  status.set_state(SERVICE_IDLE);
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  status.set_queue_length(7);  // after a quiet spell: at once, and an interval begins
+  status.set_state(SERVICE_BUSY);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  status.set_state(SERVICE_IDLE);
+  std::vector<ServiceState> seen;
+  const auto t2 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t2 < std::chrono::milliseconds(900)) {
+    const auto live = tracker.live("flips");
+    if (!live.empty() && (seen.empty() || seen.back() != live[0].state())) seen.push_back(live[0].state());
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ASSERT_FALSE(seen.empty());
+  EXPECT_NE(std::find(seen.begin(), seen.end(), SERVICE_BUSY), seen.end()) << "the 1 ms busy spell never showed";
+  EXPECT_EQ(seen.back(), SERVICE_IDLE) << "the idle after it never came";
   // Stalled is published at once, however recent the last sample.
   const std::uint64_t n = status.samples_written();
   status.set_state(SERVICE_STALLED);

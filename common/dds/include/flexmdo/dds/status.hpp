@@ -50,7 +50,9 @@ struct StatusOptions {
   double lease_s = 2.0;
   /// Least time between two samples for a busy/idle or queue change [s], in
   /// [0, period_s]; the change is published then, coalesced with any later
-  /// one. Starting, stalled and stopping are published at once.
+  /// one, and a busy spell that began in the interval shows as busy even if
+  /// it has ended (the idle follows an interval later). Starting, stalled
+  /// and stopping are published at once.
   double min_interval_s = 0.25;
 };
 
@@ -84,6 +86,7 @@ class StatusPublisher {
   flexmdo::ServiceStatus status_;
   std::chrono::steady_clock::time_point last_publish_{};
   bool pending_ = false;
+  bool busy_since_publish_ = false;  // a busy spell began since the last sample
   std::uint64_t samples_written_ = 0;
   bool stop_ = false;
   std::thread thread_;
