@@ -869,6 +869,53 @@ void reduce(StationEnvelope& e, const LoadVector& total, int gust, double t, dou
   }
 }
 
+// Every station's envelope updated with one gust's loads (static + dynamic,
+// `dyn` 6 per station x times): each point takes the first instant of its
+// extreme when that beats it, which is what reduce() called instant by
+// instant in time order finds (strict comparisons: the same point, bit for
+// bit), in one pass over dyn instead of a call per station and instant.
+void reduce_gust(std::vector<StationEnvelope>& envelopes, const std::vector<LoadVector>& static_loads,
+                 const MatrixXd& dyn, int gust, const std::vector<double>& time_s, double gust_end_s,
+                 const GustMotion& m) {
+  const Eigen::Index rows = dyn.rows(), nt = dyn.cols();
+  std::vector<double> base(static_cast<std::size_t>(rows)), hi(base.size(), -std::numeric_limits<double>::infinity()),
+      lo(base.size(), std::numeric_limits<double>::infinity());
+  std::vector<Eigen::Index> k_hi(base.size(), -1), k_lo(base.size(), -1);
+  for (Eigen::Index r = 0; r < rows; ++r) base[static_cast<std::size_t>(r)] = static_loads[static_cast<std::size_t>(r / 6)](r % 6);
+  for (Eigen::Index k = 0; k < nt; ++k) {
+    const double* column = dyn.col(k).data();
+    for (std::size_t r = 0; r < base.size(); ++r) {
+      const double v = base[r] + column[r];
+      if (v > hi[r]) {
+        hi[r] = v;
+        k_hi[r] = k;
+      }
+      if (v < lo[r]) {
+        lo[r] = v;
+        k_lo[r] = k;
+      }
+    }
+  }
+  for (std::size_t s = 0; s < envelopes.size(); ++s) {
+    for (auto& p : envelopes[s].points) {
+      const std::size_t r = 6 * s + static_cast<std::size_t>(p.quantity);
+      const Eigen::Index k = p.maximum ? k_hi[r] : k_lo[r];
+      if (k < 0) continue;
+      const double v = p.maximum ? hi[r] : lo[r];
+      if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
+        const LoadVector total = static_loads[s] + dyn.block<6, 1>(static_cast<Eigen::Index>(6 * s), k);
+        p.value = v;
+        p.correlated = total;
+        p.gust = gust;
+        p.time_s = time_s[static_cast<std::size_t>(k)];
+        p.after_gust = p.time_s > gust_end_s;
+        p.load_factor = m.history(k, kLoadFactor);
+        p.elevator_rad = m.history(k, kElevatorDeflection);
+      }
+    }
+  }
+}
+
 GustMotion motion_of(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
                      const Response& r, bool closed_loop) {
   GustMotion m;
@@ -966,12 +1013,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
     MatrixXd dyn = partner ? MatrixXd(-previous) : dynamic_loads(model, ss, trim, gusts[g], r, closed_loop);
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
-    for (std::size_t s = 0; s < nst; ++s) {
-      for (int k = 0; k < dyn.cols(); ++k) {
-        const LoadVector total = trim.loads[s] + dyn.block<6, 1>(6 * s, k);
-        reduce(out.stations[s], total, static_cast<int>(g), r.time_s[k], end, out.motions.back(), k);
-      }
-    }
+    reduce_gust(out.stations, trim.loads, dyn, static_cast<int>(g), r.time_s, end, out.motions.back());
     each(g, dyn, out.motions.back(), end);
     previous = std::move(dyn);
   }
