@@ -49,6 +49,17 @@ struct Client {
                   dds::make_identity("test-client", "dds_integration_test"), tracker};
 };
 
+// Two echo workers and a client that has seen both.
+struct TwoWorkers {
+  ChildProcess a{{bin("flexmdo-echo"), "serve"}};
+  ChildProcess b{{bin("flexmdo-echo"), "serve"}};
+  Client client;
+  bool ready() {
+    return a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10) &&
+           client.tracker.wait_for("echo", 2, 10.0);
+  }
+};
+
 TEST(RequestReply, TwoProcessesExchangeRequestAndReply) {
   ChildProcess server({bin("flexmdo-echo"), "serve"});
   ASSERT_TRUE(server.wait_for_output("serving as", 10)) << server.output();
@@ -75,11 +86,9 @@ TEST(RequestReply, TwoProcessesExchangeRequestAndReply) {
 // A caller of several call_async (the section sizer's panel batches) waits
 // for whichever call ends first without polling its futures.
 TEST(RequestReply, WaitSettledWakesWhenAnyCallEndsAndNotBefore) {
-  ChildProcess a({bin("flexmdo-echo"), "serve"});
-  ChildProcess b({bin("flexmdo-echo"), "serve"});
-  ASSERT_TRUE(a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10));
-  Client client;
-  ASSERT_TRUE(client.tracker.wait_for("echo", 2, 10.0));
+  TwoWorkers w;
+  ASSERT_TRUE(w.ready()) << w.a.output() << w.b.output();
+  Client& client = w.client;
   EchoRequest slow, fast;
   slow.payload({1.0});
   slow.work_time_s(1.5);
@@ -170,11 +179,11 @@ TEST(LargeSample, EightMegabyteRequestAndReplyRoundTrip) {
 }
 
 TEST(Workers, FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce) {
-  ChildProcess a({bin("flexmdo-echo"), "serve"});
-  ChildProcess b({bin("flexmdo-echo"), "serve"});
-  ASSERT_TRUE(a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10));
-  Client client;
-  ASSERT_TRUE(client.tracker.wait_for("echo", 2, 10.0));
+  TwoWorkers w;
+  ASSERT_TRUE(w.ready()) << w.a.output() << w.b.output();
+  ChildProcess& a = w.a;
+  ChildProcess& b = w.b;
+  Client& client = w.client;
   std::vector<std::future<EchoReply>> futures;
   for (int i = 0; i < 500; ++i) {
     EchoRequest req;
@@ -236,7 +245,7 @@ TEST(Workers, WorkerKilledMidRequestIsReplacedByAnother) {
 // The SHM port segments in /dev/shm of this test's domain (a killed
 // process leaves its own behind).
 std::set<std::string> shm_ports_of_domain() {
-  const int domain = dds::resolve({}).domain_id;
+  const auto domain = static_cast<std::uint32_t>(dds::resolve({}).domain_id);
   std::set<std::string> ports;
   for (std::uint32_t port = 7400 + 250 * domain; port < 7400 + 250 * (domain + 1); ++port) {
     const std::string file = dds::shm_port_file("/dev/shm", port);
