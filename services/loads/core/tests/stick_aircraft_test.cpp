@@ -822,7 +822,7 @@ TEST(StickAircraft, CAERO1BoxesOnTheStripsPlanformAreTheStripsLattice) {
   const StickModel again = read_bulk_data_text(write_bulk_data(read), "again.bdf");
   ASSERT_EQ(again.aero_panels.size(), 3u);
   EXPECT_EQ(again.aero_panels[0].span_fractions, read.aero_panels[0].span_fractions);
-  for (int k = 0; k < 3; ++k) EXPECT_EQ(again.aero_panels[k].chord_fractions, read.aero_panels[k].chord_fractions);
+  for (int panel = 0; panel < 3; ++panel) EXPECT_EQ(again.aero_panels[panel].chord_fractions, read.aero_panels[panel].chord_fractions);
   // A chordwise AEFACT that does not rise is named.
   try {
     read_bulk_data_text("GRID,1,,0.,0.,0.\nAEFACT,92,0.,0.5,0.4,1.\nCAERO1,8,,,2,,,92\n,6.,0.,1.,1.,6.3,0.,2.5,0.8\n",

@@ -437,8 +437,8 @@ TEST(StickModel, OffsetsMakeAnAxialForceEccentric) {
   try {
     read_bulk_data_text("GRID,1,,0.,0.,0.\nGRID,2,,2.,0.,0.\nCBAR,101,7,1,2,0.,1.,0.,GXG\n", "x.bdf");
     FAIL() << "OFFT = GXG was accepted";
-  } catch (const InvalidInput& e) {
-    EXPECT_NE(std::string(e.what()).find("OFFT = 'GXG': allowed GGG (blank), BGG"), std::string::npos) << e.what();
+  } catch (const InvalidInput& error) {
+    EXPECT_NE(std::string(error.what()).find("OFFT = 'GXG': allowed GGG (blank), BGG"), std::string::npos) << error.what();
   }
 }
 
