@@ -12,7 +12,10 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <limits>
 #include <map>
+#include <memory>
+#include <mutex>
 #include <set>
 
 namespace flexmdo::section {
@@ -197,14 +200,34 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) 
 
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call, int min_chunks) {
-  return [&client, &tracker, concept, safety_factor, call, min_chunks](const std::vector<domain::PanelSpec>& specs) {
+  // The evaluations each panel id took last time it was sized: the
+  // panels of a batch go out the costliest first (longest processing time
+  // first), so the batch ends on cheap ones and no worker waits long at its
+  // end. Only the order of sending changes, never a design.
+  struct Costs {
+    std::mutex mutex;
+    std::map<std::string, long> evaluations;
+  };
+  auto costs = std::make_shared<Costs>();
+  return [&client, &tracker, concept, safety_factor, call, min_chunks, costs](const std::vector<domain::PanelSpec>& specs) {
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
+    std::vector<std::size_t> order(specs.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    {
+      std::lock_guard<std::mutex> lock(costs->mutex);
+      std::vector<long> predicted(specs.size(), std::numeric_limits<long>::max());  // unknown: first
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        const auto it = costs->evaluations.find(specs[i].id);
+        if (it != costs->evaluations.end()) predicted[i] = it->second;
+      }
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return predicted[a] > predicted[b]; });
+    }
     // Units of work handed out as workers free up (pull), not a split at
     // send time: about four units per worker, so that the last unit, not a
     // share, is what a fast worker may wait for at the end of a batch.
     const std::size_t units = std::min(
         specs.size(), std::max<std::size_t>(kUnitsPerWorker * live_workers(), static_cast<std::size_t>(min_chunks)));
-    std::vector<std::pair<std::size_t, std::size_t>> ranges;
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;  // positions in `order`
     for (std::size_t c = 0; c < units; ++c) ranges.emplace_back(specs.size() * c / units, specs.size() * (c + 1) / units);
     std::vector<SizedPanel> out(specs.size());
     auto take = [&](std::size_t c, const flexmdo::PanelBatchReply& rep) {
@@ -222,8 +245,9 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
                                  std::to_string(rep.designs().size()) + " designs for " + std::to_string(to - from) +
                                  " panels");
       }
-      for (std::size_t i = from; i < to; ++i) {
-        out[i] = translate::from_idl(rep.designs()[i - from], "PanelBatchReply.designs[" + std::to_string(i - from) + "]");
+      for (std::size_t j = from; j < to; ++j) {
+        const std::size_t i = order[j];
+        out[i] = translate::from_idl(rep.designs()[j - from], "PanelBatchReply.designs[" + std::to_string(j - from) + "]");
         if (out[i].stiffened != (concept == PanelConcept::Stiffened)) {
           throw std::runtime_error("panel-sizer " + rep.header().sender_instance() + " returned a " +
                                    (out[i].stiffened ? "stiffened" : "sandwich") + " design for a " +
@@ -241,8 +265,8 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       while (next < units && pending.size() < limit) {
         flexmdo::PanelBatchRequest r;
         r.safety_factor(safety_factor);
-        for (std::size_t i = ranges[next].first; i < ranges[next].second; ++i) {
-          r.panels().push_back(translate::to_idl(specs[i], concept));
+        for (std::size_t j = ranges[next].first; j < ranges[next].second; ++j) {
+          r.panels().push_back(translate::to_idl(specs[order[j]], concept));
         }
         pending.emplace_back(next++, client.call_async(std::move(r), call));
       }
@@ -261,6 +285,8 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       pending.erase(done);
       take(c, rep);
     }
+    std::lock_guard<std::mutex> lock(costs->mutex);
+    for (std::size_t i = 0; i < specs.size(); ++i) costs->evaluations[specs[i].id] = out[i].design.evaluations;
     return out;
   };
 }

@@ -51,7 +51,8 @@ using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, fle
 /// Sizes panel batches over DDS: splits each batch into units (about
 /// kUnitsPerWorker per live panel-sizer worker, at least `min_chunks`) and
 /// hands them out as workers free up, at most kInFlightPerWorker per live
-/// worker at a time (pull, not a split at send time). Throws naming the
+/// worker at a time (pull, not a split at send time), the panels the
+/// costliest first by what each panel id took when last sized. Throws naming the
 /// worker's answer when a worker reports an error, and ServiceUnavailable
 /// when none answers within the call options.
 inline constexpr std::size_t kUnitsPerWorker = 4;
