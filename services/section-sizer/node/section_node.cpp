@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <numeric>
 #include <set>
 
 namespace flexmdo::section {
@@ -212,7 +213,7 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
   return [&client, &tracker, concept, safety_factor, call, min_chunks, costs](const std::vector<domain::PanelSpec>& specs) {
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
     std::vector<std::size_t> order(specs.size());
-    for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+    std::iota(order.begin(), order.end(), std::size_t{0});
     {
       std::lock_guard<std::mutex> lock(costs->mutex);
       std::vector<long> predicted(specs.size(), std::numeric_limits<long>::max());  // unknown: first

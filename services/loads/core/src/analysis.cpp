@@ -853,19 +853,23 @@ StationEnvelope empty_envelope() {
   return e;
 }
 
+// An envelope point set to the loads `total` of instant k (time t) of a gust.
+void set_point(EnvelopePoint& p, const LoadVector& total, int gust, double t, double gust_end_s, const GustMotion& m,
+               Eigen::Index k) {
+  p.value = total(p.quantity);
+  p.correlated = total;
+  p.gust = gust;
+  p.time_s = t;
+  p.after_gust = t > gust_end_s;
+  p.load_factor = m.history(k, kLoadFactor);
+  p.elevator_rad = m.history(k, kElevatorDeflection);
+}
+
 void reduce(StationEnvelope& e, const LoadVector& total, int gust, double t, double gust_end_s, const GustMotion& m,
             int k) {
   for (auto& p : e.points) {
     const double v = total(p.quantity);
-    if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
-      p.value = v;
-      p.correlated = total;
-      p.gust = gust;
-      p.time_s = t;
-      p.after_gust = t > gust_end_s;
-      p.load_factor = m.history(k, kLoadFactor);
-      p.elevator_rad = m.history(k, kElevatorDeflection);
-    }
+    if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) set_point(p, total, gust, t, gust_end_s, m, k);
   }
 }
 
@@ -904,13 +908,7 @@ void reduce_gust(std::vector<StationEnvelope>& envelopes, const std::vector<Load
       const double v = p.maximum ? hi[r] : lo[r];
       if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
         const LoadVector total = static_loads[s] + dyn.block<6, 1>(static_cast<Eigen::Index>(6 * s), k);
-        p.value = v;
-        p.correlated = total;
-        p.gust = gust;
-        p.time_s = time_s[static_cast<std::size_t>(k)];
-        p.after_gust = p.time_s > gust_end_s;
-        p.load_factor = m.history(k, kLoadFactor);
-        p.elevator_rad = m.history(k, kElevatorDeflection);
+        set_point(p, total, gust, time_s[static_cast<std::size_t>(k)], gust_end_s, m, k);
       }
     }
   }
