@@ -10,6 +10,8 @@
 #include <exception>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <memory>
 
 namespace flexmdo::panel {
 
@@ -33,6 +35,49 @@ std::vector<Eigen::Matrix3d> stress_maps(const Laminate& l, const Abd& s);
 double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads);
 
 }  // namespace
+
+std::vector<LoadCase> governing_cases(const PanelSpec& spec) {
+  const auto& cases = spec.load_cases;
+  const PlyMaterial& m = spec.ply;
+  const bool convex = m.xt_Pa == m.xc_Pa && m.yt_Pa <= 2 * m.xt_Pa && m.yc_Pa <= 2 * m.xt_Pa;
+  const bool plane = std::all_of(cases.begin(), cases.end(), [](const LoadCase& c) { return c.ny_N_per_m == 0; });
+  const bool finite = std::all_of(cases.begin(), cases.end(), [](const LoadCase& c) {
+    return std::isfinite(c.nx_N_per_m) && std::isfinite(c.nxy_N_per_m);
+  });
+  if (!convex || !plane || !finite || cases.size() < 3) return cases;
+  // Andrew's monotone chain over the cases and the origin (index -1). A
+  // point is dropped only when it lies inside by more than roundoff, so
+  // that a case on an edge, or nearly, is kept.
+  std::vector<int> order(cases.size() + 1);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i) - 1;
+  auto x = [&](int i) { return i < 0 ? 0.0 : cases[static_cast<std::size_t>(i)].nx_N_per_m; };
+  auto y = [&](int i) { return i < 0 ? 0.0 : cases[static_cast<std::size_t>(i)].nxy_N_per_m; };
+  double scale = 0;
+  for (const auto& c : cases) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
+  if (!(scale > 0)) return cases;
+  const double tolerance = 1e-12 * scale * scale;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return x(a) < x(b) || (x(a) == x(b) && y(a) < y(b)); });
+  auto cross = [&](int o, int a, int b) { return (x(a) - x(o)) * (y(b) - y(o)) - (y(a) - y(o)) * (x(b) - x(o)); };
+  std::vector<int> chain;
+  auto half = [&](auto begin, auto end) {
+    const std::size_t base = chain.size();
+    for (auto it = begin; it != end; ++it) {
+      while (chain.size() >= base + 2 && cross(chain[chain.size() - 2], chain.back(), *it) < -tolerance) chain.pop_back();
+      chain.push_back(*it);
+    }
+  };
+  half(order.begin(), order.end());    // lower hull, left to right (counter-clockwise turns kept)
+  half(order.rbegin(), order.rend());  // upper hull, right to left
+  std::vector<bool> keep(cases.size(), false);
+  for (int i : chain) {
+    if (i >= 0) keep[static_cast<std::size_t>(i)] = true;
+  }
+  std::vector<LoadCase> out;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    if (keep[i]) out.push_back(cases[i]);
+  }
+  return out;
+}
 
 namespace {
 
@@ -177,6 +222,9 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
   best.mass_per_area_kg_per_m2 = std::numeric_limits<double>::infinity();
   double best_infeasible_rf = -1;
   std::vector<ReserveFactor> best_infeasible;
+  // The search's checks take the cases that can limit; the report, all.
+  PanelSpec governing = spec;
+  governing.load_cases = governing_cases(spec);
   for (int k = 1; k <= o.max_plies_per_facing; ++k) {
     // Facings of k plies weigh the same whatever their angles: once a
     // lighter design is known, no thicker facing can win.
@@ -187,16 +235,16 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
       best.layups_tried++;
       // Every constraint improves with the core thickness but strength and
       // wrinkling, which do not depend on it: check the thickest core first.
-      const auto at_max = sandwich_reserve_factors(spec, layup, o.max_core_thickness_m, o);
+      const double at_max = min_rf(sandwich_reserve_factors(governing, layup, o.max_core_thickness_m, o));
       best.evaluations++;
-      if (min_rf(at_max) < 1) {
-        if (min_rf(at_max) > best_infeasible_rf) {
-          best_infeasible_rf = min_rf(at_max);
-          best_infeasible = at_max;
+      if (at_max < 1) {
+        if (at_max > best_infeasible_rf) {
+          best_infeasible_rf = at_max;
+          best_infeasible = sandwich_reserve_factors(spec, layup, o.max_core_thickness_m, o);
         }
         continue;
       }
-      CobylaData data{&spec, &layup, &o, 0, nullptr};
+      CobylaData data{&governing, &layup, &o, 0, nullptr};
       nlopt::opt opt(nlopt::LN_COBYLA, 1);
       opt.set_lower_bounds(o.min_core_thickness_m);
       opt.set_upper_bounds(o.max_core_thickness_m);
@@ -216,7 +264,7 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
       // COBYLA ends within tolerance of the boundary, possibly a hair
       // infeasible: step back onto the feasible side.
       double tc = x[0];
-      for (int guard = 0; guard < 60 && min_rf(sandwich_reserve_factors(spec, layup, tc, o)) < 1; ++guard) {
+      for (int guard = 0; guard < 60 && min_rf(sandwich_reserve_factors(governing, layup, tc, o)) < 1; ++guard) {
         tc = std::min(o.max_core_thickness_m, tc + o.tolerance_m * (1 << std::min(guard, 20)));
       }
       const Sandwich w = build(spec, layup, tc);
@@ -246,7 +294,8 @@ PanelDesign size_sandwich(const PanelSpec& spec, const SizingOptions& o) {
 namespace {
 
 // Everything that depends only on the discrete choice (skin layup,
-// stiffener plies): computed once per choice, not per evaluation.
+// stiffener plies): computed once per choice, not per evaluation; the
+// search computes the skin's part and the stiffener's once per panel.
 struct StiffenedChoice {
   Laminate skin, stiffener;
   Abd skin_abd;
@@ -254,7 +303,10 @@ struct StiffenedChoice {
   PlateD skin_d;
   double skin_shear_constant = 0;           // N_xy,cr b^2 of the skin (long plate)
   std::vector<Eigen::Matrix3d> skin_maps;   // per ply face: material stresses from (Nx, Ny, Nxy)
-  std::vector<Eigen::Matrix3d> stiffener_maps;
+  // The stiffener carries a uniaxial load, e_stiffener t2 per unit strain:
+  // Tsai-Hill's index is quadratic in it, strain^2 times its value at unit
+  // strain of the same sign.
+  double stiffener_index_tension = 0, stiffener_index_compression = 0;
 };
 
 // Ply-face stresses in material axes per unit membrane load: T Qbar (F0 + z F1).
@@ -286,21 +338,49 @@ std::vector<Eigen::Matrix3d> distinct(const std::vector<Eigen::Matrix3d>& maps) 
   return out;
 }
 
-StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies) {
+double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads) {
+  double fi = 0;
+  for (const auto& map : maps) fi = std::max(fi, tsai_hill_index(m, map * loads));
+  return fi;
+}
+
+StiffenedChoice skin_part(const PanelSpec& s, const std::vector<double>& skin_layup) {
   StiffenedChoice x;
   x.skin = make_laminate(s.ply, skin_layup);
-  x.stiffener = make_laminate(s.ply, std::vector<double>(stiffener_plies, 0.0));
   x.skin_abd = abd(x.skin);
   x.t1 = x.skin.thickness_m();
-  x.t2 = x.stiffener.thickness_m();
   x.e_skin_x = 1.0 / (x.skin_abd.a.inverse()(0, 0) * x.t1);
-  const Abd st = abd(x.stiffener);
-  x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
   x.skin_d = {x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
   x.skin_shear_constant = shear_buckling(x.skin_d, 1.0);
   x.skin_maps = distinct(stress_maps(x.skin, x.skin_abd));
-  x.stiffener_maps = distinct(stress_maps(x.stiffener, st));
   return x;
+}
+
+StiffenedChoice stiffener_part(const PanelSpec& s, int stiffener_plies) {
+  StiffenedChoice x;
+  x.stiffener = make_laminate(s.ply, std::vector<double>(stiffener_plies, 0.0));
+  x.t2 = x.stiffener.thickness_m();
+  const Abd st = abd(x.stiffener);
+  x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
+  const auto maps = distinct(stress_maps(x.stiffener, st));
+  x.stiffener_index_tension = max_tsai_hill(s.ply, maps, {x.e_stiffener * x.t2, 0, 0});
+  x.stiffener_index_compression = max_tsai_hill(s.ply, maps, {-x.e_stiffener * x.t2, 0, 0});
+  return x;
+}
+
+// The choice of a skin (from skin_part) with a stiffener (from stiffener_part).
+StiffenedChoice combine(const StiffenedChoice& skin, const StiffenedChoice& stiffener) {
+  StiffenedChoice x = skin;
+  x.stiffener = stiffener.stiffener;
+  x.t2 = stiffener.t2;
+  x.e_stiffener = stiffener.e_stiffener;
+  x.stiffener_index_tension = stiffener.stiffener_index_tension;
+  x.stiffener_index_compression = stiffener.stiffener_index_compression;
+  return x;
+}
+
+StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies) {
+  return combine(skin_part(s, skin_layup), stiffener_part(s, stiffener_plies));
 }
 
 struct SectionProperties {
@@ -320,12 +400,6 @@ SectionProperties section_properties(const StiffenedChoice& x, const StiffenedGe
                     a_flange * (x.t2 * x.t2 / 12 + (z_flange - zc) * (z_flange - zc)) +
                     a_web * (g.web_height_m * g.web_height_m / 12 + (z_web - zc) * (z_web - zc));
   return {ea / w1, ei / w1};
-}
-
-double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& maps, const Eigen::Vector3d& loads) {
-  double fi = 0;
-  for (const auto& map : maps) fi = std::max(fi, tsai_hill_index(m, map * loads));
-  return fi;
 }
 
 // What one geometry's reserve factors need besides the load cases: its
@@ -366,7 +440,8 @@ std::array<double, 5> case_reserves(const PanelSpec& s, const StiffenedChoice& x
   const double strain = sf * c.nx_N_per_m / a.sp.ea_per_width;  // common axial strain
   const double skin_nx = strain * x.e_skin_x * x.t1;
   const double fi = max_tsai_hill(s.ply, x.skin_maps, {skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m});
-  const double fs = max_tsai_hill(s.ply, x.stiffener_maps, {strain * x.e_stiffener * x.t2, 0, 0});
+  double fs = strain * strain * (strain >= 0 ? x.stiffener_index_tension : x.stiffener_index_compression);
+  if (!std::isfinite(fs)) fs = inf;  // as tsai_hill_index: an index that is not a finite number is a failure
   const double skin_compression = std::max(0.0, -skin_nx);
   const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
   const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
@@ -486,6 +561,7 @@ namespace {
 struct StiffenedSearch {
   StiffenedSearch(const PanelSpec& spec_, const SizingOptions& o_, const StiffenedOptions& so_)
       : spec(spec_), o(o_), so(so_), max_spacing(std::max(so_.min_spacing_m * 1.0001, spec_.width_m)) {
+    governing.load_cases = governing_cases(spec);
     best.design.id = spec.id;
     best.design.mass_per_area_kg_per_m2 = std::numeric_limits<double>::infinity();
   }
@@ -505,7 +581,7 @@ struct StiffenedSearch {
   // when no feasible end point was reached.
   bool optimise(const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
                 int maxeval, Found& out) {
-    StiffenedData data{&spec, g, &o, &choice, 0, nullptr};
+    StiffenedData data{&governing, g, &o, &choice, 0, nullptr};
     nlopt::opt opt(nlopt::LN_COBYLA, 3);
     opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
     opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
@@ -524,8 +600,13 @@ struct StiffenedSearch {
     }
     if (data.error) std::rethrow_exception(data.error);
     best.design.evaluations += data.evaluations;
+    // COBYLA may also end a hair outside the bounds or the flange limit
+    // (where the formulas do not hold): back inside first.
     StiffenedGeometry found = with(g, x.data());
-    for (int guard = 0; guard < 40 && min_reserve(spec, choice, found, o) < 1; ++guard) {
+    found.web_height_m = std::clamp(found.web_height_m, so.min_web_height_m, so.max_web_height_m);
+    found.spacing_m = std::clamp(found.spacing_m, so.min_spacing_m, max_spacing);
+    found.flange_width_m = std::min(0.5 * found.spacing_m, std::max(so.min_flange_width_m, found.flange_width_m));
+    for (int guard = 0; guard < 40 && min_reserve(governing, choice, found, o) < 1; ++guard) {
       found.web_height_m = std::min(so.max_web_height_m, found.web_height_m * 1.002 + 1e-6);
       found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
       found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
@@ -547,6 +628,7 @@ struct StiffenedSearch {
       if (skin_mass >= loose_best) break;
       for (int n45 = 0; n45 <= k1; ++n45) {
         double previous_mass = std::numeric_limits<double>::infinity();
+        std::unique_ptr<StiffenedChoice> skin;  // this skin's part of every choice, once needed
         for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
           StiffenedGeometry g;
           g.skin_layup_deg = facing_layup(k1, n45);
@@ -558,14 +640,15 @@ struct StiffenedSearch {
           lightest.flange_width_m = so.min_flange_width_m;
           if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
           best.design.layups_tried++;
-          const StiffenedChoice choice = make_choice(spec, g.skin_layup_deg, k2);
+          if (!skin) skin = std::make_unique<StiffenedChoice>(skin_part(spec, g.skin_layup_deg));
+          const StiffenedChoice choice = combine(*skin, stiffener(k2));
           // Start from the stiffest corner, which is feasible when anything is.
           const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
-          const auto start = reserve_factors(spec, choice, with(g, x.data()), o);
-          if (min_rf(start) < 1) {
-            if (min_rf(start) > best_infeasible_rf) {
-              best_infeasible_rf = min_rf(start);
-              best_infeasible = start;
+          const double start = min_reserve(governing, choice, with(g, x.data()), o);
+          if (start < 1) {
+            if (start > best_infeasible_rf) {
+              best_infeasible_rf = start;
+              best_infeasible = reserve_factors(spec, choice, with(g, x.data()), o);
             }
             continue;
           }
@@ -606,10 +689,19 @@ struct StiffenedSearch {
     }
   }
 
+  // The stiffener's part of a choice of k2 plies, computed once per panel.
+  const StiffenedChoice& stiffener(int k2) {
+    auto& part = stiffeners[k2];
+    if (!part) part = std::make_unique<StiffenedChoice>(stiffener_part(spec, k2));
+    return *part;
+  }
+
   const PanelSpec& spec;
+  PanelSpec governing = spec;  ///< the cases that can limit (governing_cases): the search's checks; the report takes all
   const SizingOptions& o;
   const StiffenedOptions& so;
   const double max_spacing;
+  std::map<int, std::unique_ptr<StiffenedChoice>> stiffeners;
   StiffenedDesign best;
   std::vector<ReserveFactor> best_infeasible;
   double best_infeasible_rf = -1;
@@ -644,7 +736,6 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
   d.equivalent = equivalent_of(smeared, d.mass_per_area_kg_per_m2, skin_mass / d.mass_per_area_kg_per_m2,
                                std::max(d.height_m, 2.5 * o.equivalent_skin_thickness_m),
                                o.equivalent_skin_thickness_m, spec.core.g_Pa);
-  return best;
   return std::move(best);
 }
 

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace flexmdo::panel {
 namespace {
@@ -341,6 +342,103 @@ TEST(StiffenedSizing, OptimumIsFeasibleAndNeverLighterUnderMoreLoad) {
   const StiffenedDesign longer = size_stiffened(sandwich_panel(-80e3, 20e3, 2.0));
   ASSERT_EQ(longer.design.status, SizingStatus::Feasible) << longer.design.message;
   EXPECT_GT(longer.design.mass_per_area_kg_per_m2, d.design.mass_per_area_kg_per_m2);
+}
+
+// A panel of the example's stiffened section loop (section 13, panel 6, its
+// 11 cases) on which COBYLA's loose stage ends with the flanges wider than
+// half the stiffener spacing: the design must still keep every bound.
+TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutside) {
+  PanelSpec p = sandwich_panel(0, 0, 0.86);
+  p.id = "S13-P6";
+  p.width_m = 0.35811961610167575;
+  const double cases[11][2] = {{-18239.99080115675, 4173.648756672369},  {-13392.86723623798, 588.0634250383489},
+                               {-23087.114366075515, 7759.2340883063898}, {-8485.0927152684544, -737.32709627003533},
+                               {-27994.888887045043, 9084.6246096147734}, {-22714.919056255101, 8486.6548215295952},
+                               {-13765.062546058396, -139.35730818485496}, {-37995.498872671378, 6499.6604711275095},
+                               {1515.5172703578842, 1847.6370422172297},  {-17091.966729640084, 2943.7146538924026},
+                               {-19388.014872673419, 5403.5828594523346}};
+  p.load_cases.clear();
+  for (const auto& c : cases) p.load_cases.push_back({"case " + std::to_string(p.load_cases.size() + 1), c[0], 0, c[1]});
+  const StiffenedOptions so;
+  const StiffenedDesign d = size_stiffened(p);
+  ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
+  const auto& g = d.geometry;
+  EXPECT_LE(g.flange_width_m, 0.5 * g.spacing_m) << "flange " << g.flange_width_m << " m on spacing " << g.spacing_m << " m";
+  EXPECT_GE(g.flange_width_m, so.min_flange_width_m);
+  EXPECT_GE(g.spacing_m, so.min_spacing_m);
+  EXPECT_LE(g.spacing_m, p.width_m);
+  EXPECT_GE(g.web_height_m, so.min_web_height_m);
+  EXPECT_LE(g.web_height_m, so.max_web_height_m);
+  EXPECT_GE(min_rf(stiffened_reserve_factors(p, g, {})), 1.0);
+}
+
+// governing_cases against the full analysis: over clouds of cases (with
+// repeats, cases on one line through the unloaded state, both signs), every
+// constraint's least reserve factor over the governing cases is its least
+// over all, for both concepts and many geometries.
+TEST(GoverningCases, EveryConstraintsLeastReserveIsTheSameAsOverAllCases) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  int reduced = 0, total = 0, checks = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    PanelSpec p = sandwich_panel(0, 0, 0.3 + 2.5 * unit(rng));
+    p.load_cases.clear();
+    const double nx = 20e3 + 130e3 * unit(rng), nxy = 5e3 + 50e3 * unit(rng);
+    const int n = 3 + trial % 20;
+    for (int i = 0; i < n; ++i) {
+      LoadCase c{"case " + std::to_string(i), nx * u(rng), 0, nxy * u(rng)};
+      if (i % 5 == 4) c = {c.name, 0.5 * p.load_cases[0].nx_N_per_m, 0, 0.5 * p.load_cases[0].nxy_N_per_m};  // on a ray
+      if (i % 7 == 6) c = {c.name, p.load_cases[1].nx_N_per_m, 0, p.load_cases[1].nxy_N_per_m};  // a repeat
+      if (trial % 3 == 0) c.nx_N_per_m = -std::abs(c.nx_N_per_m);  // compression only
+      p.load_cases.push_back(c);
+    }
+    PanelSpec q = p;
+    q.load_cases = governing_cases(p);
+    total += n;
+    reduced += static_cast<int>(q.load_cases.size());
+    ASSERT_GE(q.load_cases.size(), 1u);
+    auto compare = [&](const std::vector<ReserveFactor>& all, const std::vector<ReserveFactor>& some, const std::string& what) {
+      ASSERT_EQ(all.size(), some.size());
+      for (std::size_t k = 0; k < all.size(); ++k) {
+        EXPECT_NEAR(some[k].value, all[k].value, 1e-12 * std::max(1.0, std::abs(all[k].value)))
+            << what << ", " << all[k].constraint << ", trial " << trial;
+        ++checks;
+      }
+    };
+    for (int k = 1; k <= 4; ++k) {
+      for (double tc : {3e-3, 12e-3, 40e-3}) {
+        const std::vector<double> layup(k, k % 2 ? 0.0 : 45.0);
+        compare(sandwich_reserve_factors(p, layup, tc, {}), sandwich_reserve_factors(q, layup, tc, {}), "sandwich");
+      }
+    }
+    for (int v = 0; v < 12; ++v) {
+      StiffenedGeometry g;
+      g.skin_layup_deg = std::vector<double>(1 + v % 4, v % 3 ? 45.0 : 0.0);
+      g.stiffener_plies = 1 + v % 6;
+      g.web_height_m = 5e-3 + 55e-3 * unit(rng);
+      g.spacing_m = 0.06 + 0.3 * unit(rng);
+      g.flange_width_m = 0.01 + (0.5 * g.spacing_m - 0.01) * unit(rng);
+      compare(stiffened_reserve_factors(p, g, {}), stiffened_reserve_factors(q, g, {}), "stiffened");
+    }
+  }
+  EXPECT_GT(checks, 5000);
+  EXPECT_LT(reduced, total) << "no case of any cloud was left out";
+}
+
+TEST(GoverningCases, KeepsTheHullsCornersAndEveryCaseWhereTheCriterionIsNotConvex) {
+  PanelSpec p = sandwich_panel(0, 0, 1.0);
+  p.load_cases = {{"a", -100e3, 0, 20e3}, {"b", 50e3, 0, 20e3}, {"c", -100e3, 0, -20e3}, {"d", 50e3, 0, -20e3},
+                  {"inside", -10e3, 0, 5e3}, {"half of a", -50e3, 0, 10e3}, {"on edge ab", 0, 0, 20e3}};
+  std::vector<std::string> names;
+  for (const auto& c : governing_cases(p)) names.push_back(c.name);
+  // The corners; a case on an edge is kept too (it may tie), one inside is not.
+  EXPECT_EQ(names, (std::vector<std::string>{"a", "b", "c", "d", "on edge ab"}));
+  PanelSpec q = p;
+  q.ply.xc_Pa = 0.8 * q.ply.xt_Pa;  // Tsai-Hill with xt != xc is not convex: nothing may be left out
+  EXPECT_EQ(governing_cases(q).size(), p.load_cases.size());
+  q = p;
+  q.load_cases[4].ny_N_per_m = 1e3;  // transverse loads: not the (Nx, Nxy) plane
+  EXPECT_EQ(governing_cases(q).size(), p.load_cases.size());
 }
 
 }  // namespace

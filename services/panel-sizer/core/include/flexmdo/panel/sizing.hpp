@@ -34,6 +34,16 @@ struct SizingOptions {
 
 void validate(const SizingOptions& o);
 
+/// The load cases that can limit a panel: those at the corners of the
+/// convex hull of every case's (Nx, Nxy) and the unloaded state. Every
+/// reserve factor of both concepts is quasi-concave in the running loads
+/// (each allowable region is convex and contains the unloaded panel), so its
+/// least value over all cases is its least over these: a case inside the
+/// hull never limits (docs/panel.md). That holds when the ply's Tsai-Hill
+/// criterion is convex, xt = xc and yt, yc <= 2 xt, and when every case has
+/// Ny = 0; otherwise every case is returned. Order kept.
+std::vector<LoadCase> governing_cases(const PanelSpec& spec);
+
 /// Reserve factors of a given sandwich (facing layup, core thickness) in every load case.
 std::vector<ReserveFactor> sandwich_reserve_factors(const PanelSpec& spec, const std::vector<double>& layup_deg,
                                                     double core_thickness_m, const SizingOptions& options);
