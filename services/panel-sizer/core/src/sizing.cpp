@@ -2,6 +2,7 @@
 
 #include "flexmdo/panel/buckling.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/hull.hpp"
 
 #include <nlopt.hpp>
 
@@ -45,33 +46,17 @@ std::vector<LoadCase> governing_cases(const PanelSpec& spec) {
     return std::isfinite(c.nx_N_per_m) && std::isfinite(c.nxy_N_per_m);
   });
   if (!convex || !plane || !finite || cases.size() < 3) return cases;
-  // Andrew's monotone chain over the cases and the origin (index -1). A
-  // point is dropped only when it lies inside by more than roundoff, so
-  // that a case on an edge, or nearly, is kept.
-  std::vector<int> order(cases.size() + 1);
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i) - 1;
-  auto x = [&](int i) { return i < 0 ? 0.0 : cases[static_cast<std::size_t>(i)].nx_N_per_m; };
-  auto y = [&](int i) { return i < 0 ? 0.0 : cases[static_cast<std::size_t>(i)].nxy_N_per_m; };
-  double scale = 0;
-  for (const auto& c : cases) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
-  if (!(scale > 0)) return cases;
-  const double tolerance = 1e-12 * scale * scale;
-  std::sort(order.begin(), order.end(), [&](int a, int b) { return x(a) < x(b) || (x(a) == x(b) && y(a) < y(b)); });
-  auto cross = [&](int o, int a, int b) { return (x(a) - x(o)) * (y(b) - y(o)) - (y(a) - y(o)) * (x(b) - x(o)); };
-  std::vector<int> chain;
-  auto half = [&](auto begin, auto end) {
-    const std::size_t base = chain.size();
-    for (auto it = begin; it != end; ++it) {
-      while (chain.size() >= base + 2 && cross(chain[chain.size() - 2], chain.back(), *it) < -tolerance) chain.pop_back();
-      chain.push_back(*it);
-    }
-  };
-  half(order.begin(), order.end());    // lower hull, left to right (counter-clockwise turns kept)
-  half(order.rbegin(), order.rend());  // upper hull, right to left
+  // The hull of the cases and the origin (the last point). A point is
+  // dropped only when it lies inside by more than roundoff, so that a case
+  // on an edge, or nearly, is kept.
+  std::vector<Eigen::Vector2d> points;
+  for (const auto& c : cases) points.emplace_back(c.nx_N_per_m, c.nxy_N_per_m);
+  points.emplace_back(0.0, 0.0);
   std::vector<bool> keep(cases.size(), false);
-  for (int i : chain) {
-    if (i >= 0) keep[static_cast<std::size_t>(i)] = true;
+  for (std::size_t i : convex_hull(points, 1e-12)) {
+    if (i < cases.size()) keep[i] = true;
   }
+  // A repeat of a kept case is one case; convex_hull kept the first.
   std::vector<LoadCase> out;
   for (std::size_t i = 0; i < cases.size(); ++i) {
     if (keep[i]) out.push_back(cases[i]);

@@ -1,6 +1,7 @@
 #include "flexmdo/section/section_sizing.hpp"
 
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/hull.hpp"
 
 #include <nlopt.hpp>
 
@@ -13,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <set>
 #include <thread>
 
@@ -241,27 +243,34 @@ std::vector<int> mirror_panels(const std::vector<PanelGeometry>& panels) {
   return mirror;
 }
 
-// A panel's load cases with those of its mirror image, seen from this panel
-// (the shear flow changes sign under the mirror: the numbering runs the
-// other way round); a mirror case equal to one of the panel's own is left out.
-std::vector<domain::LoadCase> symmetric_cases(const std::vector<domain::LoadCase>& own,
-                                             const std::vector<domain::LoadCase>& mirror, int mirror_panel) {
-  std::vector<domain::LoadCase> out = own;
+// `into` with the cases of `more` that are not already in it (equal to 1e-9
+// of the largest running load of either), each with `suffix` on its name.
+std::vector<domain::LoadCase> merged(std::vector<domain::LoadCase> into, std::vector<domain::LoadCase> more,
+                                     const std::string& suffix) {
   double scale = 0;
-  for (const auto& c : own) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
-  for (const auto& c : mirror) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
-  for (domain::LoadCase c : mirror) {
-    c.nxy_N_per_m = -c.nxy_N_per_m;
-    const bool known = std::any_of(out.begin(), out.end(), [&](const domain::LoadCase& o) {
+  for (const auto* list : {&into, &more}) {
+    for (const auto& c : *list) scale = std::max({scale, std::abs(c.nx_N_per_m), std::abs(c.nxy_N_per_m)});
+  }
+  for (domain::LoadCase& c : more) {
+    const bool repeat = std::any_of(into.begin(), into.end(), [&](const domain::LoadCase& o) {
       return std::abs(o.nx_N_per_m - c.nx_N_per_m) <= 1e-9 * scale &&
              std::abs(o.ny_N_per_m - c.ny_N_per_m) <= 1e-9 * scale &&
              std::abs(o.nxy_N_per_m - c.nxy_N_per_m) <= 1e-9 * scale;
     });
-    if (known) continue;
-    c.name += " (mirror, panel " + std::to_string(mirror_panel) + ")";
-    out.push_back(std::move(c));
+    if (repeat) continue;
+    c.name += suffix;
+    into.push_back(std::move(c));
   }
-  return out;
+  return into;
+}
+
+// A panel's load cases with those of its mirror image, seen from this panel
+// (the shear flow changes sign under the mirror: the numbering runs the
+// other way round); a mirror case equal to one of the panel's own is left out.
+std::vector<domain::LoadCase> symmetric_cases(const std::vector<domain::LoadCase>& own,
+                                             std::vector<domain::LoadCase> mirror, int mirror_panel) {
+  for (auto& c : mirror) c.nxy_N_per_m = -c.nxy_N_per_m;
+  return merged(own, std::move(mirror), " (mirror, panel " + std::to_string(mirror_panel) + ")");
 }
 
 class SectionProblem {
@@ -292,7 +301,12 @@ class SectionProblem {
     }
   }
 
-  void set_stiffness(std::vector<double> k) {
+  /// The panels' axial stiffnesses for the loads of the next search: from
+  /// iteration 2 on (the designs' own stiffnesses), the running loads they
+  /// give join those of the earlier designs in the envelope every panel is
+  /// sized for; iteration 1's (the starting guess) are replaced by
+  /// iteration 2's. `iteration` names the cases of later stiffnesses.
+  void set_stiffness(std::vector<double> k, int iteration, bool accumulate) {
     k_ = std::move(k);
     cache_.clear();
     // Running loads depend on the stiffnesses only: compute them once per K.
@@ -303,33 +317,49 @@ class SectionProblem {
       widths_.push_back((p.end_m - p.start_m).norm());
       perimeter_ += widths_.back();
     }
-    cases_.assign(panels.size(), {});
-    for (const auto& c : loads_) {
-      const auto pl = panel_loads(panels, c.loads);
-      for (std::size_t i = 0; i < pl.size(); ++i) cases_[i].push_back(panel_load_case(c.name, pl[i]));
+    std::vector<std::vector<domain::LoadCase>> cases = own_cases(k_);
+    if (iteration > 1) {
+      for (auto& panel : cases) {
+        for (auto& c : panel) c.name += " (stiffnesses of iteration " + std::to_string(iteration) + ")";
+      }
     }
+    if (!accumulate) distributions_.clear();
+    distributions_.push_back(std::move(cases));
     sized_cases_.assign(panels.size(), {});
     for (std::size_t i = 0; i < panels.size(); ++i) {
-      sized_cases_[i] = symmetric_cases(cases_[i], cases_[static_cast<std::size_t>(mirror_[i])], mirror_[i] + 1);
+      std::vector<domain::LoadCase> own, mirror;
+      for (const auto& d : distributions_) {
+        own = merged(std::move(own), d[i], "");
+        mirror = merged(std::move(mirror), d[static_cast<std::size_t>(mirror_[i])], "");
+      }
+      sized_cases_[i] = symmetric_cases(own, mirror, mirror_[i] + 1);
     }
   }
   const std::vector<double>& stiffness() const { return k_; }
 
-  /// How far the running loads with stiffnesses k are from those the panels
-  /// were sized for: max |dNx|, |dNxy| over panels and cases / the peak |Nx|.
-  double load_mismatch(const std::vector<double>& k) const {
-    const auto panels = panels_at(outline_, start_, k);
-    double peak = 0, worst = 0;
-    for (std::size_t c = 0; c < loads_.size(); ++c) {
-      const auto pl = panel_loads(panels, loads_[c].loads);
-      for (std::size_t i = 0; i < pl.size(); ++i) {
-        const domain::LoadCase now = panel_load_case(loads_[c].name, pl[i]);
-        const domain::LoadCase& was = cases_[i][c];
-        peak = std::max({peak, std::abs(was.nx_N_per_m), std::abs(was.nxy_N_per_m)});
-        worst = std::max({worst, std::abs(now.nx_N_per_m - was.nx_N_per_m), std::abs(now.nxy_N_per_m - was.nxy_N_per_m)});
+  /// How far the running loads that stiffnesses k give (a design's own) lie
+  /// outside the envelope the panels were sized for: per panel, the
+  /// distance of each of its cases (and its mirror's) from the convex hull
+  /// of the sized cases and the unloaded state in (Nx, Nxy), over the peak
+  /// |N| of the sized cases. A case inside never limits (every reserve
+  /// factor is quasi-concave in the running loads, docs/panel.md).
+  double envelope_excess(const std::vector<double>& k) const {
+    const auto own = own_cases(k);
+    double worst = 0;
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      std::vector<Eigen::Vector2d> points{Eigen::Vector2d::Zero()};
+      for (const auto& c : sized_cases_[i]) points.emplace_back(c.nx_N_per_m, c.nxy_N_per_m);
+      double peak = 0;
+      for (const auto& p : points) peak = std::max(peak, p.norm());
+      std::vector<Eigen::Vector2d> corners;
+      for (std::size_t j : convex_hull(points)) corners.push_back(points[j]);
+      const auto cases = symmetric_cases(own[i], own[static_cast<std::size_t>(mirror_[i])], mirror_[i] + 1);
+      for (const auto& c : cases) {
+        const double d = distance_to_convex(corners, {c.nx_N_per_m, c.nxy_N_per_m});
+        if (d > 0) worst = std::max(worst, peak > 0 ? d / peak : std::numeric_limits<double>::infinity());
       }
     }
-    return peak > 0 ? worst / peak : 0;
+    return worst;
   }
 
   /// Evaluates the pitches not yet in the cache, as one batch.
@@ -392,8 +422,10 @@ class SectionProblem {
         r.load_cases = sized_cases_[i];
         const auto& d = r.sized.design;
         if (d.status != domain::SizingStatus::Feasible) {
+          // The first panel that cannot be carried is what limits (not the
+          // least reserve of the feasible panels before it).
+          if (feasible) e.limiting = "panel " + std::to_string(i + 1) + ": " + d.message;
           feasible = false;
-          if (e.limiting.empty()) e.limiting = "panel " + std::to_string(i + 1) + ": " + d.message;
           r.axial_stiffness_N_per_m = k_[i];
         } else {
           e.panel_mass_per_length += d.mass_per_area_kg_per_m2 * mean_width;
@@ -506,6 +538,17 @@ class SectionProblem {
   int evaluations() const { return static_cast<int>(cache_.size()); }
   const std::vector<NamedRootLoads>& loads() const { return loads_; }
 
+  /// Per panel, one case per root load case: the running loads of stiffnesses k.
+  std::vector<std::vector<domain::LoadCase>> own_cases(const std::vector<double>& k) const {
+    const auto panels = panels_at(outline_, start_, k);
+    std::vector<std::vector<domain::LoadCase>> out(panels.size());
+    for (const auto& c : loads_) {
+      const auto pl = panel_loads(panels, c.loads);
+      for (std::size_t i = 0; i < pl.size(); ++i) out[i].push_back(panel_load_case(c.name, pl[i]));
+    }
+    return out;
+  }
+
  private:
   const FuselageOutline& outline_;
   const SectionOptions& o_;
@@ -516,17 +559,20 @@ class SectionProblem {
   std::vector<NamedRootLoads> loads_;
   double half_width_ = 0, half_height_ = 0, moment_ = 0, perimeter_ = 0;
   std::vector<double> k_, widths_;
-  std::vector<std::vector<domain::LoadCase>> cases_;        // per panel, one per root load case
+  std::vector<std::vector<std::vector<domain::LoadCase>>> distributions_;  // per set, per panel, per root case
   std::vector<int> mirror_;                                 // per panel, its mirror image's index
   std::vector<std::size_t> sized_panels_;                   // the panel sized for each pair: the lower index
   std::vector<std::size_t> slot_;                           // per panel, its pair's place in a pitch's batch
-  std::vector<std::vector<domain::LoadCase>> sized_cases_;   // per panel: its cases and its mirror's
+  std::vector<std::vector<domain::LoadCase>> sized_cases_;   // per panel: the envelope's cases and its mirror's
   std::map<double, Evaluation> cache_;
 };
 
 }  // namespace
 
 namespace {
+
+/// Damped stiffness updates at the first search's pitch (choose_pitch, 2.).
+constexpr int kDampedSteps = 3;
 
 /// The pitches a section may take: in [Lmin, hi], leaving 0 or at least Lmin.
 struct PitchWindow {
@@ -540,90 +586,157 @@ struct PitchWindow {
   }
 };
 
-/// The frame pitch of one section: a scan and a refinement, repeated as the
-/// panels' stiffnesses are updated to the designs' own; then the pitches
-/// that leave no sliver, and the preferred (previous) pitch when it is as
-/// good within its tolerance. Fills the section's stiffness and pitch
-/// counters; returns null when no allowed pitch carries the loads.
-const Evaluation* choose_pitch(SectionProblem& problem, const PitchWindow& w, const SectionOptions& o, int index,
-                               SectionResult& s) {
+/// The frame pitch of one section and the panels' stiffness iteration
+/// (docs/section.md). 1. A scan and a refinement of the pitch with the
+/// starting stiffnesses. 2. At that pitch, damped updates (the geometric mean
+/// of the stiffnesses used and the designs' own). 3. If the designs' own
+/// running loads are still outside what they were sized for, one more
+/// update and a search around the pitch; the pitches that leave no sliver,
+/// and the preferred (previous) pitch when it is as good within its
+/// tolerance. 4. At the chosen pitch, the designs' own running loads join
+/// the envelope the panels are sized for until they lie within it. Every
+/// update counts against max_stiffness_iterations. Returns nothing when no
+/// allowed pitch carries the loads.
+std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindow& w, const SectionOptions& o, int index,
+                                      SectionResult& s) {
   const double left = w.left, hi = w.hi, lmin = w.lmin, eps = w.eps;
   const auto allowed = [&w](double p) { return w.allows(p); };
-  const Evaluation* chosen = nullptr;
-  // How far the chosen designs' own load distribution is from the one they were sized for.
+  // How far the designs' own running loads lie outside those they were sized for.
   auto measure = [&](const Evaluation& e) {
     std::vector<double> k_design;
     for (const auto& p : e.panels) k_design.push_back(p.axial_stiffness_N_per_m);
-    s.stiffness_mismatch = problem.load_mismatch(k_design);
+    s.stiffness_mismatch = problem.envelope_excess(k_design);
     s.stiffness_converged = s.stiffness_mismatch <= o.stiffness_tolerance;
     return k_design;
   };
-  int evaluations = 0;
-  const double spacing = (hi - lmin) / (o.scan_points - 1);
-  double last_pitch = 0;
-  for (int it = 1; it <= o.max_stiffness_iterations; ++it) {
-    s.stiffness_iterations = it;
-    if (it == 1) {
-      problem.search(lmin, hi, problem.scan(lmin, hi));
-    } else {
-      // Updated stiffnesses move the optimum a little: search around the last one.
-      const double c = last_pitch, h = 0.5 * spacing;
-      std::vector<double> local;
-      for (double p : {c - h, c, c + h}) {
-        if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
-      }
-      problem.search(lmin, hi, local);
-    }
-    chosen = problem.best(allowed);
+  int evaluations = 0;  // pitches evaluated with earlier stiffnesses
+  int iteration = 1;
+  s.stiffness_iterations = 1;
+  auto update = [&](const std::vector<double>& k, bool accumulate) {
+    evaluations += problem.evaluations();
+    problem.set_stiffness(k, ++iteration, accumulate);
+    s.stiffness_iterations = iteration;
+  };
+  auto damped = [&](const std::vector<double>& k_design) {
+    std::vector<double> k(k_design.size());
+    for (std::size_t i = 0; i < k.size(); ++i) k[i] = std::sqrt(problem.stiffness()[i] * k_design[i]);
+    return k;
+  };
+  auto finish = [&](std::optional<Evaluation> e) {
+    s.pitch_evaluations = evaluations + problem.evaluations();
+    return e;
+  };
+  // The best allowed pitch found; when the best leaves a sliver shorter than
+  // Lmin, the two ways out are tried.
+  auto pick = [&]() {
+    const Evaluation* chosen = problem.best(allowed);
     if (!chosen) {
-      // The best may leave less than Lmin: try the two ways out.
       std::vector<double> alternatives;
       if (left <= hi + eps) alternatives.push_back(left);
       if (left - lmin >= lmin - eps) alternatives.push_back(std::min(hi, left - lmin));
       problem.evaluate(alternatives);
       chosen = problem.best(allowed);
     }
-    if (!chosen) break;
-    const std::vector<double> k_design = measure(*chosen);
-    if (s.stiffness_converged || it == o.max_stiffness_iterations) break;
-    // Damped update (geometric mean): load follows stiffness, and the
-    // undamped fixed point oscillates between layups.
-    std::vector<double> k_next(k_design.size());
-    for (std::size_t i = 0; i < k_next.size(); ++i) k_next[i] = std::sqrt(problem.stiffness()[i] * k_design[i]);
-    evaluations += problem.evaluations();
-    last_pitch = chosen->pitch_m;
-    chosen = nullptr;  // the cache it points into is about to be cleared
-    problem.set_stiffness(k_next);
+    return chosen;
+  };
+  // 1.
+  problem.search(lmin, hi, problem.scan(lmin, hi));
+  const Evaluation* chosen = pick();
+  if (!chosen) return finish(std::nullopt);
+  Evaluation held = *chosen;
+  std::vector<double> k_design = measure(held);
+  // 2. While the damped updates bring the designs' own loads closer.
+  bool searched = false, settling = true;
+  for (int step = 0; step < kDampedSteps && !s.stiffness_converged && iteration < o.max_stiffness_iterations; ++step) {
+    const double before = s.stiffness_mismatch;
+    update(damped(k_design), false);
+    const Evaluation& e = problem.at(held.pitch_m);
+    if (!std::isfinite(e.objective)) {
+      // The pitch no longer carries the loads: search around it.
+      searched = true;
+      break;
+    }
+    held = e;
+    k_design = measure(held);
+    if (s.stiffness_mismatch >= before) {
+      settling = false;  // the designs alternate: from here on the envelope carries both
+      break;
+    }
+  }
+  // 3.
+  if (searched || (!s.stiffness_converged && iteration < o.max_stiffness_iterations)) {
+    if (!searched) {
+      if (settling) {
+        update(damped(k_design), false);
+      } else {
+        update(k_design, true);
+      }
+    }
+    const double c = held.pitch_m, h = 0.5 * (hi - lmin) / (o.scan_points - 1);
+    std::vector<double> local;
+    for (double p : {c - h, c, c + h}) {
+      if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
+    }
+    const double mismatch = s.stiffness_mismatch;
+    const int before = s.stiffness_iterations;
+    problem.search(lmin, hi, local);
+    chosen = pick();
+    if (!chosen) {
+      // No pitch carries the loads of the updated stiffnesses: the design
+      // before stands, reported as not converged.
+      s.stiffness_mismatch = mismatch;
+      s.stiffness_converged = false;
+      s.stiffness_iterations = before;
+      return finish(held);
+    }
+    held = *chosen;
+    k_design = measure(held);
   }
   // Pitches the search found but that leave a sliver: also try the ways out.
-  if (chosen) {
+  {
     std::vector<double> alternatives;
     if (left <= hi + eps) alternatives.push_back(left);
     if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
     if (!alternatives.empty()) {
       problem.evaluate(alternatives);
-      const Evaluation* before = chosen;
-      chosen = problem.best(allowed);
-      if (chosen != before) measure(*chosen);
+      const Evaluation* best = problem.best(allowed);
+      if (best && best->pitch_m != held.pitch_m) {
+        held = *best;
+        k_design = measure(held);
+      }
     }
   }
   // The previous design's pitch, when it is as good within its tolerance.
-  if (chosen && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
+  if (static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
     const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
-    if (allowed(preferred) && std::abs(preferred - chosen->pitch_m) > eps) {
-      const double best_objective = chosen->objective;
+    if (allowed(preferred) && std::abs(preferred - held.pitch_m) > eps) {
       const Evaluation& e = problem.at(preferred);
-      if (e.objective <= best_objective * (1 + o.preferred_pitch_tolerance)) {
-        chosen = &e;
-        measure(*chosen);
+      if (e.objective <= held.objective * (1 + o.preferred_pitch_tolerance)) {
+        held = e;
+        k_design = measure(held);
         s.kept_preferred_pitch = true;
       }
     } else if (allowed(preferred)) {
       s.kept_preferred_pitch = true;
     }
   }
-  s.pitch_evaluations = evaluations + problem.evaluations();
-  return chosen;
+  // 4.
+  while (!s.stiffness_converged && iteration < o.max_stiffness_iterations) {
+    const double mismatch = s.stiffness_mismatch;
+    const int before = s.stiffness_iterations;
+    update(k_design, true);
+    const Evaluation& e = problem.at(held.pitch_m);
+    if (!std::isfinite(e.objective)) {
+      // The panels cannot carry the wider envelope at this pitch: keep the
+      // design before, reported as not converged.
+      s.stiffness_mismatch = mismatch;
+      s.stiffness_iterations = before;
+      break;
+    }
+    held = e;
+    k_design = measure(held);
+  }
+  return finish(held);
 }
 
 }  // namespace
@@ -650,14 +763,14 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
     const double left = lf - x;
     const double hi = o.max_frame_pitch_m > 0 ? std::min(o.max_frame_pitch_m, left) : left;
     SectionProblem problem(outline, o, sizer, result, index, x, loads_at(table, x));
-    problem.set_stiffness(k);
+    problem.set_stiffness(k, 1, false);
     SectionResult s;
     s.index = index;
     s.start_station_m = x;
     s.root_loads = problem.loads();
     std::tie(s.half_width_m, s.half_height_m) = half_axes_at(outline, x);
     const PitchWindow window{left, hi, lmin, eps};
-    const Evaluation* chosen = choose_pitch(problem, window, o, index, s);
+    const std::optional<Evaluation> chosen = choose_pitch(problem, window, o, index, s);
     const auto allowed = [&window](double p) { return window.allows(p); };
     if (!chosen) {
       const Evaluation& at_min = problem.at(allowed(lmin) ? lmin : left);

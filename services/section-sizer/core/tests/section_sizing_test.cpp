@@ -7,13 +7,17 @@
 #include "flexmdo/panel/batch.hpp"
 #include "flexmdo/section/section_sizing.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/hull.hpp"
 
 #include <gtest/gtest.h>
 
 #include <set>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+#include <random>
 
 namespace flexmdo::section {
 namespace {
@@ -303,6 +307,43 @@ TEST(Frames, ShanleyMatchesTheWorkedNumber) {
   EXPECT_EQ(frame_for(f, 5e8, 2, 6, 0.5).mass_kg, 0);
 }
 
+// The least reserve factor of a section's designs under the running loads
+// that the designs' own axial stiffnesses draw (the panel analysis, each
+// panel's own cases), and the count of panels below 1.
+double least_reserve_under_own_loads(const FuselageOutline& fo, const SectionResult& s, const SectionOptions& o,
+                                     int* below = nullptr) {
+  std::vector<double> k;
+  for (const auto& p : s.panels) k.push_back(p.axial_stiffness_N_per_m);
+  const auto geometry = panels_at(fo, s.start_station_m, k);
+  std::vector<std::vector<domain::LoadCase>> own(geometry.size());
+  for (const auto& c : s.root_loads) {
+    const auto pl = panel_loads(geometry, c.loads);
+    for (std::size_t i = 0; i < pl.size(); ++i) own[i].push_back(panel_load_case(c.name, pl[i]));
+  }
+  panel::SizingOptions so;
+  so.safety_factor = 1.5;
+  double least = 1e300;
+  if (below) *below = 0;
+  for (std::size_t i = 0; i < s.panels.size(); ++i) {
+    domain::PanelSpec spec;
+    spec.id = "own";
+    spec.width_m = s.panels[i].width_m;
+    spec.frame_pitch_m = s.frame_pitch_m;
+    spec.load_cases = own[i];
+    spec.ply = o.ply;
+    spec.core = o.core;
+    const auto& sized = s.panels[i].sized;
+    const auto rf = sized.stiffened ? panel::stiffened_reserve_factors(spec, sized.geometry, so)
+                                    : panel::sandwich_reserve_factors(spec, sized.design.facing_layup_deg,
+                                                                      sized.design.core_thickness_m, so);
+    double m = 1e300;
+    for (const auto& r : rf) m = std::min(m, r.value);
+    least = std::min(least, m);
+    if (below && m < 1) ++*below;
+  }
+  return least;
+}
+
 TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
   SectionOptions o = options();
   o.frame.model = FrameModel::Shanley;
@@ -319,25 +360,16 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
       EXPECT_EQ(p.sized.design.status, domain::SizingStatus::Feasible) << p.sized.design.message;
       for (const auto& rf : p.sized.design.reserve_factors) EXPECT_GE(rf.value, 1.0 - 1e-9) << rf.constraint;
       // Its own 3 cases, and those of its mirror image that differ (the
-      // shear flow of the crown and keel, the tension edge of a side panel).
+      // shear flow of the crown and keel, the tension edge of a side panel),
+      // for each stiffness distribution of the envelope.
       EXPECT_GE(p.load_cases.size(), 3u);
-      EXPECT_LE(p.load_cases.size(), 6u);
+      EXPECT_LE(p.load_cases.size(), 6u * static_cast<std::size_t>(s.stiffness_iterations));
       k.push_back(p.axial_stiffness_N_per_m);
     }
     EXPECT_GT(s.frame_mass_kg, 0);
-    // The load intensities the panels were sized for come from stiffnesses
-    // within the stiffness tolerance of the designs' own: recompute them.
-    const auto geometry = panels_at(fo, s.start_station_m, k);
-    const auto recomputed = panel_loads(geometry, s.root_loads[1].loads);
-    double peak = 0;
-    for (const auto& p : recomputed) peak = std::max(peak, std::abs(p.nx_start_N_per_m));
-    for (std::size_t i = 0; i < 12; ++i) {
-      const double nx = panel_load_case("gust up", recomputed[i]).nx_N_per_m;
-      if (s.stiffness_converged) {
-        EXPECT_NEAR(s.panels[i].load_cases[1].nx_N_per_m, nx, o.stiffness_tolerance * peak)
-          << "section " << s.index << " panel " << i + 1 << " after " << s.stiffness_iterations << " iterations";
-      }
-    }
+    // The designs carry the loads their own stiffnesses draw.
+    EXPECT_TRUE(s.stiffness_converged) << "section " << s.index << ": " << s.stiffness_mismatch;
+    EXPECT_GE(least_reserve_under_own_loads(fo, s, o), 0.95) << "section " << s.index;
   }
   EXPECT_NEAR(sum, 7.1, 1e-12);
   EXPECT_GT(r.panels_sized, 12);
@@ -352,6 +384,86 @@ TEST(SectionLoop, RealSandwichPanelsAreAllFeasibleAndStiffnessConsistent) {
       EXPECT_EQ(s.panels[i - 1].axial_stiffness_N_per_m, s.panels[13 - i].axial_stiffness_N_per_m);
     }
   }
+}
+
+// Stiffened panels draw load with the stiffness their design gives them,
+// and their designs jump between layups: an iteration on the stiffnesses
+// alone alternates, and left panels sized for loads that are not theirs
+// (on the example down to a reserve factor of 0.24 under their own loads).
+// Every section must converge to designs that carry their own loads.
+TEST(SectionLoop, StiffenedDesignsCarryTheLoadsTheirOwnStiffnessesDraw) {
+  SectionOptions o = options();
+  o.concept = PanelConcept::Stiffened;
+  o.frame.model = FrameModel::Shanley;
+  o.max_frame_pitch_m = 0.6;
+  const auto fo = outline(1.8, 0.7);
+  LoadTable loads = cantilever_loads(1.8, 1.5e5);
+  for (auto& c : loads.cases) {
+    for (auto& l : c.at_station) l.mx_N_m = 0.2 * l.my_N_m;  // and some torsion
+  }
+  const auto r = size_sections(fo, loads, o, panel::batch_sizer(PanelConcept::Stiffened, 1.5, 2));
+  ASSERT_TRUE(r.feasible) << r.message;
+  for (const auto& s : r.sections) {
+    int below = 0;
+    const double least = least_reserve_under_own_loads(fo, s, o, &below);
+    EXPECT_TRUE(s.stiffness_converged) << "section " << s.index << ": " << s.stiffness_mismatch;
+    EXPECT_LE(s.stiffness_mismatch, o.stiffness_tolerance);
+    EXPECT_GE(least, 0.95) << "section " << s.index << ": " << below << " of 12 panels below 1 after "
+                           << s.stiffness_iterations << " stiffness updates";
+    EXPECT_LE(s.stiffness_iterations, o.max_stiffness_iterations);
+  }
+}
+
+// convex_hull and distance_to_convex against brute force: a point is in
+// the hull of a set when it is in a triangle of three of its points, and
+// its distance from the hull outside is the least over all segments
+// between two of them (the nearest point lies on an edge, and every such
+// segment lies in the hull).
+TEST(Hull, CornersAndDistanceMatchBruteForce) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  auto segment = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& q) {
+    const Eigen::Vector2d ab = b - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((q - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    return (a + t * ab - q).norm();
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    const int n = 1 + trial % 12;
+    std::vector<Eigen::Vector2d> p;
+    for (int i = 0; i < n; ++i) p.emplace_back(trial % 5 == 0 ? u(rng) : 1e5 * u(rng), trial % 7 == 0 ? 0.0 : 1e5 * u(rng));
+    if (n > 3 && trial % 3 == 0) p.push_back(p[1]);                // a repeat
+    if (n > 3 && trial % 4 == 0) p.push_back(0.5 * (p[0] + p[2]));  // a point on a chord
+    const auto hull = convex_hull(p);
+    std::vector<Eigen::Vector2d> corners;
+    for (std::size_t i : hull) corners.push_back(p[i]);
+    // Counter-clockwise and strictly convex; every point inside.
+    for (std::size_t i = 0; corners.size() >= 3 && i < corners.size(); ++i) {
+      EXPECT_GT(cross(corners[i], corners[(i + 1) % corners.size()], corners[(i + 2) % corners.size()]), 0) << trial;
+    }
+    for (const auto& q : p) EXPECT_LE(distance_to_convex(corners, q), 1e-9 * 1e5) << trial;
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector2d q(2e5 * u(rng), 2e5 * u(rng));
+      bool inside = false;
+      double brute = std::numeric_limits<double>::infinity();
+      for (std::size_t a = 0; a < p.size(); ++a) {
+        brute = std::min(brute, (q - p[a]).norm());
+        for (std::size_t b = 0; b < p.size(); ++b) {
+          brute = std::min(brute, segment(p[a], p[b], q));
+          for (std::size_t c = 0; c < p.size(); ++c) {
+            const double d1 = cross(p[a], p[b], q), d2 = cross(p[b], p[c], q), d3 = cross(p[c], p[a], q);
+            if (std::abs(cross(p[a], p[b], p[c])) > 0 && ((d1 >= 0 && d2 >= 0 && d3 >= 0) || (d1 <= 0 && d2 <= 0 && d3 <= 0))) {
+              inside = true;
+            }
+          }
+        }
+      }
+      EXPECT_NEAR(distance_to_convex(corners, q), inside ? 0.0 : brute, 1e-9 * 2e5) << "trial " << trial << ", " << n << " points";
+    }
+  }
+  EXPECT_THROW(convex_hull({{0, 0}, {std::nan(""), 1}}), std::invalid_argument);
 }
 
 TEST(SectionLoop, EachMirrorPairOfPanelsIsSizedOnce) {

@@ -111,8 +111,10 @@ struct SectionOptions {
   int refine_evaluations = 6;            ///< NLopt LN_BOBYQA evaluations after the scan, [0, 200]
   double pitch_tolerance_m = 2e-3;       ///< on Ls in the refinement
   double tie_tolerance = 1e-3;           ///< relative: masses per length this close count as equal
-  int max_stiffness_iterations = 4;      ///< panel stiffness updates per section, [1, 20]
-  double stiffness_tolerance = 0.03;     ///< on the running loads: |change| / peak |N| (see load_mismatch)
+  int max_stiffness_iterations = 8;      ///< panel stiffness updates per section (each search or step), [1, 20]
+  /// On the running loads: how far the designs' own lie outside the
+  /// envelope they were sized for, over each panel's peak |N| (docs/section.md).
+  double stiffness_tolerance = 0.03;
   /// A previous design's pitches, root first (empty: none): section i keeps
   /// pitch i when it is allowed and its mass per length is within
   /// preferred_pitch_tolerance of the best found, so a closed loop's layout
@@ -145,8 +147,12 @@ struct SectionResult {
   std::vector<PanelResult> panels;
   int pitch_evaluations = 0;           ///< distinct Ls tried
   bool kept_preferred_pitch = false;   ///< the pitch is the preferred one (SectionOptions::preferred_frame_pitch_m)
-  int stiffness_iterations = 0;
-  double stiffness_mismatch = 0;       ///< the design's own load distribution vs the one sized for (relative)
+  int stiffness_iterations = 0;        ///< stiffness sets the panels were sized with (the first included)
+  /// How far the running loads the designs' own stiffnesses draw lie
+  /// outside the envelope the panels were sized for: the largest distance
+  /// in (Nx, Nxy) of a panel's own case from the convex hull of its sized
+  /// cases and the unloaded state, over the panel's peak |N|; 0 inside.
+  double stiffness_mismatch = 0;
   bool stiffness_converged = false;    ///< stiffness_mismatch <= stiffness_tolerance
 };
 
