@@ -20,6 +20,7 @@ endforeach()
 
 foreach(case
     Faults.WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne
+    Faults.ARequestWhoseOnlyWorkerStalledWaitsForAnother
     Faults.ForgedRepliesInAnotherWorkersNameAreNotBelieved
     Faults.HandlerPastItsDeadlineStopsAdvertisingUntilItEnds)
   string(REPLACE "." "_" name ${case})
