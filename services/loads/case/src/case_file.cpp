@@ -505,7 +505,7 @@ Aircraft read_case_yaml(const YAML::Node& root, const std::string& source) {
     o.structural_damping_ratio = r.number("structural_damping_ratio", o.structural_damping_ratio);
     o.cvode_relative_tolerance = r.number("cvode_relative_tolerance", o.cvode_relative_tolerance);
     o.cvode_absolute_tolerance = r.number("cvode_absolute_tolerance", o.cvode_absolute_tolerance);
-    const std::string integrator = r.text("integrator", "cvode");
+    const std::string integrator = r.text("integrator", "discrete");
     if (integrator == "cvode") o.integrator = Integrator::Cvode;
     else if (integrator == "discrete") o.integrator = Integrator::Discrete;
     else r.fail(r.child("integrator"), "loads_options.integrator = '" + integrator + "'; allowed: cvode, discrete");

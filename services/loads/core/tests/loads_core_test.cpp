@@ -811,6 +811,12 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   a.options.elastic_mode_count = 0;
   a.options.mode_cutoff_frequency_hz = 1e12;  // every mode
   a.options.force_summation_check = true;
+  // The identity holds for the states and their derivatives at each output
+  // instant: CVODE's, whose derivative is the equations' at its own states.
+  // (With every mode, up to 4.4 kHz, and 50 outputs a second, the discrete
+  // solution's states are within 3e-3 of the exact ones, and the stiffest
+  // modes amplify that in the inertial forces.)
+  a.options.integrator = Integrator::Cvode;
   const AnalysisResult all = analyze(a);
   ASSERT_EQ(all.force_summation_difference.size(), a.beams.size());
   for (std::size_t b = 0; b < a.beams.size(); ++b) {

@@ -135,7 +135,7 @@ struct LoadsOptions {
   double structural_damping_ratio = 0.02;  ///< [0, 1)
   double cvode_relative_tolerance = 1e-6;  ///< (0, 1e-2]
   double cvode_absolute_tolerance = 1e-9;  ///< > 0
-  Integrator integrator = Integrator::Cvode;
+  Integrator integrator = Integrator::Discrete;  ///< cvode: the reference (docs/loads.md, "Integrators")
   ControlLaw control_law = ControlLaw::Lqr;
   double lqr_state_weight = 1.0;         ///< > 0, on rigid-body states
   double lqr_control_weight = 1.0;       ///< > 0, on control inputs [1/rad^2]
