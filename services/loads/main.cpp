@@ -66,7 +66,8 @@ int run_analyze(const std::string& case_path, const std::string& out_dir, bool e
   }
   long steps = 0;
   for (const auto& c : r.cvode) steps += c.steps;
-  std::printf("  %zu gust cases, CVODE %ld steps in all; wall time %.2f s\n", r.gusts.size(), steps, r.wall_time_s);
+  std::printf("  %zu gust cases, %s %ld steps in all; wall time %.2f s\n", r.gusts.size(),
+              aircraft.options.integrator == loads::Integrator::Cvode ? "CVODE" : "discrete (e^{A h})", steps, r.wall_time_s);
   for (std::size_t b = 0; b < r.force_summation_difference.size(); ++b) {
     std::printf("  force summation vs spring forces at the %s root: %.2e of the largest root load\n",
                 aircraft.beams[b].name.c_str(), r.force_summation_difference[b]);
