@@ -301,11 +301,10 @@ class SectionProblem {
     }
   }
 
-  /// The panels' axial stiffnesses for the loads of the next search: from
-  /// iteration 2 on (the designs' own stiffnesses), the running loads they
-  /// give join those of the earlier designs in the envelope every panel is
-  /// sized for; iteration 1's (the starting guess) are replaced by
-  /// iteration 2's. `iteration` names the cases of later stiffnesses.
+  /// The panels' axial stiffnesses for the next evaluations. With
+  /// `accumulate`, the running loads they give join those of the earlier
+  /// stiffnesses in the envelope every panel is sized for; otherwise they
+  /// replace them. `iteration` (from 2 on) goes into the cases' names.
   void set_stiffness(std::vector<double> k, int iteration, bool accumulate) {
     k_ = std::move(k);
     cache_.clear();
@@ -340,9 +339,10 @@ class SectionProblem {
   /// How far the running loads that stiffnesses k give (a design's own) lie
   /// outside the envelope the panels were sized for: per panel, the
   /// distance of each of its cases (and its mirror's) from the convex hull
-  /// of the sized cases and the unloaded state in (Nx, Nxy), over the peak
-  /// |N| of the sized cases. A case inside never limits (every reserve
-  /// factor is quasi-concave in the running loads, docs/panel.md).
+  /// of its sized cases and the unloaded state in (Nx, Nxy), over the
+  /// panel's peak |N| of the sized cases; the largest over the panels. A
+  /// case inside never limits (every reserve factor is quasi-concave in the
+  /// running loads, docs/panel.md).
   double envelope_excess(const std::vector<double>& k) const {
     const auto own = own_cases(k);
     double worst = 0;
