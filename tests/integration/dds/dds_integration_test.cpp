@@ -11,7 +11,6 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <functional>
 #include <csignal>
 #include <filesystem>
 #include <map>
@@ -58,41 +57,6 @@ struct TwoWorkers {
   bool ready() {
     return a.wait_for_output("serving as", 10) && b.wait_for_output("serving as", 10) &&
            client.tracker.wait_for("echo", 2, 10.0);
-  }
-};
-
-// A worker that accepts every request and never answers (flexmdo-echo
-// fault hang), a client that has seen it, and a healthy worker started on
-// demand; `answered` checks a reply is the healthy worker's echo of `req`.
-struct HangingWorker {
-  ChildProcess hang{{bin("flexmdo-echo"), "fault", "hang"}};
-  Client client;
-  std::unique_ptr<ChildProcess> healthy;
-  bool ready() { return hang.wait_for_output("accepting as", 10) && client.tracker.wait_for("echo", 1, 10.0); }
-  bool start_healthy() {
-    healthy = std::make_unique<ChildProcess>(std::vector<std::string>{bin("flexmdo-echo"), "serve"});
-    return healthy->wait_for_output("serving as", 10);
-  }
-  // A request with the call's timeout 40 s and these stall_s and attempts.
-  EchoRequest req;
-  dds::CallOptions call;
-  std::future<EchoReply> send(double stall_s, int max_attempts) {
-    req.payload({7.0, 8.0});
-    call.timeout_s = 40;
-    call.stall_s = stall_s;
-    call.max_attempts = max_attempts;
-    return client.echo.call_async(req, call);
-  }
-  // Polls `done` every 20 ms for up to timeout_s.
-  static bool wait_until(const std::function<bool()>& done, double timeout_s) {
-    const auto t0 = std::chrono::steady_clock::now();
-    while (!done() && elapsed_s(t0) < timeout_s) std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    return done();
-  }
-  void answered(const EchoReply& rep) const {
-    EXPECT_EQ(rep.status().code(), REPLY_OK);
-    EXPECT_EQ(rep.header().sender_instance(), instance_of(*healthy));
-    EXPECT_EQ(rep.payload(), req.payload());
   }
 };
 
@@ -414,18 +378,31 @@ TEST(Malformed, BadRequestsAreAnsweredWithErrorsAndServingGoesOn) {
 // request for stall_s at most: it goes to the healthy worker, and later
 // calls avoid the stalled one.
 TEST(Faults, WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne) {
-  HangingWorker w;
-  ASSERT_TRUE(w.ready()) << w.hang.output();
-  auto& client = w.client;
-  auto future = w.send(2.0, dds::CallOptions{}.max_attempts);
-  HangingWorker::wait_until([&] { return client.echo.stats().accepted > 0; }, 10);
+  ChildProcess hang({bin("flexmdo-echo"), "fault", "hang"});
+  ASSERT_TRUE(hang.wait_for_output("accepting as", 10)) << hang.output();
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest req;
+  req.payload({7.0, 8.0});
+  dds::CallOptions call;
+  call.timeout_s = 40;
+  call.stall_s = 2.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto future = client.echo.call_async(req, call);
+  while (client.echo.stats().accepted == 0 && elapsed_s(t0) < 10) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   ASSERT_EQ(client.echo.stats().accepted, 1u) << "the hanging worker did not accept";
-  ASSERT_TRUE(w.start_healthy());
-  w.answered(future.get());
+  ChildProcess healthy({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(healthy.wait_for_output("serving as", 10));
+  const EchoReply rep = future.get();
+  EXPECT_EQ(rep.status().code(), REPLY_OK);
+  EXPECT_EQ(rep.header().sender_instance(), instance_of(healthy));
+  EXPECT_EQ(rep.payload(), req.payload());
   EXPECT_EQ(client.echo.stats().stalls, 1u);  // left after stall_s, once (no wall-time bound: ctest's timeout)
   for (int i = 0; i < 5; ++i) {
-    const EchoReply again = client.echo.call(w.req, w.call);
-    EXPECT_EQ(again.header().sender_instance(), instance_of(*w.healthy)) << "call " << i << " went to the stalled worker";
+    const EchoReply again = client.echo.call(req, call);
+    EXPECT_EQ(again.header().sender_instance(), instance_of(healthy)) << "call " << i << " went to the stalled worker";
   }
   EXPECT_EQ(client.echo.stats().stalls, 1u);
 }
@@ -434,17 +411,31 @@ TEST(Faults, WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne) {
 // would stall again, and use up the attempts): it waits for another worker,
 // here one started 3 stall periods later, within the call's timeout.
 TEST(Faults, ARequestWhoseOnlyWorkerStalledWaitsForAnother) {
-  HangingWorker w;
-  ASSERT_TRUE(w.ready()) << w.hang.output();
-  auto& client = w.client;
-  auto future = w.send(1.0, 2);
-  HangingWorker::wait_until([&] { return client.echo.stats().stalls > 0; }, 20);
+  ChildProcess hang({bin("flexmdo-echo"), "fault", "hang"});
+  ASSERT_TRUE(hang.wait_for_output("accepting as", 10)) << hang.output();
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest req;
+  req.payload({3.0, 4.0});
+  dds::CallOptions call;
+  call.timeout_s = 40;
+  call.stall_s = 1.0;
+  call.max_attempts = 2;
+  auto future = client.echo.call_async(req, call);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (client.echo.stats().stalls == 0 && elapsed_s(t0) < 20) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   ASSERT_EQ(client.echo.stats().stalls, 1u) << "the hanging worker did not stall";
   std::this_thread::sleep_for(std::chrono::milliseconds(3000));
   EXPECT_EQ(future.wait_for(std::chrono::seconds(0)), std::future_status::timeout) << "the call ended without a worker";
   EXPECT_EQ(client.echo.stats().stalls, 1u) << "sent to the stalled worker again";
-  ASSERT_TRUE(w.start_healthy());
-  w.answered(future.get());
+  ChildProcess healthy({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(healthy.wait_for_output("serving as", 10));
+  const EchoReply rep = future.get();
+  EXPECT_EQ(rep.status().code(), REPLY_OK);
+  EXPECT_EQ(rep.header().sender_instance(), instance_of(healthy));
+  EXPECT_EQ(rep.payload(), req.payload());
   EXPECT_EQ(client.echo.stats().stalls, 1u);
 }
 
