@@ -20,7 +20,6 @@ endforeach()
 
 foreach(case
     Faults.WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne
-    Faults.ARequestWhoseOnlyWorkerStalledWaitsForAnother
     Faults.ForgedRepliesInAnotherWorkersNameAreNotBelieved
     Faults.HandlerPastItsDeadlineStopsAdvertisingUntilItEnds)
   string(REPLACE "." "_" name ${case})

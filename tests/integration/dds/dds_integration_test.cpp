@@ -407,38 +407,6 @@ TEST(Faults, WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne) {
   EXPECT_EQ(client.echo.stats().stalls, 1u);
 }
 
-// When the only worker stalls, the request is not sent to it again (it
-// would stall again, and use up the attempts): it waits for another worker,
-// here one started 3 stall periods later, within the call's timeout.
-TEST(Faults, ARequestWhoseOnlyWorkerStalledWaitsForAnother) {
-  ChildProcess hang({bin("flexmdo-echo"), "fault", "hang"});
-  ASSERT_TRUE(hang.wait_for_output("accepting as", 10)) << hang.output();
-  Client client;
-  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
-  EchoRequest req;
-  req.payload({3.0, 4.0});
-  dds::CallOptions call;
-  call.timeout_s = 40;
-  call.stall_s = 1.0;
-  call.max_attempts = 2;
-  auto future = client.echo.call_async(req, call);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (client.echo.stats().stalls == 0 && elapsed_s(t0) < 20) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  ASSERT_EQ(client.echo.stats().stalls, 1u) << "the hanging worker did not stall";
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
-  EXPECT_EQ(future.wait_for(std::chrono::seconds(0)), std::future_status::timeout) << "the call ended without a worker";
-  EXPECT_EQ(client.echo.stats().stalls, 1u) << "sent to the stalled worker again";
-  ChildProcess healthy({bin("flexmdo-echo"), "serve"});
-  ASSERT_TRUE(healthy.wait_for_output("serving as", 10));
-  const EchoReply rep = future.get();
-  EXPECT_EQ(rep.status().code(), REPLY_OK);
-  EXPECT_EQ(rep.header().sender_instance(), instance_of(healthy));
-  EXPECT_EQ(rep.payload(), req.payload());
-  EXPECT_EQ(client.echo.stats().stalls, 1u);
-}
-
 // A process that answers every request first, in the name of the worker the
 // request went to and with that worker's instance id on the status topic,
 // is never believed: every reply comes from the real worker.

@@ -183,7 +183,6 @@ class RequestClient {
     int attempts = 0;
     std::set<std::string> tried;
     std::set<std::string> stalled;
-    bool parked = false;         // stalled, and no other worker yet: waiting for one (timeout_s bounds it)
     /// Worker instance -> the reply writer that accepted the request.
     std::map<std::string, eprosima::fastrtps::rtps::GUID_t> acceptors;
   };
@@ -277,19 +276,7 @@ class RequestClient {
         fail_locked(id, p,
                     "no reply from " + describe_locked() + " within " +
                         format_value(p.options.timeout_s) + " s after " +
-                        std::to_string(p.attempts) + " attempt(s); last worker " + p.target +
-                        (p.parked ? " (stalled on it; no other worker appeared)" : ""));
-        continue;
-      }
-      if (p.parked) {
-        // The stalled worker may still answer (its final reply is taken);
-        // the first other worker to appear gets the request.
-        const std::string next = pick_worker_locked(p);
-        if (!next.empty() && p.stalled.count(next) == 0) {
-          p.parked = false;
-          ++stats_.resent;
-          send_locked(p);
-        }
+                        std::to_string(p.attempts) + " attempt(s); last worker " + p.target);
         continue;
       }
       const bool live = tracker_.is_live(p.target);
@@ -310,15 +297,8 @@ class RequestClient {
                           " s (stalled)");
           continue;
         }
-        const std::string next = pick_worker_locked(p);
-        if (next.empty() || p.stalled.count(next) != 0) {
-          // Sending it again to a worker that stalled on it serves nothing:
-          // wait for another one.
-          p.parked = true;
-          continue;
-        }
         ++stats_.resent;
-        send_locked(p);  // another worker
+        send_locked(p);  // another worker when there is one
         continue;
       }
       const bool lost = p.accepted && !live;
