@@ -678,7 +678,6 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
       if (p >= lmin && p <= hi && (local.empty() || p > local.back())) local.push_back(p);
     }
     const double mismatch = s.stiffness_mismatch;
-    const int before = s.stiffness_iterations;
     problem.search(lmin, hi, local);
     chosen = pick();
     if (!chosen) {
@@ -686,7 +685,6 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
       // before stands, reported as not converged.
       s.stiffness_mismatch = mismatch;
       s.stiffness_converged = false;
-      s.stiffness_iterations = before;
       return finish(held);
     }
     held = *chosen;
