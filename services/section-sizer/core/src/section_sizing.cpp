@@ -316,7 +316,7 @@ class SectionProblem {
       widths_.push_back((p.end_m - p.start_m).norm());
       perimeter_ += widths_.back();
     }
-    std::vector<std::vector<domain::LoadCase>> cases = own_cases(k_);
+    std::vector<std::vector<domain::LoadCase>> cases = own_cases(panels);
     if (iteration > 1) {
       for (auto& panel : cases) {
         for (auto& c : panel) c.name += " (stiffnesses of iteration " + std::to_string(iteration) + ")";
@@ -344,7 +344,7 @@ class SectionProblem {
   /// case inside never limits (every reserve factor is quasi-concave in the
   /// running loads, docs/panel.md).
   double envelope_excess(const std::vector<double>& k) const {
-    const auto own = own_cases(k);
+    const auto own = own_cases(panels_at(outline_, start_, k));
     double worst = 0;
     for (std::size_t i = 0; i < own.size(); ++i) {
       std::vector<Eigen::Vector2d> points{Eigen::Vector2d::Zero()};
@@ -538,9 +538,9 @@ class SectionProblem {
   int evaluations() const { return static_cast<int>(cache_.size()); }
   const std::vector<NamedRootLoads>& loads() const { return loads_; }
 
-  /// Per panel, one case per root load case: the running loads of stiffnesses k.
-  std::vector<std::vector<domain::LoadCase>> own_cases(const std::vector<double>& k) const {
-    const auto panels = panels_at(outline_, start_, k);
+  /// Per panel, one case per root load case: the running loads of the
+  /// section's panels (panels_at with the stiffnesses in question).
+  std::vector<std::vector<domain::LoadCase>> own_cases(const std::vector<PanelGeometry>& panels) const {
     std::vector<std::vector<domain::LoadCase>> out(panels.size());
     for (const auto& c : loads_) {
       const auto pl = panel_loads(panels, c.loads);
