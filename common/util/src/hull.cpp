@@ -50,7 +50,6 @@ std::vector<std::size_t> convex_hull(const std::vector<Eigen::Vector2d>& points,
   };
   chain(order.begin(), order.end());    // lower, left to right
   chain(order.rbegin(), order.rend());  // upper, right to left
-  if (keep_tolerance == 0 && hull.size() == 2 && points[hull[0]] == points[hull[1]]) hull.pop_back();
   return hull;
 }
 
