@@ -5,7 +5,10 @@
   the server's IPv4:port (e.g. 10.0.0.5:11811) on every host; flexmdo makes
   the participant a CLIENT of that server (a monitor a SUPER_CLIENT).
   Run the server with deploy/discovery-server. Builtin transports are off:
-  UDPv4 on the host's interfaces, plus SHM between processes of one host.
+  UDPv4 on the host's interfaces (also between processes of one host).
+  flexmdo_network_shm adds SHM between processes of one host: faster for MB
+  samples, but not robust to a killed process in Fast DDS 2.9 (see
+  loopback.xml and docs/dds-layer.md).
   docs/deployment.md has the walk-through.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -21,11 +24,11 @@
         <type>UDPv4</type>
       </transport_descriptor>
     </transport_descriptors>
+    <!-- UDP only (the default for several workstations). -->
     <participant profile_name="flexmdo_network">
       <rtps>
         <useBuiltinTransports>false</useBuiltinTransports>
         <userTransports>
-          <transport_id>flexmdo_net_shm</transport_id>
           <transport_id>flexmdo_net_udp</transport_id>
         </userTransports>
         <builtin>
@@ -54,5 +57,22 @@
         </builtin>
       </rtps>
     </participant>
+    <!-- SHM between processes of one host + UDP: opt-in (above). -->
+    <participant profile_name="flexmdo_network_shm">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>flexmdo_net_shm</transport_id>
+          <transport_id>flexmdo_net_udp</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>5</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+          </discovery_config>
+        </builtin>
+      </rtps>
+    </participant>
+
   </profiles>
 </dds>

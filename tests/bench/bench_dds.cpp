@@ -2,7 +2,7 @@
 //  - request/reply round trip of a 1 KB payload to a flexmdo-echo process (p50, p99);
 //  - one-way throughput of 1 MB and 8 MB samples (write + acknowledgement by a
 //    reader in another process);
-//  over SHM (+UDP) and over UDP on 127.0.0.1, open and with DDS Security
+//  over UDP on 127.0.0.1 (the default) and SHM (+UDP), open and with DDS Security
 //  (deploy/security init: authentication, access control, everything
 //  encrypted), beside memcpy of the same bytes in one process (the physical limit). Prints a table, writes
 //  build/bench/dds.json. Not a test: nothing here passes or fails on time.
@@ -129,12 +129,12 @@ int main() {
   const std::string sec = (std::filesystem::temp_directory_path() / ("flexmdo-bench-sec-" + std::to_string(getpid()))).string();
   const std::string init = std::string(FLEXMDO_SOURCE_TREE) + "/deploy/security init " + sec + " >/dev/null";
   std::vector<std::pair<std::string, std::string>> profiles = {
-      {"SHM+UDP", "flexmdo_loopback"}, {"UDP 127.0.0.1", "flexmdo_loopback_udp"}};
+      {"UDP 127.0.0.1 (default)", "flexmdo_loopback"}, {"SHM+UDP (opt-in)", "flexmdo_loopback_shm"}};
   if (std::system(init.c_str()) == 0) {
     const std::string files = std::string(FLEXMDO_SOURCE_TREE) + "/deploy/profiles/qos.xml:" + FLEXMDO_SOURCE_TREE +
                               "/deploy/profiles/loopback.xml:" + sec + "/profiles.xml";
     setenv("FLEXMDO_DDS_PROFILES", files.c_str(), 1);
-    profiles.push_back({"secure SHM+UDP", "flexmdo_secure_echo"});
+    profiles.push_back({"secure UDP 127.0.0.1", "flexmdo_secure_echo"});
   } else {
     std::printf("deploy/security init failed: the secure rows are left out\n");
   }

@@ -7,6 +7,9 @@
 
 #include "echoPubSubTypes.h"
 
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -90,8 +93,10 @@ TEST(ParticipantIds, IdsWithAnShmPortSegmentAreTriedLast) {
 }
 
 TEST(ParticipantIds, ALiveParticipantsShmSegmentIsWhereTheRuleSays) {
-  dds::Participant a;
-  dds::Participant b;
+  dds::ParticipantOptions shm;
+  shm.participant_profile = "flexmdo_loopback_shm";  // the default makes no SHM segment
+  dds::Participant a(shm);
+  dds::Participant b(shm);
   EXPECT_NE(a.participant_id(), b.participant_id());
   const dds::ShmPortRule rule;
   for (const auto* p : {&a, &b}) {
@@ -105,14 +110,32 @@ TEST(ParticipantIds, ALiveParticipantsShmSegmentIsWhereTheRuleSays) {
   EXPECT_GE(std::find(order.begin(), order.end(), a.participant_id()) - order.begin(), 118);
 }
 
-TEST(Profiles, LoopbackParticipantUsesOnlyShmAndUdpOn127) {
+// The default: UDP on 127.0.0.1 only (no SHM, docs/dds-layer.md); the
+// opt-in SHM profile adds the shared-memory transport and nothing else.
+TEST(Profiles, LoopbackParticipantUsesOnlyUdpOn127AndTheShmProfileAddsShm) {
+  const auto udp_on_loopback = [](const auto& descriptor) {
+    const auto* udp = dynamic_cast<const eprosima::fastdds::rtps::UDPv4TransportDescriptor*>(descriptor.get());
+    return udp != nullptr && udp->interfaceWhiteList == std::vector<std::string>{"127.0.0.1"};
+  };
   dds::Participant participant;
   const auto qos = participant.get()->get_qos();
   EXPECT_FALSE(qos.transport().use_builtin_transports);
-  ASSERT_EQ(qos.transport().user_transports.size(), 2u);
+  ASSERT_EQ(qos.transport().user_transports.size(), 1u);
+  EXPECT_TRUE(udp_on_loopback(qos.transport().user_transports[0]));
   const auto& peers = qos.wire_protocol().builtin.initialPeersList;
   ASSERT_EQ(peers.size(), 1u);
   EXPECT_EQ(eprosima::fastrtps::rtps::IPLocator::toIPv4string(*peers.begin()), "127.0.0.1");
+
+  dds::ParticipantOptions shm;
+  shm.participant_profile = "flexmdo_loopback_shm";
+  dds::Participant with_shm(shm);
+  const auto shm_qos = with_shm.get()->get_qos();
+  EXPECT_FALSE(shm_qos.transport().use_builtin_transports);
+  ASSERT_EQ(shm_qos.transport().user_transports.size(), 2u);
+  EXPECT_NE(dynamic_cast<const eprosima::fastdds::rtps::SharedMemTransportDescriptor*>(
+                shm_qos.transport().user_transports[0].get()),
+            nullptr);
+  EXPECT_TRUE(udp_on_loopback(shm_qos.transport().user_transports[1]));
 }
 
 TEST(Profiles, UnknownProfileAndBadDomainAreNamed) {

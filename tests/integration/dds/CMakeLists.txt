@@ -9,12 +9,18 @@ foreach(case
     LargeSample.EightMegabytesArriveIntactOverUdp
     LargeSample.EightMegabyteRequestAndReplyRoundTrip
     Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
-    Workers.WorkerKilledMidRequestIsReplacedByAnother
-    Restart.AReplacementNeverTakesAKilledWorkersPortAndIsHeard
     Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt
     Malformed.BadRequestsAreAnsweredWithErrorsAndServingGoesOn)
   string(REPLACE "." "_" name ${case})
   flexmdo_add_test(NAME dds_${name} AREA dds KIND integration TIMEOUT 90
+    COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})
+endforeach()
+
+foreach(case
+    Workers.WorkerKilledMidRequestIsReplacedByAnother
+    Restart.EveryReplacementOfAKilledWorkerIsHeardAndAnswers)
+  string(REPLACE "." "_" name ${case})
+  flexmdo_add_test(NAME dds_${name} AREA dds KIND integration LABELS reliability TIMEOUT 90
     COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})
 endforeach()
 

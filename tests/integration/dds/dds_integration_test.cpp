@@ -159,10 +159,10 @@ void expect_large_sample_intact(const std::string& participant_profile) {
   EXPECT_EQ(sample->matrices().stiffness_si(), echo::make_test_matrices(724).stiffness_si());
 }
 
-TEST(LargeSample, EightMegabytesArriveIntactOverShm) { expect_large_sample_intact("flexmdo_loopback"); }
+TEST(LargeSample, EightMegabytesArriveIntactOverShm) { expect_large_sample_intact("flexmdo_loopback_shm"); }
 
 TEST(LargeSample, EightMegabytesArriveIntactOverUdp) {
-  expect_large_sample_intact("flexmdo_loopback_udp");
+  expect_large_sample_intact("flexmdo_loopback");  // the default: UDP on 127.0.0.1
 }
 
 TEST(LargeSample, EightMegabyteRequestAndReplyRoundTrip) {
@@ -254,36 +254,23 @@ std::set<std::string> shm_ports_of_domain() {
   return ports;
 }
 
-// CI caught a serve that took the participant id of a process SIGKILLed a
-// test before: Fast DDS 2.9 peers keep writing to the dead one's SHM port
-// segment, and no client heard the serve for 30 s. Eight workers are killed
-// in turn under one client; each replacement must answer it and must not sit
-// on a port a killed one left (with ids drawn at random from 120, one of the
-// eight replacements would take a dead id in about 1 run in 3).
-TEST(Restart, AReplacementNeverTakesAKilledWorkersPortAndIsHeard) {
+// Workers killed in turn under one client, each replaced: every replacement
+// must be heard and answer. Over Fast DDS 2.9's SHM transport this failed in
+// 5 of 9 runs under the load of two other test loops (a replacement matched
+// but never heard, for 15 s and more), and a SIGKILL on one domain deafened
+// participants of other domains too (3 of 8 runs of the fault tests beside
+// this one): hence UDP on 127.0.0.1 by default (docs/dds-layer.md). The
+// default profile makes no SHM segment at all, which is checked too.
+TEST(Restart, EveryReplacementOfAKilledWorkerIsHeardAndAnswers) {
   Client client;
-  const auto shm_files = [] {
-    std::set<std::string> files;
-    for (const auto& entry : std::filesystem::directory_iterator("/dev/shm")) files.insert(entry.path().string());
-    return files;
-  };
-  const auto before_workers = shm_files();
-  std::set<std::string> left_by_killed;
   for (int round = 0; round < 8; ++round) {
     const auto before = shm_ports_of_domain();
     ChildProcess worker({bin("flexmdo-echo"), "serve", "--lease-s", "1"});
     ASSERT_TRUE(worker.wait_for_output("serving as", 10)) << worker.output();
-    std::set<std::string> own;
-    for (const auto& port : shm_ports_of_domain()) {
-      if (before.count(port) == 0) own.insert(port);
-    }
-    // A worker on a killed one's id reuses its segment file: it makes none.
-    EXPECT_FALSE(own.empty()) << "round " << round << ": the worker made no new SHM port segment in /dev/shm "
-                              << "(it took the id of a killed worker)";
-    for (const auto& port : own) {
-      EXPECT_EQ(left_by_killed.count(port), 0u) << "round " << round << ": the worker took " << port
-                                                << ", left by a killed worker";
-    }
+    ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0))
+        << "round " << round << ": the replacement was not heard within 10 s (" << client.tracker.matched_status_writers()
+        << " status writer(s) matched)";
+    EXPECT_EQ(shm_ports_of_domain(), before) << "round " << round << ": the default profile made an SHM port segment";
     EchoRequest req;
     req.payload({static_cast<double>(round)});
     dds::CallOptions call;
@@ -291,9 +278,9 @@ TEST(Restart, AReplacementNeverTakesAKilledWorkersPortAndIsHeard) {
     const EchoReply rep = client.echo.call(req, call);
     EXPECT_EQ(rep.status().code(), REPLY_OK) << "round " << round << ": " << rep.status().message();
     EXPECT_EQ(rep.header().sender_instance(), instance_of(worker)) << "round " << round;
+    EXPECT_EQ(rep.payload(), req.payload()) << "round " << round;
     worker.signal(SIGKILL);
     worker.wait(10);
-    left_by_killed.insert(own.begin(), own.end());
     // Let the client's tracker forget it (lease 1 s), so the next call waits
     // for the replacement instead of going to the dead one.
     const auto killed_at = std::chrono::steady_clock::now();
@@ -301,10 +288,6 @@ TEST(Restart, AReplacementNeverTakesAKilledWorkersPortAndIsHeard) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     ASSERT_TRUE(client.tracker.live("echo").empty()) << "round " << round << ": the killed worker is still live after 10 s";
-  }
-  // What the killed workers left (segments, port files, locks) is removed.
-  for (const auto& file : shm_files()) {
-    if (before_workers.count(file) == 0) std::filesystem::remove(file);
   }
 }
 
@@ -416,13 +399,19 @@ TEST(Faults, ForgedRepliesInAnotherWorkersNameAreNotBelieved) {
   Client client;
   ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
   ChildProcess forger({bin("flexmdo-echo"), "fault", "forge"});
-  ASSERT_TRUE(forger.wait_for_output("answering every request", 10));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // matched with our topics
+  ASSERT_TRUE(forger.wait_for_output("answering every request", 10)) << forger.output();
+  // Matched on our side too (the forger's own match is one direction only):
+  // every request from here on reaches both, and the forger's replies reach us.
+  ASSERT_TRUE(dds::wait_until([&] { return client.echo.matched_request_readers() >= 2 &&
+                                      client.echo.matched_reply_writers() >= 2; }, 10.0))
+      << client.echo.matched_request_readers() << " request reader(s), " << client.echo.matched_reply_writers()
+      << " reply writer(s) matched";
   dds::CallOptions call;
   call.timeout_s = 20;
   for (int i = 0; i < 20; ++i) {
     EchoRequest req;
     req.payload({1.0 * i, 2.0, 3.0});
+    req.work_time_s(0.05);  // the real worker answers after the forger: the forged reply comes first
     const EchoReply rep = client.echo.call(req, call);
     EXPECT_EQ(rep.status().code(), REPLY_OK);
     EXPECT_EQ(rep.payload(), req.payload()) << "reply " << i << " is the forger's";

@@ -169,6 +169,12 @@ class RequestClient {
     return stats_;
   }
   const ServiceTopics& topics() const { return topics_; }
+  /// Request readers (workers, and anything else reading the request topic)
+  /// matched with this client's request writer: a request written now
+  /// reaches each of them.
+  int matched_request_readers() const { return writer_.matched(); }
+  /// Reply writers matched with this client's reply reader.
+  int matched_reply_writers() const { return reader_.matched(); }
 
  private:
   struct Pending {

@@ -111,6 +111,9 @@ class StatusTracker {
   std::uint64_t impersonations() const;
   /// Waits until at least `count` live services of the kind are known.
   bool wait_for(const std::string& service_kind, std::size_t count, double timeout_s) const;
+  /// Status writers matched with this tracker's reader (every announcing
+  /// service's, once discovered).
+  int matched_status_writers() const { return reader_.matched(); }
 
  private:
   struct Entry {
