@@ -485,6 +485,11 @@ double kussner_one_minus_cos(double amplitude, double gradient_m, double v, doub
 
 VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t) {
   VectorXd w(ss.strip_delays_s.size());
+  gust_inputs_into(ss, g, v, t, w);
+  return w;
+}
+
+void gust_inputs_into(const StateSpace& ss, const GustCase& g, double v, double t, Eigen::Ref<VectorXd> w) {
   const bool lagged = ss.kussner_rates_per_s.rows() == static_cast<Eigen::Index>(ss.strip_delays_s.size());
   for (std::size_t s = 0; s < ss.strip_delays_s.size(); ++s) {
     const double local = t - ss.strip_delays_s[s];
@@ -492,7 +497,6 @@ VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t
                                                     ss.kussner_rates_per_s(s, 0), ss.kussner_rates_per_s(s, 1))
                             : one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v * local));
   }
-  return w;
 }
 
 namespace {
@@ -661,6 +665,9 @@ DiscreteSystem discretise(const MatrixXd& a, const MatrixXd& b, double h) {
     for (int j = 0; j < 4; ++j) hold += e.block(0, n + j * r, n, r) * vinv(j, i);
     d.hold[i] = hold * rb;
   }
+  const auto m_inputs = b.cols();
+  d.holds.resize(n, 4 * m_inputs);
+  for (int i = 0; i < 4; ++i) d.holds.middleCols(i * m_inputs, m_inputs) = d.hold[i];
   return d;
 }
 
@@ -682,20 +689,45 @@ Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, dou
                        " s or size " + std::to_string(system->phi.rows()) + " is not the output step " +
                        format_value(h) + " s and the " + std::to_string(n) + " states");
   }
-  VectorXd x = VectorXd::Zero(n), next(n);
+  // The forcing of every step at once: the inputs at t, t + h/3, t + 2h/3
+  // and t + h of each step stacked in a column, times [hold0 .. hold3] in
+  // one product (a matrix-vector product per step and input was most of
+  // the time). Steps whose inputs are all exactly zero (after a gust
+  // without lag, whose strip velocities end) need only x <- phi x.
+  const std::size_t steps = r.time_s.size() - 1;
+  const Eigen::Index m = ss.b_gust.cols();
+  if (system->holds.cols() != 4 * m) {
+    throw InvalidInput("integrate_gust_discrete: the discrete system has " + std::to_string(system->holds.cols()) +
+                       " stacked hold columns, not 4 x " + std::to_string(m) + " gust inputs");
+  }
+  // Without lag a strip's velocity is exactly zero once the gust has passed
+  // it (one_minus_cos outside [0, 2H]): no inputs to compute after the last
+  // strip's, plus a step of margin. With Kuessner lag they decay, never end.
+  const bool lagged = ss.kussner_rates_per_s.rows() == m;
+  double last_delay_s = 0;
+  for (double d : ss.strip_delays_s) last_delay_s = std::max(last_delay_s, d);
+  const std::size_t input_steps =
+      lagged ? steps
+             : std::min(steps, static_cast<std::size_t>(std::ceil((last_delay_s + 2 * gust.gradient_m / v) / h)) + 2);
+  MatrixXd inputs(4 * m, static_cast<Eigen::Index>(input_steps));
   VectorXd w0 = gust_inputs(ss, gust, v, 0.0);
-  for (std::size_t k = 1; k < r.time_s.size(); ++k) {
+  Eigen::Index forced = 0;  // steps up to the last one with an input
+  for (std::size_t k = 1; k <= input_steps; ++k) {
     const double t = r.time_s[k - 1];
-    const VectorXd w1 = gust_inputs(ss, gust, v, t + h / 3), w2 = gust_inputs(ss, gust, v, t + 2 * h / 3);
-    const VectorXd w3 = gust_inputs(ss, gust, v, t + h);
-    next.noalias() = system->phi * x;
-    next.noalias() += system->hold[0] * w0;
-    next.noalias() += system->hold[1] * w1;
-    next.noalias() += system->hold[2] * w2;
-    next.noalias() += system->hold[3] * w3;
-    x.swap(next);
-    r.states.col(k) = x;
-    w0 = w3;
+    const auto c = static_cast<Eigen::Index>(k - 1);
+    inputs.col(c).segment(0, m) = w0;
+    gust_inputs_into(ss, gust, v, t + h / 3, inputs.col(c).segment(m, m));
+    gust_inputs_into(ss, gust, v, t + 2 * h / 3, inputs.col(c).segment(2 * m, m));
+    gust_inputs_into(ss, gust, v, t + h, w0);
+    inputs.col(c).segment(3 * m, m) = w0;
+    if (!inputs.col(c).isZero(0.0)) forced = c + 1;
+  }
+  MatrixXd forcing(n, forced);
+  forcing.noalias() = system->holds * inputs.leftCols(forced);
+  for (std::size_t k = 1; k <= steps; ++k) {
+    const auto c = static_cast<Eigen::Index>(k);
+    r.states.col(c).noalias() = system->phi * r.states.col(c - 1);
+    if (c - 1 < forced) r.states.col(c) += forcing.col(c - 1);
     r.stats.steps++;
   }
   return r;
@@ -815,8 +847,10 @@ Instant instant_of(const StateSpace& ss, const TrimResult& trim, const VectorXd&
 // Dynamic load increments of one response, 6 rows per station x times:
 // spring forces of the modal coordinates, or, for a rigid aircraft (no
 // springs), force summation of external and inertial loads outboard.
-MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
-                       const Response& r, bool closed_loop) {
+// Written into `dyn`, whose memory is reused from gust to gust (a new 6 MB
+// matrix per gust cost more in page faults than its product).
+void dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
+                   const Response& r, bool closed_loop, MatrixXd& dyn) {
   const auto nst = static_cast<int>(model.stations().size());
   // Stations by force summation: every one of a rigid aircraft, and those
   // no spring crosses (a rigid component, a rigid link) of an elastic one.
@@ -825,8 +859,13 @@ MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const Tri
   for (int st = 0; st < nst; ++st) {
     if (!elastic || model.stations()[st].by_force_summation) summed.push_back(st);
   }
-  MatrixXd dyn = elastic ? MatrixXd(ss.load_output * r.states) : MatrixXd(6 * nst, r.states.cols());
-  if (summed.empty()) return dyn;
+  if (elastic) {
+    dyn.resize(ss.load_output.rows(), r.states.cols());
+    dyn.noalias() = ss.load_output * r.states;
+  } else {
+    dyn.resize(6 * nst, r.states.cols());
+  }
+  if (summed.empty()) return;
   const auto fixed = model.force_summation(trim.q, trim.controls);
   for (int k = 0; k < r.states.cols(); ++k) {
     const VectorXd w = gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
@@ -835,7 +874,6 @@ MatrixXd dynamic_loads(const LinearModel& model, const StateSpace& ss, const Tri
                                           ss.unsteady ? &in.alpha_offset : nullptr);
     for (int st : summed) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
   }
-  return dyn;
 }
 
 StationEnvelope empty_envelope() {
@@ -922,14 +960,22 @@ GustMotion motion_of(const LinearModel& model, const StateSpace& ss, const TrimR
   const int nxi = static_cast<int>(ss.coordinates.cols());
   m.history = MatrixXd::Zero(nt, kMotionCount);
   const MatrixXd& a = closed_loop ? ss.a_closed : ss.a;
+  // n_z - 1 = nz xi'' with xi'' the rate rows of dx = A x + B w: the rows
+  // nz A and nz B once, then a dot product per instant (not A x per instant).
+  const Eigen::RowVectorXd nz_a = ss.nz_acceleration * a.middleRows(nd, nxi);
+  const Eigen::RowVectorXd nz_b = ss.nz_acceleration * ss.b_gust.middleRows(nd, nxi);
+  const Eigen::RowVectorXd nz_x = nz_a * r.states;
+  const Eigen::RowVectorXd elevator_x =
+      closed_loop ? Eigen::RowVectorXd(ss.gain.row(kElevator) * r.states) : Eigen::RowVectorXd::Zero(nt);
+  VectorXd w(nz_b.size());
   for (int k = 0; k < nt; ++k) {
-    const VectorXd x = r.states.col(k);
-    const VectorXd dx = a * x + ss.b_gust * gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
-    m.history(k, kLoadFactor) = 1 + ss.nz_acceleration.dot(dx.segment(nd, nxi));
+    const auto x = r.states.col(k);
+    gust_inputs_into(ss, gust, model.airspeed_m_per_s(), r.time_s[k], w);
+    m.history(k, kLoadFactor) = 1 + nz_x(k) + nz_b.dot(w);
     if (ss.plunge_velocity_state >= 0) m.history(k, kPlungeVelocity) = x(ss.plunge_velocity_state);
     m.history(k, kPitch) = trim.q(3) + (ss.pitch_state >= 0 ? x(ss.pitch_state) : 0.0);
     if (ss.pitch_rate_state >= 0) m.history(k, kPitchRate) = x(ss.pitch_rate_state);
-    m.history(k, kElevatorDeflection) = trim.controls(kElevator) - (closed_loop ? ss.gain.row(kElevator).dot(x) : 0.0);
+    m.history(k, kElevatorDeflection) = trim.controls(kElevator) - elevator_x(k);
   }
   Eigen::Index imax = 0, imin = 0;
   m.load_factor_max = m.history.col(kLoadFactor).maxCoeff(&imax);
@@ -1001,19 +1047,22 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   // the partner (force summation has constant terms, so not with it).
   bool summation = !model.aircraft().options.include_elastic;
   for (const auto& st : model.stations()) summation = summation || st.by_force_summation;
-  MatrixXd previous;
+  MatrixXd dyn;  // this gust's dynamic loads; the previous gust's until computed
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
-    const bool partner = g > 0 && r.stats.mirrored && !summation && previous.cols() == r.states.cols() &&
+    const bool partner = g > 0 && r.stats.mirrored && !summation && dyn.cols() == r.states.cols() &&
                          gusts[g - 1].gradient_m == gusts[g].gradient_m &&
                          gusts[g - 1].amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
                          gusts[g - 1].sign == -gusts[g].sign && !responses[g - 1].stats.mirrored;
-    MatrixXd dyn = partner ? MatrixXd(-previous) : dynamic_loads(model, ss, trim, gusts[g], r, closed_loop);
+    if (partner) {
+      dyn = -dyn;
+    } else {
+      dynamic_loads(model, ss, trim, gusts[g], r, closed_loop, dyn);
+    }
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
     reduce_gust(out.stations, trim.loads, dyn, static_cast<int>(g), r.time_s, end, out.motions.back());
     each(g, dyn, out.motions.back(), end);
-    previous = std::move(dyn);
   }
   return out;
 }

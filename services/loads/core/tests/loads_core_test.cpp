@@ -606,6 +606,41 @@ TEST(Integrator, TheExactDiscretisationIsTheRk4Reference) {
   EXPECT_THROW(integrate_gust_discrete(ss, GustCase{9, 1, 10}, v, io, &other), InvalidInput);
 }
 
+// The discrete integrator computes a step's gust inputs only while some
+// strip is still inside the gust (after that, quasi-steady inputs are exactly
+// zero and only x <- phi x remains); with unsteady strips (Kussner lag) the
+// inputs decay and never end, so every step is forced. Both against RK4
+// over a span 4 times the gust's passage, well past the cut-off.
+TEST(Integrator, TheDiscreteResponseAfterTheGustHasPassedIsTheRk4Reference) {
+  for (bool unsteady : {false, true}) {
+    Aircraft a = read_case_file(example());
+    a.aerodynamics.unsteady = unsteady;
+    const LinearModel model(a);
+    const TrimResult t = trim(model);
+    const StateSpace ss = state_space(model, t);
+    ASSERT_EQ(ss.kussner_rates_per_s.rows() == ss.b_gust.cols(), unsteady);
+    const double v = model.airspeed_m_per_s();
+    const GustCase g{20, 1, 10};
+    IntegrationOptions io;
+    io.output_rate_hz = 200;
+    io.time_span_s = 4 * (2 * g.gradient_m / v) + 0.2;
+    const Response ref = integrate_gust_rk4(ss, g, v, io, 1.25e-4);
+    const Response d = integrate_gust_discrete(ss, g, v, io);
+    const double scale = ref.states.cwiseAbs().maxCoeff();
+    // The tail alone (after the last strip's gust has ended + 0.1 s), so a
+    // wrong free decay cannot hide behind the peak's scale.
+    const auto tail = static_cast<Eigen::Index>(std::ceil((2 * g.gradient_m / v + 0.2) * io.output_rate_hz));
+    const double e = (d.states - ref.states).cwiseAbs().maxCoeff() / scale;
+    const double tail_scale = ref.states.rightCols(ref.states.cols() - tail).cwiseAbs().maxCoeff();
+    const double e_tail = (d.states - ref.states).rightCols(ref.states.cols() - tail).cwiseAbs().maxCoeff() / tail_scale;
+    std::printf("  %s strips, H = 20 m over %.2f s: discrete vs RK4 %.2e (tail %.2e of the tail's largest state)\n",
+                unsteady ? "unsteady" : "quasi-steady", io.time_span_s, e, e_tail);
+    EXPECT_LT(e, 1e-5);
+    EXPECT_LT(e_tail, 1e-4);
+    EXPECT_GT(tail_scale, 1e-3 * scale);  // the tail is not negligible: the check means something
+  }
+}
+
 TEST(CaseFile, ErrorsNameFileLineAndKey) {
   auto error_of = [](const std::string& text) {
     try {

@@ -163,6 +163,9 @@ struct DiscreteSystem {
   double step_s = 0;
   Eigen::MatrixXd phi;
   Eigen::MatrixXd hold[4];
+  /// [hold[0] hold[1] hold[2] hold[3]] (n x 4 inputs): one product with the
+  /// stacked inputs of every step gives the whole forcing of a gust.
+  Eigen::MatrixXd holds;
 };
 DiscreteSystem discretise(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double step_s);
 
@@ -173,6 +176,9 @@ Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, dou
 
 /// Strip gust velocities at time t (penetration delays applied).
 Eigen::VectorXd gust_inputs(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s, double t);
+/// The same written into w (one entry per strip), without allocating.
+void gust_inputs_into(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s, double t,
+                      Eigen::Ref<Eigen::VectorXd> w);
 
 struct EnvelopePoint {
   int quantity = 0;                 ///< a domain::LoadComponent (Fx Fy Fz Mx My Mz)
