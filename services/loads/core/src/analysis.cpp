@@ -660,14 +660,13 @@ DiscreteSystem discretise(const MatrixXd& a, const MatrixXd& b, double h) {
     for (int j = 0; j < 4; ++j) v(i, j) = std::pow(s, j) / std::tgamma(j + 1.0);
   }
   const Eigen::Matrix4d vinv = v.inverse();  // c = vinv w
+  const auto m_inputs = b.cols();
+  d.holds.resize(n, 4 * m_inputs);
   for (int i = 0; i < 4; ++i) {
     MatrixXd hold = MatrixXd::Zero(n, r);
     for (int j = 0; j < 4; ++j) hold += e.block(0, n + j * r, n, r) * vinv(j, i);
-    d.hold[i] = hold * rb;
+    d.holds.middleCols(i * m_inputs, m_inputs) = hold * rb;
   }
-  const auto m_inputs = b.cols();
-  d.holds.resize(n, 4 * m_inputs);
-  for (int i = 0; i < 4; ++i) d.holds.middleCols(i * m_inputs, m_inputs) = d.hold[i];
   return d;
 }
 

@@ -155,16 +155,15 @@ Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double a
                             const IntegrationOptions& options, double step_s);
 
 /// The linear time-invariant system x' = A x + B w(t) discretised exactly
-/// over one output step h: x(t + h) = phi x(t) + sum_i hold[i] w(t + i h / 3),
+/// over one output step h: x(t + h) = phi x(t) + sum_i H_i w(t + i h / 3),
 /// the gust inputs w held within the step as the cubic through those four
 /// points (error about 5e-4 (Omega h)^4 of the gust's amplitude, Omega its
 /// angular frequency). phi = e^{A h}; the holds from one matrix exponential.
 struct DiscreteSystem {
   double step_s = 0;
   Eigen::MatrixXd phi;
-  Eigen::MatrixXd hold[4];
-  /// [hold[0] hold[1] hold[2] hold[3]] (n x 4 inputs): one product with the
-  /// stacked inputs of every step gives the whole forcing of a gust.
+  /// [H_0 H_1 H_2 H_3] (n x 4 inputs): one product with the stacked inputs
+  /// of every step gives the whole forcing of a gust.
   Eigen::MatrixXd holds;
 };
 DiscreteSystem discretise(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double step_s);
