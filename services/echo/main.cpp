@@ -117,14 +117,14 @@ int fault(const dds::ParticipantOptions& popts, const std::string& mode) {
   } else {
     impostor = std::make_unique<dds::Writer<ServiceStatusPubSubType>>(participant, dds::kStatusTopic,
                                                                       dds::profile::kStatusWriter);
+    // Announce only once matched both ways with a client, so that a test that
+    // waits for the announcement knows every request from then on is seen.
+    if (!requests.wait_for_matched(1, 30.0) || !replies.wait_for_matched(1, 30.0)) {
+      std::cerr << "flexmdo-echo fault forge: no client matched within 30 s" << std::endl;
+      return 1;
+    }
+    std::cout << "flexmdo-echo fault forge: answering every request" << std::endl;
   }
-  // Announce only once matched both ways with a client, so that a test that
-  // waits for the announcement knows every request from then on is seen.
-  if (impostor && (!requests.wait_for_matched(1, 30.0) || !replies.wait_for_matched(1, 30.0))) {
-    std::cerr << "flexmdo-echo fault " << mode << ": no client matched within 30 s" << std::endl;
-    return 1;
-  }
-  if (impostor) std::cout << "flexmdo-echo fault forge: answering every request" << std::endl;
   std::uint64_t answered = 0;
   EchoRequest req;
   eprosima::fastdds::dds::SampleInfo info;

@@ -483,6 +483,18 @@ double kussner_one_minus_cos(double amplitude, double gradient_m, double v, doub
   return out;
 }
 
+namespace {
+
+// When the gust has passed the last strip (quasi-steady strips: every strip
+// velocity is zero from then on).
+double gust_end_s(const StateSpace& ss, const GustCase& g, double v) {
+  double delay = 0;
+  for (double d : ss.strip_delays_s) delay = std::max(delay, d);
+  return delay + 2 * g.gradient_m / v;
+}
+
+}  // namespace
+
 VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t) {
   VectorXd w(ss.strip_delays_s.size());
   gust_inputs_into(ss, g, v, t, w);
@@ -683,10 +695,13 @@ Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, dou
     own = discretise(a, ss.b_gust, h);
     system = &own;
   }
-  if (std::abs(system->step_s - h) > 1e-12 * h || system->phi.rows() != n) {
+  const Eigen::Index m = ss.b_gust.cols();
+  if (std::abs(system->step_s - h) > 1e-12 * h || system->phi.rows() != n || system->holds.cols() != 4 * m) {
     throw InvalidInput("integrate_gust_discrete: the discrete system's step " + format_value(system->step_s) +
-                       " s or size " + std::to_string(system->phi.rows()) + " is not the output step " +
-                       format_value(h) + " s and the " + std::to_string(n) + " states");
+                       " s or size " + std::to_string(system->phi.rows()) + " x " +
+                       std::to_string(system->holds.cols()) + " hold columns is not the output step " +
+                       format_value(h) + " s, the " + std::to_string(n) + " states and 4 x " + std::to_string(m) +
+                       " gust inputs");
   }
   // The forcing of every step at once: the inputs at t, t + h/3, t + 2h/3
   // and t + h of each step stacked in a column, times [hold0 .. hold3] in
@@ -694,20 +709,12 @@ Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, dou
   // the time). Steps whose inputs are all exactly zero (after a gust
   // without lag, whose strip velocities end) need only x <- phi x.
   const std::size_t steps = r.time_s.size() - 1;
-  const Eigen::Index m = ss.b_gust.cols();
-  if (system->holds.cols() != 4 * m) {
-    throw InvalidInput("integrate_gust_discrete: the discrete system has " + std::to_string(system->holds.cols()) +
-                       " stacked hold columns, not 4 x " + std::to_string(m) + " gust inputs");
-  }
   // Without lag a strip's velocity is exactly zero once the gust has passed
   // it (one_minus_cos outside [0, 2H]): no inputs to compute after the last
   // strip's, plus a step of margin. With Kuessner lag they decay, never end.
   const bool lagged = ss.kussner_rates_per_s.rows() == m;
-  double last_delay_s = 0;
-  for (double d : ss.strip_delays_s) last_delay_s = std::max(last_delay_s, d);
   const std::size_t input_steps =
-      lagged ? steps
-             : std::min(steps, static_cast<std::size_t>(std::ceil((last_delay_s + 2 * gust.gradient_m / v) / h)) + 2);
+      lagged ? steps : std::min(steps, static_cast<std::size_t>(std::ceil(gust_end_s(ss, gust, v) / h)) + 2);
   MatrixXd inputs(4 * m, static_cast<Eigen::Index>(input_steps));
   VectorXd w0 = gust_inputs(ss, gust, v, 0.0);
   Eigen::Index forced = 0;  // steps up to the last one with an input
@@ -1023,12 +1030,6 @@ MonitoringMap monitoring_map(const LinearModel& model, const MonitoringStation& 
   rot.block<3, 3>(3, 3) = r;
   map.transfer = rot * t;
   return map;
-}
-
-double gust_end_s(const StateSpace& ss, const GustCase& g, double v) {
-  double delay = 0;
-  for (double d : ss.strip_delays_s) delay = std::max(delay, d);
-  return delay + 2 * g.gradient_m / v;
 }
 
 // Every gust's loads reduced to envelopes (static + dynamic), with the

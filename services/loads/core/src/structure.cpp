@@ -983,18 +983,7 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
     const Vector3d m = l.moment_axis * (l.pitch_damping * l.pitch_rate.dot(qd));
     for (int side = 0; side < 2; ++side) moment[l.node[side]] += l.weight[side] * m;
   }
-  std::vector<int> list = only;
-  if (list.empty()) {
-    for (std::size_t st = 0; st < stations_.size(); ++st) list.push_back(static_cast<int>(st));
-  }
-  // Only nodes outboard of a listed station contribute: the inertial loads
-  // (a 6 x n kinematics product per node) are skipped for the others.
-  std::vector<char> needed(node_position_.size(), 0);
-  for (int st : list) {
-    for (std::size_t nd = 0; nd < node_position_.size(); ++nd) needed[nd] = needed[nd] || outboard_[st][nd];
-  }
   for (const auto& in : inertia_) {
-    if (!needed[in.node]) continue;
     const Eigen::Matrix<double, 6, 1> acc = in.kinematics * qdd;
     const Eigen::Matrix<double, 6, 1> f = -(in.body * acc);
     force[in.node] += f.head<3>();
@@ -1005,6 +994,10 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
     for (std::size_t k = 0; k < override_node_.size(); ++k) {
       (override_rotation_[k] ? moment : force)[override_node_[k]] += override_axis_[k] * g(static_cast<int>(k));
     }
+  }
+  std::vector<int> list = only;
+  if (list.empty()) {
+    for (std::size_t st = 0; st < stations_.size(); ++st) list.push_back(static_cast<int>(st));
   }
   std::vector<LoadVector> out(stations_.size(), LoadVector::Zero());
   for (int st : list) {
