@@ -13,6 +13,7 @@
 #include <Eigen/QR>
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -211,9 +212,11 @@ TrimResult trim(const LinearModel& model) {
     worst = std::max(worst, std::abs(residual(r)));
   }
   t.residual_norm = scale > 0 ? worst / scale : worst;
-  const VectorXd normal = model.normal_forces_N(t.q, VectorXd::Zero(n), t.controls,
-                                                VectorXd::Zero(static_cast<int>(model.strips().size())));
-  for (std::size_t e = 0; e < model.strips().size(); ++e) t.lift_N += normal(static_cast<int>(e)) * model.strips()[e].normal.z();
+  t.normal_forces_N = model.normal_forces_N(t.q, VectorXd::Zero(n), t.controls,
+                                            VectorXd::Zero(static_cast<int>(model.strips().size())));
+  for (std::size_t e = 0; e < model.strips().size(); ++e) {
+    t.lift_N += t.normal_forces_N(static_cast<int>(e)) * model.strips()[e].normal.z();
+  }
   // Static loads: spring forces where the beams have stiffness, force
   // summation for the rest (axial, in-plane).
   const VectorXd spring = model.load_recovery() * t.q;
@@ -877,7 +880,7 @@ void dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimRes
     const VectorXd w = gust_inputs(ss, gust, model.airspeed_m_per_s(), r.time_s[k]);
     const Instant in = instant_of(ss, trim, r.states.col(k), w, closed_loop);
     const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, elastic ? summed : std::vector<int>{},
-                                          ss.unsteady ? &in.alpha_offset : nullptr);
+                                          ss.unsteady ? &in.alpha_offset : nullptr, &trim.normal_forces_N);
     for (int st : summed) dyn.block<6, 1>(6 * st, k) = fs[st] - fixed[st];
   }
 }
@@ -1146,7 +1149,8 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     for (int k = 0; k < dyn.cols(); ++k) {
       const VectorXd w = gust_inputs(ss, out.gusts[g], model.airspeed_m_per_s(), r.time_s[k]);
       const Instant in = instant_of(ss, out.trim, r.states.col(k), w, true);
-      const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, roots, ss.unsteady ? &in.alpha_offset : nullptr);
+      const auto fs = model.force_summation(in.q, in.qd, in.qdd, in.u, w, roots, ss.unsteady ? &in.alpha_offset : nullptr,
+                                            &out.trim.normal_forces_N);
       for (std::size_t b = 0; b < roots.size(); ++b) {
         const int s = roots[b];
         const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));
@@ -1158,9 +1162,15 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
         }
       }
     }
+    // Relative to the beam's largest root load, or to 1e-3 of the largest
+    // of any beam when the beam carries less: a fin in a vertical gust on a
+    // symmetric aircraft carries round-off, and round-off over round-off
+    // says nothing.
+    const double floor = 1e-3 * *std::max_element(scale.begin(), scale.end());
     for (std::size_t b = 0; b < roots.size(); ++b) {
+      const double denominator = std::max(scale[b], floor);
       out.force_summation_difference[b] =
-          std::max(out.force_summation_difference[b], scale[b] > 0 ? worst[b] / scale[b] : 0.0);
+          std::max(out.force_summation_difference[b], denominator > 0 ? worst[b] / denominator : 0.0);
     }
   });
   out.envelope = std::move(closed.stations);

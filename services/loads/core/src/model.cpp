@@ -178,6 +178,11 @@ void validate(const Aircraft& a) {
     for (int k = 0; k < 3; ++k) require_finite(where, "attach_m", beam.attach_m[k]);
     require_in_range(where, "sweep_rad", beam.sweep_rad, -1.2, 1.2);
     require_in_range(where, "dihedral_rad", beam.dihedral_rad, -0.8, 0.8);
+    if (beam.role == BeamRole::VerticalTail && beam.dihedral_rad != 0) {
+      throw InvalidInput(where + ": dihedral_rad = " + format_value(beam.dihedral_rad) +
+                         " on the vertical tail, which a straight axis keeps in the plane of symmetry (sweep only); "
+                         "give 0 (dihedral_deg: 0), or lay a canted fin's axis out with reference_axis_m");
+    }
     require_in_range(where, "incidence_rad", beam.incidence_rad, -0.3, 0.3);
     require_in_range(where, "downwash_gradient", beam.downwash_gradient, 0.0, 0.99);
     if (beam.sections.size() < 2) {

@@ -323,10 +323,12 @@ void LinearModel::add_section_mass(Assembly& ws, int b, std::size_t i, const Eig
   const Vector3d delta = s.cg_offset_y_m * f.e2 + s.cg_offset_z_m * f.e3;
   const Vector3d cg = ws.pos[b][i] + delta;
   const MatrixXd& je = ws.jel[b][i];
-  const MatrixXd torsion = f.t * (f.t.transpose() * je.bottomRows<3>());
+  // The section is a rigid body on its node: its c.g. and its inertia turn
+  // with every rotation of the node (bending slopes, torsion, the parent's
+  // and the rigid body's), as a Nastran CONM2 does.
   MatrixXd j = rigid_kinematics(cg, ws.n);
-  j.topRows<3>() += je.topRows<3>() - skew(delta) * torsion;
-  j.bottomRows<3>() += torsion;
+  j.topRows<3>() += je.topRows<3>() - skew(delta) * je.bottomRows<3>();
+  j.bottomRows<3>() += je.bottomRows<3>();
   Eigen::Matrix3d r;
   r << f.d, f.e2, f.e3;
   const double ixx_cg = s.inertia_xx_kg_m2 - s.mass_kg * delta.squaredNorm();
@@ -338,7 +340,6 @@ void LinearModel::add_section_mass(Assembly& ws, int b, std::size_t i, const Eig
   if (b == ws.aft && i > 0) {
     MatrixXd jelastic = j;
     jelastic -= rigid_kinematics(cg, ws.n);
-    jelastic.bottomRows<3>() = torsion;
     ws.maft += jelastic.transpose() * body * jelastic;
     if (ws.overridden) return;  // replaced by the override's mass
   }
@@ -350,7 +351,7 @@ void LinearModel::add_section_mass(Assembly& ws, int b, std::size_t i, const Eig
   NodalApplication app;
   app.node = ws.node_id[b][i];
   app.force0 = weight;
-  app.moment0 = f.t * f.t.dot(delta.cross(weight));
+  app.moment0 = delta.cross(weight);
   applications_.push_back(app);
 }
 
@@ -959,7 +960,8 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
 std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qd,
                                                      const Eigen::VectorXd& qdd, const Eigen::Vector4d& u,
                                                      const Eigen::VectorXd& w, const std::vector<int>& only,
-                                                     const Eigen::VectorXd* alpha_offset) const {
+                                                     const Eigen::VectorXd* alpha_offset,
+                                                     const Eigen::VectorXd* turned_normal_N) const {
   std::vector<Vector3d> force(node_position_.size(), Vector3d::Zero());
   std::vector<Vector3d> moment(node_position_.size(), Vector3d::Zero());
   for (const auto& a : applications_) {
@@ -968,11 +970,16 @@ std::vector<LoadVector> LinearModel::force_summation(const Eigen::VectorXd& q, c
   }
   const double roll = q(2);
   const Eigen::VectorXd normal = normal_forces_N(q, qd, u, w, alpha_offset);
+  if (turned_normal_N != nullptr && turned_normal_N->size() != normal.size()) {
+    throw InvalidInput("force_summation: " + std::to_string(turned_normal_N->size()) + " turned normal forces for " +
+                       std::to_string(normal.size()) + " aerodynamic elements");
+  }
   for (std::size_t s = 0; s < strips_.size(); ++s) {
     const auto& sd = strips_[s];
     const auto& l = strip_lumping_[s];
     // Lift along the normal, turned with the roll angle (about the wind axis).
-    const Vector3d f = normal(static_cast<int>(s)) * (sd.normal + roll * Vector3d::UnitX().cross(sd.normal));
+    const double turned = turned_normal_N != nullptr ? (*turned_normal_N)(static_cast<int>(s)) : normal(static_cast<int>(s));
+    const Vector3d f = normal(static_cast<int>(s)) * sd.normal + turned * roll * Vector3d::UnitX().cross(sd.normal);
     for (int side = 0; side < 2; ++side) {
       if (l.weight[side] == 0) continue;
       force[l.node[side]] += l.weight[side] * f;

@@ -824,20 +824,13 @@ namespace {
 
 TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   // Spring forces from all modes against external minus inertial forces
-  // summed outboard: the same discrete equilibrium, so equal to round-off
-  // (without structural damping, whose forces the spring forces leave out,
-  // and without the sections' rotary inertias, which act on the rigid-body
-  // rotations only: docs/loads.md).
+  // summed outboard: the same discrete equilibrium, so equal to round-off,
+  // with every mass, c.g. offset and inertia of the example (each section a
+  // rigid body on its node, turning with every rotation). Only structural
+  // damping is left out: its forces are internal, the spring forces do not
+  // hold them. The identity is algebraic at each output instant (q'' from
+  // the equations at the states), so any integrator's states serve.
   Aircraft a = read_case_file(example());
-  for (auto& b : a.beams) {
-    for (auto& s : b.sections) {
-      s.inertia_yy_kg_m2 = s.inertia_zz_kg_m2 = 0;
-      if (is_fuselage(b.role)) {  // a vertical c.g. offset moves the c.g. along x in pitch: no elastic DOF there
-        s.inertia_xx_kg_m2 -= s.mass_kg * s.cg_offset_z_m * s.cg_offset_z_m;
-        s.cg_offset_z_m = 0;
-      }
-    }
-  }
   a.gust.gradients_m = {40};
   a.gust.up_and_down = false;
   a.options.time_span_s = 0.4;
@@ -846,18 +839,19 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   a.options.elastic_mode_count = 0;
   a.options.mode_cutoff_frequency_hz = 1e12;  // every mode
   a.options.force_summation_check = true;
-  // The identity holds for the states and their derivatives at each output
-  // instant: CVODE's, whose derivative is the equations' at its own states.
-  // (With every mode, up to 4.4 kHz, and 50 outputs a second, the discrete
-  // solution's states are within 3e-3 of the exact ones, and the stiffest
-  // modes amplify that in the inertial forces.)
-  a.options.integrator = Integrator::Cvode;
+  a.options.integrator = Integrator::Discrete;
+  bool inertias = false, offsets = false;
+  for (const auto& b : a.beams) {
+    for (const auto& s : b.sections) {
+      inertias = inertias || s.inertia_yy_kg_m2 > 0 || s.inertia_zz_kg_m2 > 0;
+      offsets = offsets || s.cg_offset_y_m != 0 || s.cg_offset_z_m != 0;
+    }
+  }
+  ASSERT_TRUE(inertias && offsets) << "the example no longer has what this test is about";
   const AnalysisResult all = analyze(a);
   ASSERT_EQ(all.force_summation_difference.size(), a.beams.size());
   for (std::size_t b = 0; b < a.beams.size(); ++b) {
-    // Lifting surfaces agree to round-off; the aft fuselage, which carries
-    // the tails, to 5e-4 (an open point, see docs/loads.md).
-    EXPECT_LT(all.force_summation_difference[b], is_fuselage(a.beams[b].role) ? 1e-3 : 1e-5) << a.beams[b].name;
+    EXPECT_LT(all.force_summation_difference[b], 1e-9) << a.beams[b].name;
   }
   // The same identity with unsteady strips: force summation then takes each
   // strip's lagged angle from the Wagner states and the Kussner-filtered gust.
@@ -867,8 +861,32 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   const AnalysisResult lagged = analyze(unsteady);
   ASSERT_TRUE(lagged.state_space.unsteady);
   for (std::size_t b = 0; b < a.beams.size(); ++b) {
-    EXPECT_LT(lagged.force_summation_difference[b], is_fuselage(a.beams[b].role) ? 1e-3 : 1e-5)
-        << "unsteady, " << a.beams[b].name;
+    EXPECT_LT(lagged.force_summation_difference[b], 1e-9) << "unsteady, " << a.beams[b].name;
+  }
+  // A fin canted 0.5 rad to starboard: a vertical gust then loads it and
+  // rolls the aircraft, whose lift the roll turns (force summation turns
+  // the trimmed lift, as the linear model's follower stiffness does).
+  Aircraft canted = a;
+  for (auto& b : canted.beams) {
+    if (b.role != BeamRole::VerticalTail) continue;
+    const double cant = 0.5, length = b.sections.back().station_m;
+    const Eigen::Vector3d axis(std::sin(b.sweep_rad) * std::cos(cant), std::sin(cant), std::cos(b.sweep_rad) * std::cos(cant));
+    b.reference_axis_m = {b.attach_m, b.attach_m + length * axis};
+    b.sweep_rad = 0;
+  }
+  const AnalysisResult leaning = analyze(canted);
+  // Dynamic root loads: the upright fin carries round-off (its difference
+  // is then relative to 1e-3 of the largest beam's), the canted one a share.
+  std::size_t fin = 0, wing = 0;
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    if (a.beams[b].role == BeamRole::VerticalTail) fin = b;
+    if (a.beams[b].role == BeamRole::RightWing) wing = b;
+  }
+  auto largest_root_load = [](const AnalysisResult& r, std::size_t b) { return r.root_histories[0][b].cwiseAbs().maxCoeff(); };
+  EXPECT_LT(largest_root_load(all, fin), 1e-9 * largest_root_load(all, wing));
+  EXPECT_GT(largest_root_load(leaning, fin), 1e-2 * largest_root_load(leaning, wing));
+  for (std::size_t b = 0; b < a.beams.size(); ++b) {
+    EXPECT_LT(leaning.force_summation_difference[b], 1e-9) << "canted fin, " << a.beams[b].name;
   }
   // With 6 modes the mode displacement method is off, force summation is not.
   a.options.elastic_mode_count = 6;

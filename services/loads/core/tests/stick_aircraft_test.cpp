@@ -770,6 +770,47 @@ TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
 }
 
 
+// The example, with its c.g. offsets (engines 1.15 m to the side and 0.5 m
+// up, surfaces' chordwise offsets) and rotary inertias (150 kg m per m of
+// fuselage, the engines' 40 kg m^2): each section is a rigid body on its
+// node in the case's model, as each CONM2 is in the deck's, so the deck
+// written and read back has the case's modes and trim. (Before the case's
+// sections turned with every rotation, the deck's first fuselage bending
+// was 2.5 % below the case's.)
+TEST(StickAircraft, TheExampleWithOffsetsAndInertiasReadsBackFromBulkDataTheSame) {
+  const std::string case_path = example_file("bizjet.yaml");
+  const Aircraft original = read_case_file(case_path);
+  const LinearModel model(original);
+  const std::string dir = ::testing::TempDir() + "/export_bdf_example";
+  std::filesystem::create_directories(dir);
+  std::ifstream in(case_path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto read_back = [&](double factor) {
+    BulkDataExportOptions o;
+    o.rigid_factor = factor;
+    const BulkDataExport e = export_bulk_data(model, o);
+    std::ofstream(dir + "/bizjet.bdf") << e.deck;
+    std::ofstream(dir + "/bizjet.yaml") << deck_case_yaml(original, e.chains, "bizjet.bdf", text, case_path);
+    return read_case_file(dir + "/bizjet.yaml");
+  };
+  const Aircraft a5 = read_back(1e5), a6 = read_back(1e6);
+  ASSERT_TRUE(a6.stick.has_value());
+  const LinearModel m6(a6);
+  EXPECT_NEAR(m6.total_mass_kg(), model.total_mass_kg(), 1e-9 * model.total_mass_kg());
+  const int count = 10;
+  const auto f0 = elastic_frequencies(model, count);
+  const auto f5 = elastic_frequencies(LinearModel(a5), count);
+  const auto f6 = elastic_frequencies(m6, count);
+  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case " << f0[k] << " Hz, deck " << f6[k] << " Hz";
+  }
+  const TrimResult t0 = trim(model), t6 = trim(m6);
+  EXPECT_NEAR(t6.angle_of_attack_rad, t0.angle_of_attack_rad, 1e-5 * std::abs(t0.angle_of_attack_rad));
+  EXPECT_NEAR(t6.elevator_rad, t0.elevator_rad, 1e-5 * std::abs(t0.elevator_rad));
+}
+
 // CAERO1: a Nastran surface whose lattice boxes come from the deck. Boxes
 // laid exactly on its strips' planform (one CAERO1 per strip, the strip's
 // chord, NCHORD the lattice's chordwise count) give the lattice the strips

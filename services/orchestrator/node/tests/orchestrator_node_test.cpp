@@ -293,9 +293,10 @@ TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
 
 TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   const std::string dir = temp_dir("reuse");
-  // A 20 % tolerance: after the first condensation the aircraft changes by
-  // more than that (beam sections -> condensed), after the second by less.
-  const StudyResult r = run(sandwich_case(dir, "  loads_reuse_tolerance: 0.2\n  structural_mass_in_beam_kg: 100\n"),
+  // A 50 % tolerance: after the first condensation the aircraft changes by
+  // more than that (beam sections -> condensed: 51 % in frequency, 11 times
+  // the tip compliance), after the second by less (6 % and 36 %).
+  const StudyResult r = run(sandwich_case(dir, "  loads_reuse_tolerance: 0.5\n  structural_mass_in_beam_kg: 100\n"),
                             dir + "/study");
   const auto& c = r.concepts.at(0);
   EXPECT_EQ(c.verdict, Verdict::Converged) << c.message;
@@ -307,7 +308,7 @@ TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   EXPECT_EQ(last["sections"]["source"].get<std::string>().rfind("repeat of sandwich iteration", 0), 0u);
   EXPECT_DOUBLE_EQ(last["convergence"]["mass_change"].get<double>(), 0.0);
   const auto& before = c.iterations[c.iterations.size() - 2]["structure_change"];
-  EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.2);
+  EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.5);
 }
 
 // A Nastran aircraft closes the loop on its aft chain (GRIDs 1, 201 ..

@@ -32,6 +32,7 @@ struct TrimResult {
   Eigen::VectorXd q;                ///< static state over the model DOFs
   Eigen::Vector4d controls = Eigen::Vector4d::Zero();
   double lift_N = 0;                ///< vertical aerodynamic force
+  Eigen::VectorXd normal_forces_N;  ///< each strip's (or lattice panel's) normal force
   double weight_N = 0;
   double residual_norm = 0;         ///< max |residual| / max |applied force| over the solved equations
   std::vector<LoadVector> loads;    ///< static internal loads per station (spring forces)
@@ -244,7 +245,9 @@ struct AnalysisResult {
   double max_trim_equilibrium_error = 0;   ///< force summation vs spring forces, relative
   /// With options.force_summation_check: per beam, the largest difference of
   /// the dynamic root loads (stiff components) between the mode displacement
-  /// method and force summation, relative to the largest root load.
+  /// method and force summation, relative to the beam's largest root load
+  /// (or to 1e-3 of the largest of any beam, for a beam that carries less:
+  /// a fin in a vertical gust).
   std::vector<double> force_summation_difference;
   double wall_time_s = 0;
   std::string aft_fuselage_source;         ///< "beam sections" or the override's source

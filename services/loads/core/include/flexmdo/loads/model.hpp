@@ -40,8 +40,8 @@ struct Section {
   double cg_offset_y_m = 0;      ///< c.g. from the reference axis: fuselage body y; surface chordwise (aft +)
   double cg_offset_z_m = 0;      ///< fuselage body z; surface normal
   double inertia_xx_kg_m2 = 0;   ///< about the reference axis (torsion), > 0
-  double inertia_yy_kg_m2 = 0;   ///< about the c.g., beam axis 2 (rigid-body inertia only)
-  double inertia_zz_kg_m2 = 0;   ///< about the c.g., beam axis 3 (rigid-body inertia only)
+  double inertia_yy_kg_m2 = 0;   ///< about the c.g., beam axis 2 (turns with every rotation of the node)
+  double inertia_zz_kg_m2 = 0;   ///< about the c.g., beam axis 3 (turns with every rotation of the node)
   double ei_y_N_m2 = 0;          ///< fuselage: bending in the x-z plane (about y)
   double ei_z_N_m2 = 0;          ///< fuselage: bending in the x-y plane (about z)
   double ei_normal_N_m2 = 0;     ///< surface: bending normal to the surface

@@ -148,18 +148,23 @@ class LinearModel {
   /// The same in motion: external forces (aero with rates, controls and
   /// strip gust velocities w, gravity) minus inertial forces (M q'') on
   /// everything outboard. Only the stations listed (all when empty).
+  /// `turned_normal_N`: the strips' normal forces that the roll angle turns
+  /// (about the wind axis). Give the trimmed state's to sum the linear
+  /// model's forces (its follower stiffness turns those only); null: each
+  /// strip's own, which adds the second-order (dN x roll) term.
   std::vector<LoadVector> force_summation(const Eigen::VectorXd& q, const Eigen::VectorXd& qdot,
                                           const Eigen::VectorXd& qddot, const Eigen::Vector4d& u,
                                           const Eigen::VectorXd& w, const std::vector<int>& stations = {},
-                                          const Eigen::VectorXd* alpha_offset = nullptr) const;
+                                          const Eigen::VectorXd* alpha_offset = nullptr,
+                                          const Eigen::VectorXd* turned_normal_N = nullptr) const;
   /// Which load components the spring forces carry (1) or not (0).
   static LoadVector stiff_components(bool fuselage);
 
   const Aircraft& aircraft() const { return aircraft_; }
   /// The aft fuselage's own springs and section masses in the override's
   /// label layout (stations 1 .. n-1 x TY, TZ, RX, RY, RZ), root held:
-  /// what an override must look like. Rigid-body-only inertias (I_yy, I_zz
-  /// of sections) and c.g. offsets along x have no place in it.
+  /// what an override must look like. The sections' offsets and inertias
+  /// are in it as they move with the elastic DOFs (every rotation).
   MatrixOverride aft_fuselage_matrices() const;
   /// "beam sections" (or "Nastran bulk data"), or the source of the override in use.
   std::string aft_fuselage_source() const;
