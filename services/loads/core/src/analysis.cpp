@@ -624,7 +624,19 @@ Response integrate_gust(const StateSpace& ss, const GustCase& gust, double v, co
     throw std::runtime_error("CVODE: could not allocate the integrator for " + std::to_string(n) + " states");
   }
   check(CVodeInit(mem, cvode_rhs, 0.0, y.get()), "CVodeInit");
-  check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+  std::unique_ptr<std::remove_pointer_t<N_Vector>, void (*)(N_Vector)> atol(nullptr, N_VDestroy);
+  if (o.absolute_tolerances.size() > 0) {
+    if (o.absolute_tolerances.size() != n || !(o.absolute_tolerances.array() > 0).all()) {
+      throw InvalidInput("integrate_gust: " + std::to_string(o.absolute_tolerances.size()) +
+                         " absolute tolerances for " + std::to_string(n) + " states; each must be > 0");
+    }
+    atol.reset(N_VNew_Serial(n, ctx));
+    if (atol == nullptr) throw std::runtime_error("CVODE: could not allocate the absolute tolerances");
+    Eigen::Map<VectorXd>(N_VGetArrayPointer(atol.get()), n) = o.absolute_tolerances;
+    check(CVodeSVtolerances(mem, o.relative_tolerance, atol.get()), "CVodeSVtolerances");
+  } else {
+    check(CVodeSStolerances(mem, o.relative_tolerance, o.absolute_tolerance), "CVodeSStolerances");
+  }
   check(CVodeSetUserData(mem, &data), "CVodeSetUserData");
   check(CVodeSetLinearSolver(mem, ls.get(), jm.get()), "CVodeSetLinearSolver");
   check(CVodeSetJacFn(mem, cvode_jac), "CVodeSetJacFn");
@@ -767,6 +779,15 @@ Response integrate_gust_rk4(const StateSpace& ss, const GustCase& gust, double v
   return r;
 }
 
+VectorXd cvode_absolute_tolerances(const StateSpace& ss, const GustCase& gust, double v, const IntegrationOptions& io,
+                                   const DiscreteSystem* system) {
+  const Response d = integrate_gust_discrete(ss, gust, v, io, system);
+  const VectorXd peak = d.states.cwiseAbs().rowwise().maxCoeff();
+  // At least 1e-6 of the case's: a state that stays zero (an antisymmetric
+  // mode in a symmetric gust) must not make round-off count as error.
+  return (io.relative_tolerance * peak.array()).max(1e-6 * io.absolute_tolerance).min(io.absolute_tolerance).matrix();
+}
+
 namespace {
 
 std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<GustCase>& gusts, double v,
@@ -791,9 +812,19 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
   std::vector<Response> responses(gusts.size());
   // The discrete integrator's matrices: once for every gust.
   DiscreteSystem discrete;
-  if (io.integrator == Integrator::Discrete && !to_integrate.empty()) {
+  if (!to_integrate.empty()) {
     discrete = discretise(io.closed_loop ? ss.a_closed : ss.a, ss.b_gust, 1.0 / io.output_rate_hz);
   }
+  // CVODE's absolute tolerance per state: no looser than the case's, and no
+  // looser than the relative tolerance of that state's own largest value in
+  // the (cheap, exact up to the hold) discrete solution of the gust. With
+  // every mode a stiff mode's states are far below absolute_tolerance, which
+  // then controlled nothing of them.
+  auto cvode_options = [&](const GustCase& gust) {
+    IntegrationOptions o = io;
+    o.absolute_tolerances = cvode_absolute_tolerances(ss, gust, v, io, &discrete);
+    return o;
+  };
   std::atomic<std::size_t> next{0};
   std::vector<std::exception_ptr> errors(std::max(1, threads));
   auto work = [&](int w) {
@@ -801,7 +832,7 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
       for (std::size_t i = next++; i < to_integrate.size(); i = next++) {
         const int g = to_integrate[i];
         responses[g] = io.integrator == Integrator::Discrete ? integrate_gust_discrete(ss, gusts[g], v, io, &discrete)
-                                                              : integrate_gust(ss, gusts[g], v, io);
+                                                              : integrate_gust(ss, gusts[g], v, cvode_options(gusts[g]));
       }
     } catch (...) {
       errors[w] = std::current_exception();

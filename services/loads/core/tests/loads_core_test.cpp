@@ -443,6 +443,24 @@ TEST(Bizjet, ModesAreCutOffAtTheCutoffFrequencyWhenNoCountIsGiven) {
   EXPECT_EQ(ss.coordinates.cols(), 5 + below);
 }
 
+// A straight vertical tail stays in the plane of symmetry: a dihedral on
+// it used to be ignored without a word; it is refused, pointing to the
+// polyline that lays out a canted fin.
+TEST(Bizjet, AVerticalTailDihedralIsRefusedPointingToThePolyline) {
+  Aircraft a = read_case_file(example());
+  for (auto& b : a.beams) {
+    if (b.role == BeamRole::VerticalTail) b.dihedral_rad = 0.1;
+  }
+  try {
+    LinearModel m(a);
+    FAIL() << "a vertical tail's dihedral was accepted";
+  } catch (const InvalidInput& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("'vertical_tail': dihedral_rad = 0.1"), std::string::npos) << what;
+    EXPECT_NE(what.find("reference_axis_m"), std::string::npos) << what;
+  }
+}
+
 TEST(Bizjet, ATrimOutsideTheLinearRangeIsAnErrorNamingTheCause) {
   Aircraft a = read_case_file(example());
   a.flight.air_density_kg_per_m3 = 1e-7;
@@ -639,6 +657,60 @@ TEST(Integrator, TheDiscreteResponseAfterTheGustHasPassedIsTheRk4Reference) {
     EXPECT_LT(e_tail, 1e-4);
     EXPECT_GT(tail_scale, 1e-3 * scale);  // the tail is not negligible: the check means something
   }
+}
+
+// With many modes (here every mode up to 700 Hz) a stiff mode's states lie
+// far below CVODE's scalar absolute tolerance (1e-9), which then controls
+// nothing of them, while its spring loads (stiffness x a tiny displacement)
+// are not small. Per-state tolerances from the discrete solution's peaks
+// (cvode_absolute_tolerances, what analyze() gives CVODE) bring the loads
+// at the default rtol 1e-6 close to a tight reference (rtol 1e-10).
+TEST(Integrator, PerStateAbsoluteTolerancesControlTheStiffModesLoads) {
+  Aircraft a = read_case_file(example());
+  a.options.elastic_mode_count = 0;
+  a.options.mode_cutoff_frequency_hz = 700;  // stiff modes enough to show it, in seconds not minutes
+  const LinearModel model(a);
+  const TrimResult t = trim(model);
+  const StateSpace ss = state_space(model, t);
+  ASSERT_GT(ss.highest_retained_hz, 500.0);
+  const double v = model.airspeed_m_per_s();
+  const GustCase g{40, 1, 10};
+  IntegrationOptions io;
+  io.time_span_s = 0.1;  // the gust's rise
+  io.output_rate_hz = 200;
+  IntegrationOptions tight = io;
+  tight.relative_tolerance = 1e-10;
+  tight.absolute_tolerance = 1e-13;
+  tight.absolute_tolerances = cvode_absolute_tolerances(ss, g, v, tight);
+  const Eigen::MatrixXd ref = ss.load_output * integrate_gust(ss, g, v, tight).states;
+  // Each station's largest load difference over its largest load (stations
+  // a symmetric gust does not load, below 1e-6 of the largest, left out).
+  const double largest = ref.cwiseAbs().maxCoeff();
+  const auto error = [&](const IntegrationOptions& o) {
+    const Eigen::MatrixXd loads = ss.load_output * integrate_gust(ss, g, v, o).states;
+    double worst = 0;
+    for (Eigen::Index st = 0; st < ref.rows() / 6; ++st) {
+      const double scale = ref.middleRows(6 * st, 6).cwiseAbs().maxCoeff();
+      if (scale > 1e-6 * largest) {
+        worst = std::max(worst, (loads - ref).middleRows(6 * st, 6).cwiseAbs().maxCoeff() / scale);
+      }
+    }
+    return worst;
+  };
+  const double scalar = error(io);
+  IntegrationOptions per_state = io;
+  per_state.absolute_tolerances = cvode_absolute_tolerances(ss, g, v, io);
+  const double vector = error(per_state);
+  std::printf("  modes up to %.0f Hz, rtol 1e-6: loads within %.2e of rtol 1e-10 with atol 1e-9 for every state, "
+              "%.2e per state\n", ss.highest_retained_hz, scalar, vector);
+  EXPECT_LT(vector, 2e-6);
+  EXPECT_LT(vector, 0.5 * scalar);
+  EXPECT_LE(per_state.absolute_tolerances.maxCoeff(), io.absolute_tolerance);
+  EXPECT_GE(per_state.absolute_tolerances.minCoeff(), 1e-6 * io.absolute_tolerance);
+  // A wrong size is refused.
+  IntegrationOptions bad = io;
+  bad.absolute_tolerances = Eigen::VectorXd::Constant(3, 1e-9);
+  EXPECT_THROW(integrate_gust(ss, g, v, bad), InvalidInput);
 }
 
 TEST(CaseFile, ErrorsNameFileLineAndKey) {

@@ -141,6 +141,12 @@ struct IntegrationOptions {
   double output_rate_hz = 200;
   double relative_tolerance = 1e-6;
   double absolute_tolerance = 1e-9;
+  /// Per-state absolute tolerances for CVODE (empty: absolute_tolerance for
+  /// every state). analyze() sets them to relative_tolerance x the state's
+  /// largest |value| in the discrete solution, within [1e-6, 1] x
+  /// absolute_tolerance, so a stiff mode's small states are not left
+  /// uncontrolled.
+  Eigen::VectorXd absolute_tolerances;
   bool closed_loop = true;
   Integrator integrator = Integrator::Cvode;
 };
@@ -168,6 +174,14 @@ struct DiscreteSystem {
   Eigen::MatrixXd holds;
 };
 DiscreteSystem discretise(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double step_s);
+
+/// CVODE's absolute tolerance per state for one gust: relative_tolerance x
+/// the state's largest |value| in the discrete solution (`system` as in
+/// integrate_gust_discrete), within [1e-6, 1] x absolute_tolerance. With
+/// every mode kept, a stiff mode's states lie far below the scalar
+/// absolute_tolerance, which then controlled nothing of them.
+Eigen::VectorXd cvode_absolute_tolerances(const StateSpace& ss, const GustCase& gust, double airspeed_m_per_s,
+                                          const IntegrationOptions& options, const DiscreteSystem* system = nullptr);
 
 /// The gust response by a DiscreteSystem of the state space over the output
 /// step (computed once and given, or made here when `system` is null).
