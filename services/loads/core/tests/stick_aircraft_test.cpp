@@ -728,47 +728,55 @@ TEST(StickAircraft, CaseFileMistakesAreNamed) {
 
 
 // export-bdf's round trip: the case-file aircraft written as bulk data and
-// its case, read back as a Nastran aircraft. The deck's axial and in-plane
+// its case (`others`: the case text whose keys besides the aircraft it
+// keeps), read back as a Nastran aircraft. The deck's axial and in-plane
 // stiffness is the rigid factor times the bending stiffness, so its free
 // modes converge to the case's as the factor grows; their Richardson limit
-// (1e5, 1e6) is the case's to 1e-6, and the mass is the case's.
-TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
-  const Aircraft original = beams_aircraft();
+// (1e5, 1e6) is the case's to 1e-6, the mass is the case's and so is the
+// trim (attitude and elevator to 1e-5). Returns the deck's aircraft (1e6).
+Aircraft expect_reads_back_the_same(const Aircraft& original, const std::string& name, const std::string& others,
+                                    const std::string& original_path) {
   const LinearModel model(original);
-  const std::string dir = ::testing::TempDir() + "/export_bdf";
+  const std::string dir = ::testing::TempDir() + "/export_bdf_" + name;
   std::filesystem::create_directories(dir);
-  const std::string others =
-      "aircraft: {name: small, beams: []}\n"
-      "flight: {true_airspeed_m_per_s: 140, altitude_m: 3000}\n"
-      "gust: {gradients_m: [30], design_velocity_eas_m_per_s: 12}\n"
-      "loads_options: {elastic_mode_count: 12, time_span_s: 1.5, output_rate_hz: 100}\n";
   auto read_back = [&](double factor) {
     BulkDataExportOptions o;
     o.rigid_factor = factor;
     const BulkDataExport e = export_bulk_data(model, o);
-    std::ofstream(dir + "/small.bdf") << e.deck;
-    std::ofstream(dir + "/small.yaml") << deck_case_yaml(original, e.chains, "small.bdf", others, "small-original.yaml");
-    return read_case_file(dir + "/small.yaml");
+    std::ofstream(dir + "/" + name + ".bdf") << e.deck;
+    std::ofstream(dir + "/" + name + ".yaml") << deck_case_yaml(original, e.chains, name + ".bdf", others, original_path);
+    return read_case_file(dir + "/" + name + ".yaml");
   };
   const Aircraft a5 = read_back(1e5), a6 = read_back(1e6);
-  ASSERT_TRUE(a6.stick.has_value());
-  EXPECT_EQ(a6.beams.size(), original.beams.size());
-  EXPECT_EQ(a6.beams[2].strips.size(), original.beams[2].strips.size());
+  EXPECT_TRUE(a6.stick.has_value());
   const LinearModel m6(a6);
   EXPECT_NEAR(m6.total_mass_kg(), model.total_mass_kg(), 1e-9 * model.total_mass_kg());
   const int count = 10;
   const auto f0 = elastic_frequencies(model, count);
   const auto f5 = elastic_frequencies(LinearModel(a5), count);
   const auto f6 = elastic_frequencies(m6, count);
-  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
+  EXPECT_EQ(f6.size(), static_cast<std::size_t>(count));
+  for (int k = 0; k < count && k < static_cast<int>(f6.size()); ++k) {
     const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
-    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case " << f0[k] << " Hz, deck " << f6[k] << " Hz";
+    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << name << " mode " << k + 1 << ": case " << f0[k] << " Hz, deck " << f6[k] << " Hz";
   }
-  // The trim reads back too.
-  EXPECT_NEAR(trim(m6).angle_of_attack_rad, trim(model).angle_of_attack_rad, 1e-5 * std::abs(trim(model).angle_of_attack_rad));
+  const TrimResult t0 = trim(model), t6 = trim(m6);
+  EXPECT_NEAR(t6.angle_of_attack_rad, t0.angle_of_attack_rad, 1e-5 * std::abs(t0.angle_of_attack_rad)) << name;
+  EXPECT_NEAR(t6.elevator_rad, t0.elevator_rad, 1e-5 * std::abs(t0.elevator_rad)) << name;
+  return a6;
 }
 
+TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
+  const Aircraft original = beams_aircraft();
+  const std::string others =
+      "aircraft: {name: small, beams: []}\n"
+      "flight: {true_airspeed_m_per_s: 140, altitude_m: 3000}\n"
+      "gust: {gradients_m: [30], design_velocity_eas_m_per_s: 12}\n"
+      "loads_options: {elastic_mode_count: 12, time_span_s: 1.5, output_rate_hz: 100}\n";
+  const Aircraft a6 = expect_reads_back_the_same(original, "small", others, "small-original.yaml");
+  EXPECT_EQ(a6.beams.size(), original.beams.size());
+  EXPECT_EQ(a6.beams[2].strips.size(), original.beams[2].strips.size());
+}
 
 // The example, with its c.g. offsets (engines 1.15 m to the side and 0.5 m
 // up, surfaces' chordwise offsets) and rotary inertias (150 kg m per m of
@@ -779,36 +787,9 @@ TEST(StickAircraft, ExportedToBulkDataAndReadBackItIsTheSameAircraft) {
 // was 2.5 % below the case's.)
 TEST(StickAircraft, TheExampleWithOffsetsAndInertiasReadsBackFromBulkDataTheSame) {
   const std::string case_path = example_file("bizjet.yaml");
-  const Aircraft original = read_case_file(case_path);
-  const LinearModel model(original);
-  const std::string dir = ::testing::TempDir() + "/export_bdf_example";
-  std::filesystem::create_directories(dir);
   std::ifstream in(case_path);
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto read_back = [&](double factor) {
-    BulkDataExportOptions o;
-    o.rigid_factor = factor;
-    const BulkDataExport e = export_bulk_data(model, o);
-    std::ofstream(dir + "/bizjet.bdf") << e.deck;
-    std::ofstream(dir + "/bizjet.yaml") << deck_case_yaml(original, e.chains, "bizjet.bdf", text, case_path);
-    return read_case_file(dir + "/bizjet.yaml");
-  };
-  const Aircraft a5 = read_back(1e5), a6 = read_back(1e6);
-  ASSERT_TRUE(a6.stick.has_value());
-  const LinearModel m6(a6);
-  EXPECT_NEAR(m6.total_mass_kg(), model.total_mass_kg(), 1e-9 * model.total_mass_kg());
-  const int count = 10;
-  const auto f0 = elastic_frequencies(model, count);
-  const auto f5 = elastic_frequencies(LinearModel(a5), count);
-  const auto f6 = elastic_frequencies(m6, count);
-  ASSERT_EQ(f6.size(), static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
-    const double limit = (1e6 * f6[k] - 1e5 * f5[k]) / (1e6 - 1e5);
-    EXPECT_NEAR(limit / f0[k], 1.0, 1e-6) << "mode " << k + 1 << ": case " << f0[k] << " Hz, deck " << f6[k] << " Hz";
-  }
-  const TrimResult t0 = trim(model), t6 = trim(m6);
-  EXPECT_NEAR(t6.angle_of_attack_rad, t0.angle_of_attack_rad, 1e-5 * std::abs(t0.angle_of_attack_rad));
-  EXPECT_NEAR(t6.elevator_rad, t0.elevator_rad, 1e-5 * std::abs(t0.elevator_rad));
+  expect_reads_back_the_same(read_case_file(case_path), "bizjet", text, case_path);
 }
 
 // CAERO1: a Nastran surface whose lattice boxes come from the deck. Boxes
