@@ -810,16 +810,12 @@ std::vector<Response> integrate_all(const StateSpace& ss, const std::vector<Gust
     if (mirror_of[g] < 0) to_integrate.push_back(static_cast<int>(g));
   }
   std::vector<Response> responses(gusts.size());
-  // The discrete integrator's matrices: once for every gust.
+  // The discrete integrator's matrices, once for every gust: its responses,
+  // or, for CVODE, the peaks its per-state tolerances take (cvode_absolute_tolerances).
   DiscreteSystem discrete;
   if (!to_integrate.empty()) {
     discrete = discretise(io.closed_loop ? ss.a_closed : ss.a, ss.b_gust, 1.0 / io.output_rate_hz);
   }
-  // CVODE's absolute tolerance per state: no looser than the case's, and no
-  // looser than the relative tolerance of that state's own largest value in
-  // the (cheap, exact up to the hold) discrete solution of the gust. With
-  // every mode a stiff mode's states are far below absolute_tolerance, which
-  // then controlled nothing of them.
   auto cvode_options = [&](const GustCase& gust) {
     IntegrationOptions o = io;
     o.absolute_tolerances = cvode_absolute_tolerances(ss, gust, v, io, &discrete);
