@@ -83,6 +83,41 @@ TEST(Cantilever, BendingAndTorsionFrequenciesMatchClosedForms) {
   }
 }
 
+// A massless cantilever with a tip body of mass M and rotary inertia J
+// about the bending slope's axis (a section's inertia_yy on a surface: its
+// chordwise axis): one Hermite element is exact for it, so its two bending
+// frequencies are those of the 2-DOF system K = EI/L^3 [12 -6L; -6L 4L^2],
+// M = diag(M, J) (Blevins, a cantilever with a tip mass and rotary
+// inertia). The section's inertia turns with the slope; with J = 0 the
+// slope is massless, condensed, and 3 EI / (M L^3) is left.
+TEST(Cantilever, ATipBodysRotaryInertiaTurnsWithTheBendingSlope) {
+  const double length = 2, ei = 1e5, tip_kg = 10, j = 2;
+  auto bending_hz = [&](double rotary) {
+    Beam b = uniform_beam(BeamRole::RightWing, 1, length, 0, ei, 1e5, 0);
+    for (Section& s : b.sections) s.inertia_xx_kg_m2 = 1e-3;  // torsion far above
+    b.sections[0].mass_kg = 1;  // at the clamped root: carried by the frame
+    b.sections[1].mass_kg = tip_kg;
+    b.sections[1].inertia_yy_kg_m2 = rotary;
+    std::vector<double> out;
+    for (const auto& mode : clamped_modes(LinearModel(single_beam(b)))) {
+      if (mode.description.find("bending") != std::string::npos) out.push_back(mode.frequency_hz);
+    }
+    return out;
+  };
+  const double k = ei / std::pow(length, 3);
+  // det(K - w^2 M) = 0: M J w^4 - (12 k J + 4 k L^2 M) w^2 + 12 k^2 L^2 = 0.
+  const double a = tip_kg * j, bq = -(12 * k * j + 4 * k * length * length * tip_kg), c = 12 * k * k * length * length;
+  const double w1 = std::sqrt((-bq - std::sqrt(bq * bq - 4 * a * c)) / (2 * a));
+  const double w2 = std::sqrt((-bq + std::sqrt(bq * bq - 4 * a * c)) / (2 * a));
+  const auto with = bending_hz(j);
+  ASSERT_EQ(with.size(), 2u);
+  EXPECT_NEAR(with[0] / (w1 / (2 * M_PI)), 1.0, 1e-9) << with[0] << " Hz";
+  EXPECT_NEAR(with[1] / (w2 / (2 * M_PI)), 1.0, 1e-9) << with[1] << " Hz";
+  const auto without = bending_hz(0);
+  ASSERT_EQ(without.size(), 1u);
+  EXPECT_NEAR(without[0] / (std::sqrt(3 * k / tip_kg) / (2 * M_PI)), 1.0, 1e-9) << without[0] << " Hz";
+}
+
 TEST(Cantilever, LumpedMassErrorMatchesThePublishedConvergence) {
   // Physics notes 4.2: lumped translational masses, rotations condensed:
   // first-mode error -2.79 % with 4 elements, -0.457 % with 10, -0.115 % with 20.
