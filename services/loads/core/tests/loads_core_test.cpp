@@ -330,10 +330,12 @@ TEST(Riccati, ScalarAndDoubleIntegratorMatchClosedForms) {
   for (int i = 0; i < 2; ++i) EXPECT_LT(es.eigenvalues()(i).real(), 0);
 }
 
-std::string example() {
+std::string example_file(const std::string& name) {
   const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
-  return std::string(src != nullptr ? src : ".") + "/examples/bizjet.yaml";
+  return std::string(src != nullptr ? src : ".") + "/examples/" + name;
 }
+
+std::string example() { return example_file("bizjet.yaml"); }
 
 TEST(Bizjet, TrimBalancesWeightAndPitchingMoment) {
   const LinearModel model(read_case_file(example()));
@@ -994,6 +996,17 @@ TEST(DynamicLoads, ForceSummationEqualsTheModeDisplacementMethodWithAllModes) {
   EXPECT_GT(largest_root_load(leaning, fin), 1e-2 * largest_root_load(leaning, wing));
   for (std::size_t b = 0; b < a.beams.size(); ++b) {
     EXPECT_LT(leaning.force_summation_difference[b], 1e-9) << "canted fin, " << a.beams[b].name;
+  }
+  // The shipped Nastran aircraft (CONM2s, CBARs, RBE2 arms: the deck's own
+  // assembly and load recovery) under the same gust and options.
+  Aircraft deck = read_case_file(example_file("stick-aircraft.yaml"));
+  ASSERT_TRUE(deck.stick.has_value());
+  deck.gust = a.gust;
+  deck.options = a.options;
+  const AnalysisResult nastran = analyze(deck);
+  ASSERT_EQ(nastran.force_summation_difference.size(), deck.beams.size());
+  for (std::size_t b = 0; b < deck.beams.size(); ++b) {
+    EXPECT_LT(nastran.force_summation_difference[b], 1e-9) << "Nastran aircraft, " << deck.beams[b].name;
   }
   // With 6 modes the mode displacement method is off, force summation is not.
   a.options.elastic_mode_count = 6;
