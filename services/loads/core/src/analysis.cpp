@@ -488,6 +488,12 @@ double kussner_one_minus_cos(double amplitude, double gradient_m, double v, doub
 
 namespace {
 
+// Whether the strips see the gust through Kussner's lag (unsteady strips):
+// their inputs then decay after the gust, never end.
+bool kussner_lagged(const StateSpace& ss) {
+  return ss.kussner_rates_per_s.rows() == static_cast<Eigen::Index>(ss.strip_delays_s.size());
+}
+
 // When the gust has passed the last strip (quasi-steady strips: every strip
 // velocity is zero from then on).
 double gust_end_s(const StateSpace& ss, const GustCase& g, double v) {
@@ -505,7 +511,7 @@ VectorXd gust_inputs(const StateSpace& ss, const GustCase& g, double v, double t
 }
 
 void gust_inputs_into(const StateSpace& ss, const GustCase& g, double v, double t, Eigen::Ref<VectorXd> w) {
-  const bool lagged = ss.kussner_rates_per_s.rows() == static_cast<Eigen::Index>(ss.strip_delays_s.size());
+  const bool lagged = kussner_lagged(ss);
   for (std::size_t s = 0; s < ss.strip_delays_s.size(); ++s) {
     const double local = t - ss.strip_delays_s[s];
     w(s) = g.sign * (lagged ? kussner_one_minus_cos(g.amplitude_tas_m_per_s, g.gradient_m, v, local,
@@ -727,9 +733,8 @@ Response integrate_gust_discrete(const StateSpace& ss, const GustCase& gust, dou
   // Without lag a strip's velocity is exactly zero once the gust has passed
   // it (one_minus_cos outside [0, 2H]): no inputs to compute after the last
   // strip's, plus a step of margin. With Kuessner lag they decay, never end.
-  const bool lagged = ss.kussner_rates_per_s.rows() == m;
   const std::size_t input_steps =
-      lagged ? steps : std::min(steps, static_cast<std::size_t>(std::ceil(gust_end_s(ss, gust, v) / h)) + 2);
+      kussner_lagged(ss) ? steps : std::min(steps, static_cast<std::size_t>(std::ceil(gust_end_s(ss, gust, v) / h)) + 2);
   MatrixXd inputs(4 * m, static_cast<Eigen::Index>(input_steps));
   VectorXd w0 = gust_inputs(ss, gust, v, 0.0);
   Eigen::Index forced = 0;  // steps up to the last one with an input
