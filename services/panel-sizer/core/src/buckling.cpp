@@ -30,6 +30,12 @@ double long_plate_compression_buckling(const PlateD& d, double b) {
   return 2 * M_PI * M_PI / (b * b) * (std::sqrt(d.d11 * d.d22) + d.d12 + 2 * d.d66);
 }
 
+namespace {
+// shear_buckling's coarse grid in ln tan(alpha): i * kShearGridStep, |i| <= kShearGrid.
+constexpr int kShearGrid = 16;
+constexpr double kShearGridStep = 0.25;
+}  // namespace
+
 double shear_buckling(const PlateD& d, double b) {
   require_positive("shear_buckling", "b_m", b);
   // Kassapoglou eq. 6.28 for the infinitely long plate of width b, with
@@ -46,11 +52,11 @@ double shear_buckling(const PlateD& d, double b) {
   };
   // Bracket on a coarse log grid, then golden section.
   double best_lt = 0, best = std::numeric_limits<double>::infinity();
-  for (int i = -16; i <= 16; ++i) {
-    const double v = n(i * 0.25);
+  for (int i = -kShearGrid; i <= kShearGrid; ++i) {
+    const double v = n(i * kShearGridStep);
     if (v < best) {
       best = v;
-      best_lt = i * 0.25;
+      best_lt = i * kShearGridStep;
     }
   }
   const double g = 0.5 * (std::sqrt(5.0) - 1);
@@ -81,6 +87,24 @@ double shear_buckling_lower_bound(const PlateD& d, double b) {
   const double first = 2 * std::sqrt(2.0) * std::pow(d.d11, 0.75) * std::pow(d.d22, 0.25);
   const double second = 2 * std::sqrt(12 * d.d11 * h);
   return (1 - 1e-12) * M_PI * M_PI / (2 * b * b) * (first + second);
+}
+
+double shear_buckling_least_d11(const PlateD& d, double b, double nxy) {
+  require_positive("shear_buckling_least_d11", "b_m", b);
+  // At each grid point, N(t) = pi^2 / (2 b^2 t) [2 sqrt(D11 (D11 t^4 + 2 H t^2 + D22)) + 6 D11 t^2 + 2 H]
+  // = |Nxy| is, with c = 2 b^2 t |Nxy| / pi^2 - 2 H and the root squared
+  // out, 32 t^4 D11^2 - (12 t^2 c + 8 H t^2 + 4 D22) D11 + c^2 = 0: its
+  // smaller root (the larger has 6 D11 t^2 > c). N(t) grows with D11.
+  const double h = d.d12 + 2 * d.d66, n = std::abs(nxy);
+  double d11 = 0;
+  for (int i = -kShearGrid; i <= kShearGrid; ++i) {
+    const double t = std::exp(i * kShearGridStep), t2 = t * t;
+    const double c = 2 * b * b * t * n / (M_PI * M_PI) - 2 * h;
+    if (!(c > 0)) continue;
+    const double q = 12 * t2 * c + 8 * h * t2 + 4 * d.d22;
+    d11 = std::max(d11, 2 * c * c / (q + std::sqrt(std::max(0.0, q * q - 128 * t2 * t2 * c * c))));
+  }
+  return (1 - 1e-9) * d11;
 }
 
 double combined_reserve_factor(double nx_c, double nx_cr, double nxy, double nxy_cr) {

@@ -539,10 +539,14 @@ double flange_limit(unsigned, const double* x, double*, void*) { return x[2] - 0
 
 namespace {
 
+/// Cells of the web height and bisection steps in StiffenedSearch::lower_bound.
+constexpr int kBoundCells = 32;
+constexpr int kBoundBisections = 14;
+
 // The stiffened concept's search (size_stiffened): one COBYLA per
 // combination of skin layup and stiffener plies, loose for every
-// combination its lightest geometry does not rule out, then refined for
-// the few near the lightest.
+// combination its lightest geometry and its mass lower bound do not rule
+// out, then refined for the few near the lightest.
 struct StiffenedSearch {
   StiffenedSearch(const PanelSpec& spec_, const SizingOptions& o_, const StiffenedOptions& so_)
       : spec(spec_), o(o_), so(so_), max_spacing(std::max(so_.min_spacing_m * 1.0001, spec_.width_m)) {
@@ -603,9 +607,121 @@ struct StiffenedSearch {
     return true;
   }
 
+  // What every feasible geometry of a choice needs, from the load cases
+  // alone (docs/panel.md, "Bounds"). With a = (w2 + h) / w1, the
+  // stiffeners' area per width over t2, the axial stiffness per width is
+  // EA = E0 + E1 a (E0 = E_skin t1, E1 = E_stiffener t2). Per compression
+  // case N (safety factor applied):
+  // - stiffener Tsai-Hill: EA >= |N| sqrt(index at unit strain), also in tension;
+  // - skin buckling at the narrowest bay the geometry allows (w1 - w2 >=
+  //   w1 / 2 >= w1_min / 2; both allowables fall as the bay widens):
+  //   |N| E0 / EA <= N_cr (1 - (sf |Nxy| / Nxy_cr)^2); shear alone at
+  //   Nxy_cr or more rules the choice out;
+  // - web: EA >= |N| E_stiffener / (the web's allowable);
+  // - column: EI per width >= |N| L^2 / (kd pi^2);
+  // and the panel's shear buckling shear_ei (from the skin's shear_ei).
+  struct Needs {
+    bool possible = true;
+    double ea = 0;         ///< N/m, strength and skin buckling
+    double column_ei = 0;  ///< N m, column and panel shear buckling
+    double web_load = 0;   ///< N/m, the largest compression
+  };
+  Needs needs(const StiffenedChoice& x, double shear_ei) const {
+    Needs n;
+    const double sf = o.safety_factor, pitch = spec.frame_pitch_m;
+    const double e0 = x.e_skin_x * x.t1;
+    const double bay = 0.5 * so.min_spacing_m, span = std::min(bay, pitch);
+    const double skin_ncr = o.buckling_knockdown * compression_buckling(x.skin_d, pitch, bay).n_cr_N_per_m;
+    const double skin_scr = o.buckling_knockdown * x.skin_shear_constant / (span * span);
+    for (const auto& c : governing.load_cases) {
+      const double load = sf * c.nx_N_per_m, rs = sf * std::abs(c.nxy_N_per_m) / skin_scr;
+      const double room = 1 - rs * rs;  // of the skin's compression allowable, with the shear
+      if (!(room > -1e-9)) n.possible = false;
+      if (load > 0) n.ea = std::max(n.ea, load * std::sqrt(x.stiffener_index_tension));
+      if (load < 0) {
+        n.ea = std::max({n.ea, -load * std::sqrt(x.stiffener_index_compression),
+                         room > 0 ? e0 * -load / (skin_ncr * room) : std::numeric_limits<double>::infinity()});
+        n.column_ei = std::max(n.column_ei, -load * pitch * pitch / (o.buckling_knockdown * M_PI * M_PI));
+        n.web_load = std::max(n.web_load, -load);
+      }
+    }
+    if (!std::isfinite(n.ea)) n.possible = false;
+    n.column_ei = std::max(n.column_ei, shear_ei);
+    return n;
+  }
+
+  // The least EI per width (the panel's D11) for the panel's shear
+  // buckling, from the skin alone (shear_buckling_least_d11).
+  double shear_ei(const StiffenedChoice& skin) const {
+    double shear = 0;
+    for (const auto& c : governing.load_cases) shear = std::max(shear, o.safety_factor * std::abs(c.nxy_N_per_m));
+    const double b = std::min(spec.width_m, spec.frame_pitch_m);
+    return shear > 0 ? shear_buckling_least_d11(skin.skin_d, b, shear / o.buckling_knockdown) : 0.0;
+  }
+
+  // The mass per area of a choice's skin and stiffeners of area ratio a and web height h, at least.
+  double least_mass(const StiffenedChoice& x, double a, double h) const {
+    return x.skin.mass_per_area_kg_per_m2() + spec.ply.density_kg_per_m3 * x.t2 * a +
+           spec.core.density_kg_per_m3 * (1 - x.t2 / so.min_spacing_m) * h;
+  }
+
+  // A lower bound of the mass of every feasible geometry of a choice (+inf
+  // when none can be; docs/panel.md, "Bounds"): least_mass minimised over
+  // cells of the web height h, with in each cell the least area ratio a that
+  // - geometry allows: a >= (w2_min + h) / w1_max, a <= 1/2 + h / w1_min;
+  // - strength, skin buckling and the web allow (Needs; the web's
+  //   allowable falls with h: taken at the cell's least h);
+  // - the column allows: EI per width is at most its largest over the
+  //   split of a between web (v = h / w1) and flange (a - v), a concave
+  //   quadratic in v, with the cell's greatest h (at a fixed split EI grows
+  //   with h); that largest EI grows with a: bisection.
+  // Stops at the first cell below `stop`: the value returned is then below
+  // it too, but not the least.
+  double lower_bound(const StiffenedChoice& x, const Needs& n, double stop) const {
+    const double inf = std::numeric_limits<double>::infinity();
+    if (!n.possible) return inf;
+    const double t1 = x.t1, t2 = x.t2, e0 = x.e_skin_x * t1, e1 = x.e_stiffener * t2;
+    const double w1_min = so.min_spacing_m, w1_max = max_spacing, w2_min = so.min_flange_width_m;
+    const double wrinkling = o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, spec.core.e_Pa, spec.core.g_Pa);
+    const double h_min = so.min_web_height_m, h_max = so.max_web_height_m;
+    double least = inf;
+    for (int i = 0; i < kBoundCells; ++i) {
+      const double hl = h_min + (h_max - h_min) * i / kBoundCells, hh = h_min + (h_max - h_min) * (i + 1) / kBoundCells;
+      const double web_allowable = std::max(spec.ply.xc_Pa * crippling_ratio_one_edge_free(hl / t2), wrinkling);
+      double a = std::max({(w2_min + hl) / w1_max, (n.ea - e0) / e1, (n.web_load * x.e_stiffener / web_allowable - e0) / e1});
+      const double a_max = 0.5 + hh / w1_min;
+      if (a > a_max || least_mass(x, a, hl) >= least) continue;
+      if (n.column_ei > 0) {
+        const double zs = 0.5 * t1, zf = t1 + 0.5 * t2, zw = t1 + t2 + 0.5 * hh;
+        const double ss = zs * zs + t1 * t1 / 12, sf2 = zf * zf + t2 * t2 / 12, sw = zw * zw + hh * hh / 12;
+        auto largest_ei = [&](double ratio) {
+          const double v_lo = std::max({hl / w1_max, ratio - 0.5, 0.0});
+          const double v_hi = std::min(hh / w1_min, ratio - w2_min / w1_max);
+          if (v_lo > v_hi * (1 + 1e-12)) return -inf;
+          const double total = e0 + e1 * ratio, p = e0 * ss + e1 * ratio * sf2, q = e1 * (sw - sf2);
+          const double m0 = e0 * zs + e1 * ratio * zf, m1 = e1 * (zw - zf);
+          const double v = std::clamp((q * total / (2 * m1) - m0) / m1, std::min(v_lo, v_hi), v_hi);
+          return p + q * v - (m0 + m1 * v) * (m0 + m1 * v) / total;
+        };
+        if (largest_ei(a_max) < n.column_ei) continue;
+        if (largest_ei(a) < n.column_ei) {
+          double lo = a, hi = a_max;  // largest_ei(lo) < column_ei <= largest_ei(hi)
+          for (int it = 0; it < kBoundBisections; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (largest_ei(mid) >= n.column_ei ? hi : lo) = mid;
+          }
+          a = lo;
+        }
+      }
+      least = std::min(least, least_mass(x, a, hl));
+      if (least < stop) break;
+    }
+    return least;
+  }
+
   // Stage 1: every combination of skin layup and stiffener plies that its
-  // lightest geometry does not rule out, with a loose COBYLA (1 % of a
-  // dimension, 25 evaluations); loose_best is the lightest found.
+  // lightest geometry and its lower bound do not rule out, with a loose
+  // COBYLA (1 % of a dimension, 25 evaluations); loose_best is the lightest found.
   std::vector<Candidate> scan() {
     std::vector<Candidate> candidates;
     for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
@@ -614,6 +730,22 @@ struct StiffenedSearch {
       for (int n45 = 0; n45 <= k1; ++n45) {
         double previous_mass = std::numeric_limits<double>::infinity();
         std::unique_ptr<StiffenedChoice> skin;  // this skin's part of every choice, once needed
+        // Whether the combination of this skin with k2 stiffener plies may
+        // come within 5 % of the lightest: its lower bound is below (checked
+        // once per k2: loose_best only falls).
+        std::vector<int> may_matter(so.max_stiffener_plies + 1, -1);
+        double skin_shear_ei = -1;
+        auto needs_of = [&](const StiffenedChoice& c) {
+          if (skin_shear_ei < 0) skin_shear_ei = shear_ei(c);
+          return needs(c, skin_shear_ei);
+        };
+        auto matters = [&](int k2) {
+          if (may_matter[k2] < 0) {
+            const StiffenedChoice c = combine(*skin, stiffener(k2));
+            may_matter[k2] = lower_bound(c, needs_of(c), 1.05 * loose_best) < 1.05 * loose_best;
+          }
+          return may_matter[k2] == 1;
+        };
         for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
           StiffenedGeometry g;
           g.skin_layup_deg = facing_layup(k1, n45);
@@ -637,6 +769,17 @@ struct StiffenedSearch {
             }
             continue;
           }
+          // A combination whose lower bound is 5 % above the lightest found
+          // cannot be refined below (stage 2 refines only those within 5 %
+          // of the lightest) nor lower the lightest. Left out, with the rest
+          // of this skin when none of those matter either, or when its
+          // optimum, at least its bound, would be growing (see below). Every
+          // design is the same as without (docs/panel.md, "Bounds").
+          if (so.bound_pruning && std::isfinite(loose_best) && !matters(k2)) {
+            bool rest = false;
+            for (int later = k2 + 1; later <= so.max_stiffener_plies && !rest; ++later) rest = matters(later);
+            if (!rest || lower_bound(choice, needs_of(choice), previous_mass) > previous_mass) break;
+          }
           Found found;
           if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
           // Heuristic: for one skin, the optimum mass is unimodal in the
@@ -654,10 +797,16 @@ struct StiffenedSearch {
 
   // Stage 2: the combinations within 5 % of the lightest refined from there
   // (0.1 %, 60 evaluations): far below manufacturing tolerances, at a third
-  // of the cost of refining them all.
+  // of the cost of refining them all; but those whose lower bound is no
+  // lighter than the lightest refined before them.
   void refine(const std::vector<Candidate>& candidates) {
     for (const auto& c : candidates) {
       if (c.found.mass > 1.05 * loose_best) continue;
+      // No lighter than the lightest refined one: it cannot be picked.
+      const double lightest = best.design.mass_per_area_kg_per_m2;
+      if (so.bound_pruning && std::isfinite(lightest) && lower_bound(c.choice, needs(c.choice, shear_ei(c.choice)), lightest) >= lightest) {
+        continue;
+      }
       const auto& g0 = c.found.geometry;
       Found refined;
       const Found* pick = &c.found;
@@ -694,6 +843,17 @@ struct StiffenedSearch {
 };
 
 }  // namespace
+
+double stiffened_mass_lower_bound(const PanelSpec& spec, const std::vector<double>& skin_layup_deg, int stiffener_plies,
+                                  const SizingOptions& o, const StiffenedOptions& so) {
+  validate(spec);
+  validate(o);
+  require_in_range("stiffened_mass_lower_bound", "stiffener_plies", stiffener_plies, 1, 100);
+  if (skin_layup_deg.empty()) throw InvalidInput("stiffened_mass_lower_bound: the skin layup has no ply");
+  const StiffenedSearch search(spec, o, so);
+  const StiffenedChoice x = make_choice(spec, skin_layup_deg, stiffener_plies);
+  return search.lower_bound(x, search.needs(x, search.shear_ei(x)), -std::numeric_limits<double>::infinity());
+}
 
 StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
   validate(spec);

@@ -165,6 +165,36 @@ TEST(Buckling, ShearBucklingLowerBoundIsBelowTheSearchAndUsefullyClose) {
   EXPECT_LT(tightest, 1.0);
 }
 
+TEST(Buckling, ShearBucklingLeastD11IsNecessaryAndClose) {
+  // Below the least D11 the search cannot reach the load; 2 % above it, it
+  // does for D11 / D22 in (1e-3, 1e6) (the search's grid is fine enough
+  // that the bound is close; outside, the optimum wave angle lies beyond
+  // the grid and the bound is up to 22 % low).
+  int cases = 0;
+  for (double d22 : {0.5, 7.0, 80.0}) {
+    for (double h_ratio : {0.0, 0.3, 1.0, 3.0}) {  // H / D22
+      for (double b : {0.05, 0.4, 2.0}) {
+        for (double load : {1e3, 3e4, 1e6}) {
+          const double h = h_ratio * d22;
+          const PlateD skin{0.0, 0.4 * h, d22, 0.3 * h};
+          const double d11 = shear_buckling_least_d11(skin, b, load);
+          if (d11 == 0) {
+            EXPECT_GE(shear_buckling({1e-12 * d22, skin.d12, d22, skin.d66}, b), 0.97 * load);
+            continue;
+          }
+          cases++;
+          EXPECT_LT(shear_buckling({d11, skin.d12, d22, skin.d66}, b), load) << d22 << " " << h_ratio << " " << b;
+          // Close where the search's optimum wave angle is inside its grid.
+          if (d11 / d22 > 1e-3 && d11 / d22 < 1e6) {
+            EXPECT_GE(shear_buckling({1.02 * d11, skin.d12, d22, skin.d66}, b), load) << d22 << " " << h_ratio << " " << b;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(cases, 60);
+}
+
 TEST(Sandwich, WrinklingAndCrimpingMatchHandCalculations) {
   EXPECT_NEAR(wrinkling_stress_Pa(45e9, 75e6, 24e6) / 1e6, 216.34, 0.005);
   EXPECT_NEAR(shear_crimping_N_per_m(24e6, 10e-3, 0.5e-3) / 1e3, 264.6, 1e-9);
@@ -370,6 +400,112 @@ TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutsid
   EXPECT_GE(g.web_height_m, so.min_web_height_m);
   EXPECT_LE(g.web_height_m, so.max_web_height_m);
   EXPECT_GE(min_rf(stiffened_reserve_factors(p, g, {})), 1.0);
+}
+
+// The stiffened concept's mass lower bound against the full analysis: for
+// every combination of skin and stiffener plies of several panels, no
+// feasible geometry found (on segments from the stiffest corner to random
+// points of the bounds, bisected towards the boundary of the feasible set)
+// nor the sized optimum is lighter than the bound. A combination the bound
+// rules out (+inf) has no feasible point.
+TEST(StiffenedSizing, TheMassLowerBoundIsBelowEveryFeasibleGeometry) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<PanelSpec> panels;
+  for (int i = 0; i < 4; ++i) {
+    panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
+  }
+  panels.push_back(sandwich_panel(-80e3, 20e3, 1.5));
+  panels.push_back(sandwich_panel(20e3, 45e3, 1.2));  // shear: the panel's shear buckling limits
+  const StiffenedOptions so;
+  long feasible_points = 0, ruled_out = 0;
+  double closest = 0;  // the largest bound / mass of a feasible point
+  for (const PanelSpec& p : panels) {
+    const double w1_max = std::max(so.min_spacing_m * 1.0001, p.width_m);
+    for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
+      for (int n45 = 0; n45 <= k1; ++n45) {
+        std::vector<double> skin(k1, 0.0);
+        for (int j = 0; j < n45; ++j) skin[j % 2 == 0 ? j / 2 : k1 - 1 - j / 2] = 45.0;
+        for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
+          const double bound = stiffened_mass_lower_bound(p, skin, k2);
+          if (!std::isfinite(bound)) ruled_out++;
+          StiffenedGeometry corner;
+          corner.skin_layup_deg = skin;
+          corner.stiffener_plies = k2;
+          corner.web_height_m = so.max_web_height_m;
+          corner.spacing_m = so.min_spacing_m;
+          corner.flange_width_m = 0.5 * so.min_spacing_m;
+          auto check = [&](const StiffenedGeometry& g) {
+            if (min_rf(stiffened_reserve_factors(p, g, {})) < 1) return false;
+            const double mass = stiffened_mass_per_area(p, g);
+            feasible_points++;
+            closest = std::max(closest, bound / mass);
+            EXPECT_LE(bound, mass) << p.frame_pitch_m << " m pitch, " << k1 << " skin plies (" << n45 << " at 45), "
+                                   << k2 << " stiffener plies: h " << g.web_height_m << ", w1 " << g.spacing_m
+                                   << ", w2 " << g.flange_width_m;
+            return true;
+          };
+          if (!check(corner)) continue;
+          for (int ray = 0; ray < 6; ++ray) {
+            StiffenedGeometry far = corner;
+            far.web_height_m = so.min_web_height_m + (so.max_web_height_m - so.min_web_height_m) * unit(rng);
+            far.spacing_m = so.min_spacing_m + (w1_max - so.min_spacing_m) * unit(rng);
+            far.flange_width_m = so.min_flange_width_m + (0.5 * far.spacing_m - so.min_flange_width_m) * unit(rng);
+            double lo = 0, hi = 1;  // feasible at lo (the corner)
+            for (int step = 0; step < 14; ++step) {
+              const double u = 0.5 * (lo + hi);
+              StiffenedGeometry g = corner;
+              g.web_height_m += u * (far.web_height_m - corner.web_height_m);
+              g.spacing_m += u * (far.spacing_m - corner.spacing_m);
+              g.flange_width_m += u * (far.flange_width_m - corner.flange_width_m);
+              (check(g) ? lo : hi) = u;
+            }
+          }
+        }
+      }
+    }
+    const StiffenedDesign d = size_stiffened(p);
+    ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
+    const double bound = stiffened_mass_lower_bound(p, d.geometry.skin_layup_deg, d.geometry.stiffener_plies);
+    EXPECT_LE(bound, d.design.mass_per_area_kg_per_m2);
+    EXPECT_GE(bound, 0.85 * d.design.mass_per_area_kg_per_m2) << "the bound is of no use at the optimum";
+  }
+  EXPECT_GT(feasible_points, 10000);
+  EXPECT_GT(ruled_out, 0) << "no combination ruled out: the test does not see that case";
+  EXPECT_GT(closest, 0.97) << "no feasible point near the bound: the test would not see a bound a little too high";
+}
+
+// Pruning by the bound only leaves out combinations that could not change
+// the design: over a spread of panels like a section loop's (and one of its
+// 11-case panels), every design is the same, bit for bit, with and without,
+// in fewer evaluations.
+TEST(StiffenedSizing, BoundPruningLeavesEveryDesignTheSame) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<PanelSpec> panels;
+  for (int i = 0; i < 24; ++i) {
+    panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
+  }
+  StiffenedOptions exhaustive;
+  exhaustive.bound_pruning = false;
+  long with = 0, without = 0;
+  for (const PanelSpec& p : panels) {
+    const StiffenedDesign a = size_stiffened(p), b = size_stiffened(p, {}, exhaustive);
+    with += a.design.evaluations;
+    without += b.design.evaluations;
+    ASSERT_EQ(a.design.status, b.design.status);
+    EXPECT_EQ(a.design.mass_per_area_kg_per_m2, b.design.mass_per_area_kg_per_m2) << p.frame_pitch_m;
+    EXPECT_EQ(a.geometry.skin_layup_deg, b.geometry.skin_layup_deg);
+    EXPECT_EQ(a.geometry.stiffener_plies, b.geometry.stiffener_plies);
+    EXPECT_EQ(a.geometry.web_height_m, b.geometry.web_height_m);
+    EXPECT_EQ(a.geometry.spacing_m, b.geometry.spacing_m);
+    EXPECT_EQ(a.geometry.flange_width_m, b.geometry.flange_width_m);
+    ASSERT_EQ(a.design.reserve_factors.size(), b.design.reserve_factors.size());
+    for (std::size_t i = 0; i < a.design.reserve_factors.size(); ++i) {
+      EXPECT_EQ(a.design.reserve_factors[i].value, b.design.reserve_factors[i].value);
+    }
+  }
+  EXPECT_LT(with, 0.8 * without) << "the bound leaves almost nothing out";
 }
 
 // governing_cases against the full analysis: over clouds of cases (with

@@ -36,6 +36,13 @@ double shear_buckling(const PlateD& d, double b_m);
 /// less 1e-12 for round-off. For skipping the search where it cannot matter.
 double shear_buckling_lower_bound(const PlateD& d, double b_m);
 
+/// The least D11 with which shear_buckling can reach |nxy| for the plate's
+/// D12, D22, D66 (its D11 is not used): the search returns at most N(t) at
+/// each point of its coarse grid in t = tan(alpha), and N(t) grows with D11,
+/// so below this D11 (the largest over the grid of the D11 that makes N(t) =
+/// |nxy|, less 1e-9 for round-off) shear_buckling < |nxy|. 0 when no D11 is needed.
+double shear_buckling_least_d11(const PlateD& d, double b_m, double nxy_N_per_m);
+
 /// Combined compression and shear: interaction Rc + Rs^2 = 1, returns the
 /// reserve factor lambda with lambda Nx / Nx_cr + (lambda Nxy / Nxy_cr)^2 = 1
 /// (compression positive; tension in x does not reduce the shear allowable).

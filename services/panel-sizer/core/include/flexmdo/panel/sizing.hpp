@@ -70,11 +70,23 @@ struct StiffenedOptions {
   double min_web_height_m = 5e-3, max_web_height_m = 60e-3;
   double min_spacing_m = 60e-3;             ///< and at most the panel width
   double min_flange_width_m = 10e-3;        ///< and at most half the spacing
+  /// Leave out the combinations of skin and stiffener plies whose mass
+  /// lower bound rules them out (stiffened_mass_lower_bound). The designs
+  /// are the same either way; false is for checking that.
+  bool bound_pruning = true;
 };
 
 std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& spec, const StiffenedGeometry& g,
                                                      const SizingOptions& options);
 double stiffened_mass_per_area(const PanelSpec& spec, const StiffenedGeometry& g);
+
+/// A lower bound of the mass per area of every feasible geometry (h, w1,
+/// w2 within the bounds of `stiffened`) of one combination of skin layup
+/// and stiffener ply count; +inf when no geometry can be feasible. From
+/// necessary conditions of strength, skin, web, column and panel shear
+/// buckling (docs/panel.md, "Bounds").
+double stiffened_mass_lower_bound(const PanelSpec& spec, const std::vector<double>& skin_layup_deg, int stiffener_plies,
+                                  const SizingOptions& options = {}, const StiffenedOptions& stiffened = {});
 
 struct StiffenedDesign {
   PanelDesign design;           ///< common report (mass, reserve factors, equivalent)
