@@ -3,6 +3,7 @@
 #include "flexmdo/util/errors.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -34,6 +35,16 @@ namespace {
 // shear_buckling's coarse grid in ln tan(alpha): i * kShearGridStep, |i| <= kShearGrid.
 constexpr int kShearGrid = 16;
 constexpr double kShearGridStep = 0.25;
+
+// tan(alpha) at the grid's points, the same numbers std::exp gives, computed once.
+const std::array<double, 2 * kShearGrid + 1>& shear_grid_tangents() {
+  static const auto table = [] {
+    std::array<double, 2 * kShearGrid + 1> t{};
+    for (int i = -kShearGrid; i <= kShearGrid; ++i) t[i + kShearGrid] = std::exp(i * kShearGridStep);
+    return t;
+  }();
+  return table;
+}
 }  // namespace
 
 double shear_buckling(const PlateD& d, double b) {
@@ -45,15 +56,17 @@ double shear_buckling(const PlateD& d, double b) {
   //   N(t) = pi^2 / (2 b^2 t) [2 sqrt(D11 (D11 t^4 + 2 H t^2 + D22)) + 6 D11 t^2 + 2 H],
   // minimized over t by golden-section search in log t.
   const double h = d.d12 + 2 * d.d66;
-  auto n = [&](double lt) {
-    const double t = std::exp(lt), t2 = t * t;
+  auto n_at = [&](double t) {
+    const double t2 = t * t;
     return M_PI * M_PI / (2 * b * b * t) *
            (2 * std::sqrt(d.d11 * (d.d11 * t2 * t2 + 2 * h * t2 + d.d22)) + 6 * d.d11 * t2 + 2 * h);
   };
+  auto n = [&](double lt) { return n_at(std::exp(lt)); };
   // Bracket on a coarse log grid, then golden section.
+  const auto& tangents = shear_grid_tangents();
   double best_lt = 0, best = std::numeric_limits<double>::infinity();
   for (int i = -kShearGrid; i <= kShearGrid; ++i) {
-    const double v = n(i * kShearGridStep);
+    const double v = n_at(tangents[i + kShearGrid]);
     if (v < best) {
       best = v;
       best_lt = i * kShearGridStep;
@@ -98,7 +111,7 @@ double shear_buckling_least_d11(const PlateD& d, double b, double nxy) {
   const double h = d.d12 + 2 * d.d66, n = std::abs(nxy);
   double d11 = 0;
   for (int i = -kShearGrid; i <= kShearGrid; ++i) {
-    const double t = std::exp(i * kShearGridStep), t2 = t * t;
+    const double t = shear_grid_tangents()[i + kShearGrid], t2 = t * t;
     const double c = 2 * b * b * t * n / (M_PI * M_PI) - 2 * h;
     if (!(c > 0)) continue;
     const double q = 12 * t2 * c + 8 * h * t2 + 4 * d.d22;
