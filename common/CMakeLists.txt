@@ -1,5 +1,6 @@
 # Shared pieces: small utilities (no DDS) and the DDS layer.
-add_library(flexmdo_util util/src/errors.cpp util/src/checksum.cpp util/src/matrix_market.cpp util/src/hull.cpp)
+add_library(flexmdo_util util/src/errors.cpp util/src/checksum.cpp util/src/matrix_market.cpp util/src/hull.cpp
+  util/src/memory.cpp)
 add_library(flexmdo::util ALIAS flexmdo_util)
 target_include_directories(flexmdo_util PUBLIC util/include)
 target_link_libraries(flexmdo_util PUBLIC Eigen3::Eigen)

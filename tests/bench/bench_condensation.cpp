@@ -4,6 +4,7 @@
 // model's 11 stations; the beam implementation for comparison. Prints a
 // table and writes build/bench/condensation.json. Not a test.
 #include "flexmdo/condensation/beam.hpp"
+#include "flexmdo/util/memory.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -40,6 +41,7 @@ static ShellModelSpec example_spec() {
 }
 
 int main() {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
   struct Size {
     int per_panel;
     double element_m;

@@ -10,6 +10,7 @@
 #include "flexmdo/loads/bulk_data.hpp"
 #include "flexmdo/loads/case_file.hpp"
 #include "flexmdo/loads/stick_fe.hpp"
+#include "flexmdo/util/memory.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -72,18 +73,26 @@ nlohmann::json run_case(const std::string& text, const Case& c) {
 nlohmann::json run_integrator(const std::string& text, Integrator integrator, int threads) {
   Aircraft a = read_case_text(text, "bizjet.yaml");
   a.options.integrator = integrator;
-  const auto t0 = Clock::now();
-  const AnalysisResult r = analyze(a, threads);
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  long steps = 0;
-  for (const auto& s : r.cvode) steps += s.steps;
-  nlohmann::json j = {{"integrator", integrator == Integrator::Cvode ? "cvode" : "discrete"}, {"threads", threads},
-                      {"gust_cases", r.gusts.size()}, {"wall_s", wall}, {"steps", steps}};
-  nlohmann::json values = nlohmann::json::array();
-  for (const auto& st : r.envelope) {
-    for (const auto& p : st.points) values.push_back(p.value);
+  nlohmann::json j = {{"integrator", integrator == Integrator::Cvode ? "cvode" : "discrete"}, {"threads", threads}};
+  {
+    const auto t0 = Clock::now();
+    const AnalysisResult r = analyze(a, threads);
+    j["wall_s"] = std::chrono::duration<double>(Clock::now() - t0).count();
+    long steps = 0;
+    for (const auto& s : r.cvode) steps += s.steps;
+    j["gust_cases"] = r.gusts.size();
+    j["steps"] = steps;
+    nlohmann::json values = nlohmann::json::array();
+    for (const auto& st : r.envelope) {
+      for (const auto& p : st.points) values.push_back(p.value);
+    }
+    j["envelope"] = values;
   }
-  j["envelope"] = values;
+  // The same call again in this process, as a serving flexmdo-loads sees it
+  // from its second request on (the first one's memory freed, kept in the process).
+  const auto t1 = Clock::now();
+  analyze(a, threads);
+  j["wall_again_s"] = std::chrono::duration<double>(Clock::now() - t1).count();
   return j;
 }
 
@@ -184,6 +193,7 @@ nlohmann::json in_child_run(const std::string& name, Run run) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
   const std::string path = argc > 1 ? argv[1] : std::string(FLEXMDO_SOURCE_DIR) + "/examples/bizjet.yaml";
   std::ifstream in(path);
   if (!in) {
@@ -218,8 +228,8 @@ int main(int argc, char** argv) {
                 j["model_build_s"].get<double>(), j["cvode_steps"].get<long>(), j["peak_rss_MiB"].get<double>());
   }
   std::printf("\nThe example's loads analysis (trim, 8 gradients up and down; the study's call) by integrator\n");
-  std::printf("%-34s %8s %10s %10s %22s %11s\n", "integrator", "threads", "wall [s]", "steps", "envelope vs CVODE",
-              "peak [MiB]");
+  std::printf("%-34s %8s %10s %10s %10s %22s %11s\n", "integrator", "threads", "wall [s]", "again [s]", "steps",
+              "envelope vs CVODE", "peak [MiB]");
   nlohmann::json reference;
   for (const auto& [integrator, threads] : std::vector<std::pair<Integrator, int>>{
            {Integrator::Cvode, 1}, {Integrator::Cvode, 2}, {Integrator::Discrete, 1}, {Integrator::Discrete, 2}}) {
@@ -245,8 +255,8 @@ int main(int argc, char** argv) {
     j["envelope_difference_vs_cvode"] = worst;
     j.erase("envelope");
     all["integrators"].push_back(j);
-    std::printf("%-34s %8d %10.3f %10ld %22.2e %11.1f\n", name.c_str(), threads, j["wall_s"].get<double>(),
-                j["steps"].get<long>(), worst, j["peak_rss_MiB"].get<double>());
+    std::printf("%-34s %8d %10.3f %10.3f %10ld %22.2e %11.1f\n", name.c_str(), threads, j["wall_s"].get<double>(),
+                j["wall_again_s"].get<double>(), j["steps"].get<long>(), worst, j["peak_rss_MiB"].get<double>());
   }
   std::printf("\nNastran stick models (free-free, a CONM2 on every node, one RBE2 engine)\n");
   std::printf("%-24s %7s %8s %12s %18s %14s %11s\n", "case", "nodes", "DOFs", "K nonzeros", "import+assembly [s]",

@@ -2,6 +2,7 @@
 // spread of load intensities and frame pitches like a section loop's.
 // Prints a table and writes build/bench/panels.json. Not a test.
 #include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/util/memory.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include <random>
 
 int main() {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
   using namespace flexmdo::panel;
   PanelSpec base;
   base.width_m = 0.42;

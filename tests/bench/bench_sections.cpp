@@ -8,6 +8,7 @@
 #include "flexmdo/panel/batch.hpp"
 #include "flexmdo/loads/analysis.hpp"
 #include "flexmdo/loads/case_file.hpp"
+#include "flexmdo/util/memory.hpp"
 #include "loads_node.hpp"
 #include "process.hpp"
 #include "section_node.hpp"
@@ -21,6 +22,7 @@
 using namespace flexmdo;
 
 int main(int argc, char** argv) {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
   std::string only, frame;
   for (int i = 1; i + 1 < argc; i += 2) {
     if (!std::strcmp(argv[i], "--concept")) only = argv[i + 1];

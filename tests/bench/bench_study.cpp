@@ -14,6 +14,7 @@
 #include "process.hpp"
 
 #include "flexmdo/util/yaml_reader.hpp"
+#include "flexmdo/util/memory.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -36,6 +37,7 @@ using namespace flexmdo;
 using namespace flexmdo::orchestrator;
 
 int main(int argc, char** argv) {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
   std::string case_path = std::string(FLEXMDO_SOURCE_DIR) + "/examples/bizjet.yaml", concept;
   std::string rows = "in-process,dds1,dds2,dashboard,secure";
   int repeat = 1;

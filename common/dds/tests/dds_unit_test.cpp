@@ -1,6 +1,7 @@
 // The DDS layer in one process: profiles parse into the QoS the docs
 // promise, options and samples are validated with messages that name the
 // field, checksums match published FNV-1a vectors.
+#include "flexmdo/dds/cli.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/validate.hpp"
 #include "flexmdo/util/checksum.hpp"
@@ -18,6 +19,7 @@
 #include <fstream>
 #include <set>
 
+#include <malloc.h>
 #include <unistd.h>
 #include <cstdlib>
 
@@ -34,6 +36,23 @@ std::string error_of(F&& f) {
     return e.what();
   }
   return "(no exception)";
+}
+
+// A service's main keeps freed memory (flexmdo/util/memory.hpp): a 64 MB
+// block, above glibc's largest dynamic mmap threshold (32 MB), comes from
+// the heap, and stays in the process when freed.
+TEST(Cli, AServicesMainServesLargeBlocksFromTheHeapAndKeepsThem) {
+  const int code = flexmdo::dds::run_reporting_errors("test", [] {
+    const std::size_t size = 64u << 20;
+    const int mapped_before = mallinfo2().hblks;
+    char* block = static_cast<char*>(std::malloc(size));
+    block[0] = block[size - 1] = 1;
+    EXPECT_EQ(mallinfo2().hblks, mapped_before) << "the block was mapped, not taken from the heap";
+    std::free(block);
+    EXPECT_GE(mallinfo2().fordblks, size) << "the freed block went back to the system";
+    return 7;
+  });
+  EXPECT_EQ(code, 7);
 }
 
 TEST(Checksum, MatchesPublishedFnv1a64Vectors) {

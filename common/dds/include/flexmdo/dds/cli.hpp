@@ -4,6 +4,7 @@
 #include "flexmdo/dds/participant.hpp"
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/memory.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -38,10 +39,12 @@ inline void add_server_options(CLI::App& serve, ServerOptions& options) {
       ->check(CLI::Range(0.01, 1e7));
 }
 
-/// Runs the body of a service's main: a flexmdo::InvalidInput exits 2, any
-/// other exception 1, each with its message after the executable's name.
+/// Runs the body of a service's main, after keep_freed_memory: a
+/// flexmdo::InvalidInput exits 2, any other exception 1, each with its
+/// message after the executable's name.
 template <class Body>
 int run_reporting_errors(const std::string& name, Body body) {
+  keep_freed_memory();
   try {
     return body();
   } catch (const flexmdo::InvalidInput& e) {
