@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 namespace flexmdo::loads {
 
@@ -790,10 +791,13 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
   // ---- Static condensation of slopes that carry no mass and no load.
   // Round-off of the kinematics leaves ~1e-16 relative entries where the
   // geometry gives none: zero is judged relative to each matrix's largest.
-  auto small = [](const MatrixXd& a, int row) {
+  // Each matrix's largest entry, once (not once per row: that was n^3).
+  std::map<const MatrixXd*, double> scales;
+  auto small = [&scales](const MatrixXd& a, int row) {
     if (a.size() == 0) return true;
-    const double scale = a.cwiseAbs().maxCoeff();
-    return a.row(row).cwiseAbs().maxCoeff() <= 1e-12 * scale;
+    auto it = scales.find(&a);
+    if (it == scales.end()) it = scales.emplace(&a, a.cwiseAbs().maxCoeff()).first;
+    return a.row(row).cwiseAbs().maxCoeff() <= 1e-12 * it->second;
   };
   const double qscale = ws.q0full.cwiseAbs().maxCoeff();
   // A Nastran structure's GRIDs in their mass axes (basis: q = basis q'),
