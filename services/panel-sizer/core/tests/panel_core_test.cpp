@@ -375,9 +375,8 @@ TEST(StiffenedSizing, OptimumIsFeasibleAndNeverLighterUnderMoreLoad) {
 }
 
 // A panel of the example's stiffened section loop (section 13, panel 6, its
-// 11 cases) on which COBYLA's loose stage ends with the flanges wider than
-// half the stiffener spacing: the design must still keep every bound.
-TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutside) {
+// 11 cases).
+PanelSpec section_loop_panel() {
   PanelSpec p = sandwich_panel(0, 0, 0.86);
   p.id = "S13-P6";
   p.width_m = 0.35811961610167575;
@@ -389,6 +388,24 @@ TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutsid
                                {-19388.014872673419, 5403.5828594523346}};
   p.load_cases.clear();
   for (const auto& c : cases) p.load_cases.push_back({"case " + std::to_string(p.load_cases.size() + 1), c[0], 0, c[1]});
+  return p;
+}
+
+// Panels with random loads and pitches like a section loop's.
+std::vector<PanelSpec> random_panels(unsigned seed, int count) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<PanelSpec> panels;
+  for (int i = 0; i < count; ++i) {
+    panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
+  }
+  return panels;
+}
+
+// On section_loop_panel COBYLA's loose stage ends with the flanges wider
+// than half the stiffener spacing: the design must still keep every bound.
+TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutside) {
+  const PanelSpec p = section_loop_panel();
   const StiffenedOptions so;
   const StiffenedDesign d = size_stiffened(p);
   ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
@@ -411,12 +428,10 @@ TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutsid
 TEST(StiffenedSizing, TheMassLowerBoundIsBelowEveryFeasibleGeometry) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<PanelSpec> panels;
-  for (int i = 0; i < 4; ++i) {
-    panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
-  }
+  std::vector<PanelSpec> panels = random_panels(11, 4);
   panels.push_back(sandwich_panel(-80e3, 20e3, 1.5));
   panels.push_back(sandwich_panel(20e3, 45e3, 1.2));  // shear: the panel's shear buckling limits
+  panels.push_back(section_loop_panel());
   const StiffenedOptions so;
   long feasible_points = 0, ruled_out = 0;
   double closest = 0;  // the largest bound / mass of a feasible point
@@ -480,12 +495,8 @@ TEST(StiffenedSizing, TheMassLowerBoundIsBelowEveryFeasibleGeometry) {
 // 11-case panels), every design is the same, bit for bit, with and without,
 // in fewer evaluations.
 TEST(StiffenedSizing, BoundPruningLeavesEveryDesignTheSame) {
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> unit(0, 1);
-  std::vector<PanelSpec> panels;
-  for (int i = 0; i < 24; ++i) {
-    panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
-  }
+  std::vector<PanelSpec> panels = random_panels(5, 24);
+  panels.push_back(section_loop_panel());
   StiffenedOptions exhaustive;
   exhaustive.bound_pruning = false;
   long with = 0, without = 0;
