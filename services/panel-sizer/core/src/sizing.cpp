@@ -731,18 +731,19 @@ struct StiffenedSearch {
         double previous_mass = std::numeric_limits<double>::infinity();
         std::unique_ptr<StiffenedChoice> skin;  // this skin's part of every choice, once needed
         // Whether the combination of this skin with k2 stiffener plies may
-        // come within 5 % of the lightest: its lower bound is below (checked
-        // once per k2: loose_best only falls).
+        // come within 5 % of the lightest: its lower bound is below. Checked
+        // once per k2: loose_best only falls, so a "may" stays true. Where it
+        // may not, bounds[k2] is the bound itself (lower_bound did not stop
+        // early); where it may, only a value above it.
+        std::vector<double> bounds(so.max_stiffener_plies + 1);
         std::vector<int> may_matter(so.max_stiffener_plies + 1, -1);
         double skin_shear_ei = -1;
-        auto needs_of = [&](const StiffenedChoice& c) {
-          if (skin_shear_ei < 0) skin_shear_ei = shear_ei(c);
-          return needs(c, skin_shear_ei);
-        };
         auto matters = [&](int k2) {
           if (may_matter[k2] < 0) {
             const StiffenedChoice c = combine(*skin, stiffener(k2));
-            may_matter[k2] = lower_bound(c, needs_of(c), 1.05 * loose_best) < 1.05 * loose_best;
+            if (skin_shear_ei < 0) skin_shear_ei = shear_ei(c);
+            bounds[k2] = lower_bound(c, needs(c, skin_shear_ei), 1.05 * loose_best);
+            may_matter[k2] = bounds[k2] < 1.05 * loose_best;
           }
           return may_matter[k2] == 1;
         };
@@ -770,15 +771,16 @@ struct StiffenedSearch {
             continue;
           }
           // A combination whose lower bound is 5 % above the lightest found
-          // cannot be refined below (stage 2 refines only those within 5 %
-          // of the lightest) nor lower the lightest. Left out, with the rest
-          // of this skin when none of those matter either, or when its
-          // optimum, at least its bound, would be growing (see below). Every
-          // design is the same as without (docs/panel.md, "Bounds").
+          // can be neither refined (stage 2 refines only those within 5 % of
+          // the lightest) nor the lightest. Left out, with the rest of this
+          // skin, when none of those may matter either, or when its optimum,
+          // at least its bound, would be growing (see below); otherwise run,
+          // so that the heuristic's chain is the same. Every design is the
+          // same as without (docs/panel.md, "Bounds").
           if (so.bound_pruning && std::isfinite(loose_best) && !matters(k2)) {
             bool rest = false;
             for (int later = k2 + 1; later <= so.max_stiffener_plies && !rest; ++later) rest = matters(later);
-            if (!rest || lower_bound(choice, needs_of(choice), previous_mass) > previous_mass) break;
+            if (!rest || bounds[k2] > previous_mass) break;
           }
           Found found;
           if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
