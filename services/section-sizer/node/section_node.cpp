@@ -201,10 +201,9 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) 
 
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call, int min_chunks) {
-  // The evaluations each panel id took last time it was sized: the
-  // panels of a batch go out the costliest first (longest processing time
-  // first), so the batch ends on cheap ones and no worker waits long at its
-  // end. Only the order of sending changes, never a design.
+  // The evaluations each panel id took last time it was sized predict
+  // what it takes now: the units of a batch are balanced by it. Only which
+  // worker sizes a panel changes, never a design.
   struct Costs {
     std::mutex mutex;
     std::map<std::string, long> evaluations;
@@ -212,24 +211,42 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
   auto costs = std::make_shared<Costs>();
   return [&client, &tracker, concept, safety_factor, call, min_chunks, costs](const std::vector<domain::PanelSpec>& specs) {
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
-    std::vector<std::size_t> order(specs.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    {
-      std::lock_guard<std::mutex> lock(costs->mutex);
-      std::vector<long> predicted(specs.size(), std::numeric_limits<long>::max());  // unknown: first
-      for (std::size_t i = 0; i < specs.size(); ++i) {
-        const auto it = costs->evaluations.find(specs[i].id);
-        if (it != costs->evaluations.end()) predicted[i] = it->second;
-      }
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return predicted[a] > predicted[b]; });
-    }
-    // Units of work handed out as workers free up (pull), not a split at
-    // send time: about four units per worker, so that the last unit, not a
-    // share, is what a fast worker may wait for at the end of a batch.
+    // One unit per live worker (at least min_chunks), each a share of the
+    // batch's predicted cost: the costliest panel first to the unit with
+    // the least so far (longest processing time first); a panel not sized
+    // before counts as the costliest known. Every unit is one round trip,
+    // which costs the section sizer 0.3 ms of CPU on the cores the workers
+    // share (docs/section.md): four units a worker, handed out as workers
+    // freed up, balanced better but took 10 % longer on two workers.
     const std::size_t units = std::min(
         specs.size(), std::max<std::size_t>(kUnitsPerWorker * live_workers(), static_cast<std::size_t>(min_chunks)));
-    std::vector<std::pair<std::size_t, std::size_t>> ranges;  // positions in `order`
-    for (std::size_t c = 0; c < units; ++c) ranges.emplace_back(specs.size() * c / units, specs.size() * (c + 1) / units);
+    std::vector<std::size_t> order(specs.size());  // the units' panels, unit by unit
+    std::vector<std::pair<std::size_t, std::size_t>> ranges;  // each unit's positions in `order`
+    {
+      std::lock_guard<std::mutex> lock(costs->mutex);
+      std::vector<long> predicted(specs.size(), -1);
+      long known = 1;
+      for (std::size_t i = 0; i < specs.size(); ++i) {
+        const auto it = costs->evaluations.find(specs[i].id);
+        if (it != costs->evaluations.end()) known = std::max(known, predicted[i] = std::max(1L, it->second));
+      }
+      for (long& p : predicted) p = p < 0 ? known : p;
+      std::vector<std::size_t> by_cost(specs.size());
+      std::iota(by_cost.begin(), by_cost.end(), std::size_t{0});
+      std::stable_sort(by_cost.begin(), by_cost.end(), [&](std::size_t a, std::size_t b) { return predicted[a] > predicted[b]; });
+      std::vector<std::vector<std::size_t>> members(units);
+      std::vector<long> load(units, 0);
+      for (std::size_t i : by_cost) {
+        const std::size_t u = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
+        members[u].push_back(i);
+        load[u] += predicted[i];
+      }
+      std::size_t at = 0;
+      for (const auto& m : members) {
+        ranges.emplace_back(at, at + m.size());
+        for (std::size_t i : m) order[at++] = i;
+      }
+    }
     std::vector<SizedPanel> out(specs.size());
     auto take = [&](std::size_t c, const flexmdo::PanelBatchReply& rep) {
       const auto& st = rep.status();

@@ -48,14 +48,13 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source);
 
 using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, flexmdo::PanelBatchReplyPubSubType>;
 
-/// Sizes panel batches over DDS: splits each batch into units (about
-/// kUnitsPerWorker per live panel-sizer worker, at least `min_chunks`) and
-/// hands them out as workers free up, at most kInFlightPerWorker per live
-/// worker at a time (pull, not a split at send time), the panels the
-/// costliest first by what each panel id took when last sized. Throws naming the
-/// worker's answer when a worker reports an error, and ServiceUnavailable
-/// when none answers within the call options.
-inline constexpr std::size_t kUnitsPerWorker = 4;
+/// Sizes panel batches over DDS: splits each batch into units
+/// (kUnitsPerWorker per live panel-sizer worker, at least `min_chunks`) of
+/// equal predicted cost (what each panel id took when last sized) and hands
+/// them out as workers free up, at most kInFlightPerWorker per live worker
+/// at a time. Throws naming the worker's answer when a worker reports an
+/// error, and ServiceUnavailable when none answers within the call options.
+inline constexpr std::size_t kUnitsPerWorker = 1;
 inline constexpr std::size_t kInFlightPerWorker = 2;
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call = {}, int min_chunks = 1);
