@@ -42,6 +42,9 @@ ChildProcess::ChildProcess(std::vector<std::string> argv, std::vector<std::strin
     const std::string kv = *e;
     vars[kv.substr(0, kv.find('='))] = kv;
   }
+  // The child stops when this process dies, even without running a
+  // destructor (dds::install_shutdown_handlers).
+  vars["FLEXMDO_STOP_WITH_PARENT"] = "FLEXMDO_STOP_WITH_PARENT=" + std::to_string(getpid());
   for (const auto& kv : env) vars[kv.substr(0, kv.find('='))] = kv;
   std::vector<std::string> env_strings;
   for (auto& [k, kv] : vars) env_strings.push_back(kv);

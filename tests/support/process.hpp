@@ -2,7 +2,11 @@
 // Child processes for multi-process tests: started with posix_spawn (safe in
 // a process that already runs DDS threads), stdout+stderr captured, always
 // stopped (SIGTERM, then SIGKILL) when the object goes away. Nothing reads
-// standard input: children get /dev/null.
+// standard input: children get /dev/null. A flexmdo service started so also
+// stops when this process dies without running the destructor (a crash, an
+// uncaught exception): FLEXMDO_STOP_WITH_PARENT. The kernel sends it when
+// the thread that started the child ends, so start children from a thread
+// that outlives them (the main thread).
 #include <sys/types.h>
 
 #include <condition_variable>

@@ -1,7 +1,12 @@
 #include "flexmdo/dds/shutdown.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 namespace flexmdo::dds {
 
@@ -17,6 +22,13 @@ void install_shutdown_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  // Started by a test's or benchmark's ChildProcess, which names itself in
+  // FLEXMDO_STOP_WITH_PARENT: SIGTERM when that parent dies, however it
+  // dies, so a crashed test leaves no service behind. Only the direct child
+  // takes it (a grandchild's parent is another process).
+  if (const char* parent = std::getenv("FLEXMDO_STOP_WITH_PARENT")) {
+    if (std::to_string(getppid()) == parent) prctl(PR_SET_PDEATHSIG, SIGTERM);
+  }
 }
 
 bool shutdown_requested() { return g_stop.load(); }

@@ -13,9 +13,11 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 #include <regex>
+#include <thread>
 
 namespace flexmdo {
 namespace {
@@ -288,6 +290,41 @@ TEST(Restart, EveryReplacementOfAKilledWorkerIsHeardAndAnswers) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
     ASSERT_TRUE(client.tracker.live("echo").empty()) << "round " << round << ": the killed worker is still live after 10 s";
+  }
+}
+
+// Whether process `pid` has ended (gone, or a zombie nobody reaped yet).
+bool ended(long pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  const auto close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';
+}
+
+// A service started as ChildProcess starts it stops when its parent dies
+// without a word (SIGKILL: no destructor runs): here the parent is a shell
+// that starts an echo worker the same way (FLEXMDO_STOP_WITH_PARENT naming
+// itself), prints its pid and kills itself. The worker is gone within
+// seconds; one whose variable names another process (a grandchild of the
+// test) keeps serving.
+TEST(Lifetime, AServiceStopsWhenTheProcessThatStartedItDies) {
+  const std::string echo = bin("flexmdo-echo");
+  ChildProcess shell({"/bin/sh", "-c",
+                      "FLEXMDO_STOP_WITH_PARENT=$$ " + echo + " serve > /dev/null 2>&1 & echo \"child $!\"; "
+                      "FLEXMDO_STOP_WITH_PARENT=1 " + echo + " serve > /dev/null 2>&1 & echo \"other $!\"; "
+                      "sleep 2; kill -KILL $$"});
+  ASSERT_TRUE(shell.wait_for_output("other ", 10)) << shell.output();
+  const std::string out = shell.output();
+  const long child = std::stol(out.substr(out.find("child ") + 6));
+  const long other = std::stol(out.substr(out.find("other ") + 6));
+  EXPECT_EQ(shell.wait(10), 128 + SIGKILL);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!ended(child) && elapsed_s(t0) < 10) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_TRUE(ended(child)) << "the worker whose parent died still runs after " << elapsed_s(t0) << " s";
+  EXPECT_FALSE(ended(other)) << "a worker whose variable names another process stopped too";
+  for (long pid : {child, other}) {
+    if (!ended(pid)) kill(static_cast<pid_t>(pid), SIGKILL);
   }
 }
 
