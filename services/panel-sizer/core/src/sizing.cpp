@@ -563,6 +563,7 @@ struct StiffenedSearch {
   struct Candidate {
     Found found;
     StiffenedChoice choice;
+    double shear_ei = 0;  ///< its skin's (shear_ei), for stage 2's bound
   };
 
   // COBYLA on (h, w1, w2) from x for one combination; the end point is
@@ -789,7 +790,8 @@ struct StiffenedSearch {
           const bool growing = found.mass > previous_mass;
           previous_mass = std::min(previous_mass, found.mass);
           loose_best = std::min(loose_best, found.mass);
-          candidates.push_back({found, choice});
+          if (skin_shear_ei < 0) skin_shear_ei = shear_ei(choice);
+          candidates.push_back({found, choice, skin_shear_ei});
           if (growing) break;
         }
       }
@@ -806,7 +808,7 @@ struct StiffenedSearch {
       if (c.found.mass > 1.05 * loose_best) continue;
       // No lighter than the lightest refined one: it cannot be picked.
       const double lightest = best.design.mass_per_area_kg_per_m2;
-      if (so.bound_pruning && std::isfinite(lightest) && lower_bound(c.choice, needs(c.choice, shear_ei(c.choice)), lightest) >= lightest) {
+      if (so.bound_pruning && std::isfinite(lightest) && lower_bound(c.choice, needs(c.choice, c.shear_ei), lightest) >= lightest) {
         continue;
       }
       const auto& g0 = c.found.geometry;
