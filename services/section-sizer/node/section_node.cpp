@@ -216,8 +216,8 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
     // the least so far (longest processing time first); a panel not sized
     // before counts as the costliest known. Every unit is one round trip,
     // which costs the section sizer 0.3 ms of CPU on the cores the workers
-    // share (docs/section.md): four units a worker, handed out as workers
-    // freed up, balanced better but took 10 % longer on two workers.
+    // share (docs/section.md): four units a worker, the last ones handed
+    // out as workers freed up, took 7 to 9 % longer on two workers.
     const std::size_t units = std::min(
         specs.size(), std::max<std::size_t>(kUnitsPerWorker * live_workers(), static_cast<std::size_t>(min_chunks)));
     std::vector<std::size_t> order(specs.size());  // the units' panels, unit by unit
@@ -228,7 +228,9 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       long known = 1;
       for (std::size_t i = 0; i < specs.size(); ++i) {
         const auto it = costs->evaluations.find(specs[i].id);
-        if (it != costs->evaluations.end()) known = std::max(known, predicted[i] = std::max(1L, it->second));
+        if (it == costs->evaluations.end()) continue;
+        predicted[i] = std::max(1L, it->second);
+        known = std::max(known, predicted[i]);
       }
       for (long& p : predicted) p = p < 0 ? known : p;
       std::vector<std::size_t> by_cost(specs.size());
