@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
                   "the request goes to another worker [s]")
         ->check(CLI::Range(0.05, 3600.0));
     s->add_flag("--quiet", o.quiet, "no progress lines");
+    s->add_flag("--one-concept-at-a-time", o.one_concept_at_a_time,
+                "run the concepts' loops one after the other (default: at once, one thread each)");
   };
   o.in_process_options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   auto* run = app.add_subcommand("run", "run the study of a case");

@@ -10,6 +10,7 @@
 //   flexmdo-section-sizer request CASE.yaml --loads LOADS.json --out DIR
 //       a client of a running serve (one request per concept)
 #include "section_node.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/translate/section.hpp"
 
 #include "flexmdo/panel/batch.hpp"
@@ -138,7 +139,10 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
             p.study_id(req.header().study_id());
             p.outer_iteration(req.header().outer_iteration());
             p.discipline("section-sizer");
-            p.phase(progress_phase(s));
+            // "<concept>: section N: ...", as the orchestrator's own samples
+            // name their concept: a study's concepts run at once.
+            p.phase(std::string(domain::concept_name(translate::from_idl(req.concept(), "SectionRequest.concept"))) +
+                    ": " + progress_phase(s));
             p.sections_done(s.index);
             p.sections_total(-1);
             p.elapsed_s(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -8,6 +8,9 @@
 //
 //   flexmdo-bench-study [--case CASE.yaml] [--concept sandwich|stiffened]
 //                       [--rows in-process,dds1,dds2,dashboard,secure] [--repeat N]
+// The concepts' loops run at once (StudySettings::concepts_at_once); the
+// rows in-process-serial and dds2-serial (not run unless named) run them
+// one after the other.
 // --repeat runs the rows N times in turn (A, B, A, B...): on a VM whose speed
 // drifts, the with/without comparisons are then taken side by side.
 #include "orchestrator_node.hpp"
@@ -77,7 +80,7 @@ int main(int argc, char** argv) {
   const unsigned threads = std::max(2u, std::thread::hardware_concurrency());
   std::printf("flexmdo-bench-study: %s%s, %u hardware threads\n\n", case_path.c_str(),
               concept.empty() ? "" : (" (" + concept + " only)").c_str(), threads);
-  std::printf("%-22s %9s %8s %8s %7s %10s %10s %9s  %s\n", "disciplines", "wall [s]", "loads", "reused", "steps",
+  std::printf("%-42s %9s %8s %8s %7s %10s %10s %9s  %s\n", "disciplines", "wall [s]", "loads", "reused", "steps",
               "panels", "iterations", "vs local", "verdict");
   nlohmann::json runs = nlohmann::json::array();
   double local_s = 0;
@@ -86,20 +89,24 @@ int main(int argc, char** argv) {
       std::system((std::string(FLEXMDO_SOURCE_DIR) + "/deploy/security init " + sec + " >/dev/null").c_str()) == 0;
   const std::string secure_files = std::string(FLEXMDO_SOURCE_DIR) + "/deploy/profiles/qos.xml:" + sec + "/profiles.xml";
   // (panel workers, DDS Security, a dashboard with one browser's event stream)
-  std::vector<std::tuple<int, bool, bool>> rows_plan;
-  if (wanted("in-process")) rows_plan.push_back({0, false, false});
-  if (wanted("dds1")) rows_plan.push_back({1, false, false});
-  if (wanted("dds2")) rows_plan.push_back({2, false, false});
-  if (wanted("dashboard")) rows_plan.push_back({2, false, true});
-  if (wanted("secure") && have_security) rows_plan.push_back({2, true, false});
+  // (panel workers, DDS Security, a dashboard, the concepts one after the other)
+  std::vector<std::tuple<int, bool, bool, bool>> rows_plan;
+  if (wanted("in-process")) rows_plan.push_back({0, false, false, false});
+  if (wanted("in-process-serial")) rows_plan.push_back({0, false, false, true});
+  if (wanted("dds1")) rows_plan.push_back({1, false, false, false});
+  if (wanted("dds2")) rows_plan.push_back({2, false, false, false});
+  if (wanted("dds2-serial")) rows_plan.push_back({2, false, false, true});
+  if (wanted("dashboard")) rows_plan.push_back({2, false, true, false});
+  if (wanted("secure") && have_security) rows_plan.push_back({2, true, false, false});
   if (rows_plan.empty()) {
-    std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, dds1, dds2, dashboard, secure\n",
+    std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, in-process-serial, dds1, dds2, "
+                 "dds2-serial, dashboard, secure\n",
                  rows.c_str());
     return 2;
   }
-  std::vector<std::tuple<int, bool, bool>> plan;
+  std::vector<std::tuple<int, bool, bool, bool>> plan;
   for (int k = 0; k < repeat; ++k) plan.insert(plan.end(), rows_plan.begin(), rows_plan.end());
-  for (const auto& [workers, secure, dashboard] : plan) {
+  for (const auto& [workers, secure, dashboard, serial] : plan) {
     std::vector<std::unique_ptr<testing::ChildProcess>> services;
     std::vector<std::string> service_names;
     RunOptions o;
@@ -168,10 +175,11 @@ int main(int argc, char** argv) {
     StudySettings s;
     s.study_dir = o.study_dir;
     s.print = false;
+    s.concepts_at_once = !serial;
     const StudyResult r = run_study(c, s, *d);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double dashboard_cpu_during_s = dashboard ? testing::cpu_seconds(dash->pid()) - dashboard_cpu_before_s : 0.0;
-    if (workers == 0) local_s = wall;
+    if (workers == 0 && !serial) local_s = wall;
     std::string iterations, verdicts;
     for (const auto& cs : r.concepts) {
       iterations += (iterations.empty() ? "" : "+") + std::to_string(cs.iterations.size());
@@ -182,6 +190,7 @@ int main(int argc, char** argv) {
                                     : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
                                           " panel sizer" + (workers > 1 ? "s" : "");
     nlohmann::json dashboard_stats;
+    if (serial) name += ", one concept at a time";
     if (dashboard) {
       name += " + dashboard";
       std::this_thread::sleep_for(std::chrono::seconds(1));  // the last samples reach it
@@ -194,11 +203,11 @@ int main(int argc, char** argv) {
       dashboard_stats["event_stream_bytes"] = event_bytes.load();
       dash->stop();
     }
-    std::printf("%-22s %9.2f %8d %8d %7d %10llu %10s %9.3f  %s\n", name.c_str(), wall, k.loads_calls, k.loads_reused,
+    std::printf("%-42s %9.2f %8d %8d %7d %10llu %10s %9.3f  %s\n", name.c_str(), wall, k.loads_calls, k.loads_reused,
                 k.steps_computed, static_cast<unsigned long long>(k.panels_sized), iterations.c_str(),
                 local_s > 0 ? wall / local_s : std::nan(""), verdicts.c_str());
     if (dashboard) {
-      std::printf("%22s the dashboard: %s samples, %.2f s of CPU during the study (%.2f %% of its wall time on "
+      std::printf("%42s the dashboard: %s samples, %.2f s of CPU during the study (%.2f %% of its wall time on "
                   "one core, %.2f %% of the machine's %u), %.2f s in all with joining the domain, %.1f MB streamed\n",
                   "", dashboard_stats["samples"].dump().c_str(), dashboard_cpu_during_s,
                   100 * dashboard_cpu_during_s / wall, 100 * dashboard_cpu_during_s / (wall * threads), threads,
@@ -218,9 +227,9 @@ int main(int argc, char** argv) {
     for (const auto& [who, mib] : memory.items()) {
       memory_line += (memory_line.empty() ? "" : ", ") + who + " " + std::to_string(static_cast<int>(mib.get<double>() + 0.5)) + " MiB";
     }
-    std::printf("%22s peak memory: %s\n", "", memory_line.c_str());
+    std::printf("%42s peak memory: %s\n", "", memory_line.c_str());
     std::fflush(stdout);
-    runs.push_back({{"disciplines", name}, {"dashboard", dashboard_stats}, {"peak_memory_mib", memory}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"wall_time_s", wall},
+    runs.push_back({{"disciplines", name}, {"dashboard", dashboard_stats}, {"peak_memory_mib", memory}, {"panel_sizer_workers", workers}, {"dds_security", secure}, {"concepts_at_once", !serial}, {"wall_time_s", wall},
                     {"loads_calls", k.loads_calls}, {"loads_reused", k.loads_reused},
                     {"steps_computed", k.steps_computed}, {"panels_sized", k.panels_sized},
                     {"ratio_to_in_process", local_s > 0 ? wall / local_s : 0.0}, {"verdict", verdict_name(r.verdict())},

@@ -31,6 +31,16 @@ inline std::string write_example_case(const std::string& dir, const std::string&
   return path;
 }
 
+/// The example's two concepts on a coarse pitch search (Lmin 0.8 m, three
+/// pitches a scan, no refinement, two stiffness sets a section): both
+/// closed loops converge in about two seconds in-process (2-core VM).
+inline std::string write_two_concept_case(const std::string& dir) {
+  return write_example_case(dir, "  concepts: [sandwich, stiffened]\n  structural_mass_in_beam_kg: 100\n",
+                            "\n  min_frame_pitch_m: 0.1\n",
+                            "\n  min_frame_pitch_m: 0.8\n"
+                            "  search: {scan_points: 3, refine_evaluations: 0, max_stiffness_iterations: 2}\n");
+}
+
 /// DIR/case.in.yaml: examples/stick-aircraft.yaml (the Nastran aircraft)
 /// with its `study:` replaced by `study`, naming its deck where it is.
 inline std::string write_stick_case(const std::string& dir, const std::string& study) {

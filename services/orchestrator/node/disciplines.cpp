@@ -8,11 +8,14 @@
 #include "flexmdo/dds/request_reply.hpp"
 #include "flexmdo/dds/status.hpp"
 #include "flexmdo/dds/topics.hpp"
+#include "flexmdo/translate/idl.hpp"
 #include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <chrono>
 #include <future>
+#include <list>
+#include <mutex>
 #include <thread>
 #include <unistd.h>
 
@@ -47,16 +50,16 @@ class InProcess final : public Disciplines {
     });
   }
 
-  SectionDesign sections(const SectionRequest& request) override {
+  SectionDesign sections(const SectionRequest& request, const SectionListener& listener) override {
     return serve_in_process<SectionRequest, SectionDesign>(
-        request, "section-sizer", "flexmdo-section-sizer", [this](const auto& req, auto& rep) {
+        request, "section-sizer", "flexmdo-section-sizer", [&](const auto& req, auto& rep) {
           section::handle_request(
               req, rep,
               [this](domain::PanelConcept concept, double safety_factor) {
                 return panel::batch_sizer(concept, safety_factor, options_.threads);
               },
               [&](const section::SectionResult& s) {
-                if (listener_) listener_(s.index, section::progress_phase(s));
+                if (listener) listener(s.index, section::progress_phase(s));
               });
         });
   }
@@ -69,11 +72,9 @@ class InProcess final : public Disciplines {
 
   void progress(const StudyProgress&) override {}
   void summary(const StudySummary&) override {}
-  void on_section(SectionListener listener) override { listener_ = std::move(listener); }
 
  private:
   InProcessOptions options_;
-  SectionListener listener_;
 };
 
 class OverDds final : public Disciplines {
@@ -94,25 +95,32 @@ class OverDds final : public Disciplines {
 
   LoadsReply loads(const LoadsRequest& request) override { return loads_.call(request, call(options_.loads_timeout_s)); }
 
-  SectionDesign sections(const SectionRequest& request) override {
-    auto reply = sections_.call_async(request, call(options_.section_timeout_s));
-    // The section sizer publishes a progress sample per section designed.
-    auto drain = [&] {
-      while (auto p = progress_reader_.take_data(0.0)) {
-        // Only the sizer's own samples (section::progress_phase), not the
-        // orchestrator's (same topic and key).
-        if (listener_ && p->discipline() == "section-sizer" && p->phase().rfind("section ", 0) == 0 &&
-            p->study_id() == request.header().study_id() &&
-            p->outer_iteration() == request.header().outer_iteration()) {
-          listener_(static_cast<int>(p->sections_done()), p->phase());
-        }
+  SectionDesign sections(const SectionRequest& request, const SectionListener& listener) override {
+    // The section sizer publishes a progress sample per section designed,
+    // its phase "<concept>: section N: ..." (section::progress_phase). Every
+    // call in flight takes the samples of every other (one reader), so each
+    // goes to the listener of its concept and outer iteration.
+    const std::string concept = domain::concept_name(translate::from_idl(request.concept(), "SectionRequest.concept"));
+    const Route route{request.header().study_id(), request.header().outer_iteration(), concept, listener};
+    std::list<Route>::iterator mine;
+    {
+      std::lock_guard<std::mutex> lock(routes_mutex_);
+      mine = routes_.insert(routes_.end(), route);
+    }
+    struct Unroute {
+      OverDds& self;
+      std::list<Route>::iterator mine;
+      ~Unroute() {
+        std::lock_guard<std::mutex> lock(self.routes_mutex_);
+        self.routes_.erase(mine);
       }
-    };
-    while (reply.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) drain();
+    } unroute{*this, mine};
+    auto reply = sections_.call_async(request, call(options_.section_timeout_s));
+    while (reply.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) drain_progress();
     auto design = reply.get();
     // The last samples may arrive just after the reply (another writer).
     for (int i = 0; i < 5; ++i) {
-      drain();
+      drain_progress();
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     return design;
@@ -136,9 +144,50 @@ class OverDds final : public Disciplines {
       // Like progress: for dashboards; never stops the study.
     }
   }
-  void on_section(SectionListener listener) override { listener_ = std::move(listener); }
 
  private:
+  // A sections() call in flight: whose per-section samples go to `listener`.
+  struct Route {
+    std::string study_id;
+    int outer_iteration = 0;
+    std::string concept;
+    SectionListener listener;
+  };
+
+  // The section sizer's samples taken so far, each to the listener of its
+  // study, iteration and concept. A sample without a concept (a sizer that
+  // writes "section N: ..." alone) goes to the one call of its study and
+  // iteration, when there is one.
+  void drain_progress() {
+    std::lock_guard<std::mutex> drain(drain_mutex_);
+    while (auto p = progress_reader_.take_data(0.0)) {
+      // Only the sizer's own samples, not the orchestrator's (same topic and key).
+      if (p->discipline() != "section-sizer") continue;
+      const std::string& phase = p->phase();
+      std::string concept, text = phase;
+      const auto colon = phase.find(": section ");
+      if (colon != std::string::npos) {
+        concept = phase.substr(0, colon);
+        text = phase.substr(colon + 2);
+      } else if (phase.rfind("section ", 0) != 0) {
+        continue;
+      }
+      SectionListener to;
+      {
+        std::lock_guard<std::mutex> lock(routes_mutex_);
+        int matches = 0;
+        for (const Route& r : routes_) {
+          if (r.study_id != p->study_id() || r.outer_iteration != p->outer_iteration()) continue;
+          if (!concept.empty() && r.concept != concept) continue;
+          ++matches;
+          to = r.listener;
+        }
+        if (matches != 1) continue;
+      }
+      if (to) to(static_cast<int>(p->sections_done()), text);
+    }
+  }
+
   dds::CallOptions call(double timeout_s) const {
     dds::CallOptions c;
     c.timeout_s = timeout_s;
@@ -157,7 +206,9 @@ class OverDds final : public Disciplines {
   dds::Writer<StudyProgressPubSubType> progress_writer_;
   dds::Reader<StudyProgressPubSubType> progress_reader_;
   dds::Writer<StudySummaryPubSubType> summary_writer_;
-  SectionListener listener_;
+  std::mutex drain_mutex_;   // one drain at a time
+  std::mutex routes_mutex_;  // routes_
+  std::list<Route> routes_;
 };
 
 }  // namespace

@@ -29,17 +29,19 @@ class Disciplines {
   /// REPLY_INVALID_REQUEST or REPLY_FAILED with the service's message;
   /// throws dds::ServiceUnavailable when nobody served the request.
   virtual flexmdo::LoadsReply loads(const flexmdo::LoadsRequest& request) = 0;
-  virtual flexmdo::SectionDesign sections(const flexmdo::SectionRequest& request) = 0;
+  /// Called while sections() runs, as each section is designed: how many
+  /// are done and section::progress_phase of the last one. It may be called
+  /// from another thread than the caller's (over DDS).
+  using SectionListener = std::function<void(int sections_done, const std::string& phase)>;
+  /// Safe to call from several threads at once (one per concept, each with
+  /// its own listener), as are loads() and condense().
+  virtual flexmdo::SectionDesign sections(const flexmdo::SectionRequest& request, const SectionListener& listener) = 0;
   virtual flexmdo::CondensationReply condense(const flexmdo::CondensationRequest& request) = 0;
   /// Publishes the study's progress (DDS: on flexmdo/study/progress).
   virtual void progress(const flexmdo::StudyProgress& progress) = 0;
   /// Publishes the study's history so far (DDS: on flexmdo/study/summary;
   /// in-process: nowhere).
   virtual void summary(const flexmdo::StudySummary& summary) = 0;
-  /// Called while sections() runs, as each section is designed: how many
-  /// are done and section::progress_phase of the last one.
-  using SectionListener = std::function<void(int sections_done, const std::string& phase)>;
-  virtual void on_section(SectionListener listener) = 0;
 };
 
 struct InProcessOptions {

@@ -34,6 +34,7 @@ StudyResult study(const RunOptions& o, Disciplines& disciplines) {
   s.study_id = o.study_id;
   s.resume = o.resume;
   s.print = !o.quiet;
+  s.concepts_at_once = !o.one_concept_at_a_time;
   StudyResult r = run_study(c, s, disciplines);
   write_study_outputs(c, s, r);
   return r;

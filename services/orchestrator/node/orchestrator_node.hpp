@@ -15,6 +15,7 @@ struct RunOptions {
   bool resume = false;
   bool in_process = false;
   bool quiet = false;
+  bool one_concept_at_a_time = false;  ///< StudySettings::concepts_at_once = false
   InProcessOptions in_process_options;
   DdsDisciplineOptions dds;
   /// serve: progress period and handler deadline (a whole study is one request).

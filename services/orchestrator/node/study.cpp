@@ -20,6 +20,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -177,13 +180,26 @@ class Loop {
   Loop(const StudyCase& c, const StudySettings& s, Disciplines& d, StudyRecord& record, StudyResult& result)
       : case_(c), settings_(s), disciplines_(d), record_(record), result_(result) {}
 
-  /// Runs one concept's loop into `out` (what was computed stays there when it throws).
+  /// Runs one concept's loop into `out` (what was computed stays there when
+  /// it throws; it is then marked failed, naming the error).
   void run_concept(const section::SectionOptions& run, ConceptStudy& out);
 
  private:
+  void run_concept(const section::SectionOptions& run, ConceptStudy& out, std::unique_lock<std::mutex>& lock);
+  // f() with mutex_ released: work on this concept's own data only.
+  template <class F>
+  auto unlocked(std::unique_lock<std::mutex>& lock, F&& f) {
+    lock.unlock();
+    struct Relock {
+      std::unique_lock<std::mutex>& lock;
+      ~Relock() { lock.lock(); }
+    } relock{lock};
+    return f();
+  }
   // One concept's loop state across its iterations, and the values one
   // iteration's steps hand each other.
   struct ConceptState {
+    std::unique_lock<std::mutex>* lock = nullptr;  // on mutex_, held by this concept's thread
     loads::MatrixOverride own;           // the aft fuselage as the beam model has it
     std::vector<int> heave_rows;         // its TZ rows (the non-structural mass is added there)
     std::vector<int> tip_rows;           // the tip's TY, TZ, RX (the loads reuse watches their stiffness)
@@ -214,10 +230,15 @@ class Loop {
 
   // A step: taken from the record when its request was completed before,
   // otherwise computed and recorded. `source` says which.
+  // Called with mutex_ held; released while the discipline computes. A
+  // request another concept has in flight is waited for, not sent twice.
   template <class ReqPS, class RepPS, class Call>
   typename RepPS::type step(const std::string& discipline, const std::string& concept, int iteration,
-                            const typename ReqPS::type& request, Call&& call, nlohmann::json& entry) {
+                            const typename ReqPS::type& request, Call&& call, nlohmann::json& entry,
+                            std::unique_lock<std::mutex>& lock) {
     const std::uint64_t hash = request_hash<ReqPS>(request);
+    const std::string key = discipline + std::to_string(hash);
+    step_done_.wait(lock, [&] { return in_flight_.count(key) == 0; });
     if (auto recorded = record_.find(discipline, hash)) {
       const bool repeat = session_.count(discipline + std::to_string(hash)) != 0;
       (repeat ? result_.counters.steps_repeated : result_.counters.steps_recorded)++;
@@ -227,8 +248,17 @@ class Loop {
       entry["wall_time_s"] = recorded->wall_time_s;
       return from_cdr<RepPS>(recorded->reply, discipline + " reply of " + of);
     }
+    in_flight_.insert(key);
+    struct Landed {  // however the call ends, the key leaves in_flight_ (under the lock)
+      Loop& loop;
+      const std::string& key;
+      ~Landed() {
+        loop.in_flight_.erase(key);
+        loop.step_done_.notify_all();
+      }
+    } landed{*this, key};
     const Clock clock;
-    typename RepPS::type reply = call(request);
+    typename RepPS::type reply = unlocked(lock, [&] { return call(request); });
     const double seconds = clock.elapsed_s();
     entry["source"] = "computed";
     entry["served_by"] = served_by(reply.header());
@@ -245,14 +275,16 @@ class Loop {
       r.served_by = served_by(reply.header());
       r.wall_time_s = seconds;
       record_.add(r);
-      session_.insert(discipline + std::to_string(hash));
+      session_.insert(key);
     }
     return reply;
   }
 
   // A progress line on the terminal and, when `publish`, a StudyProgress sample.
+  // Any thread, with or without mutex_.
   void say(const std::string& concept, int iteration, const std::string& discipline, const std::string& text,
            int sections_done = 0, bool publish = true) {
+    std::lock_guard<std::mutex> said(say_mutex_);
     if (settings_.print) {
       std::printf("[%7.1f s] %-9s it %d  %-13s %s\n", clock_.elapsed_s(), concept.c_str(), iteration + 1,
                   discipline.c_str(), text.c_str());
@@ -286,6 +318,13 @@ class Loop {
   StudyResult& result_;
   std::set<std::string> session_;
   Clock clock_;
+  // The concepts' loops run at once, one thread each (StudySettings::
+  // concepts_at_once). mutex_ guards everything here and every concept's
+  // ConceptStudy; a loop holds it except while a discipline computes.
+  std::mutex mutex_;
+  std::condition_variable step_done_;
+  std::set<std::string> in_flight_;  // steps being computed (discipline + hash)
+  std::mutex say_mutex_;             // the terminal and the progress topic
   /// Per concept (result_.concepts' order), per iteration: the section
   /// layout designed in it, for the study summary.
   std::vector<std::vector<std::vector<flexmdo::SectionSummary>>> layouts_;
@@ -297,11 +336,34 @@ class Loop {
 };
 
 void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
+  std::unique_lock<std::mutex> lock(mutex_);
   out.concept = section::concept_name(run.concept);
+  try {
+    run_concept(run, out, lock);
+  } catch (const std::exception& e) {
+    // A service missing, a bad reply...: this concept fails, naming it;
+    // what it computed stays in results.json and the study record.
+    out.verdict = Verdict::Failed;
+    out.message = e.what();
+    // The step that failed left its member empty (null): drop it, so the
+    // outputs see only what was computed.
+    for (auto& it : out.iterations) {
+      for (auto m = it.begin(); m != it.end();) m = m->is_null() ? it.erase(m) : std::next(m);
+    }
+    if (settings_.print) {
+      std::lock_guard<std::mutex> said(say_mutex_);
+      std::printf("  %s: FAILED: %s\n", out.concept.c_str(), e.what());
+      std::fflush(stdout);
+    }
+  }
+}
+
+void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out, std::unique_lock<std::mutex>& lock) {
   ConceptState s;
+  s.lock = &lock;
   // The aft fuselage as the beam model has it: the first loads call, and the
   // non-structural mass the condensed structure is added to.
-  s.own = loads::LinearModel(case_.aircraft).aft_fuselage_matrices();
+  s.own = unlocked(lock, [&] { return loads::LinearModel(case_.aircraft).aft_fuselage_matrices(); });
   for (std::size_t i = 0; i < s.own.labels.size(); ++i) {
     if (s.own.labels[i].kind == loads::DofKind::TranslationZ) s.heave_rows.push_back(static_cast<int>(i));
   }
@@ -316,7 +378,7 @@ void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
   }
   s.aircraft = case_.aircraft;   // the aircraft the next loads call gets
   s.used_stiffness = s.own.stiffness;
-  s.used_frequencies = elastic_frequencies_hz(s.aircraft);
+  s.used_frequencies = unlocked(lock, [&] { return elastic_frequencies_hz(s.aircraft); });
   for (int k = 0; k < case_.options.max_iterations; ++k) {
     const Clock iteration_clock;
     out.iterations.push_back({{"iteration", k + 1}});
@@ -420,7 +482,7 @@ bool Loop::loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json&
                                  (s.aircraft.aft_fuselage_override ? s.aircraft.aft_fuselage_override->source
                                                                  : std::string("beam sections")) + ")");
     s.loads = step<LoadsRequestPubSubType, LoadsReplyPubSubType>(
-        "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"]);
+        "loads", concept, k, request, [&](const auto& r) { return disciplines_.loads(r); }, it["loads"], *s.lock);
     if (it["loads"]["source"].get<std::string>().rfind("repeat", 0) != 0) ++result_.counters.loads_calls;
     s.loads_iteration = k;
     if (s.loads.status().code() != REPLY_OK) {
@@ -471,12 +533,12 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   }
   srequest.header(header(k));
   // The sizer's per-section progress (over DDS it is on the topic already).
-  disciplines_.on_section([&](int done, const std::string& phase) {
+  const Disciplines::SectionListener listener = [&](int done, const std::string& phase) {
     say(concept, k, "section-sizer", phase, done, disciplines_.transport() != "dds");
-  });
+  };
   s.design = step<SectionRequestPubSubType, SectionDesignPubSubType>(
-      "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r); }, it["sections"]);
-  disciplines_.on_section({});
+      "section-sizer", concept, k, srequest, [&](const auto& r) { return disciplines_.sections(r, listener); },
+      it["sections"], *s.lock);
   if (s.design.status().code() != REPLY_OK && s.design.status().code() != REPLY_INFEASIBLE) {
     return fail(out, Verdict::Failed, "the section sizer answered " + code_name(s.design.status().code()) + ": " +
                                      s.design.status().message());
@@ -525,7 +587,7 @@ bool Loop::condensation_step(ConceptState& s, ConceptStudy& out, int k, nlohmann
   say(concept, k, "condensation", "condensing " + std::to_string(s.design.sections().size()) + " sections");
   const flexmdo::CondensationReply cond = step<CondensationRequestPubSubType, CondensationReplyPubSubType>(
       "condensation", concept, k, crequest, [&](const auto& r) { return disciplines_.condense(r); },
-      it["condensation"]);
+      it["condensation"], *s.lock);
   if (cond.status().code() != REPLY_OK) {
     return fail(out, Verdict::Failed, "the condensation service answered " + code_name(cond.status().code()) + ": " +
                                      cond.status().message());
@@ -608,7 +670,7 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
     ov.labels = s.own.labels;
     ov.mass = s.mass_for_loads;
     candidate.aft_fuselage_override = ov;
-    candidate_frequencies = elastic_frequencies_hz(candidate);
+    candidate_frequencies = unlocked(*s.lock, [&] { return elastic_frequencies_hz(candidate); });
     const StructureChange change = structure_change(s.used_frequencies, candidate_frequencies, s.used_stiffness,
                                                     s.condensed.stiffness, case_.options.frequency_count, s.tip_rows);
     outcome.structure_change = change.change();
@@ -709,24 +771,21 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
     std::fflush(stdout);
   }
   Loop loop(c, s, disciplines, record, result);
-  for (const auto& run : c.sections.runs) {
-    result.concepts.emplace_back();
-    ConceptStudy& cs = result.concepts.back();
-    cs.concept = section::concept_name(run.concept);
-    try {
-      loop.run_concept(run, cs);
-    } catch (const std::exception& e) {
-      // A service missing, a bad reply...: this concept fails, naming it;
-      // what it computed stays in results.json and the study record.
-      cs.verdict = Verdict::Failed;
-      cs.message = e.what();
-      // The step that failed left its member empty (null): drop it, so the
-      // outputs see only what was computed.
-      for (auto& it : cs.iterations) {
-        for (auto m = it.begin(); m != it.end();) m = m->is_null() ? it.erase(m) : std::next(m);
-      }
-      if (s.print) std::printf("  %s: FAILED: %s\n", cs.concept.c_str(), e.what());
+  // Every concept's entry exists before any loop starts (they refer to them).
+  result.concepts.resize(c.sections.runs.size());
+  for (std::size_t i = 0; i < c.sections.runs.size(); ++i) {
+    result.concepts[i].concept = section::concept_name(c.sections.runs[i].concept);
+  }
+  if (s.concepts_at_once && c.sections.runs.size() > 1) {
+    // One thread a concept: while one waits for its loads or condensation,
+    // the other's section loop runs (docs/orchestrator.md).
+    std::vector<std::thread> loops;
+    for (std::size_t i = 0; i < c.sections.runs.size(); ++i) {
+      loops.emplace_back([&, i] { loop.run_concept(c.sections.runs[i], result.concepts[i]); });
     }
+    for (auto& t : loops) t.join();
+  } else {
+    for (std::size_t i = 0; i < c.sections.runs.size(); ++i) loop.run_concept(c.sections.runs[i], result.concepts[i]);
   }
   result.wall_time_s = clock.elapsed_s();
   // results.json

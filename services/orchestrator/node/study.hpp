@@ -47,6 +47,10 @@ struct StudySettings {
   std::string study_id;  ///< default: the study folder's name
   bool resume = false;   ///< false: the folder must not hold a study yet
   bool print = true;     ///< progress lines on stdout
+  /// The concepts' loops at once, one thread each (their steps are
+  /// independent; a request both make, such as the first loads, is computed
+  /// once). false: one concept after the other, in the case's order.
+  bool concepts_at_once = true;
 };
 
 /// One concept's closed loop.

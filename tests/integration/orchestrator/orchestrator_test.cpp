@@ -110,6 +110,30 @@ TEST_F(StudyOverDds, ConvergesLikeInProcessAndAMonitorStartedMidRunSeesTheLoads)
   EXPECT_TRUE(fs::exists(out + "/report.html"));
 }
 
+// Both concepts at once over DDS, every service its own process: the
+// in-process study's numbers, and each section sizer's progress sample
+// shown under its own concept (the sandwich has one section an iteration).
+TEST(StudyOverDdsTwoConcepts, ConceptsAtOnceGiveTheInProcessStudy) {
+  const std::string dir = temp_dir("two-concepts");
+  const std::string case_path = flexmdo::testing::write_two_concept_case(dir);
+  ChildProcess local({bin("flexmdo-orchestrator"), "run", case_path, "--out", dir + "/in-process", "--in-process",
+                      "--quiet"});
+  ASSERT_EQ(local.wait(120), 0) << local.output();
+  Services services;
+  ChildProcess o = orchestrator({"run", case_path, "--out", dir + "/dds"});
+  ASSERT_EQ(o.wait(180), 0) << o.output() << services.outputs();
+  const auto r = results(dir + "/dds");
+  EXPECT_EQ(r["verdict"], "converged") << o.output();
+  ASSERT_EQ(r["concepts"].size(), 2u);
+  expect_same_design(results(dir + "/in-process"), r);
+  EXPECT_EQ(r["counters"]["steps_repeated"], 1);
+  const std::string out = o.output();
+  EXPECT_NE(out.find("  section-sizer section 1:"), std::string::npos) << out;
+  EXPECT_EQ(out.find("sandwich  it 1  section-sizer section 2:"), std::string::npos) << out;
+  EXPECT_EQ(out.find("sandwich  it 2  section-sizer section 2:"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
 TEST_F(StudyOverDds, KilledOrchestratorResumesToTheSameDesign) {
   Services services;
   const std::string out = dir_ + "/killed";

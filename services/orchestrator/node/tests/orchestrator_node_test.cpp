@@ -16,7 +16,9 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <atomic>
 #include <cstdlib>
+#include <mutex>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -45,6 +47,54 @@ std::string sandwich_case(const std::string& dir, const std::string& study_keys)
   std::ofstream(path) << text;
   return path;
 }
+
+// Disciplines that count the calls in flight at once (of any discipline),
+// and the per-section progress each concept's listener got.
+class Counting final : public Disciplines {
+  template <class F>
+  auto counted(F&& f) {
+    const int now = ++in_flight_;
+    for (int m = most_; now > m && !most_.compare_exchange_weak(m, now);) {}
+    struct Down {
+      std::atomic<int>& n;
+      ~Down() { --n; }
+    } down{in_flight_};
+    return f();
+  }
+
+ public:
+  Counting() : inner_(in_process_disciplines({2, flexmdo::condensation::Implementation::Shell})) {}
+  std::string transport() const override { return inner_->transport(); }
+  flexmdo::LoadsReply loads(const flexmdo::LoadsRequest& r) override { return counted([&] { return inner_->loads(r); }); }
+  flexmdo::SectionDesign sections(const flexmdo::SectionRequest& r, const SectionListener& listener) override {
+    const std::string concept = r.concept() == flexmdo::CONCEPT_FOAM_FILLED_STIFFENED ? "stiffened" : "sandwich";
+    return counted([&] {
+      return inner_->sections(r, [&](int done, const std::string& phase) {
+        {
+          std::lock_guard<std::mutex> lock(mutex_);
+          progress_[concept].push_back(phase);
+        }
+        listener(done, phase);
+      });
+    });
+  }
+  flexmdo::CondensationReply condense(const flexmdo::CondensationRequest& r) override {
+    return counted([&] { return inner_->condense(r); });
+  }
+  void progress(const flexmdo::StudyProgress& p) override { inner_->progress(p); }
+  void summary(const flexmdo::StudySummary& s) override { inner_->summary(s); }
+  int most_in_flight() const { return most_; }
+  std::map<std::string, std::vector<std::string>> progress_lines() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return progress_;
+  }
+
+ private:
+  std::unique_ptr<Disciplines> inner_;
+  std::atomic<int> in_flight_{0}, most_{0};
+  mutable std::mutex mutex_;
+  std::map<std::string, std::vector<std::string>> progress_;
+};
 
 StudyResult run(const std::string& case_path, const std::string& dir, bool resume = false) {
   const StudyCase c = read_study_case(case_path);
@@ -289,6 +339,57 @@ TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
   // A resume with another case refuses.
   std::ofstream(dir + "/changed.yaml") << flexmdo::read_text_file(case_path) << "\n# changed\n";
   EXPECT_THROW(run(dir + "/changed.yaml", dir + "/full", true), flexmdo::InvalidInput);
+}
+
+// The concepts' loops at once: every number of results.json as one concept
+// after the other, the first loads (the same request for both) computed
+// once, the calls really in flight together, each concept's per-section
+// progress its own.
+TEST(Study, ConceptsAtOnceGiveTheSameStudyAsOneAfterTheOther) {
+  const std::string dir = temp_dir("at-once");
+  const StudyCase c = read_study_case(flexmdo::testing::write_two_concept_case(dir));
+  ASSERT_EQ(c.sections.runs.size(), 2u);
+  auto study = [&](bool at_once, Counting& d) {
+    StudySettings s;
+    s.study_dir = dir + (at_once ? "/at-once" : "/serial");
+    s.print = false;
+    s.concepts_at_once = at_once;
+    return run_study(c, s, d);
+  };
+  Counting serial_d, at_once_d;
+  const StudyResult serial = study(false, serial_d);
+  const StudyResult at_once = study(true, at_once_d);
+  ASSERT_EQ(serial.concepts.size(), 2u);
+  for (const auto& cs : serial.concepts) EXPECT_EQ(cs.verdict, Verdict::Converged) << cs.concept << ": " << cs.message;
+  EXPECT_EQ(serial_d.most_in_flight(), 1);
+  EXPECT_EQ(at_once_d.most_in_flight(), 2);
+  // The same study: only which concept computed the shared first loads (and
+  // so the order of the record's rows) may differ.
+  expect_same_design(serial.results, at_once.results);
+  EXPECT_EQ(at_once.counters.loads_calls, serial.counters.loads_calls);
+  EXPECT_EQ(at_once.counters.steps_computed, serial.counters.steps_computed);
+  EXPECT_EQ(at_once.counters.steps_repeated, 1);
+  EXPECT_EQ(at_once.counters.panels_sized, serial.counters.panels_sized);
+  int repeats = 0;
+  for (const auto& cs : at_once.concepts) {
+    const std::string source = cs.iterations.at(0)["loads"]["source"].get<std::string>();
+    repeats += source.rfind("repeat of ", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(repeats, 1);
+  // Each listener heard its own concept's sections: the sandwich one
+  // section an iteration, the stiffened concept its whole layout.
+  const auto lines = at_once_d.progress_lines();
+  ASSERT_EQ(lines.count("sandwich"), 1u);
+  ASSERT_EQ(lines.count("stiffened"), 1u);
+  std::size_t stiffened_sections = 0, sandwich_sections = 0;
+  for (const auto& cs : at_once.concepts) {
+    for (const auto& it : cs.iterations) {
+      (cs.concept == "sandwich" ? sandwich_sections : stiffened_sections) += it["sections"]["count"].get<std::size_t>();
+    }
+  }
+  EXPECT_EQ(lines.at("sandwich").size(), sandwich_sections);
+  EXPECT_EQ(lines.at("stiffened").size(), stiffened_sections);
+  EXPECT_GT(stiffened_sections, 3 * sandwich_sections);
 }
 
 TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
