@@ -901,8 +901,12 @@ void dynamic_loads(const LinearModel& model, const StateSpace& ss, const TrimRes
     if (!elastic || model.stations()[st].by_force_summation) summed.push_back(st);
   }
   if (elastic) {
+    // The spring loads depend on the displacement states alone (state_space
+    // leaves the other columns of load_output zero): the product over those
+    // columns only, half the work, the same sums (a term 0 * x adds nothing).
+    const Eigen::Index nd = ss.displacement_states;
     dyn.resize(ss.load_output.rows(), r.states.cols());
-    dyn.noalias() = ss.load_output * r.states;
+    dyn.noalias() = ss.load_output.leftCols(nd) * r.states.topRows(nd);
   } else {
     dyn.resize(6 * nst, r.states.cols());
   }
@@ -958,26 +962,34 @@ void reduce(StationEnvelope& e, const LoadVector& total, int gust, double t, dou
 // instant in time order finds (strict comparisons: the same point, bit for
 // bit), in one pass over dyn instead of a call per station and instant.
 void reduce_gust(std::vector<StationEnvelope>& envelopes, const std::vector<LoadVector>& static_loads,
-                 const MatrixXd& dyn, int gust, const std::vector<double>& time_s, double gust_end_s,
+                 const MatrixXd& dyn, double sign, int gust, const std::vector<double>& time_s, double gust_end_s,
                  const GustMotion& m) {
   const Eigen::Index rows = dyn.rows(), nt = dyn.cols();
   std::vector<double> base(static_cast<std::size_t>(rows)), hi(base.size(), -std::numeric_limits<double>::infinity()),
       lo(base.size(), std::numeric_limits<double>::infinity());
   std::vector<Eigen::Index> k_hi(base.size(), -1), k_lo(base.size(), -1);
   for (Eigen::Index r = 0; r < rows; ++r) base[static_cast<std::size_t>(r)] = static_loads[static_cast<std::size_t>(r / 6)](r % 6);
-  for (Eigen::Index k = 0; k < nt; ++k) {
-    const double* column = dyn.col(k).data();
-    for (std::size_t r = 0; r < base.size(); ++r) {
-      const double v = base[r] + column[r];
-      if (v > hi[r]) {
-        hi[r] = v;
-        k_hi[r] = k;
-      }
-      if (v < lo[r]) {
-        lo[r] = v;
-        k_lo[r] = k;
+  // The loads are base + sign * dyn; with sign -1, base - dyn is base + (-dyn) bit for bit.
+  auto pass = [&](auto load) {
+    for (Eigen::Index k = 0; k < nt; ++k) {
+      const double* column = dyn.col(k).data();
+      for (std::size_t r = 0; r < base.size(); ++r) {
+        const double v = load(base[r], column[r]);
+        if (v > hi[r]) {
+          hi[r] = v;
+          k_hi[r] = k;
+        }
+        if (v < lo[r]) {
+          lo[r] = v;
+          k_lo[r] = k;
+        }
       }
     }
+  };
+  if (sign > 0) {
+    pass([](double b, double d) { return b + d; });
+  } else {
+    pass([](double b, double d) { return b - d; });
   }
   for (std::size_t s = 0; s < envelopes.size(); ++s) {
     for (auto& p : envelopes[s].points) {
@@ -986,7 +998,7 @@ void reduce_gust(std::vector<StationEnvelope>& envelopes, const std::vector<Load
       if (k < 0) continue;
       const double v = p.maximum ? hi[r] : lo[r];
       if ((p.maximum && v > p.value) || (!p.maximum && v < p.value)) {
-        const LoadVector total = static_loads[s] + dyn.block<6, 1>(static_cast<Eigen::Index>(6 * s), k);
+        const LoadVector total = static_loads[s] + sign * dyn.block<6, 1>(static_cast<Eigen::Index>(6 * s), k);
         set_point(p, total, gust, time_s[static_cast<std::size_t>(k)], gust_end_s, m, k);
       }
     }
@@ -1068,8 +1080,8 @@ MonitoringMap monitoring_map(const LinearModel& model, const MonitoringStation& 
 }
 
 // Every gust's loads reduced to envelopes (static + dynamic), with the
-// motions; `each` sees every gust's dynamic loads, motion and end time
-// before they are dropped.
+// motions; `each` sees every gust's dynamic loads (sign * dyn), motion and
+// end time before they are dropped.
 template <typename Each>
 SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimResult& trim,
                     const std::vector<GustCase>& gusts, const std::vector<Response>& responses, bool closed_loop,
@@ -1082,7 +1094,8 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   // the partner (force summation has constant terms, so not with it).
   bool summation = !model.aircraft().options.include_elastic;
   for (const auto& st : model.stations()) summation = summation || st.by_force_summation;
-  MatrixXd dyn;  // this gust's dynamic loads; the previous gust's until computed
+  MatrixXd dyn;  // this gust's dynamic loads are sign * dyn; the previous gust's until computed
+  double sign = 1;
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
     const bool partner = g > 0 && r.stats.mirrored && !summation && dyn.cols() == r.states.cols() &&
@@ -1090,14 +1103,15 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
                          gusts[g - 1].amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
                          gusts[g - 1].sign == -gusts[g].sign && !responses[g - 1].stats.mirrored;
     if (partner) {
-      dyn = -dyn;
+      sign = -1;  // negated where used, not in memory (a pass over 6 MB a gust)
     } else {
+      sign = 1;
       dynamic_loads(model, ss, trim, gusts[g], r, closed_loop, dyn);
     }
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
-    reduce_gust(out.stations, trim.loads, dyn, static_cast<int>(g), r.time_s, end, out.motions.back());
-    each(g, dyn, out.motions.back(), end);
+    reduce_gust(out.stations, trim.loads, dyn, sign, static_cast<int>(g), r.time_s, end, out.motions.back());
+    each(g, dyn, sign, out.motions.back(), end);
   }
   return out;
 }
@@ -1107,7 +1121,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
 AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   AnalysisResult out;
-  const LinearModel model(aircraft);
+  const LinearModel model(aircraft, threads);
   out.trim = trim(model);
   out.free_modes = free_modes(model);
   for (const auto& m : out.free_modes) {
@@ -1157,16 +1171,17 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
   }
   const std::vector<Response> responses = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), io, threads);
   SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true,
-                               [&](std::size_t g, const MatrixXd& dyn, const GustMotion& motion, double end) {
+                               [&](std::size_t g, const MatrixXd& dyn, double sign, const GustMotion& motion, double end) {
     const Response& r = responses[g];
     out.cvode.push_back(r.stats);
     if (out.time_s.empty()) out.time_s = r.time_s;
     std::vector<MatrixXd> hist;
-    for (int s : roots) hist.push_back(dyn.block(6 * s, 0, 6, dyn.cols()).transpose());
+    for (int s : roots) hist.push_back((sign * dyn.block(6 * s, 0, 6, dyn.cols())).transpose());
     out.root_histories.push_back(std::move(hist));
     for (std::size_t m = 0; m < maps.size(); ++m) {
       auto& res = out.monitoring[m];
-      const MatrixXd h = (maps[m].transfer * dyn.block(6 * maps[m].station, 0, 6, dyn.cols())).transpose();
+      const MatrixXd loads = sign * dyn.block(6 * maps[m].station, 0, 6, dyn.cols());
+      const MatrixXd h = (maps[m].transfer * loads).transpose();
       for (int k = 0; k < h.rows(); ++k) {
         const LoadVector total = res.static_loads + h.row(k).transpose();
         reduce(res.envelope, total, static_cast<int>(g), r.time_s[k], end, motion, k);
@@ -1186,7 +1201,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
       for (std::size_t b = 0; b < roots.size(); ++b) {
         const int s = roots[b];
         const LoadVector stiff = LinearModel::stiff_components(is_fuselage(aircraft.beams[model.stations()[s].beam].role));
-        const LoadVector mdm = out.trim.loads[s] + dyn.block<6, 1>(6 * s, k);
+        const LoadVector mdm = out.trim.loads[s] + sign * dyn.block<6, 1>(6 * s, k);
         for (int c = 0; c < 6; ++c) {
           if (stiff(c) == 0) continue;
           scale[b] = std::max(scale[b], std::abs(mdm(c)));
@@ -1211,7 +1226,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     IntegrationOptions fixed = io;
     fixed.closed_loop = false;
     const auto open = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), fixed, threads);
-    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, const GustMotion&, double) {});
+    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, double, const GustMotion&, double) {});
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();

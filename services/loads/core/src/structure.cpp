@@ -7,6 +7,7 @@
 #include "flexmdo/util/errors.hpp"
 
 #include <algorithm>
+#include <future>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -24,7 +25,7 @@ LoadVector LinearModel::stiff_components(bool fuselage) {
 }
 
 
-LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
+LinearModel::LinearModel(const Aircraft& aircraft, int threads) : aircraft_(aircraft) {
   validate(aircraft_);
   v_ = aircraft_.flight.true_airspeed_m_per_s;
   rho_ = air_density(aircraft_.flight);
@@ -58,7 +59,7 @@ LinearModel::LinearModel(const Aircraft& aircraft) : aircraft_(aircraft) {
     build_aft_fuselage_matrices(ws);
     build_outboard_sets(ws);
   }
-  condense_massless_slopes(ws);
+  condense_massless_slopes(ws, threads);
 }
 
 // The DOFs: 5 rigid, then per beam, per node after its root.
@@ -787,7 +788,7 @@ void LinearModel::build_outboard_sets(Assembly& ws) {
 }
 
 // Condenses massless, unloaded slopes; the model's final matrices.
-void LinearModel::condense_massless_slopes(Assembly& ws) {
+void LinearModel::condense_massless_slopes(Assembly& ws, int threads) {
   // ---- Static condensation of slopes that carry no mass and no load.
   // Round-off of the kinematics leaves ~1e-16 relative entries where the
   // geometry gives none: zero is judged relative to each matrix's largest.
@@ -849,6 +850,19 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
     for (int a = 0; a < nd; ++a) r.row(drop[a]) = x.row(a);
   }
   if (deck_structure) r = basis * r;
+  // The three costliest projections (n^2 k each) on a second thread when
+  // asked: the rest here meanwhile. Each matrix is one thread's product.
+  auto projections = [&] {
+    m_ = r.transpose() * ws.mfull * r;
+    k_ = r.transpose() * ws.kfull * r;
+    ka_ = r.transpose() * ws.kafull * r;
+  };
+  std::future<void> projected;
+  if (threads > 1) {
+    projected = std::async(std::launch::async, projections);
+  } else {
+    projections();
+  }
   for (int k : keep) dofs_.push_back(info[k]);
   node_kinematics_.assign(ws.node_count, MatrixXd());
   beam_nodes_ = ws.node_id;
@@ -857,9 +871,6 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
       node_kinematics_[ws.node_id[b][i]] = (ws.jel[b][i] + rigid_kinematics(ws.pos[b][i], ws.n)) * r;
     }
   }
-  m_ = r.transpose() * ws.mfull * r;
-  k_ = r.transpose() * ws.kfull * r;
-  ka_ = r.transpose() * ws.kafull * r;
   ca_ = r.transpose() * ws.cafull * r;
   pitch_damping_ = r.transpose() * ws.pdfull * r;
   circ_force_ = r.transpose() * ws.fq;
@@ -877,6 +888,7 @@ void LinearModel::condense_massless_slopes(Assembly& ws) {
   for (auto& l : strip_moments_) l.pitch_rate = l.pitch_rate * r;
   for (auto& in : inertia_) in.kinematics = in.kinematics * r;
   if (override_rows_.size() > 0) override_rows_ = override_rows_ * r;
+  if (projected.valid()) projected.get();
   k_ = 0.5 * (k_ + k_.transpose());
   m_ = 0.5 * (m_ + m_.transpose());
 }

@@ -1044,5 +1044,43 @@ TEST(Bizjet, ADownGustIsTheExactNegativeOfTheUpGust) {
   EXPECT_LT((up.states + down.states).cwiseAbs().maxCoeff(), 1e-9 * scale);
 }
 
+// The analysis on two threads is the one-thread analysis bit for bit (the
+// model's projections and the gusts split over threads, each product whole
+// on one), and a mirrored gust's loads, kept as its partner's with the sign
+// flipped where used, are exactly the partner's negated.
+TEST(Bizjet, TwoThreadsGiveTheOneThreadAnalysisBitForBit) {
+  const Aircraft a = read_case_file(example());
+  const LinearModel one(a, 1), two(a, 2);
+  EXPECT_TRUE(one.mass() == two.mass());
+  EXPECT_TRUE(one.stiffness() == two.stiffness());
+  EXPECT_TRUE(one.aero_stiffness() == two.aero_stiffness());
+  const AnalysisResult r1 = analyze(a, 1), r2 = analyze(a, 2);
+  ASSERT_EQ(r1.envelope.size(), r2.envelope.size());
+  for (std::size_t s = 0; s < r1.envelope.size(); ++s) {
+    for (std::size_t p = 0; p < r1.envelope[s].points.size(); ++p) {
+      const auto &x = r1.envelope[s].points[p], &y = r2.envelope[s].points[p];
+      EXPECT_EQ(x.value, y.value) << "station " << s << " point " << p;
+      EXPECT_TRUE(x.correlated == y.correlated);
+      EXPECT_EQ(x.gust, y.gust);
+      EXPECT_EQ(x.time_s, y.time_s);
+    }
+  }
+  ASSERT_EQ(r1.root_histories.size(), r1.gusts.size());
+  int mirrored = 0;
+  for (std::size_t g = 0; g < r1.gusts.size(); ++g) {
+    ASSERT_EQ(r1.root_histories[g].size(), r2.root_histories[g].size());
+    for (std::size_t b = 0; b < r1.root_histories[g].size(); ++b) {
+      EXPECT_TRUE(r1.root_histories[g][b] == r2.root_histories[g][b]) << "gust " << g << " root " << b;
+    }
+    if (!r1.cvode[g].mirrored) continue;
+    ++mirrored;
+    ASSERT_GT(g, 0u);
+    for (std::size_t b = 0; b < r1.root_histories[g].size(); ++b) {
+      EXPECT_TRUE(r1.root_histories[g][b] == -r1.root_histories[g - 1][b]) << "gust " << g << " root " << b;
+    }
+  }
+  EXPECT_GE(mirrored, 1);
+}
+
 }  // namespace
 }  // namespace flexmdo::loads

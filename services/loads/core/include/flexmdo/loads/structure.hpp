@@ -81,7 +81,9 @@ class LinearModel {
  public:
   /// Builds the model. Throws InvalidInput for an inconsistent aircraft
   /// (a surface with no fuselage to attach to, a singular mass matrix...).
-  explicit LinearModel(const Aircraft& aircraft);
+  /// With threads > 1 the projections on the kept DOFs run on two threads
+  /// (the same matrices, bit for bit: each product is computed whole by one).
+  explicit LinearModel(const Aircraft& aircraft, int threads = 1);
 
   int size() const { return static_cast<int>(dofs_.size()); }
   const std::vector<DofInfo>& dofs() const { return dofs_; }
@@ -202,7 +204,7 @@ class LinearModel {
   /// and an override's springs and the forces they put on each GRID.
   void stick_aft_fuselage(Assembly& workspace, Eigen::MatrixXd& spring_forces);
   void build_outboard_sets(Assembly& workspace);
-  void condense_massless_slopes(Assembly& workspace);
+  void condense_massless_slopes(Assembly& workspace, int threads);
 
   Aircraft aircraft_;
   double v_ = 0, rho_ = 0, drag_N_ = 0, mass_kg_ = 0, weight_N_ = 0;
