@@ -9,7 +9,13 @@
 
 namespace flexmdo::panel {
 
+double d22_over_d11_fourth_root(const PlateD& d) { return std::pow(d.d22 / d.d11, 0.25); }
+
 CompressionBuckling compression_buckling(const PlateD& d, double a, double b) {
+  return compression_buckling(d, a, b, d22_over_d11_fourth_root(d));
+}
+
+CompressionBuckling compression_buckling(const PlateD& d, double a, double b, double fourth_root) {
   require_positive("compression_buckling", "a_m", a);
   require_positive("compression_buckling", "b_m", b);
   const double ar = a / b;
@@ -20,7 +26,7 @@ CompressionBuckling compression_buckling(const PlateD& d, double a, double b) {
   };
   // N(m) = pi^2 [D11 m^2 / a^2 + 2 H / b^2 + D22 a^2 / (m^2 b^4)] is convex in m^2 with its
   // minimum at m* = AR (D22 / D11)^(1/4): only the integers around m* need checking.
-  const double m_star = ar * std::pow(d.d22 / d.d11, 0.25);
+  const double m_star = ar * fourth_root;
   const int m_lo = std::max(1, static_cast<int>(std::floor(m_star)));
   CompressionBuckling best{n_of(m_lo), m_lo};
   if (n_of(m_lo + 1) < best.n_cr_N_per_m) best = {n_of(m_lo + 1), m_lo + 1};
@@ -94,12 +100,15 @@ double shear_buckling(const PlateD& d, double b) {
 }
 
 double shear_buckling_lower_bound(const PlateD& d, double b) {
-  // With t = tan(alpha): 2 sqrt(D11 (D11 t^4 + 2 H t^2 + D22)) / t >= 2 sqrt(D11) sqrt(D11 t^2 + D22 / t^2)
-  // >= 2 sqrt(2) D11^(3/4) D22^(1/4), and 6 D11 t + 2 H / t >= 2 sqrt(12 D11 H).
-  const double h = std::max(0.0, d.d12 + 2 * d.d66);
-  const double first = 2 * std::sqrt(2.0) * std::pow(d.d11, 0.75) * std::pow(d.d22, 0.25);
-  const double second = 2 * std::sqrt(12 * d.d11 * h);
-  return (1 - 1e-12) * M_PI * M_PI / (2 * b * b) * (first + second);
+  // With t = tan(alpha), N(t) = pi^2 / (2 b^2) F(t), F(t) = 2 sqrt(D11) sqrt(D11 t^2 + 2H + D22 / t^2)
+  // + 6 D11 t + 2H / t. For H >= 0, sqrt(D11 t^2 + 2H + D22 / t^2) >= (sqrt(D11) t + sqrt(D22) / t) / sqrt(2),
+  // so F(t) >= (6 + sqrt(2)) D11 t + (sqrt(2) sqrt(D11 D22) + 2H) / t >= 2 sqrt((6 + sqrt(2)) D11
+  // (sqrt(2) sqrt(D11 D22) + 2H)): both parts at one t (bounding each at its own minimum, as before,
+  // gave 2 sqrt(2) D11^(3/4) D22^(1/4) + 2 sqrt(12 D11 H), never more than this).
+  const double h = d.d12 + 2 * d.d66;
+  if (!(h >= 0)) return 0;
+  const double f = 2 * std::sqrt((6 + std::sqrt(2.0)) * d.d11 * (std::sqrt(2.0) * std::sqrt(d.d11 * d.d22) + 2 * h));
+  return (1 - 1e-12) * M_PI * M_PI / (2 * b * b) * f;
 }
 
 double shear_buckling_least_d11(const PlateD& d, double b, double nxy) {

@@ -292,6 +292,15 @@ struct StiffenedChoice {
   // Tsai-Hill's index is quadratic in it, strain^2 times its value at unit
   // strain of the same sign.
   double stiffener_index_tension = 0, stiffener_index_compression = 0;
+  // Constants of the choice the per-geometry checks would otherwise
+  // recompute (the same numbers): the skin's (D22/D11)^(1/4) for its
+  // compression buckling; the web's knocked-down wrinkling allowable, and
+  // the web slenderness h / t2 above which crippling cannot exceed it.
+  double skin_fourth_root = 0;
+  double web_wrinkling_Pa = 0, web_crippling_slenderness_limit = 0;
+  // Elementwise, the largest |entry| of the skin's stress maps: with it a
+  // bound of the skin's Tsai-Hill index (skin_tsai_hill_bound).
+  Eigen::Matrix3d skin_map_bound = Eigen::Matrix3d::Zero();
 };
 
 // Ply-face stresses in material axes per unit membrane load: T Qbar (F0 + z F1).
@@ -338,6 +347,8 @@ StiffenedChoice skin_part(const PanelSpec& s, const std::vector<double>& skin_la
   x.skin_d = {x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
   x.skin_shear_constant = shear_buckling(x.skin_d, 1.0);
   x.skin_maps = distinct(stress_maps(x.skin, x.skin_abd));
+  x.skin_fourth_root = d22_over_d11_fourth_root(x.skin_d);
+  for (const auto& map : x.skin_maps) x.skin_map_bound = x.skin_map_bound.cwiseMax(map.cwiseAbs());
   return x;
 }
 
@@ -354,18 +365,27 @@ StiffenedChoice stiffener_part(const PanelSpec& s, int stiffener_plies) {
 }
 
 // The choice of a skin (from skin_part) with a stiffener (from stiffener_part).
-StiffenedChoice combine(const StiffenedChoice& skin, const StiffenedChoice& stiffener) {
+StiffenedChoice combine(const StiffenedChoice& skin, const StiffenedChoice& stiffener, const PanelSpec& s,
+                        const SizingOptions& o) {
   StiffenedChoice x = skin;
   x.stiffener = stiffener.stiffener;
   x.t2 = stiffener.t2;
   x.e_stiffener = stiffener.e_stiffener;
   x.stiffener_index_tension = stiffener.stiffener_index_tension;
   x.stiffener_index_compression = stiffener.stiffener_index_compression;
+  x.web_wrinkling_Pa = o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa);
+  // Crippling is xc min(1, 1.63 / (h/t2)^0.717): below the wrinkling
+  // allowable W once h/t2 > (1.63 xc / W)^(1/0.717); 1e-9 of margin for the
+  // powers' round-off. Where wrinkling is at least xc, it always governs.
+  const double xc = s.ply.xc_Pa, w = x.web_wrinkling_Pa;
+  x.web_crippling_slenderness_limit =
+      w >= xc ? 0.0 : (w > 0 ? std::pow(1.63 * xc / w, 1 / 0.717) * (1 + 1e-9) : std::numeric_limits<double>::infinity());
   return x;
 }
 
-StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies) {
-  return combine(skin_part(s, skin_layup), stiffener_part(s, stiffener_plies));
+StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies,
+                            const SizingOptions& o) {
+  return combine(skin_part(s, skin_layup), stiffener_part(s, stiffener_plies), s, o);
 }
 
 struct SectionProperties {
@@ -402,17 +422,68 @@ GeometryAllowables allowables(const PanelSpec& s, const StiffenedChoice& x, cons
   GeometryAllowables a;
   a.sp = section_properties(x, g);
   const double clear = g.spacing_m - g.flange_width_m;
-  a.skin_nx_cr = o.buckling_knockdown * compression_buckling(x.skin_d, s.frame_pitch_m, clear).n_cr_N_per_m;
+  a.skin_nx_cr =
+      o.buckling_knockdown * compression_buckling(x.skin_d, s.frame_pitch_m, clear, x.skin_fourth_root).n_cr_N_per_m;
   const double span = std::min(clear, s.frame_pitch_m);
   a.skin_nxy_cr = o.buckling_knockdown * x.skin_shear_constant / (span * span);
   // Web: a one-edge-free flange on a foam foundation; the better of crippling
   // (no foam) and wrinkling on the foam.
-  a.web_allowable = std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(g.web_height_m / x.t2),
-                             o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, s.core.e_Pa, s.core.g_Pa));
+  const double slenderness = g.web_height_m / x.t2;
+  a.web_allowable = slenderness > x.web_crippling_slenderness_limit
+                        ? x.web_wrinkling_Pa
+                        : std::max(s.ply.xc_Pa * crippling_ratio_one_edge_free(slenderness), x.web_wrinkling_Pa);
   a.column = o.buckling_knockdown * column_buckling_N_per_m(a.sp.ei_per_width, s.frame_pitch_m);
   a.panel_d = {a.sp.ei_per_width, x.skin_d.d12, x.skin_d.d22, x.skin_d.d66};
   a.panel_shear_span_m = std::min(s.width_m, s.frame_pitch_m);
   return a;
+}
+
+// The skin's membrane loads (Nx its share of the common axial strain, Ny,
+// Nxy; the safety factor applied) and that strain, of one load case.
+struct SkinLoads {
+  double strain = 0;
+  Eigen::Vector3d n = Eigen::Vector3d::Zero();
+};
+SkinLoads skin_loads(const StiffenedChoice& x, const GeometryAllowables& a, const LoadCase& c, double sf) {
+  SkinLoads l;
+  l.strain = sf * c.nx_N_per_m / a.sp.ea_per_width;  // common axial strain
+  l.n = {l.strain * x.e_skin_x * x.t1, sf * c.ny_N_per_m, sf * c.nxy_N_per_m};
+  return l;
+}
+
+// The skin's Tsai-Hill reserve factor (0) of one load case.
+double skin_tsai_hill_reserve(const PanelSpec& s, const StiffenedChoice& x, const SkinLoads& l) {
+  const double fi = max_tsai_hill(s.ply, x.skin_maps, l.n);
+  return fi > 0 ? 1 / std::sqrt(fi) : std::numeric_limits<double>::infinity();
+}
+
+// A lower bound of skin_tsai_hill_reserve without its max over the ply
+// faces: each face's stresses |T Qbar F n| are at most skin_map_bound |n|
+// entry by entry, and the index at most (a0^2 + a0 a1) / X^2 + a1^2 / Y^2 +
+// a2^2 / S^2 with the lesser of each tension and compression strength.
+// 1e-9 of margin for round-off; 0 (no bound) when it is not a number.
+double skin_tsai_hill_reserve_bound(const PanelSpec& s, const StiffenedChoice& x, const SkinLoads& l) {
+  const Eigen::Vector3d b = x.skin_map_bound * l.n.cwiseAbs();
+  const double xs = std::min(s.ply.xt_Pa, s.ply.xc_Pa), ys = std::min(s.ply.yt_Pa, s.ply.yc_Pa);
+  const double r0 = b(0) / xs, r01 = b(1) / xs, r1 = b(1) / ys, r2 = b(2) / s.ply.s12_Pa;
+  const double index = (r0 * r0 + r0 * r01 + r1 * r1 + r2 * r2) * (1 + 1e-9);
+  if (!std::isfinite(index)) return 0;
+  return index > 0 ? 1 / std::sqrt(index) : std::numeric_limits<double>::infinity();
+}
+
+// The reserve factors 1 to 4 (tsai_hill_stiffener, skin_buckling,
+// web_local_buckling, column_buckling) of one load case.
+std::array<double, 4> other_reserves(const StiffenedChoice& x, const GeometryAllowables& a, const LoadCase& c,
+                                     const SkinLoads& l, double sf) {
+  const double inf = std::numeric_limits<double>::infinity();
+  double fs = l.strain * l.strain * (l.strain >= 0 ? x.stiffener_index_tension : x.stiffener_index_compression);
+  if (!std::isfinite(fs)) fs = inf;  // as tsai_hill_index: an index that is not a finite number is a failure
+  const double skin_compression = std::max(0.0, -l.n(0));
+  const double web_stress = std::max(0.0, -l.strain) * x.e_stiffener;
+  const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
+  return {fs > 0 ? 1 / std::sqrt(fs) : inf,
+          combined_reserve_factor(skin_compression, a.skin_nx_cr, sf * std::abs(c.nxy_N_per_m), a.skin_nxy_cr),
+          web_stress > 0 ? a.web_allowable / web_stress : inf, compression > 0 ? a.column / compression : inf};
 }
 
 // The reserve factors 0 to 4 (tsai_hill_skin, tsai_hill_stiffener,
@@ -420,19 +491,9 @@ GeometryAllowables allowables(const PanelSpec& s, const StiffenedChoice& x, cons
 // panel's shear buckling (5) is panel_shear / (sf |Nxy|).
 std::array<double, 5> case_reserves(const PanelSpec& s, const StiffenedChoice& x, const GeometryAllowables& a,
                                     const LoadCase& c, const SizingOptions& o) {
-  const double inf = std::numeric_limits<double>::infinity();
-  const double sf = o.safety_factor;
-  const double strain = sf * c.nx_N_per_m / a.sp.ea_per_width;  // common axial strain
-  const double skin_nx = strain * x.e_skin_x * x.t1;
-  const double fi = max_tsai_hill(s.ply, x.skin_maps, {skin_nx, sf * c.ny_N_per_m, sf * c.nxy_N_per_m});
-  double fs = strain * strain * (strain >= 0 ? x.stiffener_index_tension : x.stiffener_index_compression);
-  if (!std::isfinite(fs)) fs = inf;  // as tsai_hill_index: an index that is not a finite number is a failure
-  const double skin_compression = std::max(0.0, -skin_nx);
-  const double web_stress = std::max(0.0, -strain) * x.e_stiffener;
-  const double compression = std::max(0.0, -c.nx_N_per_m) * sf;
-  return {fi > 0 ? 1 / std::sqrt(fi) : inf, fs > 0 ? 1 / std::sqrt(fs) : inf,
-          combined_reserve_factor(skin_compression, a.skin_nx_cr, sf * std::abs(c.nxy_N_per_m), a.skin_nxy_cr),
-          web_stress > 0 ? a.web_allowable / web_stress : inf, compression > 0 ? a.column / compression : inf};
+  const SkinLoads l = skin_loads(x, a, c, o.safety_factor);
+  const auto r = other_reserves(x, a, c, l, o.safety_factor);
+  return {skin_tsai_hill_reserve(s, x, l), r[0], r[1], r[2], r[3]};
 }
 
 double panel_shear_allowable(const GeometryAllowables& a, const SizingOptions& o) {
@@ -472,8 +533,16 @@ double min_reserve(const PanelSpec& s, const StiffenedChoice& x, const Stiffened
   const GeometryAllowables a = allowables(s, x, g, o);
   double m = std::numeric_limits<double>::infinity(), max_shear = 0;
   for (const auto& c : s.load_cases) {
-    for (const double v : case_reserves(s, x, a, c, o)) m = std::min(m, not_nan(v));
+    const SkinLoads l = skin_loads(x, a, c, o.safety_factor);
+    for (const double v : other_reserves(x, a, c, l, o.safety_factor)) m = std::min(m, not_nan(v));
     max_shear = std::max(max_shear, std::abs(c.nxy_N_per_m) * o.safety_factor);
+  }
+  // The skin's Tsai-Hill (a max over its ply faces) only where its bound
+  // does not already clear the least reserve so far: the minimum is the same.
+  for (const auto& c : s.load_cases) {
+    const SkinLoads l = skin_loads(x, a, c, o.safety_factor);
+    if (skin_tsai_hill_reserve_bound(s, x, l) >= m) continue;
+    m = std::min(m, not_nan(skin_tsai_hill_reserve(s, x, l)));
   }
   if (!(max_shear > 0)) return m;
   const double bound = o.buckling_knockdown * shear_buckling_lower_bound(a.panel_d, a.panel_shear_span_m) / max_shear;
@@ -493,7 +562,7 @@ double stiffened_mass_per_area(const PanelSpec& s, const StiffenedGeometry& g) {
 
 std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& s, const StiffenedGeometry& g,
                                                      const SizingOptions& o) {
-  return reserve_factors(s, make_choice(s, g.skin_layup_deg, g.stiffener_plies), g, o);
+  return reserve_factors(s, make_choice(s, g.skin_layup_deg, g.stiffener_plies, o), g, o);
 }
 
 namespace {
@@ -741,7 +810,7 @@ struct StiffenedSearch {
         double skin_shear_ei = -1;
         auto matters = [&](int k2) {
           if (may_matter[k2] < 0) {
-            const StiffenedChoice c = combine(*skin, stiffener(k2));
+            const StiffenedChoice c = combine(*skin, stiffener(k2), spec, o);
             if (skin_shear_ei < 0) skin_shear_ei = shear_ei(c);
             bounds[k2] = lower_bound(c, needs(c, skin_shear_ei), 1.05 * loose_best);
             may_matter[k2] = bounds[k2] < 1.05 * loose_best;
@@ -760,7 +829,7 @@ struct StiffenedSearch {
           if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
           best.design.layups_tried++;
           if (!skin) skin = std::make_unique<StiffenedChoice>(skin_part(spec, g.skin_layup_deg));
-          const StiffenedChoice choice = combine(*skin, stiffener(k2));
+          const StiffenedChoice choice = combine(*skin, stiffener(k2), spec, o);
           // Start from the stiffest corner, which is feasible when anything is.
           const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
           const double start = min_reserve(governing, choice, with(g, x.data()), o);
@@ -855,7 +924,7 @@ double stiffened_mass_lower_bound(const PanelSpec& spec, const std::vector<doubl
   require_in_range("stiffened_mass_lower_bound", "stiffener_plies", stiffener_plies, 1, 100);
   if (skin_layup_deg.empty()) throw InvalidInput("stiffened_mass_lower_bound: the skin layup has no ply");
   const StiffenedSearch search(spec, o, so);
-  const StiffenedChoice x = make_choice(spec, skin_layup_deg, stiffener_plies);
+  const StiffenedChoice x = make_choice(spec, skin_layup_deg, stiffener_plies, o);
   return search.lower_bound(x, search.needs(x, search.shear_ei(x)), -std::numeric_limits<double>::infinity());
 }
 
@@ -871,7 +940,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
                   " stiffener plies, web up to " + format_value(so.max_web_height_m) + " m")) {
     return std::move(best);
   }
-  const StiffenedChoice x = make_choice(spec, best.geometry.skin_layup_deg, best.geometry.stiffener_plies);
+  const StiffenedChoice x = make_choice(spec, best.geometry.skin_layup_deg, best.geometry.stiffener_plies, o);
   const SectionProperties sp = section_properties(x, best.geometry);
   d.facing_layup_deg = best.geometry.skin_layup_deg;
   d.facing_thickness_m = x.t1;

@@ -157,11 +157,16 @@ TEST(Buckling, ShearBucklingLowerBoundIsBelowTheSearchAndUsefullyClose) {
       }
     }
   }
-  // Isotropic (D11 = D22 = H = D): k_s = N b^2 / (pi^2 D) is sqrt(2) + sqrt(12) = 4.88 for the
-  // bound, 4 sqrt(2) = 5.66 for the search.
+  // Isotropic (D11 = D22 = H = D): k_s = N b^2 / (pi^2 D) is sqrt((6 + sqrt 2)(sqrt 2 + 2)) = 5.03
+  // for the bound, 4 sqrt(2) = 5.66 for the search.
   const PlateD iso{1.0, 0.3, 1.0, 0.35};
-  EXPECT_NEAR(shear_buckling_lower_bound(iso, 1.0) / (M_PI * M_PI), std::sqrt(2.0) + std::sqrt(12.0), 1e-9);
-  EXPECT_GT(loosest, 0.35);  // within a factor 3 over eight decades of D11 / D22: worth computing first
+  EXPECT_NEAR(shear_buckling_lower_bound(iso, 1.0) / (M_PI * M_PI),
+              std::sqrt((6 + std::sqrt(2.0)) * (std::sqrt(2.0) + 2)), 1e-9);
+  // Negative H (not a laminate's): no bound.
+  EXPECT_EQ(shear_buckling_lower_bound(PlateD{1.0, -0.5, 1.0, 0.1}, 1.0), 0.0);
+  // Within 17 % over eight decades of D11 / D22 (0.84 to 0.91 of the search; the two parts bounded
+  // each at its own minimum were down to 0.36): most evaluations that cannot be limited by it skip it.
+  EXPECT_GT(loosest, 0.83);
   EXPECT_LT(tightest, 1.0);
 }
 

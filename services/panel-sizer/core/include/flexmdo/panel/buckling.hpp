@@ -21,6 +21,11 @@ struct CompressionBuckling {
 /// N = pi^2 [D11 m^4 + 2 (D12 + 2 D66) m^2 AR^2 + D22 AR^4] / (a^2 m^2),
 /// AR = a / b, minimized over the half-wave count m.
 CompressionBuckling compression_buckling(const PlateD& d, double a_m, double b_m);
+/// The same, bit for bit, with (D22 / D11)^(1/4) given (for a plate whose D
+/// is fixed while a and b vary: the power once, not per call).
+CompressionBuckling compression_buckling(const PlateD& d, double a_m, double b_m, double d22_over_d11_fourth_root);
+/// (D22 / D11)^(1/4), as compression_buckling computes it.
+double d22_over_d11_fourth_root(const PlateD& d);
 
 /// Long-plate limit 2 pi^2 / b^2 (sqrt(D11 D22) + D12 + 2 D66).
 double long_plate_compression_buckling(const PlateD& d, double b_m);
@@ -30,10 +35,10 @@ double long_plate_compression_buckling(const PlateD& d, double b_m);
 /// angle and the wavelength ratio). About 5.7 % above the exact isotropic value.
 double shear_buckling(const PlateD& d, double b_m);
 
-/// A closed-form lower bound of shear_buckling (H = D12 + 2 D66 >= 0): the
-/// two parts of Kassapoglou's N(t), each at its own minimum over the wave
-/// angle, pi^2 / (2 b^2) [2 sqrt(2) D11^(3/4) D22^(1/4) + 2 sqrt(12 D11 H)],
-/// less 1e-12 for round-off. For skipping the search where it cannot matter.
+/// A closed-form lower bound of shear_buckling (0 unless H = D12 + 2 D66 >= 0):
+/// Kassapoglou's N(t) bounded below at one wave angle t for both its parts,
+/// pi^2 / (2 b^2) 2 sqrt((6 + sqrt 2) D11 (sqrt 2 sqrt(D11 D22) + 2 H)), less
+/// 1e-12 for round-off (docs/panel.md). For skipping the search where it cannot matter.
 double shear_buckling_lower_bound(const PlateD& d, double b_m);
 
 /// The least D11 with which shear_buckling can reach |nxy| for the plate's
