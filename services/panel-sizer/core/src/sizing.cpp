@@ -565,6 +565,10 @@ std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& s, const S
   return reserve_factors(s, make_choice(s, g.skin_layup_deg, g.stiffener_plies, o), g, o);
 }
 
+double stiffened_least_reserve(const PanelSpec& s, const StiffenedGeometry& g, const SizingOptions& o) {
+  return min_reserve(s, make_choice(s, g.skin_layup_deg, g.stiffener_plies, o), g, o);
+}
+
 namespace {
 
 struct StiffenedData {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 namespace flexmdo::panel {
@@ -405,6 +406,57 @@ std::vector<PanelSpec> random_panels(unsigned seed, int count) {
     panels.push_back(sandwich_panel(-90e3 + 180e3 * unit(rng), 36e3 * unit(rng), 0.5 + 1.5 * unit(rng)));
   }
   return panels;
+}
+
+// The search's constraint skips the panel's shear buckling search and the
+// skin's Tsai-Hill index where closed-form bounds clear the other reserves:
+// its least reserve must still be the full report's least, bit for bit.
+// Random geometries of random combinations on random panels, the loads
+// scaled over three decades so that strength, buckling and shear each limit.
+TEST(StiffenedSizing, TheLeastReserveIsTheFullReportsBitForBit) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> unit(0, 1);
+  const StiffenedOptions so;
+  std::map<std::string, int> limits;  // the constraint that limits, over the samples
+  int samples = 0;
+  for (PanelSpec p : random_panels(7, 6)) {
+    for (int k = 0; k < 40; ++k) {
+      // Every fourth sample in tension with little shear (the skin's
+      // strength limits), every fourth mostly in shear on low webs (the
+      // panel's shear buckling).
+      PanelSpec q = p;
+      const int mode = k % 4;
+      const double scale = std::pow(10.0, -1.5 + 3 * unit(rng));
+      for (auto& c : q.load_cases) {
+        c.nx_N_per_m = mode == 1 ? 4 * scale * std::abs(c.nx_N_per_m) : c.nx_N_per_m * scale * (mode == 2 ? 0.02 : 1.0);
+        c.nxy_N_per_m *= scale * (mode == 1 ? 0.05 : mode == 2 ? 3.0 : 0.2 + 2 * unit(rng));
+      }
+      StiffenedGeometry g;
+      const int plies = 1 + static_cast<int>(unit(rng) * 6), n45 = static_cast<int>(unit(rng) * (plies + 1));
+      for (int i = 0; i < plies; ++i) g.skin_layup_deg.push_back(i < n45 ? 45.0 : 0.0);
+      g.stiffener_plies = 1 + static_cast<int>(unit(rng) * 8);
+      g.web_height_m = so.min_web_height_m + unit(rng) * (mode == 2 ? 0.2 : 1.0) * (so.max_web_height_m - so.min_web_height_m);
+      g.spacing_m = so.min_spacing_m + unit(rng) * (q.width_m - so.min_spacing_m);
+      g.flange_width_m = so.min_flange_width_m + unit(rng) * (0.5 * g.spacing_m - so.min_flange_width_m);
+      const auto rf = stiffened_reserve_factors(q, g, {});
+      double least = std::numeric_limits<double>::infinity();
+      std::string limit;
+      for (const auto& r : rf) {
+        const double v = std::isnan(r.value) ? 0.0 : r.value;
+        if (v < least) {
+          least = v;
+          limit = r.constraint;
+        }
+      }
+      EXPECT_EQ(stiffened_least_reserve(q, g, {}), least) << "panel " << p.id << " sample " << k;
+      limits[limit]++;
+      ++samples;
+    }
+  }
+  EXPECT_EQ(samples, 240);
+  for (const char* c : {"tsai_hill_skin", "skin_buckling", "panel_shear_buckling", "column_buckling"}) {
+    EXPECT_GE(limits[c], 5) << c << " limits too few samples to test its skip";
+  }
 }
 
 // On section_loop_panel COBYLA's loose stage ends with the flanges wider

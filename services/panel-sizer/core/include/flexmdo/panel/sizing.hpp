@@ -78,6 +78,11 @@ struct StiffenedOptions {
 
 std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& spec, const StiffenedGeometry& g,
                                                      const SizingOptions& options);
+/// The least of stiffened_reserve_factors (a reserve that is not a number
+/// counts as 0), bit for bit, as the search's constraint computes it: the
+/// panel's shear buckling search and the skin's Tsai-Hill index only where
+/// a closed-form bound does not already clear the other reserves.
+double stiffened_least_reserve(const PanelSpec& spec, const StiffenedGeometry& g, const SizingOptions& options);
 double stiffened_mass_per_area(const PanelSpec& spec, const StiffenedGeometry& g);
 
 /// A lower bound of the mass per area of every feasible geometry (h, w1,
