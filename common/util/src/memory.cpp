@@ -10,4 +10,6 @@ void keep_freed_memory() {
   mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
+void release_freed_memory() { malloc_trim(0); }
+
 }  // namespace flexmdo

@@ -14,6 +14,7 @@
 #include "flexmdo/util/checksum.hpp"
 #include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/memory.hpp"
 #include "flexmdo/util/yaml_reader.hpp"
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -781,7 +782,13 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
     // the other's section loop runs (docs/orchestrator.md).
     std::vector<std::thread> loops;
     for (std::size_t i = 0; i < c.sections.runs.size(); ++i) {
-      loops.emplace_back([&, i] { loop.run_concept(c.sections.runs[i], result.concepts[i]); });
+      loops.emplace_back([&, i] {
+        loop.run_concept(c.sections.runs[i], result.concepts[i]);
+        // What this thread's heap kept (its loads analyses) would otherwise
+        // add to what the other loop's keeps: 187 against 106 MiB at the
+        // peak of the example in-process.
+        release_freed_memory();
+      });
     }
     for (auto& t : loops) t.join();
   } else {

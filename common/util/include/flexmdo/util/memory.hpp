@@ -13,4 +13,10 @@ namespace flexmdo {
 /// (docs/loads.md, "Cost"). Every service main and benchmark calls it first.
 void keep_freed_memory();
 
+/// Gives the freed memory every thread's heap keeps back to the system
+/// (malloc_trim): for a thread whose work is done, so that what its heap
+/// kept does not add to what the others' keep (a study's concept loops,
+/// each on its own thread, docs/orchestrator.md).
+void release_freed_memory();
+
 }  // namespace flexmdo
