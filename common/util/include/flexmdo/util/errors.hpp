@@ -36,6 +36,13 @@ void require_in_range(const std::string& where, const std::string& field, double
 
 /// Throws InvalidInput when value <= 0 (or not finite).
 void require_positive(const std::string& where, const std::string& field, double value);
+/// The same for names given as literals: the names become strings only to
+/// throw (a check in a function called millions of times, e.g. a panel's
+/// buckling per optimiser evaluation, then costs no allocation).
+inline void require_positive(const char* where, const char* field, double value) {
+  if (std::isfinite(value) && value > 0.0) return;
+  require_positive(std::string(where), std::string(field), value);
+}
 
 }  // namespace flexmdo
 
