@@ -573,7 +573,7 @@ namespace {
 
 struct StiffenedData {
   const PanelSpec* spec;
-  StiffenedGeometry geometry;
+  StiffenedGeometry geometry;  ///< the combination; (h, w1, w2) set to each point evaluated (no copy of its layup)
   const SizingOptions* options;
   const StiffenedChoice* choice;
   int evaluations = 0;
@@ -588,16 +588,24 @@ StiffenedGeometry with(const StiffenedGeometry& g, const double* x) {
   return out;
 }
 
+// The point x in d's geometry, in place.
+const StiffenedGeometry& at(StiffenedData* d, const double* x) {
+  d->geometry.web_height_m = x[0];
+  d->geometry.spacing_m = x[1];
+  d->geometry.flange_width_m = x[2];
+  return d->geometry;
+}
+
 double stiffened_objective(unsigned, const double* x, double*, void* data) {
   auto* d = static_cast<StiffenedData*>(data);
-  return stiffened_mass_per_area(*d->spec, with(d->geometry, x));
+  return stiffened_mass_per_area(*d->spec, at(d, x));
 }
 
 double stiffened_constraint(unsigned, const double* x, double*, void* data) {
   auto* d = static_cast<StiffenedData*>(data);
   d->evaluations++;
   try {
-    return 1.0 - min_reserve(*d->spec, *d->choice, with(d->geometry, x), *d->options);
+    return 1.0 - min_reserve(*d->spec, *d->choice, at(d, x), *d->options);
   } catch (const InvalidInput&) {
     return 1.0;  // COBYLA stepped outside the geometry the formulas hold for (b_m < 0): infeasible there
   } catch (...) {
@@ -756,12 +764,14 @@ struct StiffenedSearch {
     if (!n.possible) return inf;
     const double t1 = x.t1, t2 = x.t2, e0 = x.e_skin_x * t1, e1 = x.e_stiffener * t2;
     const double w1_min = so.min_spacing_m, w1_max = max_spacing, w2_min = so.min_flange_width_m;
-    const double wrinkling = o.buckling_knockdown * wrinkling_stress_Pa(x.e_stiffener, spec.core.e_Pa, spec.core.g_Pa);
     const double h_min = so.min_web_height_m, h_max = so.max_web_height_m;
     double least = inf;
     for (int i = 0; i < kBoundCells; ++i) {
       const double hl = h_min + (h_max - h_min) * i / kBoundCells, hh = h_min + (h_max - h_min) * (i + 1) / kBoundCells;
-      const double web_allowable = std::max(spec.ply.xc_Pa * crippling_ratio_one_edge_free(hl / t2), wrinkling);
+      const double slenderness = hl / t2, wrinkling = x.web_wrinkling_Pa;  // as allowables()
+      const double web_allowable = slenderness > x.web_crippling_slenderness_limit
+                                       ? wrinkling
+                                       : std::max(spec.ply.xc_Pa * crippling_ratio_one_edge_free(slenderness), wrinkling);
       double a = std::max({(w2_min + hl) / w1_max, (n.ea - e0) / e1, (n.web_load * x.e_stiffener / web_allowable - e0) / e1});
       const double a_max = 0.5 + hh / w1_min;
       if (a > a_max || least_mass(x, a, hl) >= least) continue;
