@@ -638,7 +638,6 @@ struct StiffenedSearch {
 
   struct Found {
     StiffenedGeometry geometry;
-    std::vector<ReserveFactor> rf;
     double mass = 0;
   };
   struct Candidate {
@@ -682,8 +681,10 @@ struct StiffenedSearch {
       found.spacing_m = std::max(so.min_spacing_m, found.spacing_m * 0.998);
       found.flange_width_m = std::min(0.5 * found.spacing_m, found.flange_width_m);
     }
-    out.rf = reserve_factors(spec, choice, found, o);
-    if (min_rf(out.rf) < 1) return false;
+    // Feasible under every case (not only the governing ones): the least
+    // reserve of the full report, bit for bit, without building it (only
+    // the design picked gets its report, refine()).
+    if (min_reserve(spec, choice, found, o) < 1) return false;
     out.geometry = found;
     out.mass = stiffened_mass_per_area(spec, found);
     return true;
@@ -887,6 +888,7 @@ struct StiffenedSearch {
   // of the cost of refining them all; but those whose lower bound is no
   // lighter than the lightest refined before them.
   void refine(const std::vector<Candidate>& candidates) {
+    const StiffenedChoice* picked = nullptr;  // the lightest's combination
     for (const auto& c : candidates) {
       if (c.found.mass > 1.05 * loose_best) continue;
       // No lighter than the lightest refined one: it cannot be picked.
@@ -904,10 +906,12 @@ struct StiffenedSearch {
       if (pick->mass < best.design.mass_per_area_kg_per_m2) {
         best.design.status = SizingStatus::Feasible;
         best.design.mass_per_area_kg_per_m2 = pick->mass;
-        best.design.reserve_factors = pick->rf;
         best.geometry = pick->geometry;
+        picked = &c.choice;
       }
     }
+    // The report (every case, named), of the design picked only.
+    if (picked) best.design.reserve_factors = reserve_factors(spec, *picked, best.geometry, o);
   }
 
   // The stiffener's part of a choice of k2 plies, computed once per panel.
