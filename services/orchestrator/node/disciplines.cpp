@@ -158,8 +158,10 @@ class OverDds final : public Disciplines {
   // study, iteration and concept. A sample without a concept (a sizer that
   // writes "section N: ..." alone) goes to the one call of its study and
   // iteration, when there is one.
+  // Under routes_mutex_ throughout, listeners' calls included: a route is
+  // erased (its caller's listener gone) only between drains.
   void drain_progress() {
-    std::lock_guard<std::mutex> drain(drain_mutex_);
+    std::lock_guard<std::mutex> lock(routes_mutex_);
     while (auto p = progress_reader_.take_data(0.0)) {
       // Only the sizer's own samples, not the orchestrator's (same topic and key).
       if (p->discipline() != "section-sizer") continue;
@@ -172,19 +174,15 @@ class OverDds final : public Disciplines {
       } else if (phase.rfind("section ", 0) != 0) {
         continue;
       }
-      SectionListener to;
-      {
-        std::lock_guard<std::mutex> lock(routes_mutex_);
-        int matches = 0;
-        for (const Route& r : routes_) {
-          if (r.study_id != p->study_id() || r.outer_iteration != p->outer_iteration()) continue;
-          if (!concept.empty() && r.concept != concept) continue;
-          ++matches;
-          to = r.listener;
-        }
-        if (matches != 1) continue;
+      const Route* to = nullptr;
+      int matches = 0;
+      for (const Route& r : routes_) {
+        if (r.study_id != p->study_id() || r.outer_iteration != p->outer_iteration()) continue;
+        if (!concept.empty() && r.concept != concept) continue;
+        ++matches;
+        to = &r;
       }
-      if (to) to(static_cast<int>(p->sections_done()), text);
+      if (matches == 1 && to->listener) to->listener(static_cast<int>(p->sections_done()), text);
     }
   }
 
@@ -206,8 +204,7 @@ class OverDds final : public Disciplines {
   dds::Writer<StudyProgressPubSubType> progress_writer_;
   dds::Reader<StudyProgressPubSubType> progress_reader_;
   dds::Writer<StudySummaryPubSubType> summary_writer_;
-  std::mutex drain_mutex_;   // one drain at a time
-  std::mutex routes_mutex_;  // routes_
+  std::mutex routes_mutex_;  // routes_, and one drain at a time
   std::list<Route> routes_;
 };
 

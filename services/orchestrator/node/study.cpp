@@ -241,7 +241,7 @@ class Loop {
     const std::string key = discipline + std::to_string(hash);
     step_done_.wait(lock, [&] { return in_flight_.count(key) == 0; });
     if (auto recorded = record_.find(discipline, hash)) {
-      const bool repeat = session_.count(discipline + std::to_string(hash)) != 0;
+      const bool repeat = session_.count(key) != 0;
       (repeat ? result_.counters.steps_repeated : result_.counters.steps_recorded)++;
       const std::string of = recorded->concept + " iteration " + std::to_string(recorded->iteration + 1);
       entry["source"] = repeat ? "repeat of " + of : "study record (" + of + ")";

@@ -299,7 +299,7 @@ struct StiffenedChoice {
   double skin_fourth_root = 0;
   double web_wrinkling_Pa = 0, web_crippling_slenderness_limit = 0;
   // Elementwise, the largest |entry| of the skin's stress maps: with it a
-  // bound of the skin's Tsai-Hill index (skin_tsai_hill_bound).
+  // bound of the skin's Tsai-Hill index (skin_tsai_hill_reserve_bound).
   Eigen::Matrix3d skin_map_bound = Eigen::Matrix3d::Zero();
 };
 
