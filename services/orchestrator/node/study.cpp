@@ -181,8 +181,8 @@ class Loop {
   Loop(const StudyCase& c, const StudySettings& s, Disciplines& d, StudyRecord& record, StudyResult& result)
       : case_(c), settings_(s), disciplines_(d), record_(record), result_(result) {}
 
-  /// Runs one concept's loop into `out` (what was computed stays there when
-  /// it throws; it is then marked failed, naming the error).
+  /// Runs one concept's loop into `out`, whose concept name is set (what was
+  /// computed stays there when it throws; it is then marked failed, naming the error).
   void run_concept(const section::SectionOptions& run, ConceptStudy& out);
 
  private:
@@ -338,7 +338,6 @@ class Loop {
 
 void Loop::run_concept(const section::SectionOptions& run, ConceptStudy& out) {
   std::unique_lock<std::mutex> lock(mutex_);
-  out.concept = section::concept_name(run.concept);
   try {
     run_concept(run, out, lock);
   } catch (const std::exception& e) {
