@@ -254,6 +254,7 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--lease-s", lease_s, "status lease [s]")->check(CLI::Range(0.2, 60.0));
   dds::ServerOptions sopts;
   dds::add_server_options(*serve_cmd, sopts);
+  dds::add_concurrency_option(*serve_cmd, sopts, ": one request at a time");
 
   auto* ping_cmd = app.add_subcommand("ping", "send echo requests to a running echo service");
   int count = 3;

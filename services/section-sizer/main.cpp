@@ -211,6 +211,10 @@ int main(int argc, char** argv) {
   serve->add_option("--panel-timeout-s", timeout_s, "how long to wait for a panel batch [s]")->check(CLI::Range(1.0, 86400.0));
   flexmdo::dds::ServerOptions sopts;
   flexmdo::dds::add_server_options(*serve, sopts);
+  // A section request mostly waits on the panel sizers: several at once
+  // (a study's concepts, several studies) share them instead of queueing.
+  sopts.concurrent_requests = 4;
+  flexmdo::dds::add_concurrency_option(*serve, sopts, ": section loops sharing the panel sizers");
   double stall_s = 10.0;
   serve->add_option("--stall-s", stall_s,
                     "a panel-sizer worker that sends no progress this long is stalled: its batch goes to another [s]")

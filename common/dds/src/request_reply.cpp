@@ -16,6 +16,7 @@ void validate(const ServerOptions& o) {
   require_positive("ServerOptions", "poll_s", o.poll_s);
   require_positive("ServerOptions", "progress_period_s", o.progress_period_s);
   require_positive("ServerOptions", "handler_deadline_s", o.handler_deadline_s);
+  require_in_range("ServerOptions", "concurrent_requests", o.concurrent_requests, 1, 64);
 }
 
 }  // namespace flexmdo::dds

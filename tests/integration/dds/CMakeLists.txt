@@ -9,6 +9,7 @@ foreach(case
     LargeSample.EightMegabytesArriveIntactOverUdp
     LargeSample.EightMegabyteRequestAndReplyRoundTrip
     Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
+    Workers.AWorkerOfConcurrentRequestsComputesThemAtOnce
     Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt
     Malformed.BadRequestsAreAnsweredWithErrorsAndServingGoesOn)
   string(REPLACE "." "_" name ${case})

@@ -10,10 +10,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <map>
 #include <set>
 #include <regex>
@@ -115,6 +117,50 @@ TEST(RequestReply, WaitSettledWakesWhenAnyCallEndsAndNotBefore) {
   EXPECT_EQ(client.echo.settled(), seen + 1);
   EXPECT_EQ(f_slow.get().payload(), slow.payload());
   EXPECT_EQ(client.echo.settled(), seen + 2);
+}
+
+// One worker of concurrent_requests N computes up to N requests at once,
+// each answered when its own work ends; with 1 they run in turn. Three
+// requests of 1 s of (sleeping) work each, sent at once.
+std::vector<double> three_at_once_on(const std::string& concurrency, std::uint64_t* served) {
+  ChildProcess worker({bin("flexmdo-echo"), "serve", "--concurrent-requests", concurrency});
+  EXPECT_TRUE(worker.wait_for_output("serving as", 10)) << worker.output();
+  Client client;
+  EXPECT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  std::vector<std::future<EchoReply>> calls;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int i = 0; i < 3; ++i) {
+    EchoRequest req;
+    req.payload({static_cast<double>(i)});
+    req.work_time_s(1.0);
+    calls.push_back(client.echo.call_async(req));
+  }
+  std::vector<double> done_s;
+  for (int i = 0; i < 3; ++i) {
+    const EchoReply rep = calls[static_cast<std::size_t>(i)].get();
+    EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+    EXPECT_EQ(rep.payload(), std::vector<double>{static_cast<double>(i)});
+    done_s.push_back(elapsed_s(t0));
+  }
+  EXPECT_EQ(worker.stop(), 0) << worker.output();
+  *served = served_of(worker);
+  std::sort(done_s.begin(), done_s.end());
+  return done_s;
+}
+
+TEST(Workers, AWorkerOfConcurrentRequestsComputesThemAtOnce) {
+  std::uint64_t served = 0;
+  // Two at once: the first two end together after about 1 s, the third 1 s later.
+  const auto two = three_at_once_on("2", &served);
+  EXPECT_EQ(served, 3u);
+  EXPECT_GE(two[1], 0.95);
+  EXPECT_LT(two[1], 1.8) << "the second request waited for the first";
+  EXPECT_GE(two[2], 1.95) << "a third request ran beside two";
+  // One at a time: 1, 2 and 3 s.
+  const auto one = three_at_once_on("1", &served);
+  EXPECT_EQ(served, 3u);
+  EXPECT_GE(one[1], 1.95);
+  EXPECT_GE(one[2], 2.95);
 }
 
 TEST(StateTopic, LateJoinerReceivesTransientLocalSample) {

@@ -2,7 +2,8 @@
 // workers: the design over DDS equals the in-process one exactly; bad
 // requests are answered with an error naming the case and station, and the
 // service goes on; with no panel sizer the request fails in bounded time
-// naming the missing service. Then the paper's example through the
+// naming the missing service; a short request sent beside a long one is
+// answered first (requests are sized at once). Then the paper's example through the
 // executables (flexmdo-loads analyze, flexmdo-section-sizer size), with the
 // trends of the paper's Table 3 checked and the numbers printed side by side.
 #include "flexmdo/panel/batch.hpp"
@@ -20,6 +21,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 namespace flexmdo {
 namespace {
@@ -132,6 +134,72 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
   EXPECT_EQ(client.call(translate::to_idl(job), call).status().code(), REPLY_OK);
   EXPECT_EQ(sizer.stop(), 0);
   EXPECT_EQ(p3.stop(), 0);
+}
+
+// A study's concepts size their sections at once: a short section request
+// (the sandwich's) sent while a long one (the stiffened's) is being sized
+// is answered first; with --concurrent-requests 1 it waits for the long one.
+// Either way each design equals the in-process one.
+struct ShortAndLong {
+  section::SectionJob sandwich, stiffened;
+  section::SectionLoopResult local_sandwich, local_stiffened;
+  ShortAndLong() {
+    const section::SectionCase c = section::read_section_case(source("examples/bizjet.yaml"));
+    sandwich = {c.outline, synthetic_loads(c.outline.length_m), c.runs.at(0), c.safety_factor};
+    stiffened = {c.outline, synthetic_loads(c.outline.length_m), c.runs.at(1), c.safety_factor};
+    // Over 20 sections without the pitch refinement: about 2 s on one worker.
+    auto& o = stiffened.options;
+    o.max_frame_pitch_m = 1.0;
+    o.refine_evaluations = 0;
+    const auto local = [](const section::SectionJob& j) {
+      return section::size_sections(j.outline, j.loads, j.options, panel::batch_sizer(j.options.concept, j.safety_factor, 1));
+    };
+    local_sandwich = local(sandwich);
+    local_stiffened = local(stiffened);
+  }
+};
+
+void short_request_beside_a_long_one(const ShortAndLong& jobs, const std::string& concurrency, bool answered_first) {
+  SCOPED_TRACE("--concurrent-requests " + concurrency);
+  testing::ChildProcess panels({testing::bin("flexmdo-panel-sizer"), "serve"});
+  testing::ChildProcess sizer({testing::bin("flexmdo-section-sizer"), "serve", "--concurrent-requests", concurrency});
+  ASSERT_TRUE(panels.wait_for_output("serving as", 20) && sizer.wait_for_output("serving as", 20));
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  SectionClient client(participant, dds::service_topics("section-sizer"), dds::make_identity("test", "section_service_test"),
+                       tracker);
+  ASSERT_TRUE(tracker.wait_for("section-sizer", 1, 10));
+  dds::CallOptions call;
+  call.timeout_s = 120;
+  auto long_call = client.call_async(translate::to_idl(jobs.stiffened), call);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (client.stats().accepted == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(client.stats().accepted, 1u) << "the stiffened request was not accepted";
+  auto short_call = client.call_async(translate::to_idl(jobs.sandwich), call);
+  const SectionDesign short_reply = short_call.get();
+  const bool long_running = long_call.wait_for(std::chrono::seconds(0)) != std::future_status::ready;
+  EXPECT_EQ(long_running, answered_first);
+  const SectionDesign long_reply = long_call.get();
+  ASSERT_EQ(short_reply.status().code(), REPLY_OK) << short_reply.status().message();
+  ASSERT_EQ(long_reply.status().code(), REPLY_OK) << long_reply.status().message();
+  EXPECT_GT(long_reply.wall_time_s(), 5 * short_reply.wall_time_s()) << "not a long request beside a short one";
+  EXPECT_EQ(short_reply.total_mass_kg(), jobs.local_sandwich.total_mass_kg);
+  EXPECT_EQ(long_reply.total_mass_kg(), jobs.local_stiffened.total_mass_kg);
+  EXPECT_EQ(long_reply.sections().size(), jobs.local_stiffened.sections.size());
+  std::printf("--concurrent-requests %s: stiffened %.2f s (%zu sections), sandwich %.3f s\n", concurrency.c_str(),
+              long_reply.wall_time_s(), long_reply.sections().size(), short_reply.wall_time_s());
+  EXPECT_EQ(sizer.stop(), 0) << sizer.output();
+  EXPECT_EQ(panels.stop(), 0);
+}
+
+TEST(SectionService, ConcurrentRequestsDoNotQueueBehindEachOther) {
+  const ShortAndLong jobs;
+  ASSERT_TRUE(jobs.local_sandwich.feasible && jobs.local_stiffened.feasible);
+  ASSERT_GE(jobs.local_stiffened.sections.size(), 10u);
+  short_request_beside_a_long_one(jobs, "4", true);
+  short_request_beside_a_long_one(jobs, "1", false);
 }
 
 // ------------------------------------------------------------------------

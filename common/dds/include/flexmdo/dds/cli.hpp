@@ -39,6 +39,16 @@ inline void add_server_options(CLI::App& serve, ServerOptions& options) {
       ->check(CLI::Range(0.01, 1e7));
 }
 
+/// --concurrent-requests (ServerOptions::concurrent_requests), for a serve
+/// whose handler is safe on several threads at once; the default shown is
+/// the one `options` holds, the service's own, and `why` says what it is for.
+inline void add_concurrency_option(CLI::App& serve, ServerOptions& options, const std::string& why) {
+  serve.add_option("--concurrent-requests", options.concurrent_requests,
+                   "requests computed at once, each on a thread of its own (default " +
+                       std::to_string(options.concurrent_requests) + why + ")")
+      ->check(CLI::Range(1, 64));
+}
+
 /// Runs the body of a service's main, after keep_freed_memory: a
 /// flexmdo::InvalidInput exits 2, any other exception 1, each with its
 /// message after the executable's name.

@@ -428,13 +428,21 @@ struct ServerOptions {
   /// handler is taken as stuck; the worker sends no more progress, takes no
   /// new request and announces SERVICE_STALLED until the handler returns [s], > 0.
   double handler_deadline_s = 3600.0;
+  /// Requests computed at once, each on a serving thread of its own, in
+  /// [1, 64]. 1 (in arrival order) for a service whose handler keeps the
+  /// cores busy itself; more for one that mostly waits on other services,
+  /// such as the section sizer on its panel sizers, so that one client's
+  /// request does not queue behind another's. The handler must then be safe
+  /// to call from several threads at once.
+  int concurrent_requests = 1;
 };
 
 void validate(const ServerOptions& options);
 
 /// Serves requests of one service kind. An intake thread takes each request
 /// meant for this instance, answers REPLY_ACCEPTED at once and queues it; the
-/// serving thread (the caller of serve) computes replies in arrival order.
+/// serving threads (the caller of serve and concurrent_requests - 1 more)
+/// take the queue in arrival order, each computing one reply at a time.
 /// Every request gets an answer, errors included, and serving goes on.
 /// Runs a handler and sets the reply's status from how it ended: REPLY_OK;
 /// InvalidInput -> REPLY_INVALID_REQUEST, Infeasible -> REPLY_INFEASIBLE
@@ -481,48 +489,23 @@ class ServiceServer {
     validate(options_);
   }
 
-  /// Serves until should_stop() returns true (checked every poll_s).
+  /// Serves until should_stop() returns true (checked every poll_s, by the
+  /// calling thread only).
   void serve(const Handler& handler, const std::function<bool()>& should_stop) {
     std::atomic<bool> stop_intake{false};
+    std::atomic<bool> stopping{false};
     std::thread intake([&] { intake_loop(stop_intake); });
     status_.set_state(flexmdo::SERVICE_IDLE);
-    while (!should_stop()) {
-      Req request;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) {
-          continue;
-        }
-        request = std::move(queue_.front());
-        queue_.pop_front();
-      }
-      status_.set_state(flexmdo::SERVICE_BUSY);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        running_ = true;
-        running_since_ = std::chrono::steady_clock::now();
-      }
-      Rep reply = compute(handler, request);
-      write_final(reply, should_stop);
-      served_++;
-      status_.count_request(reply.status().code() != flexmdo::REPLY_OK);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        running_ = false;
-        if (stalled_) {
-          stalled_ = false;
-          std::cerr << "[" << status_.identity().implementation << "] request "
-                    << request.header().request_id() << " ended after its handler deadline; taking work again"
-                    << std::endl;
-        }
-        const Key key{request.header().sender_instance(), request.header().request_id()};
-        in_progress_.erase(key);
-        cache_.emplace_back(key, std::move(reply));
-        while (cache_.size() > options_.reply_cache_size) cache_.pop_front();
-        status_.set_queue_length(static_cast<unsigned>(queue_.size()));
-        status_.set_state(queue_.empty() ? flexmdo::SERVICE_IDLE : flexmdo::SERVICE_BUSY);
-      }
+    const auto stop_serving = [&] { return stopping.load(); };
+    std::vector<std::thread> more;
+    for (int i = 1; i < options_.concurrent_requests; ++i) {
+      more.emplace_back([&] {
+        while (!stopping) serve_one(handler, stop_serving);
+      });
     }
+    while (!should_stop()) serve_one(handler, should_stop);
+    stopping = true;
+    for (auto& t : more) t.join();
     stop_intake = true;
     intake.join();
   }
@@ -531,6 +514,44 @@ class ServiceServer {
 
  private:
   using Key = std::pair<std::string, std::uint64_t>;
+  using Clock = std::chrono::steady_clock;
+
+  // Waits up to poll_s for a queued request and, when one comes, computes
+  // and answers it.
+  void serve_one(const Handler& handler, const std::function<bool()>& stopping) {
+    Req request;
+    std::multiset<Clock::time_point>::iterator started;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) return;
+      request = std::move(queue_.front());
+      queue_.pop_front();
+      started = running_since_.insert(Clock::now());
+    }
+    status_.set_state(flexmdo::SERVICE_BUSY);
+    Rep reply = compute(handler, request);
+    write_final(reply, stopping);
+    served_++;
+    status_.count_request(reply.status().code() != flexmdo::REPLY_OK);
+    std::lock_guard<std::mutex> lock(mutex_);
+    running_since_.erase(started);
+    if (stalled_ && !overdue_locked(Clock::now())) {
+      stalled_ = false;
+      std::cerr << "[" << status_.identity().implementation << "] request " << request.header().request_id()
+                << " ended after its handler deadline; taking work again" << std::endl;
+    }
+    const Key key{request.header().sender_instance(), request.header().request_id()};
+    in_progress_.erase(key);
+    cache_.emplace_back(key, std::move(reply));
+    while (cache_.size() > options_.reply_cache_size) cache_.pop_front();
+    status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
+    status_.set_state(queue_.empty() && running_since_.empty() ? flexmdo::SERVICE_IDLE : flexmdo::SERVICE_BUSY);
+  }
+
+  // Whether a handler has been running for longer than handler_deadline_s.
+  bool overdue_locked(Clock::time_point now) const {
+    return !running_since_.empty() && now - *running_since_.begin() > seconds(options_.handler_deadline_s);
+  }
 
   void intake_loop(const std::atomic<bool>& stop) {
     Req request;
@@ -541,7 +562,7 @@ class ServiceServer {
       const bool got = reader_.take(request, info, options_.poll_s);
       std::lock_guard<std::mutex> lock(mutex_);
       const auto now = std::chrono::steady_clock::now();
-      if (running_ && !stalled_ && now - running_since_ > seconds(options_.handler_deadline_s)) {
+      if (!stalled_ && overdue_locked(now)) {
         stalled_ = true;
         status_.set_state(flexmdo::SERVICE_STALLED);
         std::cerr << "[" << status_.identity().implementation << "] a request has run for longer than the "
@@ -578,7 +599,7 @@ class ServiceServer {
       if (repeat) continue;  // repeated while queued: acceptance resent
       in_progress_.emplace(key, h);
       queue_.push_back(request);
-      status_.set_queue_length(static_cast<unsigned>(queue_.size() + 1));
+      status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
       queued_.notify_one();
     }
   }
@@ -639,9 +660,8 @@ class ServiceServer {
   std::condition_variable queued_;
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
-  bool running_ = false;
+  std::multiset<Clock::time_point> running_since_;  // when each running handler started
   bool stalled_ = false;
-  std::chrono::steady_clock::time_point running_since_;
   std::deque<std::pair<Key, Rep>> cache_;
   std::atomic<std::uint64_t> served_{0};
 };
