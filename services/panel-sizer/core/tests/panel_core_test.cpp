@@ -1,5 +1,6 @@
 // Panel analysis formulas against published numbers (physics notes,
 // section 3: Kassapoglou / saullocastro-composites cases, Hoff-Mautner).
+#include "flexmdo/panel/batch.hpp"
 #include "flexmdo/panel/buckling.hpp"
 #include "flexmdo/panel/laminate.hpp"
 #include "flexmdo/panel/sizing.hpp"
@@ -7,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <random>
@@ -679,6 +681,53 @@ TEST(EquivalentPanel, ModuliArePositiveAndMembraneExact) {
   const auto& e = s.design.equivalent;
   for (double v : {e.skin_e1_Pa, e.skin_e2_Pa, e.skin_g12_Pa, e.core_e1_Pa, e.core_e2_Pa, e.core_g12_Pa}) {
     EXPECT_TRUE(std::isfinite(v) && v > 0) << "stiffened: " << v;
+  }
+}
+
+// A batch on several threads, its costliest panels first (by what each id
+// took when last sized), gives the one-thread designs bit for bit, each at
+// its own spec's place in the batch; a failing panel is rethrown.
+TEST(BatchSizer, ThreadsInCostOrderGiveTheOneThreadDesignsInTheBatchsOrder) {
+  std::vector<PanelSpec> specs = random_panels(31, 9);
+  for (std::size_t i = 0; i < specs.size(); ++i) specs[i].id = "P" + std::to_string(i + 1);
+  const PanelBatchSizer one = batch_sizer(domain::PanelConcept::Stiffened, 1.5, 1);
+  const PanelBatchSizer three = batch_sizer(domain::PanelConcept::Stiffened, 1.5, 3);
+  auto expect_same = [](const std::vector<domain::SizedPanel>& a, const std::vector<domain::SizedPanel>& b,
+                        const std::vector<PanelSpec>& order) {
+    ASSERT_EQ(a.size(), order.size());
+    ASSERT_EQ(b.size(), order.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+      EXPECT_EQ(a[i].design.id, order[i].id);
+      EXPECT_EQ(b[i].design.id, order[i].id);
+      EXPECT_EQ(a[i].design.mass_per_area_kg_per_m2, b[i].design.mass_per_area_kg_per_m2) << order[i].id;
+      EXPECT_EQ(a[i].design.evaluations, b[i].design.evaluations) << order[i].id;
+      EXPECT_EQ(a[i].geometry.spacing_m, b[i].geometry.spacing_m) << order[i].id;
+      EXPECT_EQ(a[i].geometry.web_height_m, b[i].geometry.web_height_m) << order[i].id;
+      EXPECT_EQ(a[i].geometry.skin_layup_deg, b[i].geometry.skin_layup_deg) << order[i].id;
+      ASSERT_EQ(a[i].design.reserve_factors.size(), b[i].design.reserve_factors.size());
+      for (std::size_t k = 0; k < a[i].design.reserve_factors.size(); ++k) {
+        EXPECT_EQ(a[i].design.reserve_factors[k].value, b[i].design.reserve_factors[k].value) << order[i].id;
+      }
+    }
+  };
+  // First call: no cost known yet (the batch's order); second: the costs
+  // known, the batch reversed.
+  expect_same(one(specs), three(specs), specs);
+  std::reverse(specs.begin(), specs.end());
+  const auto reversed = three(specs);
+  expect_same(one(specs), reversed, specs);
+  int least = reversed.front().design.evaluations, most = least;
+  for (const auto& d : reversed) {
+    least = std::min(least, d.design.evaluations);
+    most = std::max(most, d.design.evaluations);
+  }
+  EXPECT_GT(most, 2 * least) << "panels of one cost: the order is not exercised";
+  specs[4].width_m = -1;
+  try {
+    three(specs);
+    FAIL() << "a panel of negative width was sized";
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("width_m"), std::string::npos) << e.what();
   }
 }
 

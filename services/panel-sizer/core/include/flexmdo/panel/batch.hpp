@@ -1,7 +1,8 @@
 #pragma once
 // A batch of panels sized in this process on a few threads, each taking the
-// next panel from one queue: what the panel-sizer service's serve does per
-// request, and what a section sizer uses when it runs without DDS.
+// next panel from one queue, the costliest first (by what each panel id took
+// when this sizer last sized it): what the panel-sizer service's serve does
+// per request, and what a section sizer uses when it runs without DDS.
 #include "flexmdo/panel/sizing.hpp"
 
 namespace flexmdo::panel {
