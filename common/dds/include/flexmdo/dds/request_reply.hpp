@@ -336,7 +336,7 @@ class RequestClient {
     return bound && *bound == writer.guidPrefix;
   }
 
-  void take_reply_locked(const Rep& reply, const eprosima::fastrtps::rtps::GUID_t& writer) {
+  void take_reply_locked(Rep& reply, const eprosima::fastrtps::rtps::GUID_t& writer) {
     const auto code = reply.status().code();
     const bool provisional = code == flexmdo::REPLY_ACCEPTED || code == flexmdo::REPLY_PROGRESS;
     auto it = pending_.find(reply.header().request_id());
@@ -378,7 +378,7 @@ class RequestClient {
     if (!p.target.empty()) in_flight_[p.target]--;
     suspects_.erase(sender);
     ++stats_.replies;
-    p.promise.set_value(reply);
+    p.promise.set_value(std::move(reply));  // the next take fills a fresh one
     pending_.erase(it);
     settled_locked();
   }
@@ -598,7 +598,7 @@ class ServiceServer {
       write_quietly(accepted);
       if (repeat) continue;  // repeated while queued: acceptance resent
       in_progress_.emplace(key, h);
-      queue_.push_back(request);
+      queue_.push_back(std::move(request));  // the next take fills a fresh one
       status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
       queued_.notify_one();
     }
