@@ -29,7 +29,8 @@ endforeach()
 foreach(case
     Faults.WorkerThatAcceptsAndNeverAnswersIsLeftForAHealthyOne
     Faults.ForgedRepliesInAnotherWorkersNameAreNotBelieved
-    Faults.HandlerPastItsDeadlineStopsAdvertisingUntilItEnds)
+    Faults.HandlerPastItsDeadlineStopsAdvertisingUntilItEnds
+    Faults.AHandlerPastItsDeadlineStallsAWorkerOfConcurrentRequests)
   string(REPLACE "." "_" name ${case})
   flexmdo_add_test(NAME dds_${name} AREA dds KIND integration LABELS reliability security TIMEOUT 90
     COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})

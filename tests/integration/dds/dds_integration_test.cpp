@@ -544,5 +544,44 @@ TEST(Faults, HandlerPastItsDeadlineStopsAdvertisingUntilItEnds) {
   EXPECT_NE(worker.output().find("handler deadline"), std::string::npos) << worker.output();
 }
 
+// With several requests at once, one handler past its deadline keeps the
+// worker SERVICE_STALLED (not live) even when another of its requests ends,
+// until the overdue one ends too.
+TEST(Faults, AHandlerPastItsDeadlineStallsAWorkerOfConcurrentRequests) {
+  ChildProcess worker({bin("flexmdo-echo"), "serve", "--concurrent-requests", "2", "--handler-deadline-s", "1",
+                       "--progress-period-s", "0.2"});
+  ASSERT_TRUE(worker.wait_for_output("serving as", 10));
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  dds::CallOptions call;
+  call.timeout_s = 30;
+  call.stall_s = 20;
+  EchoRequest stuck, other;
+  stuck.payload({1.0});
+  stuck.work_time_s(4.0);
+  other.payload({2.0});
+  other.work_time_s(1.6);  // ends after the stuck one's deadline
+  const auto t0 = std::chrono::steady_clock::now();
+  auto f_stuck = client.echo.call_async(stuck, call);
+  auto f_other = client.echo.call_async(other, call);
+  EXPECT_EQ(f_other.get().status().code(), REPLY_OK);
+  const double other_done_s = elapsed_s(t0);
+  EXPECT_LT(other_done_s, 3.0) << "the two requests did not run at once";
+  const std::string me = instance_of(worker);
+  int polls = 0, live_polls = 0;
+  while (elapsed_s(t0) < 3.5) {
+    for (const auto& [st, live] : client.tracker.all()) {
+      if (st.instance_id() != me) continue;
+      ++polls;
+      if (live || st.state() != SERVICE_STALLED) ++live_polls;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  EXPECT_GT(polls, 20);
+  EXPECT_EQ(live_polls, 0) << "the worker was advertised again while a handler was overdue";
+  EXPECT_EQ(f_stuck.get().status().code(), REPLY_OK);
+  EXPECT_TRUE(client.tracker.wait_for("echo", 1, 5.0)) << "the worker did not come back after its handlers ended";
+}
+
 }  // namespace
 }  // namespace flexmdo

@@ -527,8 +527,9 @@ class ServiceServer {
       request = std::move(queue_.front());
       queue_.pop_front();
       started = running_since_.insert(Clock::now());
+      // A worker stalled by another of its handlers stays SERVICE_STALLED.
+      if (!stalled_) status_.set_state(flexmdo::SERVICE_BUSY);
     }
-    status_.set_state(flexmdo::SERVICE_BUSY);
     Rep reply = compute(handler, request);
     write_final(reply, stopping);
     served_++;
@@ -545,7 +546,9 @@ class ServiceServer {
     cache_.emplace_back(key, std::move(reply));
     while (cache_.size() > options_.reply_cache_size) cache_.pop_front();
     status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
-    status_.set_state(queue_.empty() && running_since_.empty() ? flexmdo::SERVICE_IDLE : flexmdo::SERVICE_BUSY);
+    if (!stalled_) {
+      status_.set_state(queue_.empty() && running_since_.empty() ? flexmdo::SERVICE_IDLE : flexmdo::SERVICE_BUSY);
+    }
   }
 
   // Whether a handler has been running for longer than handler_deadline_s.
