@@ -4,7 +4,9 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace flexmdo::domain {
 
@@ -54,5 +56,33 @@ Eigen::Matrix3d bending_stiffness(const EquivalentPanel& e) {
 }
 
 double axial_stiffness_N_per_m(const EquivalentPanel& e) { return 1.0 / membrane_stiffness(e).inverse()(0, 0); }
+
+std::vector<long> PanelCosts::predict(const std::vector<PanelSpec>& specs) const {
+  std::vector<long> predicted(specs.size(), -1);
+  long known = 1;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      const auto it = evaluations_.find(specs[i].id);
+      if (it == evaluations_.end()) continue;
+      predicted[i] = std::max(1L, it->second);
+      known = std::max(known, predicted[i]);
+    }
+  }
+  for (long& p : predicted) p = p < 0 ? known : p;
+  return predicted;
+}
+
+std::vector<std::size_t> PanelCosts::costliest_first(const std::vector<long>& predicted) {
+  std::vector<std::size_t> order(predicted.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return predicted[a] > predicted[b]; });
+  return order;
+}
+
+void PanelCosts::remember(const std::vector<PanelSpec>& specs, const std::vector<SizedPanel>& sized) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t i = 0; i < specs.size() && i < sized.size(); ++i) evaluations_[specs[i].id] = sized[i].design.evaluations;
+}
 
 }  // namespace flexmdo::domain

@@ -1,6 +1,7 @@
 // Thin-walled section analysis against closed forms: bending M y t / I,
 // torsion T / 2A, the shear flow of a circle in the many-panel limit, and
 // equilibrium of the panel loads with every mix of the six root loads.
+#include "flexmdo/domain/panel.hpp"
 #include "flexmdo/domain/thin_walled.hpp"
 
 #include <gtest/gtest.h>
@@ -77,6 +78,27 @@ TEST(Section, PanelLoadsReproduceEveryMixOfRootLoads) {
     EXPECT_NEAR(r.my_N_m, l.my_N_m, scale);
     EXPECT_NEAR(r.mz_N_m, l.mz_N_m, scale);
   }
+}
+
+// The batch sizers' cost memory: what each id took last, an unknown id the
+// costliest of the batch's known ones (1 when none is), the costliest first
+// with ties in batch order; remembering replaces an id's cost.
+TEST(PanelCostsMemory, PredictsEachIdsLastCostAndOrdersTheCostliestFirst) {
+  PanelCosts costs;
+  std::vector<PanelSpec> specs(4);
+  for (std::size_t i = 0; i < specs.size(); ++i) specs[i].id = "P" + std::to_string(i + 1);
+  EXPECT_EQ(costs.predict(specs), (std::vector<long>{1, 1, 1, 1}));
+  std::vector<SizedPanel> sized(3);
+  sized[0].design.evaluations = 40;
+  sized[1].design.evaluations = 0;  // counts as 1
+  sized[2].design.evaluations = 900;
+  costs.remember({specs[0], specs[1], specs[2]}, sized);
+  const std::vector<long> predicted = costs.predict(specs);
+  EXPECT_EQ(predicted, (std::vector<long>{40, 1, 900, 900}));
+  EXPECT_EQ(PanelCosts::costliest_first(predicted), (std::vector<std::size_t>{2, 3, 0, 1}));
+  sized[0].design.evaluations = 7;
+  costs.remember({specs[2]}, {sized[0]});
+  EXPECT_EQ(costs.predict({specs[2], specs[3]}), (std::vector<long>{7, 7}));
 }
 
 }  // namespace

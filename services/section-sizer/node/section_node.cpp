@@ -201,14 +201,10 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) 
 
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
                           dds::CallOptions call, int min_chunks) {
-  // The evaluations each panel id took last time it was sized predict
-  // what it takes now: the units of a batch are balanced by it. Only which
-  // worker sizes a panel changes, never a design.
-  struct Costs {
-    std::mutex mutex;
-    std::map<std::string, long> evaluations;
-  };
-  auto costs = std::make_shared<Costs>();
+  // What each panel id took when last sized (domain::PanelCosts) balances
+  // the units of a batch. Only which worker sizes a panel changes, never a
+  // design.
+  auto costs = std::make_shared<domain::PanelCosts>();
   return [&client, &tracker, concept, safety_factor, call, min_chunks, costs](const std::vector<domain::PanelSpec>& specs) {
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
     // One unit per live worker (at least min_chunks), each a share of the
@@ -223,19 +219,8 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
     std::vector<std::size_t> order(specs.size());  // the units' panels, unit by unit
     std::vector<std::pair<std::size_t, std::size_t>> ranges;  // each unit's positions in `order`
     {
-      std::lock_guard<std::mutex> lock(costs->mutex);
-      std::vector<long> predicted(specs.size(), -1);
-      long known = 1;
-      for (std::size_t i = 0; i < specs.size(); ++i) {
-        const auto it = costs->evaluations.find(specs[i].id);
-        if (it == costs->evaluations.end()) continue;
-        predicted[i] = std::max(1L, it->second);
-        known = std::max(known, predicted[i]);
-      }
-      for (long& p : predicted) p = p < 0 ? known : p;
-      std::vector<std::size_t> by_cost(specs.size());
-      std::iota(by_cost.begin(), by_cost.end(), std::size_t{0});
-      std::stable_sort(by_cost.begin(), by_cost.end(), [&](std::size_t a, std::size_t b) { return predicted[a] > predicted[b]; });
+      const std::vector<long> predicted = costs->predict(specs);
+      const std::vector<std::size_t> by_cost = domain::PanelCosts::costliest_first(predicted);
       std::vector<std::vector<std::size_t>> members(units);
       std::vector<long> load(units, 0);
       for (std::size_t i : by_cost) {
@@ -305,8 +290,7 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       pending.erase(done);
       take(c, rep);
     }
-    std::lock_guard<std::mutex> lock(costs->mutex);
-    for (std::size_t i = 0; i < specs.size(); ++i) costs->evaluations[specs[i].id] = out[i].design.evaluations;
+    costs->remember(specs, out);
     return out;
   };
 }

@@ -7,6 +7,8 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -103,5 +105,23 @@ struct SizedPanel {
 /// Implementations: panel::batch_sizer (this process) and the section
 /// sizer's DDS client of the panel sizers. Throws on failure.
 using PanelBatchSizer = std::function<std::vector<SizedPanel>(const std::vector<PanelSpec>&)>;
+
+/// What each panel id took when a batch sizer last sized it (its design's
+/// evaluations): what it takes now, to hand a batch's costliest panels out
+/// first so that no worker is left with a long one at the batch's end. Only
+/// who sizes a panel follows from it, never a design. Thread-safe.
+class PanelCosts {
+ public:
+  /// Per spec, what its id took last time (at least 1); an id not sized
+  /// before counts as the costliest of the batch's known ones (1 when none is).
+  std::vector<long> predict(const std::vector<PanelSpec>& specs) const;
+  /// The batch's positions, the costliest first (ties in batch order).
+  static std::vector<std::size_t> costliest_first(const std::vector<long>& predicted);
+  void remember(const std::vector<PanelSpec>& specs, const std::vector<SizedPanel>& sized);
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, long> evaluations_;
+};
 
 }  // namespace flexmdo::domain
