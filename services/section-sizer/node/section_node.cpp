@@ -13,10 +13,7 @@
 #include <fstream>
 #include <future>
 #include <limits>
-#include <map>
 #include <memory>
-#include <mutex>
-#include <numeric>
 #include <set>
 
 namespace flexmdo::section {

@@ -53,10 +53,11 @@ section::LoadTable synthetic_loads(double length) {
   return t;
 }
 
-section::SectionJob example_job() {
+/// The example's run `run` (0: sandwich, 1: stiffened) on the synthetic loads.
+section::SectionJob example_job(std::size_t run = 0, domain::PanelConcept concept = domain::PanelConcept::Sandwich) {
   const section::SectionCase c = section::read_section_case(source("examples/bizjet.yaml"));
-  section::SectionJob job{c.outline, synthetic_loads(c.outline.length_m), c.runs.at(0), c.safety_factor};
-  EXPECT_EQ(job.options.concept, domain::PanelConcept::Sandwich);
+  section::SectionJob job{c.outline, synthetic_loads(c.outline.length_m), c.runs.at(run), c.safety_factor};
+  EXPECT_EQ(job.options.concept, concept);
   return job;
 }
 
@@ -143,10 +144,7 @@ TEST(SectionService, OverTwoPanelWorkersEqualsInProcessAndSurvivesBadInput) {
 struct ShortAndLong {
   section::SectionJob sandwich, stiffened;
   section::SectionLoopResult local_sandwich, local_stiffened;
-  ShortAndLong() {
-    const section::SectionCase c = section::read_section_case(source("examples/bizjet.yaml"));
-    sandwich = {c.outline, synthetic_loads(c.outline.length_m), c.runs.at(0), c.safety_factor};
-    stiffened = {c.outline, synthetic_loads(c.outline.length_m), c.runs.at(1), c.safety_factor};
+  ShortAndLong() : sandwich(example_job()), stiffened(example_job(1, domain::PanelConcept::Stiffened)) {
     // Over 20 sections without the pitch refinement: about 2 s on one worker.
     auto& o = stiffened.options;
     o.max_frame_pitch_m = 1.0;

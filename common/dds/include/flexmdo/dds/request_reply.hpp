@@ -496,7 +496,7 @@ class ServiceServer {
     std::atomic<bool> stopping{false};
     std::thread intake([&] { intake_loop(stop_intake); });
     status_.set_state(flexmdo::SERVICE_IDLE);
-    const auto stop_serving = [&] { return stopping.load(); };
+    const std::function<bool()> stop_serving = [&] { return stopping.load(); };
     std::vector<std::thread> more;
     for (int i = 1; i < options_.concurrent_requests; ++i) {
       more.emplace_back([&] {
