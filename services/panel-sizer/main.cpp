@@ -1,8 +1,8 @@
 // flexmdo-panel-sizer: sizes composite fuselage panels for minimum mass per
 // length and gives their equivalent sandwich properties.
 //
-//   flexmdo-panel-sizer size PANELS.yaml --out DIR   (no DDS; writes DIR/panels.json)
-//   flexmdo-panel-sizer serve                        (batches on flexmdo/panel-sizer/request)
+//   flexmdo-panel-sizer size PANELS.yaml --out DIR [--threads N]  (no DDS; writes DIR/panels.json)
+//   flexmdo-panel-sizer serve [--threads N]          (batches on flexmdo/panel-sizer/request)
 //
 // Concepts: foam-filled sandwich and foam-filled blade-stiffened (docs/panel.md).
 #include "panel_node.hpp"
@@ -21,19 +21,31 @@
 
 namespace flexmdo::panel {
 
-int run_size(const std::string& path, const std::string& out_dir) {
+int run_size(const std::string& path, const std::string& out_dir, int threads) {
   const PanelBatch batch = read_panels_file(path);
   nlohmann::json all;
-  std::printf("flexmdo-panel-sizer size %s (offline, no DDS): %zu panels\n", path.c_str(), batch.panels.size());
+  std::printf("flexmdo-panel-sizer size %s (offline, no DDS): %zu panels on %d thread(s)\n", path.c_str(),
+              batch.panels.size(), threads);
+  BatchOptions o;
+  o.sizing = batch.options;
+  o.threads = threads;
+  const BatchResult r = size_panels(batch.panels, batch.concepts, o);
+  if (r.failure) {
+    try {
+      std::rethrow_exception(r.failure);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(path + ": panel '" + batch.panels[r.failed].id + "': " + e.what());
+    }
+  }
   int infeasible = 0;
   for (std::size_t i = 0; i < batch.panels.size(); ++i) {
     const auto& p = batch.panels[i];
-    const auto t0 = std::chrono::steady_clock::now();
-    flexmdo::PanelDesign d = size_one(p, batch.concepts[i], batch.options);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    d.solve_time_s(ms / 1e3);
+    const auto& sized = r.sized[i];
+    flexmdo::PanelDesign d = translate::to_idl(sized, sized.geometry.stiffener_plies * p.ply.ply_thickness_m);
+    const double ms = 1e3 * r.solve_time_s[i];
+    d.solve_time_s(r.solve_time_s[i]);
     auto j = to_json(d);
-    j["solve_time_s"] = ms / 1e3;
+    j["solve_time_s"] = r.solve_time_s[i];
     all["panels"].push_back(j);
     infeasible += d.design_status() == flexmdo::DESIGN_FEASIBLE ? 0 : 1;
     std::printf("  %-18s %-9s %-10s %7.3f kg/m  %s  (%.1f ms)\n", d.panel_id().c_str(), j["concept"].get<std::string>().c_str(),
@@ -46,10 +58,10 @@ int run_size(const std::string& path, const std::string& out_dir) {
   return infeasible == 0 ? 0 : 3;
 }
 
-int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts) {
+int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& sopts, int threads) {
   return dds::run_service<PanelBatchRequestPubSubType, PanelBatchReplyPubSubType>(
-      popts, "panel-sizer", "flexmdo-panel-sizer", [](dds::Participant&, dds::StatusPublisher&) {
-        return [](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req)); };
+      popts, "panel-sizer", "flexmdo-panel-sizer", [threads](dds::Participant&, dds::StatusPublisher&) {
+        return [threads](const PanelBatchRequest& req, PanelBatchReply& rep) { rep.designs(size_batch(req, threads)); };
       },
       "", sopts);
 }
@@ -65,13 +77,17 @@ int main(int argc, char** argv) {
   auto* size = app.add_subcommand("size", "size the panels of a file without DDS");
   size->add_option("panels", path, "panels file (YAML)")->required();
   size->add_option("--out", out_dir, "output folder");
+  int threads = 1;
+  const char* threads_help = "panels sized at once (threads); deploy/run gives each worker its share of the host's cores";
+  size->add_option("--threads", threads, threads_help)->check(CLI::Range(1, 256));
   auto* serve = app.add_subcommand("serve", "size panel batches over DDS until SIGINT/SIGTERM");
   flexmdo::dds::ServerOptions sopts;
+  serve->add_option("--threads", threads, threads_help)->check(CLI::Range(1, 256));
   flexmdo::dds::add_server_options(*serve, sopts);
   CLI11_PARSE(app, argc, argv);
   return flexmdo::dds::run_reporting_errors("flexmdo-panel-sizer", [&] {
-    if (*size) return flexmdo::panel::run_size(path, out_dir);
-    if (*serve) return flexmdo::panel::run_serve(popts, sopts);
+    if (*size) return flexmdo::panel::run_size(path, out_dir, threads);
+    if (*serve) return flexmdo::panel::run_serve(popts, sopts, threads);
     return 0;
   });
 }

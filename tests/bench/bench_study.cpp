@@ -1,9 +1,12 @@
 // flexmdo-bench-study: the example study end to end, in-process and over
 // DDS with 1 and 2 panel-sizer workers (each service its own process on
-// this host), and with 2 workers under DDS Security (deploy/security init:
-// every process its own certified identity, everything encrypted): wall time, loads calls made and saved, panels sized, and the
-// DDS / in-process time ratio; and with flexmdo-dashboard and one browser's event
-// stream beside the 2-worker run (its samples and CPU time). Prints a table and writes
+// this host, the host's cores shared among the workers as deploy/run does:
+// 1 worker of 2 threads or 2 of 1 on 2 cores), and with 1 worker under DDS
+// Security (deploy/security init: every process its own certified
+// identity, everything encrypted): wall time, loads calls made and saved,
+// panels sized, and the DDS / in-process time ratio; and with
+// flexmdo-dashboard and one browser's event stream beside the 1-worker run
+// (its samples and CPU time). Prints a table and writes
 // build/bench/study.json. Not a test.
 //
 //   flexmdo-bench-study [--case CASE.yaml] [--concept sandwich|stiffened]
@@ -96,8 +99,8 @@ int main(int argc, char** argv) {
   if (wanted("dds1")) rows_plan.push_back({1, false, false, false});
   if (wanted("dds2")) rows_plan.push_back({2, false, false, false});
   if (wanted("dds2-serial")) rows_plan.push_back({2, false, false, true});
-  if (wanted("dashboard")) rows_plan.push_back({2, false, true, false});
-  if (wanted("secure") && have_security) rows_plan.push_back({2, true, false, false});
+  if (wanted("dashboard")) rows_plan.push_back({1, false, true, false});
+  if (wanted("secure") && have_security) rows_plan.push_back({1, true, false, false});
   if (rows_plan.empty()) {
     std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, in-process-serial, dds1, dds2, "
                  "dds2-serial, dashboard, secure\n",
@@ -135,7 +138,9 @@ int main(int argc, char** argv) {
         }
       };
       start({testing::bin("flexmdo-loads"), "serve", "--threads", std::to_string(threads)});
-      for (int w = 0; w < workers; ++w) start({testing::bin("flexmdo-panel-sizer"), "serve"});
+      // As deploy/run: the host's cores shared among the panel sizers.
+      const unsigned per_worker = std::max(1u, threads / static_cast<unsigned>(workers));
+      for (int w = 0; w < workers; ++w) start({testing::bin("flexmdo-panel-sizer"), "serve", "--threads", std::to_string(per_worker)});
       start({testing::bin("flexmdo-section-sizer"), "serve"});
       start({testing::bin("flexmdo-condensation"), "serve"});
     }
@@ -188,7 +193,10 @@ int main(int argc, char** argv) {
     const auto& k = r.counters;
     std::string name = workers == 0 ? "in-process"
                                     : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
-                                          " panel sizer" + (workers > 1 ? "s" : "");
+                                          " panel sizer" + (workers > 1 ? "s" : "") + " (" +
+                                          std::to_string(std::max(1u, threads / static_cast<unsigned>(workers))) +
+                                          " thread" + (threads / static_cast<unsigned>(workers) > 1 ? "s" : "") +
+                                          (workers > 1 ? " each)" : ")");
     nlohmann::json dashboard_stats;
     if (serial) name += ", one concept at a time";
     if (dashboard) {

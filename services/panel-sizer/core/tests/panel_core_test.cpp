@@ -733,3 +733,74 @@ TEST(BatchSizer, ThreadsInCostOrderGiveTheOneThreadDesignsInTheBatchsOrder) {
 
 }  // namespace
 }  // namespace flexmdo::panel
+
+namespace flexmdo::panel {
+namespace {
+
+// size_panels, what a panel-sizer worker of several threads runs per
+// request: each spec's design at its spec's position whatever the order the
+// threads take them in and whatever the concept of each; a failing panel
+// is reported by its position (the lowest when several fail) with the
+// other panels sized all the same; bad options are refused.
+TEST(SizePanels, ThreadsInAnyOrderGiveEachSpecItsOwnConceptsOneThreadDesign) {
+  std::vector<PanelSpec> specs = random_panels(47, 8);
+  std::vector<PanelConcept> concepts;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    specs[i].id = "Q" + std::to_string(i + 1);
+    concepts.push_back(i % 3 == 1 ? PanelConcept::Sandwich : PanelConcept::Stiffened);
+  }
+  BatchOptions serial;
+  const BatchResult one = size_panels(specs, concepts, serial);
+  ASSERT_FALSE(one.failure);
+  BatchOptions threaded;
+  threaded.threads = 3;
+  threaded.order = {7, 0, 5, 2, 6, 1, 4, 3};
+  const BatchResult three = size_panels(specs, concepts, threaded);
+  ASSERT_FALSE(three.failure);
+  ASSERT_EQ(three.sized.size(), specs.size());
+  ASSERT_EQ(three.solve_time_s.size(), specs.size());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto& a = one.sized[i];
+    const auto& b = three.sized[i];
+    EXPECT_EQ(b.design.id, specs[i].id);
+    EXPECT_EQ(b.stiffened, concepts[i] == PanelConcept::Stiffened) << specs[i].id;
+    // The independent reference: the concept's own sizer called directly.
+    const double direct = concepts[i] == PanelConcept::Stiffened ? size_stiffened(specs[i]).design.mass_per_area_kg_per_m2
+                                                                  : size_sandwich(specs[i]).mass_per_area_kg_per_m2;
+    EXPECT_EQ(b.design.mass_per_area_kg_per_m2, direct) << specs[i].id;
+    EXPECT_EQ(a.design.mass_per_area_kg_per_m2, b.design.mass_per_area_kg_per_m2) << specs[i].id;
+    EXPECT_EQ(a.design.evaluations, b.design.evaluations) << specs[i].id;
+    EXPECT_EQ(a.geometry.spacing_m, b.geometry.spacing_m) << specs[i].id;
+    EXPECT_EQ(a.design.facing_layup_deg, b.design.facing_layup_deg) << specs[i].id;
+    EXPECT_GT(three.solve_time_s[i], 0.0) << specs[i].id;
+  }
+
+  // Panels 6 and 3 (positions 5 and 2) fail; 3 is reported, the rest are sized.
+  specs[5].width_m = -1;
+  specs[2].load_cases[0].nx_N_per_m = std::nan("");
+  const BatchResult failing = size_panels(specs, concepts, threaded);
+  ASSERT_TRUE(failing.failure);
+  EXPECT_EQ(failing.failed, 2u);
+  try {
+    std::rethrow_exception(failing.failure);
+  } catch (const InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("Q3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("nx_N_per_m"), std::string::npos) << e.what();
+  }
+  for (std::size_t i : {0u, 1u, 3u, 4u, 6u, 7u}) {
+    EXPECT_EQ(failing.sized[i].design.mass_per_area_kg_per_m2, one.sized[i].design.mass_per_area_kg_per_m2) << i;
+  }
+
+  BatchOptions bad = threaded;
+  bad.order = {0, 1, 2, 3, 4, 5, 6, 6};
+  EXPECT_THROW(size_panels(specs, concepts, bad), InvalidInput);
+  bad.order = {0, 1, 2};
+  EXPECT_THROW(size_panels(specs, concepts, bad), InvalidInput);
+  bad = threaded;
+  bad.threads = 0;
+  EXPECT_THROW(size_panels(specs, concepts, bad), InvalidInput);
+  EXPECT_THROW(size_panels(specs, std::vector<PanelConcept>(3, PanelConcept::Sandwich), serial), InvalidInput);
+}
+
+}  // namespace
+}  // namespace flexmdo::panel
