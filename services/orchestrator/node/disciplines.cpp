@@ -12,6 +12,7 @@
 #include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <future>
 #include <list>
@@ -118,10 +119,19 @@ class OverDds final : public Disciplines {
     auto reply = sections_.call_async(request, call(options_.section_timeout_s));
     while (reply.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) drain_progress();
     auto design = reply.get();
-    // The last samples may arrive just after the reply (another writer).
-    for (int i = 0; i < 5; ++i) {
+    // The last samples may arrive just after the reply (another writer, an
+    // asynchronous one): drained until the last section's has come, 50 ms
+    // at most (a sizer that publishes no progress costs those 50 ms).
+    const int last = static_cast<int>(design.sections().size());
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(50);
+    while (true) {
       drain_progress();
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      {
+        std::lock_guard<std::mutex> lock(routes_mutex_);
+        if (mine->sections_seen >= last) break;
+      }
+      if (std::chrono::steady_clock::now() >= until) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     return design;
   }
@@ -152,6 +162,7 @@ class OverDds final : public Disciplines {
     int outer_iteration = 0;
     std::string concept;
     SectionListener listener;
+    int sections_seen = 0;  ///< the highest sections_done delivered to the listener
   };
 
   // The section sizer's samples taken so far, each to the listener of its
@@ -174,15 +185,17 @@ class OverDds final : public Disciplines {
       } else if (phase.rfind("section ", 0) != 0) {
         continue;
       }
-      const Route* to = nullptr;
+      Route* to = nullptr;
       int matches = 0;
-      for (const Route& r : routes_) {
+      for (Route& r : routes_) {
         if (r.study_id != p->study_id() || r.outer_iteration != p->outer_iteration()) continue;
         if (!concept.empty() && r.concept != concept) continue;
         ++matches;
         to = &r;
       }
-      if (matches == 1 && to->listener) to->listener(static_cast<int>(p->sections_done()), text);
+      if (matches != 1) continue;
+      to->sections_seen = std::max(to->sections_seen, static_cast<int>(p->sections_done()));
+      if (to->listener) to->listener(static_cast<int>(p->sections_done()), text);
     }
   }
 
