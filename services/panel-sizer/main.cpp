@@ -29,28 +29,18 @@ int run_size(const std::string& path, const std::string& out_dir, int threads) {
   BatchOptions o;
   o.sizing = batch.options;
   o.threads = threads;
-  const BatchResult r = size_panels(batch.panels, batch.concepts, o);
-  if (r.failure) {
-    try {
-      std::rethrow_exception(r.failure);
-    } catch (const InvalidInput& e) {
-      throw InvalidInput(path + ": panel '" + batch.panels[r.failed].id + "': " + e.what());
-    }
-  }
+  const std::vector<flexmdo::PanelDesign> designs =
+      designs_of(batch.panels, size_panels(batch.panels, batch.concepts, o),
+                 [&](std::size_t i) { return path + ": panel '" + batch.panels[i].id + "'"; });
   int infeasible = 0;
-  for (std::size_t i = 0; i < batch.panels.size(); ++i) {
-    const auto& p = batch.panels[i];
-    const auto& sized = r.sized[i];
-    flexmdo::PanelDesign d = translate::to_idl(sized, sized.geometry.stiffener_plies * p.ply.ply_thickness_m);
-    const double ms = 1e3 * r.solve_time_s[i];
-    d.solve_time_s(r.solve_time_s[i]);
+  for (const auto& d : designs) {
     auto j = to_json(d);
-    j["solve_time_s"] = r.solve_time_s[i];
+    j["solve_time_s"] = d.solve_time_s();
     all["panels"].push_back(j);
     infeasible += d.design_status() == flexmdo::DESIGN_FEASIBLE ? 0 : 1;
     std::printf("  %-18s %-9s %-10s %7.3f kg/m  %s  (%.1f ms)\n", d.panel_id().c_str(), j["concept"].get<std::string>().c_str(),
                 d.design_status() == flexmdo::DESIGN_FEASIBLE ? "feasible" : "INFEASIBLE", d.mass_per_length_kg_per_m(),
-                d.message().c_str(), ms);
+                d.message().c_str(), 1e3 * d.solve_time_s());
   }
   std::filesystem::create_directories(out_dir);
   std::ofstream(out_dir + "/panels.json") << all.dump(1) << "\n";

@@ -4,9 +4,23 @@
 
 namespace flexmdo::panel {
 
-flexmdo::PanelDesign size_one(const PanelSpec& spec, PanelConcept concept, const SizingOptions& options) {
-  const domain::SizedPanel sized = size_panel(spec, concept, options);
-  return translate::to_idl(sized, sized.geometry.stiffener_plies * spec.ply.ply_thickness_m);
+std::vector<flexmdo::PanelDesign> designs_of(const std::vector<PanelSpec>& specs, const BatchResult& r,
+                                             const std::function<std::string(std::size_t)>& where) {
+  if (r.failure) {
+    try {
+      std::rethrow_exception(r.failure);
+    } catch (const InvalidInput& e) {
+      throw InvalidInput(where(r.failed) + ": " + e.what());
+    }
+  }
+  std::vector<flexmdo::PanelDesign> out;
+  out.reserve(specs.size());
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const auto& sized = r.sized[i];
+    out.push_back(translate::to_idl(sized, sized.geometry.stiffener_plies * specs[i].ply.ply_thickness_m));
+    out.back().solve_time_s(r.solve_time_s[i]);
+  }
+  return out;
 }
 
 std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& req, int threads) {
@@ -21,22 +35,8 @@ std::vector<flexmdo::PanelDesign> size_batch(const flexmdo::PanelBatchRequest& r
     concepts.push_back(translate::from_idl(x.concept(), where + ": concept"));
     specs.push_back(translate::from_idl(x));
   }
-  const BatchResult r = size_panels(specs, concepts, o);
-  if (r.failure) {
-    try {
-      std::rethrow_exception(r.failure);
-    } catch (const InvalidInput& e) {
-      throw InvalidInput("PanelBatchRequest.panels[" + std::to_string(r.failed) + "]: " + e.what());
-    }
-  }
-  std::vector<flexmdo::PanelDesign> out;
-  out.reserve(specs.size());
-  for (std::size_t i = 0; i < specs.size(); ++i) {
-    const auto& sized = r.sized[i];
-    out.push_back(translate::to_idl(sized, sized.geometry.stiffener_plies * specs[i].ply.ply_thickness_m));
-    out.back().solve_time_s(r.solve_time_s[i]);
-  }
-  return out;
+  return designs_of(specs, size_panels(specs, concepts, o),
+                    [](std::size_t i) { return "PanelBatchRequest.panels[" + std::to_string(i) + "]"; });
 }
 
 }  // namespace flexmdo::panel

@@ -5,12 +5,18 @@
 #include "panel_io.hpp"
 #include "flexmdo/panel/batch.hpp"
 
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace flexmdo::panel {
 
-/// Sizes one panel with its concept (the stiffened geometry goes in the IDL design).
-flexmdo::PanelDesign size_one(const PanelSpec& spec, PanelConcept concept, const SizingOptions& options);
+/// A sized batch's designs as on the wire (the stiffened geometry in each
+/// IDL design), each with its solve time. When a panel failed, its
+/// exception is rethrown: an InvalidInput with `where(position)` and ": "
+/// in front of its message.
+std::vector<flexmdo::PanelDesign> designs_of(const std::vector<PanelSpec>& specs, const BatchResult& sized,
+                                             const std::function<std::string(std::size_t)>& where);
 
 /// The sizing of every panel of a batch request on `threads` threads
 /// ([1, 256]), each taking the next panel in the request's order (the
