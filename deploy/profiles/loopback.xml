@@ -7,6 +7,11 @@
   see common/dds/src/participant.cpp).
 
   flexmdo_loopback (UDP only) is the default for local runs and every test.
+  Socket buffers of 4 MiB (the kernel caps them at net.core.rmem_max /
+  wmem_max): with the kernel's default of 208 KiB a sample of a few
+  hundred KB (a stiffened SectionDesign, a LoadSet) lost fragments and
+  waited for the writer's next heartbeat (50 ms) to have them sent again
+  (docs/dds-layer.md, "Socket buffers").
   flexmdo_loopback_shm adds Fast DDS's shared-memory transport (faster for
   MB samples) but is not robust to a killed process in Fast DDS 2.9: after
   a SIGKILL, other processes on the host, even on other domains, can stop
@@ -23,6 +28,8 @@
       <transport_descriptor>
         <transport_id>flexmdo_udp_loopback</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
         <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
         <maxInitialPeersRange>120</maxInitialPeersRange>
       </transport_descriptor>

@@ -22,6 +22,9 @@
       <transport_descriptor>
         <transport_id>flexmdo_net_udp</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MiB socket buffers, as loopback.xml (docs/dds-layer.md, "Socket buffers") -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <!-- UDP only (the default for several workstations). -->

@@ -2,7 +2,7 @@
 <!--
   flexmdo entity QoS profiles (writers and readers), loaded with every
   participant profile file. docs/topics.md says which topic uses which.
-  Measured facts behind the values: docs/architecture.md, "DDS settings".
+  Measured facts behind the values: docs/dds-layer.md.
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>

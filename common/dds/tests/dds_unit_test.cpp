@@ -17,9 +17,12 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include <malloc.h>
+#include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <cstdlib>
 
@@ -155,6 +158,59 @@ TEST(Profiles, LoopbackParticipantUsesOnlyUdpOn127AndTheShmProfileAddsShm) {
                 shm_qos.transport().user_transports[0].get()),
             nullptr);
   EXPECT_TRUE(udp_on_loopback(shm_qos.transport().user_transports[1]));
+}
+
+// The UDP sockets of every participant on the loopback profile (the
+// default) get 4 MiB send and receive buffers, capped by the kernel at
+// net.core.wmem_max / rmem_max: with the kernel's default (208 KiB) the
+// fragments of a sample of some hundred KB overflowed the receive buffer
+// and waited for the writer's next heartbeat (docs/dds-layer.md, "Socket
+// buffers"). Read back from the process's own sockets (getsockopt reports
+// twice the size set, the kernel's bookkeeping).
+TEST(Profiles, LoopbackUdpSocketsGetFourMebibyteBuffers) {
+  auto udp_buffers = [] {
+    std::map<int, std::pair<int, int>> out;  // fd -> (SO_RCVBUF, SO_SNDBUF) of each UDP socket
+    for (const auto& e : std::filesystem::directory_iterator("/proc/self/fd")) {
+      const int fd = std::atoi(e.path().filename().c_str());
+      struct stat st {};
+      if (fstat(fd, &st) != 0 || !S_ISSOCK(st.st_mode)) continue;
+      int type = 0, rcv = 0, snd = 0;
+      socklen_t len = sizeof type;
+      if (getsockopt(fd, SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_DGRAM) continue;
+      len = sizeof rcv;
+      getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcv, &len);
+      len = sizeof snd;
+      getsockopt(fd, SOL_SOCKET, SO_SNDBUF, &snd, &len);
+      out[fd] = {rcv, snd};
+    }
+    return out;
+  };
+  auto sysctl = [](const char* path) {
+    long v = 0;
+    std::ifstream(path) >> v;
+    return v;
+  };
+  const long want = 4l << 20;
+  const long rcv_cap = std::min(want, sysctl("/proc/sys/net/core/rmem_max"));
+  const long snd_cap = std::min(want, sysctl("/proc/sys/net/core/wmem_max"));
+  const auto before = udp_buffers();
+  dds::Participant participant;
+  dds::Writer<EchoRequestPubSubType> writer(participant, "unit/buffers", dds::profile::kRequestWriter);
+  const auto sockets = udp_buffers();
+  ASSERT_GT(sockets.size(), before.size()) << "the participant opened no UDP socket";
+  // Fast DDS receives on its input sockets (metatraffic and user data)
+  // and sends from an output socket: each has the buffer of its direction.
+  int receiving = 0, sending = 0, neither = 0;
+  for (const auto& [fd, buffers] : sockets) {
+    if (before.count(fd) != 0) continue;
+    const auto [rcv, snd] = buffers;
+    receiving += rcv >= 2 * rcv_cap;
+    sending += snd >= 2 * snd_cap;
+    neither += rcv < 2 * rcv_cap && snd < 2 * snd_cap;
+  }
+  EXPECT_GE(receiving, 2) << "input sockets (metatraffic, user data) without a receive buffer of " << 2 * rcv_cap << " B";
+  EXPECT_GE(sending, 1) << "no output socket with a send buffer of " << 2 * snd_cap << " B";
+  EXPECT_EQ(neither, 0) << "UDP sockets with neither buffer enlarged";
 }
 
 TEST(Profiles, UnknownProfileAndBadDomainAreNamed) {
