@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
   std::vector<std::tuple<int, bool, bool, bool>> plan;
   for (int k = 0; k < repeat; ++k) plan.insert(plan.end(), rows_plan.begin(), rows_plan.end());
   for (const auto& [workers, secure, dashboard, serial] : plan) {
+    // As deploy/run: the host's cores shared among the panel sizers.
+    const unsigned per_worker = workers > 0 ? std::max(1u, threads / static_cast<unsigned>(workers)) : threads;
     std::vector<std::unique_ptr<testing::ChildProcess>> services;
     std::vector<std::string> service_names;
     RunOptions o;
@@ -138,8 +140,6 @@ int main(int argc, char** argv) {
         }
       };
       start({testing::bin("flexmdo-loads"), "serve", "--threads", std::to_string(threads)});
-      // As deploy/run: the host's cores shared among the panel sizers.
-      const unsigned per_worker = std::max(1u, threads / static_cast<unsigned>(workers));
       for (int w = 0; w < workers; ++w) start({testing::bin("flexmdo-panel-sizer"), "serve", "--threads", std::to_string(per_worker)});
       start({testing::bin("flexmdo-section-sizer"), "serve"});
       start({testing::bin("flexmdo-condensation"), "serve"});
@@ -194,8 +194,7 @@ int main(int argc, char** argv) {
     std::string name = workers == 0 ? "in-process"
                                     : std::string(secure ? "secure " : "") + "DDS, " + std::to_string(workers) +
                                           " panel sizer" + (workers > 1 ? "s" : "") + " (" +
-                                          std::to_string(std::max(1u, threads / static_cast<unsigned>(workers))) +
-                                          " thread" + (threads / static_cast<unsigned>(workers) > 1 ? "s" : "") +
+                                          std::to_string(per_worker) + " thread" + (per_worker > 1 ? "s" : "") +
                                           (workers > 1 ? " each)" : ")");
     nlohmann::json dashboard_stats;
     if (serial) name += ", one concept at a time";
