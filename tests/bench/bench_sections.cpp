@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
       std::unique_ptr<section::PanelClient> client;
       section::PanelBatchSizer sizer;
       if (workers == 0) {
-        sizer = panel::batch_sizer(o.concept, c.safety_factor, 2);
+        sizer = panel::batch_sizer(o.concept, c.safety_factor, worker_threads);
       } else {
         for (int w = 0; w < workers; ++w) {
           procs.push_back(std::make_unique<testing::ChildProcess>(

@@ -731,12 +731,6 @@ TEST(BatchSizer, ThreadsInCostOrderGiveTheOneThreadDesignsInTheBatchsOrder) {
   }
 }
 
-}  // namespace
-}  // namespace flexmdo::panel
-
-namespace flexmdo::panel {
-namespace {
-
 // size_panels, what a panel-sizer worker of several threads runs per
 // request: each spec's design at its spec's position whatever the order the
 // threads take them in and whatever the concept of each; a failing panel
