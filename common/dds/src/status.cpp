@@ -172,38 +172,61 @@ void StatusTracker::run() {
   fdds::SampleInfo info;
   while (!stop_) {
     if (!reader_.take(sample, info, 0.05)) continue;
+    take_locked_and_notify(sample, info);
+  }
+}
+
+void StatusTracker::take_locked_and_notify(const flexmdo::ServiceStatus& sample, const fdds::SampleInfo& info) {
+  {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (info.valid_data) {
-      const auto writer = info.sample_identity.writer_guid().guidPrefix;
-      const bool known = entries_.count(sample.instance_id()) != 0;
-      auto& e = entries_[sample.instance_id()];
-      if (!known) {
-        e.participant = writer;
-      } else if (!(e.participant == writer)) {
-        ++impersonations_;  // another participant claims this instance id: not believed
-        continue;
-      }
-      e.status = sample;
-      e.last_heard = std::chrono::steady_clock::now();
-      e.gone = info.instance_state != fdds::ALIVE_INSTANCE_STATE;
-      handles_[info.instance_handle] = sample.instance_id();
-    } else {
-      // Disposal, or DDS liveliness lost for every writer of the instance.
-      auto h = handles_.find(info.instance_handle);
-      if (h != handles_.end()) {
-        auto e = entries_.find(h->second);
-        const bool foreign_disposal =
-            info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE && e != entries_.end() &&
-            info.sample_identity.writer_guid() != eprosima::fastrtps::rtps::GUID_t::unknown() &&
-            !(info.sample_identity.writer_guid().guidPrefix == e->second.participant);
-        if (foreign_disposal) {
-          ++impersonations_;
-        } else if (e != entries_.end()) {
-          e->second.gone = true;
-        }
+    take_locked(sample, info);
+    changed_.notify_all();
+  }
+  std::lock_guard<std::mutex> lock(watchers_mutex_);
+  for (auto& [id, notify] : watchers_) notify();
+}
+
+std::uint64_t StatusTracker::watch(std::function<void()> notify) {
+  std::lock_guard<std::mutex> lock(watchers_mutex_);
+  watchers_.emplace(++next_watcher_, std::move(notify));
+  return next_watcher_;
+}
+
+void StatusTracker::unwatch(std::uint64_t id) {
+  std::lock_guard<std::mutex> lock(watchers_mutex_);
+  watchers_.erase(id);
+}
+
+void StatusTracker::take_locked(const flexmdo::ServiceStatus& sample, const fdds::SampleInfo& info) {
+  if (info.valid_data) {
+    const auto writer = info.sample_identity.writer_guid().guidPrefix;
+    const bool known = entries_.count(sample.instance_id()) != 0;
+    auto& e = entries_[sample.instance_id()];
+    if (!known) {
+      e.participant = writer;
+    } else if (!(e.participant == writer)) {
+      ++impersonations_;  // another participant claims this instance id: not believed
+      return;
+    }
+    e.status = sample;
+    e.last_heard = std::chrono::steady_clock::now();
+    e.gone = info.instance_state != fdds::ALIVE_INSTANCE_STATE;
+    handles_[info.instance_handle] = sample.instance_id();
+  } else {
+    // Disposal, or DDS liveliness lost for every writer of the instance.
+    auto h = handles_.find(info.instance_handle);
+    if (h != handles_.end()) {
+      auto e = entries_.find(h->second);
+      const bool foreign_disposal =
+          info.instance_state == fdds::NOT_ALIVE_DISPOSED_INSTANCE_STATE && e != entries_.end() &&
+          info.sample_identity.writer_guid() != eprosima::fastrtps::rtps::GUID_t::unknown() &&
+          !(info.sample_identity.writer_guid().guidPrefix == e->second.participant);
+      if (foreign_disposal) {
+        ++impersonations_;
+      } else if (e != entries_.end()) {
+        e->second.gone = true;
       }
     }
-    changed_.notify_all();
   }
 }
 

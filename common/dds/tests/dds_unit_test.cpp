@@ -14,11 +14,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <thread>
 
 #include <malloc.h>
 #include <sys/socket.h>
@@ -89,6 +91,18 @@ TEST(Profiles, WritersAndReadersGetTheDocumentedQos) {
   const auto lq = status.get()->get_qos();
   EXPECT_EQ(lq.liveliness().kind, fdds::AUTOMATIC_LIVELINESS_QOS);
   EXPECT_EQ(lq.liveliness().lease_duration.seconds, 2);
+  EXPECT_EQ(lq.reliable_writer_qos().times.heartbeatPeriod.nanosec, 10000000u);
+
+  // A newcomer's readers ask for the transient-local history 5 ms after
+  // matching (Fast DDS's default is 70 ms): a client's first status sample,
+  // and so its first call, waits that much less.
+  for (const char* name : {dds::profile::kStatusReader, dds::profile::kStateReader}) {
+    dds::Reader<ServiceStatusPubSubType> reader(participant, std::string("unit/") + name, name);
+    const auto times = reader.get()->get_qos().reliable_reader_qos().times;
+    EXPECT_EQ(times.initialAcknackDelay.seconds, 0) << name;
+    EXPECT_EQ(times.initialAcknackDelay.nanosec, 5000000u) << name;
+    EXPECT_EQ(times.heartbeatResponseDelay.nanosec, 5000000u) << name;
+  }
 }
 
 TEST(ParticipantIds, IdsWithAnShmPortSegmentAreTriedLast) {
@@ -211,6 +225,46 @@ TEST(Profiles, LoopbackUdpSocketsGetFourMebibyteBuffers) {
   EXPECT_GE(receiving, 2) << "input sockets (metatraffic, user data) without a receive buffer of " << 2 * rcv_cap << " B";
   EXPECT_GE(sending, 1) << "no output socket with a send buffer of " << 2 * snd_cap << " B";
   EXPECT_EQ(neither, 0) << "UDP sockets with neither buffer enlarged";
+}
+
+// A tracker's watchers run after every status sample it takes, and never
+// after unwatch has returned. A RequestClient sends a call that waits for a
+// worker from its watcher, as soon as the worker is heard (before: at its
+// next deadline check, up to 20 ms later; a study's first call to each
+// service waited for it).
+TEST(StatusTracker, WatchersRunAfterEverySampleAndNotAfterUnwatch) {
+  dds::ParticipantOptions own_domain;
+  own_domain.domain_id = 118;  // no other test's services announce here
+  dds::Participant participant(own_domain);
+  dds::StatusTracker tracker(participant);
+  std::atomic<int> calls{0};
+  std::atomic<bool> live_when_called{false};
+  const auto id = tracker.watch([&] {
+    ++calls;
+    if (!tracker.live("unit-watch").empty()) live_when_called = true;
+  });
+  dds::StatusOptions fast;
+  fast.period_s = 0.05;
+  fast.min_interval_s = 0;
+  auto publisher = std::make_unique<dds::StatusPublisher>(
+      participant, dds::make_identity("unit-watch", "dds_unit_test"), "unit/watch/request", fast);
+  ASSERT_TRUE(dds::wait_until([&] { return live_when_called.load(); }, 5.0))
+      << "no watcher call saw the publisher live (" << calls << " calls)";
+  const int seen = calls;
+  ASSERT_TRUE(dds::wait_until([&] { return calls >= seen + 3; }, 5.0)) << "the watcher ran for the first samples only";
+  tracker.unwatch(id);
+  const int at_unwatch = calls;
+  const auto written = publisher->samples_written();
+  ASSERT_TRUE(dds::wait_until([&] { return publisher->samples_written() >= written + 4; }, 5.0));
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(calls, at_unwatch) << "a watcher ran after unwatch returned";
+  // A second watcher, and unwatch of an id that is not watching, change nothing else.
+  std::atomic<int> second{0};
+  const auto id2 = tracker.watch([&] { ++second; });
+  tracker.unwatch(id);
+  ASSERT_TRUE(dds::wait_until([&] { return second >= 2; }, 5.0));
+  tracker.unwatch(id2);
+  publisher.reset();
 }
 
 TEST(Profiles, UnknownProfileAndBadDomainAreNamed) {

@@ -111,8 +111,10 @@ class RequestClient {
     std::random_device rd;
     id_base_ = (static_cast<std::uint64_t>(rd()) << 32);
     thread_ = std::thread([this] { run(); });
+    watch_ = tracker_.watch([this] { send_waiting(); });
   }
   ~RequestClient() {
+    tracker_.unwatch(watch_);
     stop_ = true;
     thread_.join();
     std::lock_guard<std::mutex> lock(mutex_);
@@ -383,6 +385,15 @@ class RequestClient {
     settled_locked();
   }
 
+  // A status sample came: a call that waits for a worker goes out now (a
+  // study's first call to each service) rather than at the next deadline check.
+  void send_waiting() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& [id, p] : pending_) {
+      if (p.target.empty()) send_locked(p);
+    }
+  }
+
   void run() {
     Rep reply;
     eprosima::fastdds::dds::SampleInfo info;
@@ -413,6 +424,7 @@ class RequestClient {
   ClientStats stats_;
   std::atomic<bool> stop_{false};
   std::thread thread_;
+  std::uint64_t watch_ = 0;
 };
 
 struct ServerOptions {

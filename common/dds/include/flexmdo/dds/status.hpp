@@ -21,6 +21,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -114,6 +115,12 @@ class StatusTracker {
   /// Status writers matched with this tracker's reader (every announcing
   /// service's, once discovered).
   int matched_status_writers() const { return reader_.matched(); }
+  /// Calls `notify` on the tracker's thread after every status sample taken
+  /// (no tracker lock held; it may call live()), until unwatch(id). A
+  /// RequestClient sends a call that waits for a worker as soon as one is heard.
+  std::uint64_t watch(std::function<void()> notify);
+  /// Ends a watch; when it returns, that `notify` is not running and will not run.
+  void unwatch(std::uint64_t id);
 
  private:
   struct Entry {
@@ -124,6 +131,8 @@ class StatusTracker {
   };
   bool live_locked(const Entry& entry, std::chrono::steady_clock::time_point now) const;
   void run();
+  void take_locked(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
+  void take_locked_and_notify(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
 
   Reader<flexmdo::ServiceStatusPubSubType> reader_;
   mutable std::mutex mutex_;
@@ -131,6 +140,9 @@ class StatusTracker {
   std::map<std::string, Entry> entries_;
   std::map<eprosima::fastrtps::rtps::InstanceHandle_t, std::string> handles_;
   std::uint64_t impersonations_ = 0;
+  std::mutex watchers_mutex_;  // held while the watchers run
+  std::map<std::uint64_t, std::function<void()>> watchers_;
+  std::uint64_t next_watcher_ = 0;
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
