@@ -172,11 +172,11 @@ void StatusTracker::run() {
   fdds::SampleInfo info;
   while (!stop_) {
     if (!reader_.take(sample, info, 0.05)) continue;
-    take_locked_and_notify(sample, info);
+    take_and_notify(sample, info);
   }
 }
 
-void StatusTracker::take_locked_and_notify(const flexmdo::ServiceStatus& sample, const fdds::SampleInfo& info) {
+void StatusTracker::take_and_notify(const flexmdo::ServiceStatus& sample, const fdds::SampleInfo& info) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     take_locked(sample, info);

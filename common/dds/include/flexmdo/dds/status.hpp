@@ -132,7 +132,7 @@ class StatusTracker {
   bool live_locked(const Entry& entry, std::chrono::steady_clock::time_point now) const;
   void run();
   void take_locked(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
-  void take_locked_and_notify(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
+  void take_and_notify(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
 
   Reader<flexmdo::ServiceStatusPubSubType> reader_;
   mutable std::mutex mutex_;
