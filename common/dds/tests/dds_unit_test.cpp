@@ -141,9 +141,30 @@ TEST(ParticipantIds, ALiveParticipantsShmSegmentIsWhereTheRuleSays) {
     EXPECT_TRUE(std::filesystem::exists(dds::shm_port_file("/dev/shm", user_port)))
         << "participant id " << p->participant_id() << ": no " << dds::shm_port_file("/dev/shm", user_port);
   }
-  // Their segments make their ids go last for a third participant.
+  // Their segments make their ids go last for a third participant: after
+  // every id without one (other processes of the host, a test running
+  // beside this one, may hold segments too).
+  auto held_ids = [&] {
+    long held = 0;
+    for (int id = 0; id < 120; ++id) {
+      bool any = false;
+      for (const std::uint32_t offset : rule.offsets) {
+        any = any || std::filesystem::exists(dds::shm_port_file(
+                         "/dev/shm", rule.base + rule.domain_gain * a.options().domain_id + offset +
+                                         rule.participant_gain * static_cast<std::uint32_t>(id)));
+      }
+      held += any ? 1 : 0;
+    }
+    return held;
+  };
+  const long held_before = held_ids();
   const auto order = dds::participant_id_order(a.options().domain_id, rule, "/dev/shm", 7);
-  EXPECT_GE(std::find(order.begin(), order.end(), a.participant_id()) - order.begin(), 118);
+  const long held = std::max(held_before, held_ids());  // another process may come or go meanwhile
+  ASSERT_GE(held, 2);
+  for (const auto* p : {&a, &b}) {
+    EXPECT_GE(std::find(order.begin(), order.end(), p->participant_id()) - order.begin(), 120 - held)
+        << "participant id " << p->participant_id() << " is not among the " << held << " held ids at the end";
+  }
 }
 
 // The default: UDP on 127.0.0.1 only (no SHM, docs/dds-layer.md); the
