@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <future>
 #include <thread>
 #include <cmath>
 #include <cstring>
@@ -1085,7 +1086,7 @@ MonitoringMap monitoring_map(const LinearModel& model, const MonitoringStation& 
 template <typename Each>
 SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimResult& trim,
                     const std::vector<GustCase>& gusts, const std::vector<Response>& responses, bool closed_loop,
-                    Each&& each) {
+                    int threads, Each&& each) {
   SweepEnvelope out;
   const std::size_t nst = model.stations().size();
   out.stations.assign(nst, empty_envelope());
@@ -1094,24 +1095,52 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   // the partner (force summation has constant terms, so not with it).
   bool summation = !model.aircraft().options.include_elastic;
   for (const auto& st : model.stations()) summation = summation || st.by_force_summation;
-  MatrixXd dyn;  // this gust's dynamic loads are sign * dyn; the previous gust's until computed
-  double sign = 1;
+  std::vector<bool> partner(gusts.size(), false);
+  for (std::size_t g = 1; g < gusts.size(); ++g) {
+    const Response& r = responses[g];
+    partner[g] = r.stats.mirrored && !summation && responses[g - 1].states.cols() == r.states.cols() &&
+                 gusts[g - 1].gradient_m == gusts[g].gradient_m &&
+                 gusts[g - 1].amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
+                 gusts[g - 1].sign == -gusts[g].sign && !responses[g - 1].stats.mirrored;
+  }
+  // Each gust's dynamic loads in one of two buffers: with a second thread,
+  // the next gust's are computed while this one's are reduced (the same
+  // products, so the same numbers). A partner uses its predecessor's,
+  // negated where used, not in memory (a pass over 6 MB a gust).
+  MatrixXd dyn[2];
+  int current = 1;
+  std::future<void> ahead;  // the next gust of its own loads, into dyn[1 - current]
+  std::size_t ahead_gust = gusts.size();
+  auto next_own = [&](std::size_t after) {
+    std::size_t g = after + 1;
+    while (g < gusts.size() && partner[g]) ++g;
+    return g;
+  };
+  auto start_ahead = [&](std::size_t g, int into) {
+    ahead_gust = g;
+    if (g >= gusts.size() || threads < 2) return;
+    ahead = std::async(std::launch::async, [&, g, into] {
+      dynamic_loads(model, ss, trim, gusts[g], responses[g], closed_loop, dyn[into]);
+    });
+  };
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
-    const bool partner = g > 0 && r.stats.mirrored && !summation && dyn.cols() == r.states.cols() &&
-                         gusts[g - 1].gradient_m == gusts[g].gradient_m &&
-                         gusts[g - 1].amplitude_tas_m_per_s == gusts[g].amplitude_tas_m_per_s &&
-                         gusts[g - 1].sign == -gusts[g].sign && !responses[g - 1].stats.mirrored;
-    if (partner) {
-      sign = -1;  // negated where used, not in memory (a pass over 6 MB a gust)
+    double sign = 1;
+    if (partner[g]) {
+      sign = -1;
     } else {
-      sign = 1;
-      dynamic_loads(model, ss, trim, gusts[g], r, closed_loop, dyn);
+      current = 1 - current;
+      if (ahead_gust == g && ahead.valid()) {
+        ahead.get();
+      } else {
+        dynamic_loads(model, ss, trim, gusts[g], r, closed_loop, dyn[current]);
+      }
+      start_ahead(next_own(g), 1 - current);
     }
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
-    reduce_gust(out.stations, trim.loads, dyn, sign, static_cast<int>(g), r.time_s, end, out.motions.back());
-    each(g, dyn, sign, out.motions.back(), end);
+    reduce_gust(out.stations, trim.loads, dyn[current], sign, static_cast<int>(g), r.time_s, end, out.motions.back());
+    each(g, dyn[current], sign, out.motions.back(), end);
   }
   return out;
 }
@@ -1170,7 +1199,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     out.monitoring.push_back(std::move(res));
   }
   const std::vector<Response> responses = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), io, threads);
-  SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true,
+  SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true, threads,
                                [&](std::size_t g, const MatrixXd& dyn, double sign, const GustMotion& motion, double end) {
     const Response& r = responses[g];
     out.cvode.push_back(r.stats);
@@ -1226,7 +1255,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     IntegrationOptions fixed = io;
     fixed.closed_loop = false;
     const auto open = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), fixed, threads);
-    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, [](std::size_t, const MatrixXd&, double, const GustMotion&, double) {});
+    out.fixed_controls = sweep(model, ss, out.trim, out.gusts, open, false, threads, [](std::size_t, const MatrixXd&, double, const GustMotion&, double) {});
   }
   out.state_space = ss;
   out.aft_fuselage_source = model.aft_fuselage_source();

@@ -1046,8 +1046,10 @@ TEST(Bizjet, ADownGustIsTheExactNegativeOfTheUpGust) {
 
 // The analysis on two threads is the one-thread analysis bit for bit (the
 // model's projections and the gusts split over threads, each product whole
-// on one), and a mirrored gust's loads, kept as its partner's with the sign
-// flipped where used, are exactly the partner's negated.
+// on one; the sweep's next gust's loads computed on the second thread while
+// this gust's are reduced, in a buffer of their own), and a mirrored gust's
+// loads, kept as its partner's with the sign flipped where used, are exactly
+// the partner's negated.
 TEST(Bizjet, TwoThreadsGiveTheOneThreadAnalysisBitForBit) {
   const Aircraft a = read_case_file(example());
   const LinearModel one(a, 1), two(a, 2);
