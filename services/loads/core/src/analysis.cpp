@@ -1110,19 +1110,6 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   MatrixXd dyn[2];
   int current = 1;
   std::future<void> ahead;  // the next gust of its own loads, into dyn[1 - current]
-  std::size_t ahead_gust = gusts.size();
-  auto next_own = [&](std::size_t after) {
-    std::size_t g = after + 1;
-    while (g < gusts.size() && partner[g]) ++g;
-    return g;
-  };
-  auto start_ahead = [&](std::size_t g, int into) {
-    ahead_gust = g;
-    if (g >= gusts.size() || threads < 2) return;
-    ahead = std::async(std::launch::async, [&, g, into] {
-      dynamic_loads(model, ss, trim, gusts[g], responses[g], closed_loop, dyn[into]);
-    });
-  };
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
     double sign = 1;
@@ -1130,12 +1117,18 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
       sign = -1;
     } else {
       current = 1 - current;
-      if (ahead_gust == g && ahead.valid()) {
+      if (ahead.valid()) {
         ahead.get();
       } else {
         dynamic_loads(model, ss, trim, gusts[g], r, closed_loop, dyn[current]);
       }
-      start_ahead(next_own(g), 1 - current);
+      std::size_t next = g + 1;
+      while (next < gusts.size() && partner[next]) ++next;
+      if (threads > 1 && next < gusts.size()) {
+        ahead = std::async(std::launch::async, [&, next, into = 1 - current] {
+          dynamic_loads(model, ss, trim, gusts[next], responses[next], closed_loop, dyn[into]);
+        });
+      }
     }
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
