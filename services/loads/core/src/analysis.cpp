@@ -1108,7 +1108,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   // products, so the same numbers). A partner uses its predecessor's,
   // negated where used, not in memory (a pass over 6 MB a gust).
   MatrixXd dyn[2];
-  int current = 1;
+  int current = threads > 1 ? 1 : 0;  // one thread: dyn[0] only
   std::future<void> ahead;  // the next gust of its own loads, into dyn[1 - current]
   for (std::size_t g = 0; g < gusts.size(); ++g) {
     const Response& r = responses[g];
@@ -1116,7 +1116,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
     if (partner[g]) {
       sign = -1;
     } else {
-      current = 1 - current;
+      if (threads > 1) current = 1 - current;
       if (ahead.valid()) {
         ahead.get();
       } else {
