@@ -14,6 +14,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <future>
@@ -1006,6 +1007,59 @@ void reduce_gust(std::vector<StationEnvelope>& envelopes, const std::vector<Load
   }
 }
 
+// The envelope's round-off floor. A symmetric gust on a symmetric aircraft
+// leaves the lateral loads (Fy, Mx, Mz) at zero, but round-off gives them
+// increments of about 1e-13 of the loads that act; their extremes, and so
+// the correlated loads that become design load cases downstream, would
+// fall on instants that round-off picks (a change of summation order
+// moved them). A quantity whose increment never exceeds kSteadyFloor of the
+// largest load of its kind (forces, moments) at any station of the sweep is
+// steady: its extremes are taken at the sweep's first instant, as those of
+// a quantity whose increment is exactly zero already are.
+constexpr double kSteadyFloor = 1e-9;
+
+// The largest |load| of each kind, forces and moments, over static loads
+// and every envelope point.
+std::array<double, 2> load_scales(const std::vector<StationEnvelope>& envelopes, const std::vector<LoadVector>& statics) {
+  std::array<double, 2> scale{0, 0};
+  for (const auto& l : statics) {
+    for (int c = 0; c < 6; ++c) scale[c / 3] = std::max(scale[c / 3], std::abs(l(c)));
+  }
+  for (const auto& e : envelopes) {
+    for (const auto& p : e.points) {
+      if (std::isfinite(p.value)) scale[p.quantity / 3] = std::max(scale[p.quantity / 3], std::abs(p.value));
+    }
+  }
+  return scale;
+}
+
+// The first instant of a sweep (its first gust's first output time): per
+// station its loads (static + dynamic), and that gust's motion then.
+struct FirstInstant {
+  std::vector<LoadVector> totals;
+  int gust = 0;
+  double time_s = 0, gust_end_s = 0;
+  const GustMotion* motion = nullptr;
+};
+
+// Each steady quantity's two extremes (kSteadyFloor) set to the first instant.
+void settle_round_off(std::vector<StationEnvelope>& envelopes, const std::vector<LoadVector>& statics,
+                      const FirstInstant& first, const std::array<double, 2>& scale) {
+  if (!first.motion) return;  // no gust
+  for (std::size_t s = 0; s < envelopes.size(); ++s) {
+    for (int c = 0; c < 6; ++c) {
+      double increment = 0;
+      for (const auto& p : envelopes[s].points) {
+        if (p.quantity == c) increment = std::max(increment, std::abs(p.value - statics[s](c)));
+      }
+      if (!(increment <= kSteadyFloor * scale[c / 3])) continue;
+      for (auto& p : envelopes[s].points) {
+        if (p.quantity == c) set_point(p, first.totals[s], first.gust, first.time_s, first.gust_end_s, *first.motion, 0);
+      }
+    }
+  }
+}
+
 GustMotion motion_of(const LinearModel& model, const StateSpace& ss, const TrimResult& trim, const GustCase& gust,
                      const Response& r, bool closed_loop) {
   GustMotion m;
@@ -1090,6 +1144,7 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
   SweepEnvelope out;
   const std::size_t nst = model.stations().size();
   out.stations.assign(nst, empty_envelope());
+  FirstInstant first;
   // A mirrored response (the opposite-sign gust's states negated) has the
   // negated spring loads, bitwise: the previous case's are reused when it is
   // the partner (force summation has constant terms, so not with it).
@@ -1133,8 +1188,17 @@ SweepEnvelope sweep(const LinearModel& model, const StateSpace& ss, const TrimRe
     out.motions.push_back(motion_of(model, ss, trim, gusts[g], r, closed_loop));
     const double end = gust_end_s(ss, gusts[g], model.airspeed_m_per_s());
     reduce_gust(out.stations, trim.loads, dyn[current], sign, static_cast<int>(g), r.time_s, end, out.motions.back());
+    if (g == 0) {
+      for (std::size_t s = 0; s < nst; ++s) {
+        first.totals.push_back(trim.loads[s] + sign * dyn[current].block<6, 1>(static_cast<Eigen::Index>(6 * s), 0));
+      }
+      first.time_s = r.time_s[0];
+      first.gust_end_s = end;
+    }
     each(g, dyn[current], sign, out.motions.back(), end);
   }
+  if (!out.motions.empty()) first.motion = &out.motions.front();
+  settle_round_off(out.stations, trim.loads, first, load_scales(out.stations, trim.loads));
   return out;
 }
 
@@ -1192,6 +1256,7 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
     out.monitoring.push_back(std::move(res));
   }
   const std::vector<Response> responses = integrate_all(ss, out.gusts, model.airspeed_m_per_s(), io, threads);
+  FirstInstant monitoring_first;
   SweepEnvelope closed = sweep(model, ss, out.trim, out.gusts, responses, true, threads,
                                [&](std::size_t g, const MatrixXd& dyn, double sign, const GustMotion& motion, double end) {
     const Response& r = responses[g];
@@ -1204,6 +1269,11 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
       auto& res = out.monitoring[m];
       const MatrixXd loads = sign * dyn.block(6 * maps[m].station, 0, 6, dyn.cols());
       const MatrixXd h = (maps[m].transfer * loads).transpose();
+      if (g == 0) {
+        monitoring_first.totals.push_back(res.static_loads + h.row(0).transpose());
+        monitoring_first.time_s = r.time_s[0];
+        monitoring_first.gust_end_s = end;
+      }
       for (int k = 0; k < h.rows(); ++k) {
         const LoadVector total = res.static_loads + h.row(k).transpose();
         reduce(res.envelope, total, static_cast<int>(g), r.time_s[k], end, motion, k);
@@ -1242,6 +1312,21 @@ AnalysisResult analyze(const Aircraft& aircraft, int threads) {
           std::max(out.force_summation_difference[b], denominator > 0 ? worst[b] / denominator : 0.0);
     }
   });
+  if (!maps.empty() && !closed.motions.empty()) {
+    // The monitoring cuts' envelopes with the same round-off floor, taken
+    // relative to the largest loads of the model's stations and theirs.
+    std::vector<StationEnvelope> cuts;
+    std::vector<LoadVector> statics;
+    for (const auto& m : out.monitoring) {
+      cuts.push_back(m.envelope);
+      statics.push_back(m.static_loads);
+    }
+    const auto model_scale = load_scales(closed.stations, out.trim.loads), cut_scale = load_scales(cuts, statics);
+    monitoring_first.motion = &closed.motions.front();
+    settle_round_off(cuts, statics, monitoring_first,
+                     {std::max(model_scale[0], cut_scale[0]), std::max(model_scale[1], cut_scale[1])});
+    for (std::size_t m = 0; m < cuts.size(); ++m) out.monitoring[m].envelope = std::move(cuts[m]);
+  }
   out.envelope = std::move(closed.stations);
   out.motions = std::move(closed.motions);
   if (aircraft.options.fixed_control_loads && ss.lqr) {

@@ -1084,5 +1084,73 @@ TEST(Bizjet, TwoThreadsGiveTheOneThreadAnalysisBitForBit) {
   EXPECT_GE(mirrored, 1);
 }
 
+// The envelope's round-off floor (docs/loads.md, "Envelope"). A vertical
+// gust on the symmetric example leaves the lateral loads (Fy, Mx, Mz) at
+// zero but for round-off (about 1e-13 of the loads that act): their extremes
+// are taken at the sweep's first instant, where those of a quantity without
+// any dynamic increment (the fuselage's axial force) already are, so their
+// correlated loads (design load cases downstream) are those of that
+// instant. Independent of round-off: the same aircraft with one section's
+// mass changed by 1e-12 of itself has every envelope point at the same gust
+// and instant (without the floor, 130 points move).
+TEST(Bizjet, SteadyQuantitiesTakeTheFirstInstantAndRoundOffMovesNoEnvelopePoint) {
+  Aircraft a = read_case_file(example());
+  const AnalysisResult r = analyze(a, 1);
+  double force = 0, moment = 0;
+  for (std::size_t s = 0; s < r.envelope.size(); ++s) {
+    for (const auto& p : r.envelope[s].points) {
+      double& scale = p.quantity < 3 ? force : moment;
+      scale = std::max(scale, std::abs(p.value));
+    }
+  }
+  ASSERT_GT(force, 1e4);
+  ASSERT_GT(moment, 1e5);
+  const LinearModel model(a);
+  int fuselage_stations = 0;
+  std::size_t root = r.envelope.size();  // the aft fuselage's root station
+  for (std::size_t s = 0; s < r.envelope.size(); ++s) {
+    const LoadStation& st = model.stations()[s];
+    if (st.node == 0 && a.beams[static_cast<std::size_t>(st.beam)].role == BeamRole::AftFuselage) root = s;
+    if (!is_fuselage(a.beams[static_cast<std::size_t>(st.beam)].role)) continue;
+    ++fuselage_stations;
+    const auto& pts = r.envelope[s].points;  // max and min of Fx, Fy, Fz, Mx, My, Mz
+    const EnvelopePoint& axial = pts[0];
+    EXPECT_EQ(axial.gust, 0);
+    EXPECT_EQ(axial.time_s, r.time_s.front());
+    for (int c : {1, 3, 5}) {
+      for (int m = 0; m < 2; ++m) {
+        const EnvelopePoint& p = pts[static_cast<std::size_t>(2 * c + m)];
+        ASSERT_EQ(p.quantity, c);
+        EXPECT_LT(std::abs(p.value), 1e-12 * (c < 3 ? force : moment)) << "station " << s << " quantity " << c;
+        EXPECT_EQ(p.gust, 0) << "station " << s << " quantity " << c;
+        EXPECT_EQ(p.time_s, r.time_s.front()) << "station " << s << " quantity " << c;
+        EXPECT_TRUE(p.correlated == axial.correlated) << "station " << s << " quantity " << c;
+      }
+    }
+  }
+  EXPECT_GE(fuselage_stations, 10);
+  // The aft fuselage root's vertical shear and pitch moment act: their extremes lie within the gusts.
+  ASSERT_LT(root, r.envelope.size());
+  for (int p : {4, 5, 8, 9}) EXPECT_GT(r.envelope[root].points[static_cast<std::size_t>(p)].time_s, 0.05) << "point " << p;
+
+  // A change at round-off level moves no envelope point.
+  for (auto& b : a.beams) {
+    if (b.role == BeamRole::ForeFuselage) b.sections[1].mass_kg *= 1 + 1e-12;
+  }
+  const AnalysisResult q = analyze(a, 1);
+  ASSERT_EQ(q.envelope.size(), r.envelope.size());
+  int moved = 0;
+  for (std::size_t s = 0; s < r.envelope.size(); ++s) {
+    for (std::size_t p = 0; p < r.envelope[s].points.size(); ++p) {
+      const auto &x = r.envelope[s].points[p], &y = q.envelope[s].points[p];
+      const double scale = x.quantity < 3 ? force : moment;
+      if (x.gust != y.gust || x.time_s != y.time_s) ++moved;
+      EXPECT_LT(std::abs(x.value - y.value), 1e-9 * scale) << "station " << s << " point " << p;
+      EXPECT_LT((x.correlated - y.correlated).cwiseAbs().maxCoeff(), 1e-9 * std::max(force, moment)) << "station " << s << " point " << p;
+    }
+  }
+  EXPECT_EQ(moved, 0);
+}
+
 }  // namespace
 }  // namespace flexmdo::loads
