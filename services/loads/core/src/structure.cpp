@@ -787,6 +787,51 @@ void LinearModel::build_outboard_sets(Assembly& ws) {
   }
 }
 
+namespace {
+
+// The condensation's map r from the kept DOFs to all: the identity on the
+// kept ones, the rows x (nd x nk) on the condensed ones, or, for a Nastran
+// structure turned into its mass axes, that times a dense basis. Products
+// with r go by blocks where r is the identity but for x: y r = y(:, keep) +
+// y(:, drop) x and r^T y = y(keep, :) + x^T y(drop, :), about a tenth of the
+// dense products' work on the example (15 condensed slopes of 210 DOFs).
+class Reduction {
+ public:
+  Reduction(std::vector<int> keep, std::vector<int> drop, MatrixXd x, const MatrixXd* basis)
+      : keep_(std::move(keep)), drop_(std::move(drop)), x_(std::move(x)) {
+    if (basis) {
+      const Eigen::Index n = basis->rows(), nk = static_cast<Eigen::Index>(keep_.size());
+      dense_ = MatrixXd::Zero(n, nk);
+      for (Eigen::Index k = 0; k < nk; ++k) dense_(keep_[static_cast<std::size_t>(k)], k) = 1;
+      for (std::size_t a = 0; a < drop_.size(); ++a) dense_.row(drop_[a]) = x_.row(static_cast<Eigen::Index>(a));
+      dense_ = *basis * dense_;
+    }
+  }
+  /// y r
+  MatrixXd right(const MatrixXd& y) const {
+    if (dense_.size() > 0) return y * dense_;
+    MatrixXd out = y(Eigen::all, keep_);
+    if (!drop_.empty()) out.noalias() += y(Eigen::all, drop_) * x_;
+    return out;
+  }
+  /// r^T y
+  MatrixXd left(const MatrixXd& y) const {
+    if (dense_.size() > 0) return dense_.transpose() * y;
+    MatrixXd out = y(keep_, Eigen::all);
+    if (!drop_.empty()) out.noalias() += x_.transpose() * y(drop_, Eigen::all);
+    return out;
+  }
+  /// r^T a r
+  MatrixXd project(const MatrixXd& a) const { return left(right(a)); }
+
+ private:
+  std::vector<int> keep_, drop_;
+  MatrixXd x_;      ///< the condensed DOFs' rows of r
+  MatrixXd dense_;  ///< r itself, when it is not the identity but for x
+};
+
+}  // namespace
+
 // Condenses massless, unloaded slopes; the model's final matrices.
 void LinearModel::condense_massless_slopes(Assembly& ws, int threads) {
   // ---- Static condensation of slopes that carry no mass and no load.
@@ -835,8 +880,7 @@ void LinearModel::condense_massless_slopes(Assembly& ws, int threads) {
     keep.assign({0, 1, 2, 3, 4});
     drop.clear();
   }
-  MatrixXd r = MatrixXd::Zero(ws.n, static_cast<int>(keep.size()));
-  for (std::size_t k = 0; k < keep.size(); ++k) r(keep[k], static_cast<int>(k)) = 1;
+  MatrixXd x(static_cast<Eigen::Index>(drop.size()), static_cast<Eigen::Index>(keep.size()));
   if (!drop.empty()) {
     const int nd = static_cast<int>(drop.size());
     MatrixXd kcc(nd, nd), kck(nd, static_cast<int>(keep.size()));
@@ -846,16 +890,15 @@ void LinearModel::condense_massless_slopes(Assembly& ws, int threads) {
     }
     Eigen::LDLT<MatrixXd> ldlt(kcc);
     if (ldlt.info() != Eigen::Success) throw InvalidInput("the beam stiffness is singular: a section with zero stiffness?");
-    const MatrixXd x = -ldlt.solve(kck);
-    for (int a = 0; a < nd; ++a) r.row(drop[a]) = x.row(a);
+    x = -ldlt.solve(kck);
   }
-  if (deck_structure) r = basis * r;
-  // The three costliest projections (n^2 k each) on a second thread when
-  // asked: the rest here meanwhile. Each matrix is one thread's product.
+  const Reduction r(keep, drop, std::move(x), deck_structure ? &basis : nullptr);
+  // The three costliest projections on a second thread when asked: the
+  // rest here meanwhile. Each matrix is one thread's product.
   auto projections = [&] {
-    m_ = r.transpose() * ws.mfull * r;
-    k_ = r.transpose() * ws.kfull * r;
-    ka_ = r.transpose() * ws.kafull * r;
+    m_ = r.project(ws.mfull);
+    k_ = r.project(ws.kfull);
+    ka_ = r.project(ws.kafull);
   };
   std::future<void> projected;
   if (threads > 1) {
@@ -868,26 +911,26 @@ void LinearModel::condense_massless_slopes(Assembly& ws, int threads) {
   beam_nodes_ = ws.node_id;
   for (int b = 0; b < ws.nb; ++b) {
     for (std::size_t i = 0; i < ws.jel[b].size(); ++i) {
-      node_kinematics_[ws.node_id[b][i]] = (ws.jel[b][i] + rigid_kinematics(ws.pos[b][i], ws.n)) * r;
+      node_kinematics_[ws.node_id[b][i]] = r.right(ws.jel[b][i] + rigid_kinematics(ws.pos[b][i], ws.n));
     }
   }
-  ca_ = r.transpose() * ws.cafull * r;
-  pitch_damping_ = r.transpose() * ws.pdfull * r;
-  circ_force_ = r.transpose() * ws.fq;
-  bu_ = r.transpose() * ws.bufull;
-  bg_ = r.transpose() * ws.bgfull;
-  q0_ = r.transpose() * ws.q0full;
-  lr_ = ws.lrfull * r;
-  thrust_map_ = thrust_map_ * r;
-  rigid_rotation_ = rigid_rotation_ * r;
+  ca_ = r.project(ws.cafull);
+  pitch_damping_ = r.project(ws.pdfull);
+  circ_force_ = r.left(ws.fq);
+  bu_ = r.left(ws.bufull);
+  bg_ = r.left(ws.bgfull);
+  q0_ = r.left(ws.q0full);
+  lr_ = r.right(ws.lrfull);
+  thrust_map_ = r.right(thrust_map_);
+  rigid_rotation_ = r.right(rigid_rotation_);
   for (auto& s : strips_) {
-    s.alpha_q = s.alpha_q * r;
-    s.alpha_qdot = s.alpha_qdot * r;
-    s.force_map = s.force_map * r;
+    s.alpha_q = r.right(s.alpha_q);
+    s.alpha_qdot = r.right(s.alpha_qdot);
+    s.force_map = r.right(s.force_map);
   }
-  for (auto& l : strip_moments_) l.pitch_rate = l.pitch_rate * r;
-  for (auto& in : inertia_) in.kinematics = in.kinematics * r;
-  if (override_rows_.size() > 0) override_rows_ = override_rows_ * r;
+  for (auto& l : strip_moments_) l.pitch_rate = r.right(l.pitch_rate);
+  for (auto& in : inertia_) in.kinematics = r.right(in.kinematics);
+  if (override_rows_.size() > 0) override_rows_ = r.right(override_rows_);
   if (projected.valid()) projected.get();
   k_ = 0.5 * (k_ + k_.transpose());
   m_ = 0.5 * (m_ + m_.transpose());
