@@ -219,6 +219,12 @@ class Loop {
     Eigen::MatrixXd mass_for_loads;
     MatrixCheck mcheck;
     bool stable = false;
+    // Two designs in turn (designs_alternate, docs/orchestrator.md)
+    std::vector<IterationState> designs;               // every iteration's
+    std::vector<section::LoadTable> tables;            // every iteration's own loads
+    std::vector<section::LoadTable> also_sized_for;    // once designs alternate: the loads of both
+    std::string alternation;                           // what was said of it
+    std::size_t sized_for_last = 0;                    // also_sized_for's size at the last section request
   };
   bool loads_step(ConceptState& s, ConceptStudy& out, int k, nlohmann::json& it);
   bool sections_step(ConceptState& s, const section::SectionOptions& run, ConceptStudy& out, int k, nlohmann::json& it);
@@ -520,17 +526,28 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   // the tie tolerance, so the layout settles (docs/orchestrator.md).
   // With reused loads the request is the last one again (a repeat).
   flexmdo::SectionRequest srequest;
-  if (s.reuse_loads && out.has_design) {
+  s.tables.push_back(section::load_table_of(set, "the loads of iteration " + std::to_string(s.loads_iteration + 1)));
+  // Where two designs came in turn, the sections also carry the loads that
+  // both of them gave; the design root loads the convergence test compares
+  // are then those of every table the sections were sized for.
+  section::LoadTable table = s.tables.back();
+  domain::LoadVector root = s.root.vector().cwiseAbs();
+  for (const auto& more : s.also_sized_for) {
+    table = section::merge_load_tables(table, more);
+    for (const auto& c : section::loads_at(more, more.station_m.front())) root = root.cwiseMax(c.loads.vector().cwiseAbs());
+  }
+  if (!s.also_sized_for.empty()) {
+    for (const auto& more : s.also_sized_for) it["sections"]["also_sized_for"].push_back(more.source);
+  }
+  if (s.reuse_loads && out.has_design && s.sized_for_last == s.also_sized_for.size()) {
     srequest = out.section_request;
   } else {
     section::SectionOptions options = run;
     if (s.previous) options.preferred_frame_pitch_m = s.previous->section_lengths_m;
     options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
-    srequest = translate::to_idl(
-        {case_.sections.outline,
-         section::load_table_of(set, "the loads of iteration " + std::to_string(s.loads_iteration + 1)), options,
-         case_.sections.safety_factor});
+    srequest = translate::to_idl({case_.sections.outline, table, options, case_.sections.safety_factor});
   }
+  s.sized_for_last = s.also_sized_for.size();
   srequest.header(header(k));
   // The sizer's per-section progress (over DDS it is on the topic already).
   const Disciplines::SectionListener listener = [&](int done, const std::string& phase) {
@@ -546,7 +563,7 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   if (it["sections"]["source"] == "computed") result_.counters.panels_sized += s.design.panels_sized();
   s.state = {};
   s.state.structural_mass_kg = s.design.total_mass_kg();
-  s.state.root_loads = s.root;
+  s.state.root_loads = domain::InternalLoads::from(root);
   for (const auto& section : s.design.sections()) s.state.section_lengths_m.push_back(section.frame_pitch_m());
   it["sections"]["count"] = s.design.sections().size();
   it["sections"]["lengths_m"] = s.state.section_lengths_m;
@@ -661,6 +678,30 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
   }
   it["wall_time_s"] = iteration_clock.elapsed_s();
   s.previous = s.state;
+  s.designs.push_back(s.state);
+  const std::size_t n = s.designs.size();
+  if (!outcome.converged && n >= 3 && designs_alternate(s.designs[n - 3], s.designs[n - 2], s.designs[n - 1], case_.options)) {
+    // Each of the two designs was sized for the loads the other gives: from
+    // the next iteration on the sections carry both loads (every table
+    // once), so the design that comes carries its own loads too.
+    bool added = false;
+    for (std::size_t j : {n - 2, n - 1}) {
+      const auto& t = s.tables[j];
+      const bool known = std::any_of(s.also_sized_for.begin(), s.also_sized_for.end(),
+                                     [&](const section::LoadTable& x) { return x.source == t.source; });
+      if (!known) {
+        s.also_sized_for.push_back(t);
+        added = true;
+      }
+    }
+    char line[320];
+    std::snprintf(line, sizeof line, "iterations %zu to %zu alternate between two designs, %.2f and %.2f kg, each sized for the loads the other gives",
+                  n - 2, n, s.designs[n - 1].structural_mass_kg, s.designs[n - 2].structural_mass_kg);
+    s.alternation = line;
+    if (added) s.alternation += "; from iteration " + std::to_string(n + 1) + " the sections carry the loads of both";
+    it["alternation"] = {{"iterations", {n - 2, n - 1, n}}, {"message", s.alternation}, {"loads_added", added}};
+    say(concept, k, "orchestrator", s.alternation);
+  }
   // Not converged: how much the new structure changes the aircraft the loads saw.
   loads::Aircraft candidate;
   std::vector<double> candidate_frequencies;
@@ -690,6 +731,7 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
   if (decision.stop) {
     out.verdict = decision.verdict;
     out.message = decision.message;
+    if (!s.alternation.empty()) out.message += " (" + s.alternation + ")";
     if (outcome.converged) {
       say(concept, k, "orchestrator", std::string(verdict_name(out.verdict)) + ": " + out.message);
       return false;

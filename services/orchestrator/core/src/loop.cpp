@@ -69,6 +69,17 @@ ConvergenceCheck check_convergence(const IterationState& prev, const IterationSt
   return c;
 }
 
+bool designs_alternate(const IterationState& before_last, const IterationState& last, const IterationState& current,
+                       const StudyOptions& o) {
+  // The same design: mass and layout within the tolerances (the loads
+  // each was sized for may differ; they are the other design's).
+  auto same_design = [&o](const IterationState& a, const IterationState& b) {
+    const ConvergenceCheck c = check_convergence(a, b, o);
+    return c.mass_change <= o.mass_tolerance && c.layout_stable;
+  };
+  return same_design(before_last, current) && !same_design(last, current);
+}
+
 namespace {
 
 double asymmetry(const Eigen::MatrixXd& a) {

@@ -129,6 +129,24 @@ TEST(Convergence, EachCriterionAtItsTolerance) {
   EXPECT_NE(count.summary.find("section count 2 -> 1"), std::string::npos) << count.summary;
 }
 
+TEST(Convergence, TwoDesignsInTurnAreTold) {
+  StudyOptions o;  // mass 1 %, layout 2 cm
+  // The kinked-wing example's sandwich loop: 49.13, 41.48, 49.17 kg, one
+  // section; the loads each design was sized for are the other's.
+  auto heavy = state(49.13, 1.904e5, {7.1}), light = state(41.48, 1.887e5, {7.1}), again = state(49.17, 1.904e5, {7.1});
+  EXPECT_TRUE(designs_alternate(heavy, light, again, o));
+  // The loads do not enter: the same with the loads 5 % apart.
+  again.root_loads.my_N_m *= 1.05;
+  EXPECT_TRUE(designs_alternate(heavy, light, again, o));
+  // Converging, not alternating: the last design is the same as well.
+  EXPECT_FALSE(designs_alternate(heavy, state(49.3, 1.9e5, {7.1}), again, o));
+  // Still moving: 1.2 % from two iterations before.
+  EXPECT_FALSE(designs_alternate(heavy, light, state(49.13 * 1.012, 1.9e5, {7.1}), o));
+  // The layout counts: the same mass in another layout is another design.
+  EXPECT_FALSE(designs_alternate(state(80, 1e5, {3.5, 3.6}), state(79, 1e5, {3.5, 3.6}), state(80, 1e5, {3.5, 3.65}), o));
+  EXPECT_TRUE(designs_alternate(state(80, 1e5, {3.5, 3.6}), state(80, 1e5, {7.1}), state(80, 1e5, {3.5, 3.61}), o));
+}
+
 TEST(Options, ValidationNamesKeyAndRange) {
   StudyOptions o;
   o.mass_tolerance = 1.5;

@@ -36,10 +36,11 @@ std::string temp_dir(const std::string& name) {
   return p.string();
 }
 
-// The example with only the sandwich concept (seconds, not minutes) and the
-// given study keys replacing the example's.
-std::string sandwich_case(const std::string& dir, const std::string& study_keys) {
-  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/bizjet.yaml");
+// The example (or `example`) with only the sandwich concept (seconds, not
+// minutes) and the given study keys replacing the example's.
+std::string sandwich_case(const std::string& dir, const std::string& study_keys,
+                          const std::string& example = "bizjet.yaml") {
+  std::string text = flexmdo::read_text_file(std::string(std::getenv("FLEXMDO_SOURCE_DIR")) + "/examples/" + example);
   const auto at = text.find("\nstudy:");
   EXPECT_NE(at, std::string::npos);
   text = text.substr(0, at) + "\nstudy:\n  concepts: [sandwich]\n" + study_keys;
@@ -286,6 +287,7 @@ TEST(Study, SandwichConvergesAndAResumeAfterLostStepsReachesTheSameDesign) {
   EXPECT_TRUE(c.iterations.back()["convergence"]["converged"].get<bool>());
   EXPECT_EQ(full.counters.loads_calls, static_cast<int>(c.iterations.size()));
   EXPECT_EQ(full.counters.steps_recorded, 0);
+  for (const auto& it : c.iterations) EXPECT_FALSE(it.contains("alternation")) << it["iteration"];
   for (const char* f : {"results.json", "report.html", "sections.csv", "layout.svg", "convergence_mass.svg",
                         "sandwich/sections.csv", "sandwich/aft_fuselage_loads.csv", "sandwich/aft_root_histories.csv",
                         "sandwich/condensation/stiffness.mtx", "sandwich/condensation/mass_for_loads.mtx",
@@ -390,6 +392,45 @@ TEST(Study, ConceptsAtOnceGiveTheSameStudyAsOneAfterTheOther) {
   EXPECT_EQ(lines.at("sandwich").size(), sandwich_sections);
   EXPECT_EQ(lines.at("stiffened").size(), stiffened_sections);
   EXPECT_GT(stiffened_sections, 3 * sandwich_sections);
+}
+
+// The kinked-wing example's sandwich concept sits on a ply-count boundary:
+// its bottom panels need 2-ply facings under the loads the 3-ply design
+// gives and 3 plies under those the 2-ply design gives, so the loop went
+// 45.9, 49.1, 41.5, 49.2, 41.5, 49.2 kg and ended not converged. Once the
+// designs alternate the sections carry the loads of both, and the study
+// converges on the heavier design, which carries its own loads (the
+// lighter one does not).
+TEST(Study, TwoDesignsInTurnAreSizedForTheLoadsOfBothAndTheStudyConverges) {
+  const std::string dir = temp_dir("alternate");
+  const StudyResult r = run(sandwich_case(dir, "  max_iterations: 6\n  structural_mass_in_beam_kg: 100\n", "kinked-wing.yaml"),
+                            dir + "/study");
+  const auto& c = r.concepts.at(0);
+  EXPECT_EQ(c.verdict, Verdict::Converged) << c.message;
+  EXPECT_NE(c.message.find("alternate between two designs"), std::string::npos) << c.message;
+  std::size_t told = 0;
+  for (std::size_t k = 0; k < c.iterations.size(); ++k) {
+    if (c.iterations[k].contains("alternation")) told = k + 1;
+  }
+  ASSERT_GE(told, 3u) << "no iteration told of two designs in turn";
+  const auto mass = [&](std::size_t iteration) {
+    return c.iterations.at(iteration - 1)["sections"]["total_mass_kg"].get<double>();
+  };
+  EXPECT_EQ(c.iterations[told - 1]["alternation"]["iterations"], nlohmann::json({told - 2, told - 1, told}));
+  // Two designs apart by more than 10 %, the first and the last of the three alike.
+  EXPECT_GT(std::abs(mass(told) - mass(told - 1)), 0.1 * mass(told));
+  EXPECT_LT(std::abs(mass(told) - mass(told - 2)), 0.01 * mass(told));
+  // Every iteration after it carries the loads of both.
+  ASSERT_GT(c.iterations.size(), told);
+  for (std::size_t k = told + 1; k <= c.iterations.size(); ++k) {
+    EXPECT_EQ(c.iterations[k - 1]["sections"]["also_sized_for"],
+              nlohmann::json({"the loads of iteration " + std::to_string(told - 1),
+                              "the loads of iteration " + std::to_string(told)}));
+  }
+  // The converged design is the heavier of the two.
+  const double heavier = std::max(mass(told), mass(told - 1));
+  EXPECT_NEAR(mass(c.iterations.size()), heavier, 0.01 * heavier);
+  EXPECT_TRUE(c.iterations.back()["stability"]["stable"].get<bool>());
 }
 
 TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {

@@ -104,6 +104,17 @@ std::vector<NamedRootLoads> loads_at(const LoadTable& t, double x) {
   return out;
 }
 
+LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more) {
+  LoadTableBuilder b(table.source + " and " + more.source);
+  std::set<double> stations(table.station_m.begin(), table.station_m.end());
+  stations.insert(more.station_m.begin(), more.station_m.end());
+  for (double x : stations) {
+    for (auto& c : loads_at(table, x)) b.add(x, c.name, c.loads);
+    for (auto& c : loads_at(more, x)) b.add(x, c.name + " (" + more.source + ")", c.loads);
+  }
+  return b.finish();
+}
+
 // ------------------------------------------------------------------ frames
 
 

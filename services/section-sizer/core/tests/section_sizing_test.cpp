@@ -288,6 +288,46 @@ TEST(SectionLoop, LoadsAreInterpolatedLinearly) {
   EXPECT_EQ(at[2].name, "gust down");
 }
 
+TEST(SectionLoop, MergedLoadTablesInterpolateEveryCaseAsItsOwnTable) {
+  // Two tables on different stations (11 and 8, three in common), with a
+  // kinked moment line in the second: the merged table has the union of the
+  // stations, every case of both under its own or suffixed name, and at any
+  // station each case's loads are what its own table gives.
+  const LoadTable a = cantilever_loads(7.1, 1e5);
+  LoadTable b;
+  b.source = "the loads of iteration 4";
+  for (double x : {0.0, 0.5, 1.3, 2.0, 3.55, 4.9, 6.0, 7.1}) b.station_m.push_back(x);
+  for (const char* name : {"1g", "max My"}) {
+    LoadCaseTable c;
+    c.name = name;
+    for (double x : b.station_m) {
+      InternalLoads l;
+      l.my_N_m = (name[0] == '1' ? 1.0 : 1.7) * 9e4 * (1 - x / 7.1) * (1 - x / 7.1);
+      l.fz_N = 4e4 * (1 - x / 7.1) + (x > 3 ? 1e3 : 0.0);
+      l.mx_N_m = 1e-9 * x;
+      c.at_station.push_back(l);
+    }
+    b.cases.push_back(c);
+  }
+  const LoadTable m = merge_load_tables(a, b);
+  EXPECT_NO_THROW(validate(m, 7.1));
+  EXPECT_EQ(m.station_m.size(), 11u + 8u - 3u);
+  ASSERT_EQ(m.cases.size(), 5u);
+  EXPECT_EQ(m.cases[0].name, "1g");
+  EXPECT_EQ(m.cases[3].name, "1g (the loads of iteration 4)");
+  EXPECT_EQ(m.cases[4].name, "max My (the loads of iteration 4)");
+  for (int k = 0; k <= 200; ++k) {
+    const double x = 7.1 * k / 200;
+    const auto merged = loads_at(m, x), own_a = loads_at(a, x), own_b = loads_at(b, x);
+    for (std::size_t c = 0; c < 5; ++c) {
+      const auto& own = c < 3 ? own_a[c] : own_b[c - 3];
+      const domain::LoadVector d = merged[c].loads.vector() - own.loads.vector();
+      EXPECT_LE(d.cwiseAbs().maxCoeff(), 1e-9 * std::max(1.0, own.loads.vector().cwiseAbs().maxCoeff()))
+          << m.cases[c].name << " at " << x << " m";
+    }
+  }
+}
+
 TEST(Frames, ShanleyMatchesTheWorkedNumber) {
   // physics-notes: M = 500 kN m, D = 2 m, L = 0.5 m -> (EI)_f = 250 N m^2.
   FrameOptions f;

@@ -56,6 +56,16 @@ struct ConvergenceCheck {
 ConvergenceCheck check_convergence(const IterationState& previous, const IterationState& current,
                                    const StudyOptions& options);
 
+/// Whether the loop alternates between two designs: `current`'s design
+/// (structural mass and layout, to study.mass_tolerance and
+/// study.layout_tolerance_m) is that of two iterations before, but not the
+/// last one's. A discrete choice at its boundary does that (one ply more or
+/// less on a panel): each design is sized for the loads the other gives,
+/// and the loop would alternate until its last iteration
+/// (docs/orchestrator.md, "Two designs in turn").
+bool designs_alternate(const IterationState& before_last, const IterationState& last, const IterationState& current,
+                       const StudyOptions& options);
+
 /// The stability of condensed matrices: K symmetric positive semi-definite
 /// (a cantilever: definite), M symmetric positive definite.
 struct MatrixCheck {

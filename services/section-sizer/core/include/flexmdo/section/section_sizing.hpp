@@ -64,6 +64,13 @@ class LoadTableBuilder {
 /// Every case at one station, interpolated linearly between table stations.
 std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
 
+/// The cases of `table` and those of `more` in one table, on the union of
+/// their stations; each case of `more` is named with `(more.source)` after
+/// its own name. Each case's values at the stations it did not have are its
+/// own table's linear interpolation (loads_at), so the merged table
+/// interpolates every case exactly as its own table did.
+LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more);
+
 using domain::concept_name;
 using domain::PanelConcept;
 
