@@ -535,9 +535,7 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   for (const auto& more : s.also_sized_for) {
     table = section::merge_load_tables(table, more);
     for (const auto& c : section::loads_at(more, more.station_m.front())) root = root.cwiseMax(c.loads.vector().cwiseAbs());
-  }
-  if (!s.also_sized_for.empty()) {
-    for (const auto& more : s.also_sized_for) it["sections"]["also_sized_for"].push_back(more.source);
+    it["sections"]["also_sized_for"].push_back(more.source);
   }
   if (s.reuse_loads && out.has_design && s.sized_for_last == s.also_sized_for.size()) {
     srequest = out.section_request;
@@ -695,10 +693,16 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
       }
     }
     char line[320];
-    std::snprintf(line, sizeof line, "iterations %zu to %zu alternate between two designs, %.2f and %.2f kg, each sized for the loads the other gives",
+    std::snprintf(line, sizeof line,
+                  "iterations %zu to %zu alternate between two designs, %.2f and %.2f kg, each sized for the loads the "
+                  "other gives",
                   n - 2, n, s.designs[n - 1].structural_mass_kg, s.designs[n - 2].structural_mass_kg);
     s.alternation = line;
-    if (added) s.alternation += "; from iteration " + std::to_string(n + 1) + " the sections carry the loads of both";
+    if (added && k + 1 < case_.options.max_iterations) {
+      s.alternation += "; from iteration " + std::to_string(n + 1) + " the sections carry the loads of both";
+    } else if (added) {
+      s.alternation += "; study.max_iterations ends the study before the sections could carry the loads of both";
+    }
     it["alternation"] = {{"iterations", {n - 2, n - 1, n}}, {"message", s.alternation}, {"loads_added", added}};
     say(concept, k, "orchestrator", s.alternation);
   }

@@ -431,6 +431,18 @@ TEST(Study, TwoDesignsInTurnAreSizedForTheLoadsOfBothAndTheStudyConverges) {
   const double heavier = std::max(mass(told), mass(told - 1));
   EXPECT_NEAR(mass(c.iterations.size()), heavier, 0.01 * heavier);
   EXPECT_TRUE(c.iterations.back()["stability"]["stable"].get<bool>());
+  // Told at the last iteration the study allows: not converged, and the
+  // message says why and what would let the sections carry both.
+  const std::string last = std::to_string(told);
+  const StudyResult cut = run(sandwich_case(dir, "  max_iterations: " + last + "\n  structural_mass_in_beam_kg: 100\n",
+                                            "kinked-wing.yaml"),
+                              dir + "/cut");
+  const auto& d = cut.concepts.at(0);
+  EXPECT_EQ(d.verdict, Verdict::NotConverged) << d.message;
+  EXPECT_NE(d.message.find("alternate between two designs"), std::string::npos) << d.message;
+  EXPECT_NE(d.message.find("study.max_iterations ends the study before the sections could carry the loads of both"),
+            std::string::npos)
+      << d.message;
 }
 
 TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
