@@ -210,7 +210,8 @@ class Loop {
     flexmdo::LoadsReply loads;
     int loads_iteration = -1;
     bool reuse_loads = false;
-    std::optional<IterationState> previous;
+    std::vector<IterationState> designs;  // every iteration's, the last one's last
+    const IterationState* previous() const { return designs.empty() ? nullptr : &designs.back(); }
     // this iteration
     domain::InternalLoads root;
     flexmdo::SectionDesign design;
@@ -219,8 +220,7 @@ class Loop {
     Eigen::MatrixXd mass_for_loads;
     MatrixCheck mcheck;
     bool stable = false;
-    // Two designs in turn (designs_alternate, docs/orchestrator.md)
-    std::vector<IterationState> designs;               // every iteration's
+    // Two designs in turn (designs_alternate over `designs`, docs/orchestrator.md)
     std::vector<section::LoadTable> tables;            // every iteration's own loads
     std::vector<section::LoadTable> also_sized_for;    // once designs alternate: the loads of both
     std::string alternation;                           // what was said of it
@@ -541,7 +541,7 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
     srequest = out.section_request;
   } else {
     section::SectionOptions options = run;
-    if (s.previous) options.preferred_frame_pitch_m = s.previous->section_lengths_m;
+    if (s.previous()) options.preferred_frame_pitch_m = s.previous()->section_lengths_m;
     options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
     srequest = translate::to_idl({case_.sections.outline, table, options, case_.sections.safety_factor});
   }
@@ -565,10 +565,10 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   for (const auto& section : s.design.sections()) s.state.section_lengths_m.push_back(section.frame_pitch_m());
   it["sections"]["count"] = s.design.sections().size();
   it["sections"]["lengths_m"] = s.state.section_lengths_m;
-  if (s.previous) {
+  if (const IterationState* previous = s.previous()) {
     int kept = 0;
-    for (std::size_t i = 0; i < std::min(s.previous->section_lengths_m.size(), s.state.section_lengths_m.size()); ++i) {
-      kept += s.previous->section_lengths_m[i] == s.state.section_lengths_m[i] ? 1 : 0;
+    for (std::size_t i = 0; i < std::min(previous->section_lengths_m.size(), s.state.section_lengths_m.size()); ++i) {
+      kept += previous->section_lengths_m[i] == s.state.section_lengths_m[i] ? 1 : 0;
     }
     it["sections"]["kept_previous_pitch"] = kept;
   }
@@ -663,8 +663,8 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
   outcome.closed_loop_stable = s.loads.load_set().stable();
   outcome.matrices_ok = s.mcheck.stiffness_ok && s.mcheck.mass_ok;
   outcome.matrix_message = s.mcheck.message;
-  if (s.previous) {
-    const ConvergenceCheck c = check_convergence(*s.previous, s.state, case_.options);
+  if (s.previous()) {
+    const ConvergenceCheck c = check_convergence(*s.previous(), s.state, case_.options);
     it["convergence"] = {{"mass_change", c.mass_change},
                          {"root_load_change", c.root_load_change},
                          {"layout_change_m", std::isinf(c.layout_change_m) ? -1.0 : c.layout_change_m},
@@ -675,7 +675,6 @@ bool Loop::convergence_step(ConceptState& s, ConceptStudy& out, int k, nlohmann:
     say(concept, k, "orchestrator", std::string(c.converged ? "converged: " : "not converged: ") + c.summary);
   }
   it["wall_time_s"] = iteration_clock.elapsed_s();
-  s.previous = s.state;
   s.designs.push_back(s.state);
   const std::size_t n = s.designs.size();
   if (!outcome.converged && n >= 3 && designs_alternate(s.designs[n - 3], s.designs[n - 2], s.designs[n - 1], case_.options)) {

@@ -1084,10 +1084,11 @@ TEST(Bizjet, TwoThreadsGiveTheOneThreadAnalysisBitForBit) {
   EXPECT_GE(mirrored, 1);
 }
 
-// The envelope's round-off floor (docs/loads.md, "Envelope"). A vertical
-// gust on the symmetric example leaves the lateral loads (Fy, Mx, Mz) at
-// zero but for round-off (about 1e-13 of the loads that act): their extremes
-// are taken at the sweep's first instant, where those of a quantity without
+// The envelope's round-off floor (docs/loads.md, "The envelope's round-off
+// floor"). A vertical gust on the symmetric example leaves the lateral loads
+// (Fy, Mx, Mz) at zero but for round-off (about 1e-13 of the loads that
+// act): their extremes are taken at the sweep's first instant, where those
+// of a quantity without
 // any dynamic increment (the fuselage's axial force) already are, so their
 // correlated loads (design load cases downstream) are those of that
 // instant. Independent of round-off: the same aircraft with one section's
