@@ -14,6 +14,7 @@ void validate(const CallOptions& o) {
 void validate(const ServerOptions& o) {
   require_in_range("ServerOptions", "reply_cache_size", static_cast<double>(o.reply_cache_size), 1, 1e6);
   require_positive("ServerOptions", "poll_s", o.poll_s);
+  require_in_range("ServerOptions", "accept_delay_s", o.accept_delay_s, 0, 0.5);
   require_positive("ServerOptions", "progress_period_s", o.progress_period_s);
   require_positive("ServerOptions", "handler_deadline_s", o.handler_deadline_s);
   require_in_range("ServerOptions", "concurrent_requests", o.concurrent_requests, 1, 64);

@@ -4,6 +4,7 @@ flexmdo_test_program(dds_integration_test SOURCES dds_integration_test.cpp
 foreach(case
     RequestReply.TwoProcessesExchangeRequestAndReply
     RequestReply.WaitSettledWakesWhenAnyCallEndsAndNotBefore
+    RequestReply.AShortRequestsReplyIsItsAcceptanceAndALongOneIsAccepted
     StateTopic.LateJoinerReceivesTransientLocalSample
     LargeSample.EightMegabytesArriveIntactOverShm
     LargeSample.EightMegabytesArriveIntactOverUdp

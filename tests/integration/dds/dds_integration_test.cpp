@@ -119,6 +119,55 @@ TEST(RequestReply, WaitSettledWakesWhenAnyCallEndsAndNotBefore) {
   EXPECT_EQ(client.echo.settled(), seen + 2);
 }
 
+// A request answered within the worker's accept_delay_s (50 ms) gets no
+// REPLY_ACCEPTED, its final reply being the acceptance; one still running
+// then is accepted, and keeps its worker; with --accept-delay-s 0 every
+// request is accepted at once.
+struct Accepted {
+  std::uint64_t fast = 0;  ///< acceptances for 20 requests of no work
+  std::uint64_t slow = 0;  ///< for one of 0.3 s of work
+  std::uint64_t resent = 0;
+};
+Accepted acceptances_with(const std::vector<std::string>& serve_args) {
+  std::vector<std::string> command{bin("flexmdo-echo"), "serve"};
+  command.insert(command.end(), serve_args.begin(), serve_args.end());
+  ChildProcess server(command);
+  EXPECT_TRUE(server.wait_for_output("serving as", 10)) << server.output();
+  Client client;
+  EXPECT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest fast;
+  fast.payload({1.0});
+  client.echo.call(fast);  // a first call: matching settled
+  Accepted a;
+  const std::uint64_t before = client.echo.stats().accepted;
+  for (int i = 0; i < 20; ++i) {
+    const EchoReply rep = client.echo.call(fast);
+    EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  }
+  a.fast = client.echo.stats().accepted - before;
+  EchoRequest slow;
+  slow.payload({2.0});
+  slow.work_time_s(0.3);
+  const EchoReply rep = client.echo.call(slow);
+  EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  EXPECT_EQ(rep.payload(), slow.payload());
+  a.slow = client.echo.stats().accepted - before - a.fast;
+  a.resent = client.echo.stats().resent;
+  EXPECT_EQ(server.stop(), 0) << server.output();
+  return a;
+}
+
+TEST(RequestReply, AShortRequestsReplyIsItsAcceptanceAndALongOneIsAccepted) {
+  const Accepted deferred = acceptances_with({});
+  EXPECT_LE(deferred.fast, 2u) << "requests of no work were accepted before their reply";
+  EXPECT_EQ(deferred.slow, 1u) << "a request of 0.3 s was not accepted while it ran";
+  EXPECT_EQ(deferred.resent, 0u);
+  const Accepted at_once = acceptances_with({"--accept-delay-s", "0"});
+  EXPECT_EQ(at_once.fast, 20u);
+  EXPECT_EQ(at_once.slow, 1u);
+  EXPECT_EQ(at_once.resent, 0u);
+}
+
 // One worker of concurrent_requests N computes up to N requests at once,
 // each answered when its own work ends; with 1 they run in turn. Three
 // requests of 1 s of (sleeping) work each, sent at once.

@@ -37,6 +37,11 @@ inline void add_server_options(CLI::App& serve, ServerOptions& options) {
                    "a request still running this long is taken as stuck: no more progress, no new work, "
                    "status SERVICE_STALLED until it ends [s] (default 3600)")
       ->check(CLI::Range(0.01, 1e7));
+  serve.add_option("--accept-delay-s", options.accept_delay_s,
+                   "answer REPLY_ACCEPTED only for a request still queued or running this long after it came; "
+                   "a final reply sooner is the acceptance [s] (default 0.05; 0: at once; keep it well below "
+                   "the clients' 1 s acceptance timeout)")
+      ->check(CLI::Range(0.0, 0.5));
 }
 
 /// --concurrent-requests (ServerOptions::concurrent_requests), for a serve

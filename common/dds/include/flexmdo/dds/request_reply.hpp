@@ -6,13 +6,15 @@
 //    serve it (Header::target_instance), chosen among the live workers that
 //    the status topic lists, the least loaded first; other workers ignore it,
 //    so several workers of one kind never do the same request;
-//  - the worker answers REPLY_ACCEPTED as soon as it takes the request into
-//    its queue, REPLY_PROGRESS every progress_period_s while the request
-//    waits or runs, then the final reply when it is computed;
+//  - the worker answers REPLY_ACCEPTED when the request is still queued or
+//    running accept_delay_s (50 ms) after it came, REPLY_PROGRESS every
+//    progress_period_s while it waits or runs, then the final reply when it
+//    is computed; a final reply within accept_delay_s is the acceptance (most
+//    panel batches take a few ms: one message and its acknowledgement fewer);
 //  - a reply counts only when it names the worker the request went to and
 //    comes from a writer of the DDS participant that announced that worker
-//    on the status topic (StatusTracker::participant_of); a final reply only
-//    from the writer that accepted the request. Anything else is counted in
+//    on the status topic (StatusTracker::participant_of); once accepted, a
+//    final reply only from the writer that accepted it. Anything else is counted in
 //    ClientStats::rejected_replies and dropped;
 //  - accepted, then no REPLY_PROGRESS for stall_s: the worker is stalled (a
 //    fake, or a handler stuck); the request goes to another worker;
@@ -36,6 +38,7 @@
 #include "flexmdo/util/clock.hpp"
 #include "flexmdo/util/errors.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -432,6 +435,13 @@ struct ServerOptions {
   std::size_t reply_cache_size = 64;
   /// How often the loops check for shutdown [s], > 0.
   double poll_s = 0.05;
+  /// REPLY_ACCEPTED goes out only for a request still queued or running this
+  /// long after it came [s], in [0, 0.5]; 0: at once. A final reply sooner is
+  /// the acceptance, so a short request costs one message (and its
+  /// acknowledgement) fewer each way. Keep it well below the clients'
+  /// CallOptions::accept_timeout_s (1 s): a client that has heard nothing by
+  /// then sends the request again, which is accepted at once.
+  double accept_delay_s = 0.05;
   /// REPLY_PROGRESS to the client of every queued or running request this
   /// often [s], > 0 (clients take a worker silent for CallOptions::stall_s,
   /// default 10 s, as stalled).
@@ -452,7 +462,8 @@ struct ServerOptions {
 void validate(const ServerOptions& options);
 
 /// Serves requests of one service kind. An intake thread takes each request
-/// meant for this instance, answers REPLY_ACCEPTED at once and queues it; the
+/// meant for this instance and queues it, and answers REPLY_ACCEPTED if it is
+/// still queued or running accept_delay_s later; the
 /// serving threads (the caller of serve and concurrent_requests - 1 more)
 /// take the queue in arrival order, each computing one reply at a time.
 /// Every request gets an answer, errors included, and serving goes on.
@@ -574,9 +585,23 @@ class ServiceServer {
     const std::string& me = status_.identity().instance_id;
     auto last_progress = std::chrono::steady_clock::now();
     while (!stop) {
-      const bool got = reader_.take(request, info, options_.poll_s);
+      double wait_s = options_.poll_s;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (!accept_due_.empty()) {
+          const double due_s = std::chrono::duration<double>(accept_due_.front().first - Clock::now()).count();
+          wait_s = std::clamp(due_s, 0.0, wait_s);
+        }
+      }
+      const bool got = reader_.take(request, info, wait_s);
       std::lock_guard<std::mutex> lock(mutex_);
       const auto now = std::chrono::steady_clock::now();
+      // Acceptances due: of the requests still queued or running.
+      while (!accept_due_.empty() && accept_due_.front().first <= now) {
+        const auto at = in_progress_.find(accept_due_.front().second);
+        if (at != in_progress_.end()) write_acceptance(at->second);
+        accept_due_.pop_front();
+      }
       if (!stalled_ && overdue_locked(now)) {
         stalled_ = true;
         status_.set_state(flexmdo::SERVICE_STALLED);
@@ -607,11 +632,15 @@ class ServiceServer {
       }
       const bool repeat = in_progress_.count(key) != 0;
       if (stalled_ && !repeat) continue;  // a stuck worker takes no new work
-      Rep accepted;
-      fill_header(h, accepted);
-      accepted.status().code(flexmdo::REPLY_ACCEPTED);
-      write_quietly(accepted);
-      if (repeat) continue;  // repeated while queued: acceptance resent
+      if (repeat) {  // repeated while queued or running: accepted at once
+        write_acceptance(h);
+        continue;
+      }
+      if (options_.accept_delay_s > 0) {
+        accept_due_.emplace_back(now + seconds(options_.accept_delay_s), key);
+      } else {
+        write_acceptance(h);
+      }
       in_progress_.emplace(key, h);
       queue_.push_back(std::move(request));  // the next take fills a fresh one
       status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
@@ -642,6 +671,13 @@ class ServiceServer {
     h.sender_instance(id.instance_id);
     h.target_instance(request.sender_instance());
     h.time_stamp_unix_ns(unix_time_ns());
+  }
+
+  void write_acceptance(const flexmdo::Header& request) {
+    Rep accepted;
+    fill_header(request, accepted);
+    accepted.status().code(flexmdo::REPLY_ACCEPTED);
+    write_quietly(accepted);
   }
 
   void write_quietly(const Rep& reply) {
@@ -675,6 +711,7 @@ class ServiceServer {
   std::condition_variable queued_;
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
+  std::deque<std::pair<Clock::time_point, Key>> accept_due_;  // when each new request's acceptance is due, in order
   std::multiset<Clock::time_point> running_since_;  // when each running handler started
   bool stalled_ = false;
   std::deque<std::pair<Key, Rep>> cache_;
