@@ -1006,6 +1006,15 @@ EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, d
   auto definite = [](const Eigen::Matrix3d& q, double floor) {
     return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(q).eigenvalues().minCoeff() >= floor;
   };
+  // A symmetric matrix's least eigenvalue is at most its least diagonal entry
+  // and its largest at least its largest: a diagonal entry below the floor
+  // by more than the eigensolver's round-off already fails the test, without
+  // the two eigensolves (most steps of the thinning below end so). Only what
+  // is computed is skipped: every decision, and so every equivalent panel,
+  // is the same.
+  auto surely_not_definite = [](const Eigen::Matrix3d& q, double floor, double norm) {
+    return q.diagonal().minCoeff() < floor - 1e-9 * norm;
+  };
   auto solve = [&](double ts, bool clamp) {
     const double tc = height - 2 * ts;
     const double alpha = 2.0 / 3.0 * (std::pow(tc / 2 + ts, 3) - std::pow(tc / 2, 3));
@@ -1022,8 +1031,11 @@ EquivalentPanel equivalent_of(const Abd& s, double mass, double skin_fraction, d
     }
     qs = (beta * s.a - tc * d) / det;
     qc = (2 * ts * d - alpha * s.a) / det;
-    const double scale = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(qs).eigenvalues().maxCoeff();
-    return definite(qs, 0) && definite(qc, 1e-6 * scale);
+    const double norm = std::max(qs.cwiseAbs().maxCoeff(), qc.cwiseAbs().maxCoeff());
+    if (surely_not_definite(qs, 0, norm) || surely_not_definite(qc, 1e-6 * qs.diagonal().maxCoeff(), norm)) return false;
+    const auto qs_eigenvalues = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(qs).eigenvalues();
+    const double scale = qs_eigenvalues.maxCoeff();
+    return qs_eigenvalues.minCoeff() >= 0 && definite(qc, 1e-6 * scale);
   };
   double ts = requested_ts;
   bool found = false;

@@ -684,6 +684,54 @@ TEST(EquivalentPanel, ModuliArePositiveAndMembraneExact) {
   }
 }
 
+// The skin of the equivalent panel is the first of the 10 % thinning steps
+// from the requested thickness at which both Qs and Qc are positive definite
+// (Qc's least eigenvalue at least 1e-6 of Qs's largest), by eigenvalues
+// alone: the oracle of equivalent_of's shortcut on the diagonals.
+TEST(EquivalentPanel, TheSkinIsTheFirstThinningStepWithDefiniteSkinAndCore) {
+  // Whether thickness ts of a panel of height h reproduces A and D with
+  // definite Qs and Qc, without the transverse clamp.
+  auto definite_at = [](const Abd& s, double h, double ts) {
+    const double tc = h - 2 * ts;
+    const double alpha = 2.0 / 3.0 * (std::pow(tc / 2 + ts, 3) - std::pow(tc / 2, 3));
+    const double beta = tc * tc * tc / 12.0;
+    const double det = 2 * ts * beta - tc * alpha;
+    const Eigen::Matrix3d qs = (beta * s.a - tc * s.d) / det, qc = (2 * ts * s.d - alpha * s.a) / det;
+    const Eigen::Vector3d ls = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(qs).eigenvalues();
+    const Eigen::Vector3d lc = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(qc).eigenvalues();
+    return ls.minCoeff() >= 0 && lc.minCoeff() >= 1e-6 * ls.maxCoeff();
+  };
+  // The A and D of sandwich designs (their own facings' bending included),
+  // each asked for skins of 0.05 to 3 mm: from no thinning to tens of steps.
+  std::vector<std::pair<Abd, double>> panels;  // stiffness, height
+  for (const PanelSpec& p : random_panels(12, 23)) {
+    const PanelDesign d = size_sandwich(p);
+    if (d.status != SizingStatus::Feasible) continue;
+    panels.emplace_back(abd_of(d.equivalent), d.height_m);
+  }
+  ASSERT_GE(panels.size(), 10u);
+  std::map<int, int> steps_seen;
+  for (const auto& [s, h] : panels) {
+    for (double requested : {0.05e-3, 0.2e-3, 0.5e-3, 1e-3, 3e-3}) {
+      if (!(h > 2 * requested)) continue;
+      const EquivalentPanel e = equivalent_of(s, 10.0, 0.5, h, requested, 1e7);
+      const double ts = e.skin_thickness_m;
+      const int steps = static_cast<int>(std::lround(std::log(ts / requested) / std::log(0.9)));
+      ASSERT_NEAR(ts, requested * std::pow(0.9, steps), 1e-9 * requested);
+      ASSERT_TRUE(definite_at(s, h, ts)) << "the skin of " << ts << " m leaves Qs or Qc indefinite";
+      for (int k = 0; k < steps; ++k) {
+        EXPECT_FALSE(definite_at(s, h, requested * std::pow(0.9, k)))
+            << "step " << k << " of " << steps << " was definite already (requested " << requested << " m)";
+      }
+      steps_seen[std::min(steps, 20)]++;
+    }
+  }
+  EXPECT_GE(steps_seen[0], 5) << "no panel kept its requested skin";
+  int between = 0;
+  for (const auto& [k, n] : steps_seen) between += (k > 0 && k < 20) ? n : 0;
+  EXPECT_GE(between, 20) << "too few panels whose skin thinned by 1 to 19 steps";
+}
+
 // A batch on several threads, its costliest panels first (by what each id
 // took when last sized), gives the one-thread designs bit for bit, each at
 // its own spec's place in the batch; a failing panel is rethrown.
