@@ -260,5 +260,6 @@ study:
   root_load_tolerance: 0.02
   layout_tolerance_m: 0.02
   layout_keep_tolerance: 0.02     # keep last iteration's pitch if at most 2 % heavier per length
+  layout_search_tolerance: 0.02   # loads moved less than 2 % along the aft fuselage: keep the layout, no pitch search
   loads_reuse_tolerance: 0.005
   structural_mass_in_beam_kg: 100

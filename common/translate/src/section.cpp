@@ -57,6 +57,7 @@ flexmdo::SectionRequest to_idl(const section::SectionJob& job) {
   r.stiffness_tolerance(o.stiffness_tolerance);
   r.preferred_frame_pitch_m(o.preferred_frame_pitch_m);
   r.preferred_pitch_tolerance(o.preferred_pitch_tolerance);
+  r.keep_preferred_layout(o.keep_preferred_layout);
   return r;
 }
 
@@ -92,6 +93,7 @@ section::SectionJob from_idl(const flexmdo::SectionRequest& r) {
     o.stiffness_tolerance = r.stiffness_tolerance();
     o.preferred_frame_pitch_m = r.preferred_frame_pitch_m();
     o.preferred_pitch_tolerance = r.preferred_pitch_tolerance();
+    o.keep_preferred_layout = r.keep_preferred_layout();
     validate(o);
     validate(job.loads, job.outline.length_m);
   } catch (const InvalidInput& e) {
@@ -124,6 +126,7 @@ flexmdo::SectionDesign to_idl(const section::SectionLoopResult& result) {
     x.feasible(s.feasible);
     x.limiting(s.limiting);
     x.pitch_evaluations(s.pitch_evaluations);
+    x.pitch_searched(s.pitch_searched);
     x.stiffness_iterations(s.stiffness_iterations);
     for (const auto& l : s.root_loads) x.root_loads().push_back(to_idl(l.loads, l.name, s.start_station_m));
     for (std::size_t i = 0; i < s.panels.size(); ++i) {

@@ -38,6 +38,7 @@ section::SectionJob distinct_job() {
   o.stiffness_tolerance = 0.04;
   o.preferred_frame_pitch_m = {0.31, 0.42};
   o.preferred_pitch_tolerance = 4e-3;
+  o.keep_preferred_layout = true;
   j.safety_factor = 1.6;
   return j;
 }
@@ -99,6 +100,7 @@ TEST(TranslateRequests, SectionRequestCarriesEveryMember) {
   EXPECT_EQ(o.stiffness_tolerance, p.stiffness_tolerance);
   EXPECT_EQ(o.preferred_frame_pitch_m, p.preferred_frame_pitch_m);
   EXPECT_EQ(o.preferred_pitch_tolerance, p.preferred_pitch_tolerance);
+  EXPECT_EQ(o.keep_preferred_layout, p.keep_preferred_layout);
   EXPECT_EQ(b.safety_factor, a.safety_factor);
 }
 

@@ -79,6 +79,7 @@ StudyCase read_study_case(const std::string& path) {
     o.root_load_tolerance = r.number("root_load_tolerance", o.root_load_tolerance);
     o.layout_tolerance_m = r.number("layout_tolerance_m", o.layout_tolerance_m);
     o.layout_keep_tolerance = r.number("layout_keep_tolerance", o.layout_keep_tolerance);
+    o.layout_search_tolerance = r.number("layout_search_tolerance", o.layout_search_tolerance);
     o.loads_reuse_tolerance = r.number("loads_reuse_tolerance", o.loads_reuse_tolerance);
     o.structural_mass_in_beam_kg = r.number("structural_mass_in_beam_kg", o.structural_mass_in_beam_kg);
     o.frequency_count = static_cast<int>(r.number("frequency_count", o.frequency_count));
@@ -543,6 +544,23 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
     section::SectionOptions options = run;
     if (s.previous()) options.preferred_frame_pitch_m = s.previous()->section_lengths_m;
     options.preferred_pitch_tolerance = case_.options.layout_keep_tolerance;
+    // Loads that barely moved since the last layout was sized: that layout
+    // without a pitch search (docs/orchestrator.md). Not where two designs
+    // came in turn: their sections carry more than one aircraft's loads.
+    if (s.previous() && s.tables.size() >= 2 && s.also_sized_for.empty()) {
+      const double change = section::load_table_change(s.tables[s.tables.size() - 2], s.tables.back());
+      options.keep_preferred_layout = change < case_.options.layout_search_tolerance;
+      it["sections"]["load_change_since_last"] = change;
+      it["sections"]["layout_kept_without_search"] = options.keep_preferred_layout;
+      if (options.keep_preferred_layout) {
+        char line[200];
+        std::snprintf(line, sizeof line,
+                      "the loads moved %.2e since the last layout (below study.layout_search_tolerance %.1e): "
+                      "its pitches kept without a search, the panels sized again",
+                      change, case_.options.layout_search_tolerance);
+        say(concept, k, "section-sizer", line);
+      }
+    }
     srequest = translate::to_idl({case_.sections.outline, table, options, case_.sections.safety_factor});
   }
   s.sized_for_last = s.also_sized_for.size();
@@ -571,6 +589,11 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
       kept += previous->section_lengths_m[i] == s.state.section_lengths_m[i] ? 1 : 0;
     }
     it["sections"]["kept_previous_pitch"] = kept;
+  }
+  {
+    int unsearched = 0;
+    for (const auto& section : s.design.sections()) unsearched += section.pitch_searched() ? 0 : 1;
+    it["sections"]["pitches_not_searched"] = unsearched;
   }
   it["sections"]["total_mass_kg"] = s.design.total_mass_kg();
   it["sections"]["feasible"] = s.design.feasible();
@@ -853,6 +876,7 @@ StudyResult run_study(const StudyCase& c, const StudySettings& s, Disciplines& d
                   {"root_load_tolerance", c.options.root_load_tolerance},
                   {"layout_tolerance_m", c.options.layout_tolerance_m},
                   {"layout_keep_tolerance", c.options.layout_keep_tolerance},
+                  {"layout_search_tolerance", c.options.layout_search_tolerance},
                   {"loads_reuse_tolerance", c.options.loads_reuse_tolerance},
                   {"structural_mass_in_beam_kg", c.options.structural_mass_in_beam_kg},
                   {"frequency_count", c.options.frequency_count}};

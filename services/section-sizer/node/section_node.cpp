@@ -329,6 +329,7 @@ nlohmann::json to_json(const flexmdo::SectionRequest& r, const flexmdo::SectionD
                         {"feasible", s.feasible()},
                         {"limiting", s.limiting()},
                         {"pitch_evaluations", s.pitch_evaluations()},
+                        {"pitch_searched", s.pitch_searched()},
                         {"stiffness_iterations", s.stiffness_iterations()}};
     for (const auto& l : s.root_loads()) {
       nlohmann::json row = {{"case", l.load_case_name()}};

@@ -27,6 +27,7 @@ void validate(const StudyOptions& o, const std::string& source) {
                        " is outside [0, 1) (0: never reuse the loads)");
   }
   require_in_range(where, "layout_keep_tolerance", o.layout_keep_tolerance, 0, 0.05);
+  require_in_range(where, "layout_search_tolerance", o.layout_search_tolerance, 0, 0.05);
   require_in_range(where, "structural_mass_in_beam_kg", o.structural_mass_in_beam_kg, 0, 1e9);
   require_in_range(where, "frequency_count", o.frequency_count, 1, 20);
 }

@@ -465,6 +465,51 @@ TEST(Study, LoadsAreReusedWhenTheStructureHardlyChanges) {
   EXPECT_LT(std::max(before["frequency_change"].get<double>(), before["stiffness_change"].get<double>()), 0.5);
 }
 
+// Loads that moved less than study.layout_search_tolerance since the last
+// layout: the sections take that layout's pitches without a search (their
+// panels sized again, every one feasible), far fewer panels sized; with 0,
+// every iteration searches. The stiffened concept on the two-concept test's
+// coarse pitch search, five iterations.
+TEST(Study, LoadsThatBarelyMovedKeepTheLastLayoutWithoutAPitchSearch) {
+  const std::string dir = temp_dir("keep-layout");
+  auto study = [&](const std::string& tolerance) {
+    const std::string d = dir + "/" + tolerance;
+    fs::create_directories(d);
+    const std::string path = flexmdo::testing::write_example_case(
+        d,
+        "  concepts: [stiffened]\n  structural_mass_in_beam_kg: 100\n  max_iterations: 5\n  mass_tolerance: 1.0e-6\n"
+        "  layout_search_tolerance: " + tolerance + "\n",
+        "\n  min_frame_pitch_m: 0.1\n",
+        "\n  min_frame_pitch_m: 0.8\n  search: {scan_points: 3, refine_evaluations: 0, max_stiffness_iterations: 2}\n");
+    return run(path, d + "/study");
+  };
+  // Five iterations (a mass tolerance of 1e-6 is never met): the later
+  // ones see loads that moved little.
+  const StudyResult kept = study("0.05"), searched = study("0");
+  const auto& k = kept.concepts.at(0).iterations;
+  const auto& s = searched.concepts.at(0).iterations;
+  int kept_iterations = 0;
+  for (std::size_t i = 1; i < k.size(); ++i) {
+    const auto& sec = k[i]["sections"];
+    const double change = sec["load_change_since_last"].get<double>();
+    EXPECT_GE(change, 0.0);
+    EXPECT_EQ(sec["layout_kept_without_search"].get<bool>(), change < 0.05) << "iteration " << i + 1;
+    if (!sec["layout_kept_without_search"].get<bool>()) continue;
+    ++kept_iterations;
+    EXPECT_EQ(sec["pitches_not_searched"].get<int>(), sec["count"].get<int>()) << "iteration " << i + 1;
+    EXPECT_EQ(sec["lengths_m"], k[i - 1]["sections"]["lengths_m"]) << "iteration " << i + 1;
+    EXPECT_TRUE(sec["feasible"].get<bool>());
+  }
+  ASSERT_GE(kept_iterations, 1) << "no iteration kept its layout: the test checks nothing";
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    EXPECT_FALSE(s[i]["sections"]["layout_kept_without_search"].get<bool>());
+    EXPECT_EQ(s[i]["sections"]["pitches_not_searched"].get<int>(), 0);
+  }
+  // Only the kept iterations differ: the same first iteration, fewer panels sized after it.
+  EXPECT_EQ(k[0]["sections"]["panels_sized"], s[0]["sections"]["panels_sized"]);
+  EXPECT_LT(kept.counters.panels_sized, searched.counters.panels_sized);
+}
+
 // A Nastran aircraft closes the loop on its aft chain (GRIDs 1, 201 ..
 // 210 of stick-aircraft.bdf): the first loads see the deck's own aft
 // fuselage, every later one the condensed structure; the mass the loads
@@ -534,6 +579,12 @@ TEST(Study, BadStudyKeysAndAnImpossibleStructuralShareAreNamed) {
     FAIL();
   } catch (const flexmdo::InvalidInput& e) {
     EXPECT_NE(std::string(e.what()).find("study.mass_tolerance = 2 is outside (0, 1)"), std::string::npos) << e.what();
+  }
+  try {
+    read_study_case(sandwich_case(dir, "  layout_search_tolerance: 0.06\n"));
+    FAIL();
+  } catch (const flexmdo::InvalidInput& e) {
+    EXPECT_NE(std::string(e.what()).find("layout_search_tolerance = 0.06"), std::string::npos) << e.what();
   }
   try {
     read_study_case(sandwich_case(dir, "  max_iteration: 3\n"));

@@ -115,6 +115,34 @@ LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more) {
   return b.finish();
 }
 
+double load_table_change(const LoadTable& before, const LoadTable& after) {
+  // Per station, each load's largest magnitude over the cases.
+  auto design = [](const LoadTable& t, double x) {
+    domain::LoadVector m = domain::LoadVector::Zero();
+    for (const auto& c : loads_at(t, x)) m = m.cwiseMax(c.loads.vector().cwiseAbs());
+    return m;
+  };
+  std::vector<double> stations = after.station_m;
+  stations.insert(stations.end(), before.station_m.begin(), before.station_m.end());
+  std::sort(stations.begin(), stations.end());
+  stations.erase(std::unique(stations.begin(), stations.end()), stations.end());
+  std::vector<domain::LoadVector> now, then;
+  double scale[2] = {0, 0};  // the largest force and moment of `after`
+  for (double x : stations) {
+    now.push_back(design(after, x));
+    then.push_back(design(before, x));
+    for (int k = 0; k < domain::kLoadComponents; ++k) scale[k / 3] = std::max(scale[k / 3], now.back()[k]);
+  }
+  double change = 0;
+  for (std::size_t i = 0; i < stations.size(); ++i) {
+    for (int k = 0; k < domain::kLoadComponents; ++k) {
+      const double ref = std::max({now[i][k], 0.05 * scale[k / 3], 1e-300});
+      change = std::max(change, std::abs(now[i][k] - then[i][k]) / ref);
+    }
+  }
+  return change;
+}
+
 // ------------------------------------------------------------------ frames
 
 
@@ -609,7 +637,7 @@ struct PitchWindow {
 /// update counts against max_stiffness_iterations. Returns nothing when no
 /// allowed pitch carries the loads.
 std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindow& w, const SectionOptions& o, int index,
-                                      SectionResult& s) {
+                                      bool keep, SectionResult& s) {
   const double left = w.left, hi = w.hi, lmin = w.lmin, eps = w.eps;
   const auto allowed = [&w](double p) { return w.allows(p); };
   // How far the designs' own running loads lie outside those they were sized for.
@@ -650,10 +678,25 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
     }
     return chosen;
   };
-  // 1.
-  problem.search(lmin, hi, problem.scan(lmin, hi));
-  const Evaluation* chosen = pick();
-  if (!chosen) return finish(std::nullopt);
+  // 1. (A kept layout: the preferred pitch, without a search, when it
+  // carries the loads.)
+  const Evaluation* chosen = nullptr;
+  bool kept = false;
+  if (keep) {
+    const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
+    if (allowed(preferred)) {
+      const Evaluation& e = problem.at(preferred);
+      if (std::isfinite(e.objective)) {
+        chosen = &e;
+        kept = true;
+      }
+    }
+  }
+  if (!kept) {
+    problem.search(lmin, hi, problem.scan(lmin, hi));
+    chosen = pick();
+    if (!chosen) return finish(std::nullopt);
+  }
   Evaluation held = *chosen;
   std::vector<double> k_design = measure(held);
   // 2. While the damped updates bring the designs' own loads closer.
@@ -674,8 +717,10 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
       break;
     }
   }
-  // 3.
-  if (searched || (!s.stiffness_converged && iteration < o.max_stiffness_iterations)) {
+  // 3. (A kept pitch is searched around only when it no longer carries the
+  // loads; otherwise step 4 settles its stiffnesses.)
+  if (searched || (!kept && !s.stiffness_converged && iteration < o.max_stiffness_iterations)) {
+    kept = false;
     if (!searched) {
       if (settling) {
         update(damped(k_design), false);
@@ -701,8 +746,10 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
     held = *chosen;
     k_design = measure(held);
   }
+  s.pitch_searched = !kept;
+  if (kept) s.kept_preferred_pitch = true;
   // Pitches the search found but that leave a sliver: also try the ways out.
-  {
+  if (!kept) {
     std::vector<double> alternatives;
     if (left <= hi + eps) alternatives.push_back(left);
     if (left - lmin >= lmin - eps && left - lmin <= hi + eps) alternatives.push_back(left - lmin);
@@ -716,7 +763,7 @@ std::optional<Evaluation> choose_pitch(SectionProblem& problem, const PitchWindo
     }
   }
   // The previous design's pitch, when it is as good within its tolerance.
-  if (static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
+  if (!kept && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) {
     const double preferred = std::min(o.preferred_frame_pitch_m[index - 1], left);
     if (allowed(preferred) && std::abs(preferred - held.pitch_m) > eps) {
       const Evaluation& e = problem.at(preferred);
@@ -768,6 +815,7 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
   std::vector<double> k(outline.panel_count, 1.0);  // uniform until the first designs are known
   double x = 0;
   const double eps = 1e-9 * lf;
+  double layout_x = 0;  // where the preferred layout starts this section
   for (int index = 1; x < lf - eps; ++index) {
     const double left = lf - x;
     const double hi = o.max_frame_pitch_m > 0 ? std::min(o.max_frame_pitch_m, left) : left;
@@ -779,7 +827,10 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
     s.root_loads = problem.loads();
     std::tie(s.half_width_m, s.half_height_m) = half_axes_at(outline, x);
     const PitchWindow window{left, hi, lmin, eps};
-    const std::optional<Evaluation> chosen = choose_pitch(problem, window, o, index, s);
+    const bool keep = o.keep_preferred_layout && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size() &&
+                      std::abs(x - layout_x) <= eps;
+    if (static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) layout_x += o.preferred_frame_pitch_m[index - 1];
+    const std::optional<Evaluation> chosen = choose_pitch(problem, window, o, index, keep, s);
     const auto allowed = [&window](double p) { return window.allows(p); };
     if (!chosen) {
       const Evaluation& at_min = problem.at(allowed(lmin) ? lmin : left);

@@ -144,6 +144,67 @@ TEST(SectionLoop, APreferredPitchIsKeptOnlyWithinTheTieTolerance) {
   EXPECT_THROW(validate(o), InvalidInput);
 }
 
+// keep_preferred_layout: each section that starts where the preferred
+// layout put it takes its pitch without a search (one pitch evaluated, a
+// batch per stiffness step), even past the knee where a search would move
+// it; a preferred pitch that cannot carry the loads is searched, and so is
+// every section after it (they no longer start where the layout put them).
+TEST(SectionLoop, AKeptLayoutTakesThePreferredPitchesWithoutASearch) {
+  SectionOptions o = options();
+  o.preferred_frame_pitch_m = {1.6, 1.2, 1.0, 2.3, 1.0};  // 7.1 m
+  o.keep_preferred_layout = true;
+  long calls = 0;
+  const auto kept = size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9, &calls));
+  ASSERT_TRUE(kept.feasible) << kept.message;
+  ASSERT_EQ(kept.sections.size(), 5u);
+  for (std::size_t i = 0; i < 5; ++i) {
+    EXPECT_DOUBLE_EQ(kept.sections[i].frame_pitch_m, o.preferred_frame_pitch_m[i]) << "section " << i + 1;
+    EXPECT_FALSE(kept.sections[i].pitch_searched) << "section " << i + 1;
+    EXPECT_TRUE(kept.sections[i].kept_preferred_pitch);
+    EXPECT_EQ(kept.sections[i].pitch_evaluations, kept.sections[i].stiffness_iterations) << "one pitch a stiffness step";
+  }
+  EXPECT_EQ(kept.batches, calls);
+  // Searched, the first section leaves 1.6 m (1.1 times heavier per length) for the knee.
+  o.keep_preferred_layout = false;
+  long searched_calls = 0;
+  const auto searched =
+      size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 1e9, &searched_calls));
+  EXPECT_TRUE(searched.sections[0].pitch_searched);
+  EXPECT_NEAR(searched.sections[0].frame_pitch_m, 1.5, 0.02);
+  EXPECT_GT(searched_calls, 3 * calls);
+  // 2.3 m (section 4) cannot be carried (infeasible above 2 m): searched,
+  // and the sections after it (they no longer start where the layout put them).
+  o.keep_preferred_layout = true;
+  const auto broken = size_sections(outline(7.1, 0.8), cantilever_loads(7.1, 1e5), o, analytic_sizer(1.0, 1.5, 10, 2.0));
+  ASSERT_TRUE(broken.feasible) << broken.message;
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_FALSE(broken.sections[i].pitch_searched) << "section " << i + 1;
+  EXPECT_TRUE(broken.sections[3].pitch_searched);
+  EXPECT_LE(broken.sections[3].frame_pitch_m, 2.0);
+  for (std::size_t i = 4; i < broken.sections.size(); ++i) EXPECT_TRUE(broken.sections[i].pitch_searched);
+}
+
+// load_table_change: 0 for the same loads; a change of 1 % of every load,
+// 1 %; a change of 3 % of the tail's small moments counts against 5 % of the
+// root's, not against their own size.
+TEST(LoadTables, ChangeIsTheLargestRelativeChangeOfTheDesignLoadsAlongTheLength) {
+  const LoadTable before = cantilever_loads(7.1, 1e5);
+  EXPECT_EQ(load_table_change(before, before), 0.0);
+  LoadTable after = before;
+  for (auto& c : after.cases) {
+    for (auto& l : c.at_station) l = InternalLoads::from(1.01 * l.vector());
+  }
+  EXPECT_NEAR(load_table_change(before, after), 0.01 / 1.01, 1e-12);
+  after = before;
+  for (auto& c : after.cases) c.at_station[9].my_N_m *= 1.03;  // 0.9 of the length: 22 kN m of the root's 220
+  const double tail = 2.2e5 * 0.1, root = 2.2e5;
+  EXPECT_NEAR(load_table_change(before, after), 0.03 * tail / std::max(1.03 * tail, 0.05 * root), 1e-12);
+  // On other stations: interpolated.
+  LoadTable coarse = before;
+  coarse.station_m = {0, 7.1};
+  for (auto& c : coarse.cases) c.at_station = {c.at_station.front(), c.at_station.back()};
+  EXPECT_LT(load_table_change(before, coarse), 1e-12);
+}
+
 TEST(SectionLoop, OptimumWithFramesMatchesBruteForce) {
   // Fixed frames: w(L) = 12 m0 f(L) + F / L has an interior minimum.
   SectionOptions o = options();

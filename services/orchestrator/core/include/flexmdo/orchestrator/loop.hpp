@@ -23,6 +23,11 @@ struct StudyOptions {
   /// A section keeps the last iteration's pitch when that costs at most
   /// this much mass per length (relative), [0, 0.05].
   double layout_keep_tolerance = 0.02;
+  /// The design loads along the aft fuselage moved less than this since the
+  /// last iteration (section::load_table_change): the sections keep the last
+  /// layout without a pitch search, their panels sized again, [0, 0.05]; 0:
+  /// always search (docs/orchestrator.md, "A layout kept without a search").
+  double layout_search_tolerance = 0.02;
   double loads_reuse_tolerance = 0.005;  ///< frequencies and static stiffness change below this: reuse the loads, [0, 1)
   /// Structure already inside the aft fuselage beam's section masses [kg],
   /// replaced by the condensed structure; [0, the beam's mass).

@@ -71,6 +71,15 @@ std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
 /// interpolates every case exactly as its own table did.
 LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more);
 
+/// How far the design loads along the aft fuselage moved from `before` to
+/// `after`: at every station of either table, each of the six loads' largest
+/// magnitude over the cases (each table interpolated there, loads_at); the
+/// largest |change| over the stations and loads, each over max(its
+/// magnitude in `after`, 5 % of the largest of its group, forces or
+/// moments, anywhere in `after`): the convergence test's root load change,
+/// along the whole length.
+double load_table_change(const LoadTable& before, const LoadTable& after);
+
 using domain::concept_name;
 using domain::PanelConcept;
 
@@ -128,6 +137,13 @@ struct SectionOptions {
   /// settles instead of wandering along a flat optimum. Each in (0, 1000] m.
   std::vector<double> preferred_frame_pitch_m;
   double preferred_pitch_tolerance = 1e-3;  ///< relative, [0, 0.05]
+  /// With preferred_frame_pitch_m: a section that starts where that layout
+  /// put it takes its preferred pitch without a pitch search (the panels
+  /// sized there, the stiffness iteration as always), while the pitch is
+  /// allowed and carries the loads; otherwise it is searched, and every
+  /// section after it. For a closed loop whose loads have barely moved
+  /// (docs/section.md, "A layout kept without a search").
+  bool keep_preferred_layout = false;
 };
 
 void validate(const SectionOptions& options);
@@ -154,6 +170,7 @@ struct SectionResult {
   std::vector<PanelResult> panels;
   int pitch_evaluations = 0;           ///< distinct Ls tried
   bool kept_preferred_pitch = false;   ///< the pitch is the preferred one (SectionOptions::preferred_frame_pitch_m)
+  bool pitch_searched = true;          ///< false: the preferred pitch taken without a search (keep_preferred_layout)
   int stiffness_iterations = 0;        ///< stiffness sets the panels were sized with (the first included)
   /// How far the running loads the designs' own stiffnesses draw lie
   /// outside the envelope the panels were sized for: the largest distance
