@@ -13,6 +13,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -83,6 +84,7 @@ void ChildProcess::read_loop() {
   char buffer[4096];
   while (true) {
     const ssize_t n = read(out_fd_, buffer, sizeof(buffer));
+    if (n < 0 && errno == EINTR) continue;  // a signal, not the end of the child's output
     std::lock_guard<std::mutex> lock(mutex_);
     if (n <= 0) {
       eof_ = true;

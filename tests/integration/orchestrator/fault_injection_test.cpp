@@ -40,8 +40,15 @@ void kill_busy_worker_and_compare(const std::string& kind) {
 
   std::vector<std::unique_ptr<ChildProcess>> services;
   auto start = [&](std::vector<std::string> argv) {
+    const std::string what = argv.at(0).substr(argv.at(0).rfind('/') + 1);
     services.push_back(std::make_unique<ChildProcess>(std::move(argv)));
-    ASSERT_TRUE(services.back()->wait_for_output("serving as", 30)) << services.back()->output();
+    ChildProcess& p = *services.back();
+    if (p.wait_for_output("serving as", 30)) return;
+    const int code = p.wait(1.0);  // -1: still running
+    FAIL() << what << " (pid " << p.pid() << ") did not start serving; "
+           << (code < 0 ? std::string("still running") : "exit code " + std::to_string(code) +
+                                                             (code > 128 ? " (signal " + std::to_string(code - 128) + ")" : ""))
+           << "; its output: '" << p.output() << "'";
   };
   for (int copy = 0; copy < 2; ++copy) {  // a spare of every kind
     start({bin("flexmdo-loads"), "serve", "--threads", "1"});
