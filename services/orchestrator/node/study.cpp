@@ -535,7 +535,7 @@ bool Loop::sections_step(ConceptState& s, const section::SectionOptions& run, Co
   domain::LoadVector root = s.root.vector().cwiseAbs();
   for (const auto& more : s.also_sized_for) {
     table = section::merge_load_tables(table, more);
-    for (const auto& c : section::loads_at(more, more.station_m.front())) root = root.cwiseMax(c.loads.vector().cwiseAbs());
+    root = root.cwiseMax(section::design_loads_at(more, more.station_m.front()));
     it["sections"]["also_sized_for"].push_back(more.source);
   }
   if (s.reuse_loads && out.has_design && s.sized_for_last == s.also_sized_for.size()) {

@@ -36,16 +36,14 @@ ConvergenceCheck check_convergence(const IterationState& prev, const IterationSt
   ConvergenceCheck c;
   c.mass_change = std::abs(cur.structural_mass_kg - prev.structural_mass_kg) /
                   std::max(std::abs(cur.structural_mass_kg), 1e-12);
-  for (int group = 0; group < 2; ++group) {
-    double scale = 0;
+  {
     // Forces (Fx Fy Fz) and moments (Mx My Mz) each against their own scale.
     const domain::LoadVector now = cur.root_loads.vector(), before = prev.root_loads.vector();
-    for (int k = 3 * group; k < 3 * group + 3; ++k) scale = std::max({scale, std::abs(now[k]), std::abs(before[k])});
-    for (int k = 3 * group; k < 3 * group + 3; ++k) {
-      const double d = std::abs(now[k] - before[k]);
-      const double ref = std::max({std::abs(now[k]), 0.05 * scale, 1e-300});
-      c.root_load_change = std::max(c.root_load_change, d / ref);
+    double scale[2] = {0, 0};
+    for (int k = 0; k < domain::kLoadComponents; ++k) {
+      scale[k / 3] = std::max({scale[k / 3], std::abs(now[k]), std::abs(before[k])});
     }
+    c.root_load_change = domain::relative_load_change(now, before, scale[0], scale[1]);
   }
   if (cur.section_lengths_m.size() != prev.section_lengths_m.size()) {
     c.layout_change_m = std::numeric_limits<double>::infinity();

@@ -115,13 +115,13 @@ LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more) {
   return b.finish();
 }
 
+domain::LoadVector design_loads_at(const LoadTable& table, double station_m) {
+  domain::LoadVector m = domain::LoadVector::Zero();
+  for (const auto& c : loads_at(table, station_m)) m = m.cwiseMax(c.loads.vector().cwiseAbs());
+  return m;
+}
+
 double load_table_change(const LoadTable& before, const LoadTable& after) {
-  // Per station, each load's largest magnitude over the cases.
-  auto design = [](const LoadTable& t, double x) {
-    domain::LoadVector m = domain::LoadVector::Zero();
-    for (const auto& c : loads_at(t, x)) m = m.cwiseMax(c.loads.vector().cwiseAbs());
-    return m;
-  };
   std::vector<double> stations = after.station_m;
   stations.insert(stations.end(), before.station_m.begin(), before.station_m.end());
   std::sort(stations.begin(), stations.end());
@@ -129,16 +129,13 @@ double load_table_change(const LoadTable& before, const LoadTable& after) {
   std::vector<domain::LoadVector> now, then;
   double scale[2] = {0, 0};  // the largest force and moment of `after`
   for (double x : stations) {
-    now.push_back(design(after, x));
-    then.push_back(design(before, x));
+    now.push_back(design_loads_at(after, x));
+    then.push_back(design_loads_at(before, x));
     for (int k = 0; k < domain::kLoadComponents; ++k) scale[k / 3] = std::max(scale[k / 3], now.back()[k]);
   }
   double change = 0;
   for (std::size_t i = 0; i < stations.size(); ++i) {
-    for (int k = 0; k < domain::kLoadComponents; ++k) {
-      const double ref = std::max({now[i][k], 0.05 * scale[k / 3], 1e-300});
-      change = std::max(change, std::abs(now[i][k] - then[i][k]) / ref);
-    }
+    change = std::max(change, domain::relative_load_change(now[i], then[i], scale[0], scale[1]));
   }
   return change;
 }
@@ -827,9 +824,9 @@ SectionLoopResult size_sections(const FuselageOutline& outline, const LoadTable&
     s.root_loads = problem.loads();
     std::tie(s.half_width_m, s.half_height_m) = half_axes_at(outline, x);
     const PitchWindow window{left, hi, lmin, eps};
-    const bool keep = o.keep_preferred_layout && static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size() &&
-                      std::abs(x - layout_x) <= eps;
-    if (static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size()) layout_x += o.preferred_frame_pitch_m[index - 1];
+    const bool has_preferred = static_cast<std::size_t>(index) <= o.preferred_frame_pitch_m.size();
+    const bool keep = o.keep_preferred_layout && has_preferred && std::abs(x - layout_x) <= eps;
+    if (has_preferred) layout_x += o.preferred_frame_pitch_m[index - 1];
     const std::optional<Evaluation> chosen = choose_pitch(problem, window, o, index, keep, s);
     const auto allowed = [&window](double p) { return window.allows(p); };
     if (!chosen) {

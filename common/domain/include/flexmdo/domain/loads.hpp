@@ -6,7 +6,9 @@
 // another order (Fx Fy Fz My Mz Mx); flexmdo::idl_translate maps it.
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 
 namespace flexmdo::domain {
@@ -54,5 +56,22 @@ struct InternalLoads {
     return &l->mz_N_m;
   }
 };
+
+/// How far `now` moved from `before`: the largest |now - before| over the
+/// six loads, each over max(|now|, 5 % of its group's scale; forces Fx Fy Fz
+/// and moments Mx My Mz are the two groups), so that a load far below its
+/// group (the torsion of a symmetric gust) counts against that floor, not
+/// against its own round-off. What the study's convergence test and its
+/// kept layout compare (docs/orchestrator.md).
+inline double relative_load_change(const LoadVector& now, const LoadVector& before, double force_scale,
+                                   double moment_scale) {
+  double change = 0;
+  for (int k = 0; k < kLoadComponents; ++k) {
+    const double scale = k < 3 ? force_scale : moment_scale;
+    const double ref = std::max({std::abs(now[k]), 0.05 * scale, 1e-300});
+    change = std::max(change, std::abs(now[k] - before[k]) / ref);
+  }
+  return change;
+}
 
 }  // namespace flexmdo::domain

@@ -64,6 +64,10 @@ class LoadTableBuilder {
 /// Every case at one station, interpolated linearly between table stations.
 std::vector<NamedRootLoads> loads_at(const LoadTable& table, double station_m);
 
+/// The design loads at a station: each of the six loads' largest magnitude
+/// over the table's cases there (loads_at).
+domain::LoadVector design_loads_at(const LoadTable& table, double station_m);
+
 /// The cases of `table` and those of `more` in one table, on the union of
 /// their stations; each case of `more` is named with `(more.source)` after
 /// its own name. Each case's values at the stations it did not have are its
@@ -76,8 +80,8 @@ LoadTable merge_load_tables(const LoadTable& table, const LoadTable& more);
 /// magnitude over the cases (each table interpolated there, loads_at); the
 /// largest |change| over the stations and loads, each over max(its
 /// magnitude in `after`, 5 % of the largest of its group, forces or
-/// moments, anywhere in `after`): the convergence test's root load change,
-/// along the whole length.
+/// moments, anywhere in `after`; domain::relative_load_change): the
+/// convergence test's root load change, along the whole length.
 double load_table_change(const LoadTable& before, const LoadTable& after);
 
 using domain::concept_name;
