@@ -2,12 +2,12 @@
 # core (laminates, failure, buckling, both concepts' sizing, the equivalent
 # panel, a threaded batch sizer), its translators and files, and the service.
 flexmdo_core_library(flexmdo_panel_core
-  SOURCES core/src/laminate.cpp core/src/buckling.cpp core/src/sizing.cpp core/src/batch.cpp
+  SOURCES core/src/laminate.cpp core/src/buckling.cpp core/src/sizing.cpp core/src/trust_region.cpp core/src/batch.cpp
   LINK PUBLIC Eigen3::Eigen flexmdo::util flexmdo::domain PRIVATE NLopt::nlopt Threads::Threads)
 target_include_directories(flexmdo_panel_core PUBLIC core/include)
 
 flexmdo_test_program(panel_core_test SOURCES core/tests/panel_core_test.cpp
-  LINK flexmdo::panel_core)
+  LINK flexmdo::panel_core NLopt::nlopt)
 flexmdo_add_test(NAME panel_core AREA panel KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:panel_core_test>)
 
 # The panel discipline's files (no DDS entity): what the

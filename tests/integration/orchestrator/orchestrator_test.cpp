@@ -232,13 +232,17 @@ TEST_F(StudyOverDds, MissingServiceFailsTheStudyNamingIt) {
 
 TEST(StudyWorkerLoss, APanelSizerKilledMidStudyDoesNotLoseTheStudy) {
   const std::string dir = temp_dir("worker");
-  // The stiffened concept (seconds per section), one iteration.
+  // The stiffened concept, one iteration, frames at least 0.3 m apart: about
+  // 20 sections of a tenth of a second each, so that the worker dies with
+  // most of them still to size (the first section's line may be left out
+  // of the progress, which is throttled: any section's).
   const std::string case_path = write_example_case(dir, "  concepts: [stiffened]\n  max_iterations: 1\n  structural_mass_in_beam_kg: 100\n",
-                                           "min_frame_pitch_m: 0.1", "min_frame_pitch_m: 1.0");
+                                           "min_frame_pitch_m: 0.1", "min_frame_pitch_m: 0.3");
   Services services;
   ChildProcess* worker = services.p[1].get();
   ChildProcess o = orchestrator({"run", case_path, "--out", dir + "/study"});
-  ASSERT_TRUE(o.wait_for_output("section-sizer section 1:", 120)) << o.output();
+  ASSERT_TRUE(o.wait_for_output("section-sizer section ", 120)) << o.output();
+  ASSERT_EQ(o.output().find(" sections, "), std::string::npos) << "the loop ended before the worker was killed";
   worker->signal(SIGKILL);
   EXPECT_EQ(worker->wait(10), 128 + SIGKILL);
   EXPECT_EQ(o.wait(240), 3) << o.output();  // one iteration: not converged, by design of the case

@@ -1,6 +1,7 @@
 #include "flexmdo/panel/sizing.hpp"
 
 #include "flexmdo/panel/buckling.hpp"
+#include "flexmdo/panel/trust_region.hpp"
 #include "flexmdo/util/errors.hpp"
 #include "flexmdo/util/hull.hpp"
 
@@ -282,12 +283,13 @@ namespace {
 // stiffener plies): computed once per choice, not per evaluation; the
 // search computes the skin's part and the stiffener's once per panel.
 struct StiffenedChoice {
-  Laminate skin, stiffener;
+  // Shared, not copied, by every combination of a part (and the panels of a thread, skin_cache).
+  std::shared_ptr<const Laminate> skin, stiffener;
   Abd skin_abd;
   double t1 = 0, t2 = 0, e_skin_x = 0, e_stiffener = 0;
   PlateD skin_d;
   double skin_shear_constant = 0;           // N_xy,cr b^2 of the skin (long plate)
-  std::vector<Eigen::Matrix3d> skin_maps;   // per ply face: material stresses from (Nx, Ny, Nxy)
+  std::shared_ptr<const std::vector<Eigen::Matrix3d>> skin_maps;   // per ply face: material stresses from (Nx, Ny, Nxy)
   // The stiffener carries a uniaxial load, e_stiffener t2 per unit strain:
   // Tsai-Hill's index is quadratic in it, strain^2 times its value at unit
   // strain of the same sign.
@@ -301,6 +303,7 @@ struct StiffenedChoice {
   // Elementwise, the largest |entry| of the skin's stress maps: with it a
   // bound of the skin's Tsai-Hill index (skin_tsai_hill_reserve_bound).
   Eigen::Matrix3d skin_map_bound = Eigen::Matrix3d::Zero();
+  double skin_mass_kg_per_m2 = 0;  ///< the skin laminate's mass per area
 };
 
 // Ply-face stresses in material axes per unit membrane load: T Qbar (F0 + z F1).
@@ -338,27 +341,63 @@ double max_tsai_hill(const PlyMaterial& m, const std::vector<Eigen::Matrix3d>& m
   return fi;
 }
 
-StiffenedChoice skin_part(const PanelSpec& s, const std::vector<double>& skin_layup) {
+StiffenedChoice skin_part(const PlyMaterial& ply, const std::vector<double>& skin_layup) {
   StiffenedChoice x;
-  x.skin = make_laminate(s.ply, skin_layup);
-  x.skin_abd = abd(x.skin);
-  x.t1 = x.skin.thickness_m();
+  const auto skin = std::make_shared<const Laminate>(make_laminate(ply, skin_layup));
+  x.skin = skin;
+  x.skin_abd = abd(*skin);
+  x.t1 = skin->thickness_m();
   x.e_skin_x = 1.0 / (x.skin_abd.a.inverse()(0, 0) * x.t1);
   x.skin_d = {x.skin_abd.d(0, 0), x.skin_abd.d(0, 1), x.skin_abd.d(1, 1), x.skin_abd.d(2, 2)};
   x.skin_shear_constant = shear_buckling(x.skin_d, 1.0);
-  x.skin_maps = distinct(stress_maps(x.skin, x.skin_abd));
+  x.skin_maps = std::make_shared<const std::vector<Eigen::Matrix3d>>(distinct(stress_maps(*skin, x.skin_abd)));
   x.skin_fourth_root = d22_over_d11_fourth_root(x.skin_d);
-  for (const auto& map : x.skin_maps) x.skin_map_bound = x.skin_map_bound.cwiseMax(map.cwiseAbs());
+  for (const auto& map : *x.skin_maps) x.skin_map_bound = x.skin_map_bound.cwiseMax(map.cwiseAbs());
+  x.skin_mass_kg_per_m2 = skin->mass_per_area_kg_per_m2();
   return x;
+}
+
+// skin_part of a ply material and skin layup, computed once per thread:
+// every panel of a section loop takes the same few skins of one material.
+// The entry owns a copy of the material its laminate points to. Emptied,
+// when it has grown large, only between searches (trim_skin_cache), so
+// that no search holds a laminate of an entry gone.
+struct SkinCacheEntry {
+  std::unique_ptr<PlyMaterial> material;
+  StiffenedChoice skin;
+};
+using SkinKey = std::pair<std::array<double, 11>, std::vector<double>>;
+std::map<SkinKey, SkinCacheEntry>& skin_cache() {
+  thread_local std::map<SkinKey, SkinCacheEntry> cache;
+  return cache;
+}
+
+void trim_skin_cache() {
+  if (skin_cache().size() > 2048) skin_cache().clear();
+}
+
+const StiffenedChoice& cached_skin_part(const PanelSpec& s, const std::vector<double>& skin_layup) {
+  const PlyMaterial& m = s.ply;
+  SkinKey key{{m.e1_Pa, m.e2_Pa, m.nu12, m.g12_Pa, m.density_kg_per_m3, m.ply_thickness_m, m.xt_Pa, m.xc_Pa, m.yt_Pa,
+               m.yc_Pa, m.s12_Pa},
+              skin_layup};
+  auto& cache = skin_cache();
+  const auto found = cache.find(key);
+  if (found != cache.end()) return found->second.skin;
+  SkinCacheEntry entry;
+  entry.material = std::make_unique<PlyMaterial>(m);  // what the laminate's plies point to, not the spec's
+  entry.skin = skin_part(*entry.material, skin_layup);
+  return cache.emplace(std::move(key), std::move(entry)).first->second.skin;
 }
 
 StiffenedChoice stiffener_part(const PanelSpec& s, int stiffener_plies) {
   StiffenedChoice x;
-  x.stiffener = make_laminate(s.ply, std::vector<double>(stiffener_plies, 0.0));
-  x.t2 = x.stiffener.thickness_m();
-  const Abd st = abd(x.stiffener);
+  const auto stiffener = std::make_shared<const Laminate>(make_laminate(s.ply, std::vector<double>(stiffener_plies, 0.0)));
+  x.stiffener = stiffener;
+  x.t2 = stiffener->thickness_m();
+  const Abd st = abd(*stiffener);
   x.e_stiffener = 1.0 / (st.a.inverse()(0, 0) * x.t2);
-  const auto maps = distinct(stress_maps(x.stiffener, st));
+  const auto maps = distinct(stress_maps(*stiffener, st));
   x.stiffener_index_tension = max_tsai_hill(s.ply, maps, {x.e_stiffener * x.t2, 0, 0});
   x.stiffener_index_compression = max_tsai_hill(s.ply, maps, {-x.e_stiffener * x.t2, 0, 0});
   return x;
@@ -385,7 +424,7 @@ StiffenedChoice combine(const StiffenedChoice& skin, const StiffenedChoice& stif
 
 StiffenedChoice make_choice(const PanelSpec& s, const std::vector<double>& skin_layup, int stiffener_plies,
                             const SizingOptions& o) {
-  return combine(skin_part(s, skin_layup), stiffener_part(s, stiffener_plies), s, o);
+  return combine(skin_part(s.ply, skin_layup), stiffener_part(s, stiffener_plies), s, o);
 }
 
 struct SectionProperties {
@@ -453,7 +492,7 @@ SkinLoads skin_loads(const StiffenedChoice& x, const GeometryAllowables& a, cons
 
 // The skin's Tsai-Hill reserve factor (0) of one load case.
 double skin_tsai_hill_reserve(const PanelSpec& s, const StiffenedChoice& x, const SkinLoads& l) {
-  const double fi = max_tsai_hill(s.ply, x.skin_maps, l.n);
+  const double fi = max_tsai_hill(s.ply, *x.skin_maps, l.n);
   return fi > 0 ? 1 / std::sqrt(fi) : std::numeric_limits<double>::infinity();
 }
 
@@ -550,6 +589,36 @@ double min_reserve(const PanelSpec& s, const StiffenedChoice& x, const Stiffened
   return std::min(m, not_nan(panel_shear_allowable(a, o) / max_shear));
 }
 
+// Every reserve factor of one geometry as the trust-region search takes
+// them, each a constraint of its own: per case the five of case_reserves,
+// then the panel's shear buckling under the largest shear; each as its
+// logarithm (>= 0 where carried; a reserve that is not a number is no
+// reserve). The shear buckling is its closed-form lower bound where that is
+// at least 1.25 (it cannot limit there: the search only tells how far
+// above) when `decide`, and by the search otherwise; without `decide`
+// (the difference points of the last point decided) it is taken the way
+// last decided, so that no difference spans the two formulas.
+void log_reserves(const PanelSpec& s, const StiffenedChoice& x, const StiffenedGeometry& g, const SizingOptions& o,
+                  bool decide, bool& search_shear, std::vector<double>& out) {
+  const GeometryAllowables a = allowables(s, x, g, o);
+  out.clear();
+  out.reserve(5 * s.load_cases.size() + 1);
+  auto put = [&](double r) { out.push_back(std::log(std::clamp(not_nan(r), 1e-12, 1e12))); };
+  double max_shear = 0;
+  for (const auto& c : s.load_cases) {
+    const auto r = case_reserves(s, x, a, c, o);
+    for (const double v : r) put(v);
+    max_shear = std::max(max_shear, std::abs(c.nxy_N_per_m) * o.safety_factor);
+  }
+  if (!(max_shear > 0)) {
+    put(std::numeric_limits<double>::infinity());
+    return;
+  }
+  const double bound = o.buckling_knockdown * shear_buckling_lower_bound(a.panel_d, a.panel_shear_span_m) / max_shear;
+  if (decide) search_shear = !(bound >= 1.25);
+  put(search_shear ? panel_shear_allowable(a, o) / max_shear : bound);
+}
+
 }  // namespace
 
 double stiffened_mass_per_area(const PanelSpec& s, const StiffenedGeometry& g) {
@@ -624,10 +693,10 @@ namespace {
 constexpr int kBoundCells = 32;
 constexpr int kBoundBisections = 14;
 
-// The stiffened concept's search (size_stiffened): one COBYLA per
-// combination of skin layup and stiffener plies, loose for every
-// combination its lightest geometry and its mass lower bound do not rule
-// out, then refined for the few near the lightest.
+// The stiffened concept's search (size_stiffened): one optimisation of
+// (h, w1, w2) per combination of skin layup and stiffener plies that its
+// lightest geometry and its mass lower bound do not rule out; with COBYLA
+// loose, then refined for the few near the lightest.
 struct StiffenedSearch {
   StiffenedSearch(const PanelSpec& spec_, const SizingOptions& o_, const StiffenedOptions& so_)
       : spec(spec_), o(o_), so(so_), max_spacing(std::max(so_.min_spacing_m * 1.0001, spec_.width_m)) {
@@ -646,11 +715,80 @@ struct StiffenedSearch {
     double shear_ei = 0;  ///< its skin's (shear_ei), for stage 2's bound
   };
 
-  // COBYLA on (h, w1, w2) from x for one combination; the end point is
-  // nudged until feasible (COBYLA may stop a hair outside). Returns false
-  // when no feasible end point was reached.
+  // The inner optimiser (StiffenedOptions::inner) on (h, w1, w2) from x
+  // for one combination; the end point is nudged until feasible (the
+  // optimiser may stop a hair outside). Returns false when no feasible end
+  // point was reached.
   bool optimise(const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double> x, double xtol,
                 int maxeval, Found& out) {
+    if (so.inner == StiffenedOptions::Inner::TrustRegion) {
+      trust_region(g, choice, x, xtol, maxeval);
+    } else {
+      cobyla(g, choice, x, xtol, maxeval);
+    }
+    return finish_optimum(g, choice, x, out);
+  }
+
+  // The trust-region search (trust_region.hpp) on u = the logarithms of
+  // (h, w1, w2) scaled to [0, 1] between their bounds: the reserve factors
+  // are close to powers of the dimensions, so their logarithms are close to
+  // linear there, and the flange limit w2 <= w1 / 2 is linear too. From x,
+  // to x; at most `maxeval` COBYLA evaluations' worth: 4 times as many
+  // evaluations, 4 a step (a point and its 3 differences).
+  void trust_region(const StiffenedGeometry& g0, const StiffenedChoice& choice, std::vector<double>& x, double xtol,
+                    int maxeval) {
+    const Vector3 lo{so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m};
+    const Vector3 hi{so.max_web_height_m, max_spacing, 0.5 * max_spacing};
+    Vector3 l0, range;
+    for (int i = 0; i < 3; ++i) {
+      l0[i] = std::log(lo[i]);
+      range[i] = std::log(hi[i]) - l0[i];
+    }
+    // What the problem's functions need, behind one pointer (no allocation
+    // for the std::function).
+    struct Context {
+      const StiffenedSearch& search;
+      const StiffenedChoice& choice;
+      StiffenedGeometry& g;
+      const Vector3 &l0, &range;
+      bool search_shear = true;
+      const StiffenedGeometry& at(const double* u) {
+        g.web_height_m = std::exp(l0[0] + range[0] * u[0]);
+        g.spacing_m = std::exp(l0[1] + range[1] * u[1]);
+        g.flange_width_m = std::exp(l0[2] + range[2] * u[2]);
+        return g;
+      }
+    };
+    scratch.skin_layup_deg = g0.skin_layup_deg;
+    scratch.stiffener_plies = g0.stiffener_plies;
+    Context context{*this, choice, scratch, l0, range};
+    TrustRegionProblem& problem = problem_;
+    problem.objective = [c = &context](const double* u) { return stiffened_mass_per_area(c->search.spec, c->at(u)); };
+    problem.constraints = [c = &context](const double* u, bool derivative, std::vector<double>& out) {
+      try {
+        log_reserves(c->search.governing, c->choice, c->at(u), c->search.o, !derivative, c->search_shear, out);
+      } catch (const InvalidInput&) {
+        return false;  // outside where the formulas hold
+      }
+      return true;
+    };
+    problem.linear.clear();
+    // log w1 + log(1/2) - log w2 >= 0, over range[2].
+    problem.linear.push_back({{0, range[1] / range[2], -1}, (l0[2] - l0[1] - std::log(0.5)) / range[2]});
+    TrustRegionOptions to;
+    to.tolerance = xtol;
+    to.max_evaluations = 4 * maxeval;
+    Vector3 u0;
+    for (int i = 0; i < 3; ++i) u0[i] = std::clamp((std::log(std::max(x[i], lo[i])) - l0[i]) / range[i], 0.0, 1.0);
+    const TrustRegionResult r = minimise_trust_region(problem, u0, to);
+    best.design.evaluations += r.evaluations;
+    const StiffenedGeometry& end = context.at(r.u.data());
+    x = {end.web_height_m, end.spacing_m, end.flange_width_m};
+  }
+
+  // NLopt's COBYLA on (h, w1, w2) from x, to x, on the least reserve factor.
+  void cobyla(const StiffenedGeometry& g, const StiffenedChoice& choice, std::vector<double>& x, double xtol,
+              int maxeval) {
     StiffenedData data{&governing, g, &o, &choice, 0, nullptr};
     nlopt::opt opt(nlopt::LN_COBYLA, 3);
     opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
@@ -666,12 +804,17 @@ struct StiffenedSearch {
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {
-      // roundoff or maxeval: the end point is checked below
+      // roundoff or maxeval: the end point is checked by optimise
     }
     if (data.error) std::rethrow_exception(data.error);
     best.design.evaluations += data.evaluations;
-    // COBYLA may also end a hair outside the bounds or the flange limit
-    // (where the formulas do not hold): back inside first.
+  }
+
+  // The optimiser's end point x brought within the bounds and the flange
+  // limit (it may end a hair outside, where the formulas do not hold), then
+  // nudged until feasible. Returns false when no feasible point was reached.
+  bool finish_optimum(const StiffenedGeometry& g, const StiffenedChoice& choice, const std::vector<double>& x,
+                      Found& out) {
     StiffenedGeometry found = with(g, x.data());
     found.web_height_m = std::clamp(found.web_height_m, so.min_web_height_m, so.max_web_height_m);
     found.spacing_m = std::clamp(found.spacing_m, so.min_spacing_m, max_spacing);
@@ -744,7 +887,7 @@ struct StiffenedSearch {
 
   // The mass per area of a choice's skin and stiffeners of area ratio a and web height h, at least.
   double least_mass(const StiffenedChoice& x, double a, double h) const {
-    return x.skin.mass_per_area_kg_per_m2() + spec.ply.density_kg_per_m3 * x.t2 * a +
+    return x.skin_mass_kg_per_m2 + spec.ply.density_kg_per_m3 * x.t2 * a +
            spec.core.density_kg_per_m3 * (1 - x.t2 / so.min_spacing_m) * h;
   }
 
@@ -790,11 +933,21 @@ struct StiffenedSearch {
         };
         if (largest_ei(a_max) < n.column_ei) continue;
         if (largest_ei(a) < n.column_ei) {
+          // The cell's value is least_mass at the bisection's last lo, in
+          // [a, a_max]: known below `stop` once least_mass(hi) is (returned:
+          // only the comparison is asked then), and of no use once
+          // least_mass(lo) is at least the least so far. Either way the
+          // comparisons, and the value where none stops, are the same as
+          // after the full bisection.
           double lo = a, hi = a_max;  // largest_ei(lo) < column_ei <= largest_ei(hi)
-          for (int it = 0; it < kBoundBisections; ++it) {
+          bool no_use = false;
+          for (int it = 0; it < kBoundBisections && !no_use; ++it) {
+            if (least_mass(x, hi, hl) < stop) return least_mass(x, hi, hl);
             const double mid = 0.5 * (lo + hi);
             (largest_ei(mid) >= n.column_ei ? hi : lo) = mid;
+            no_use = least_mass(x, lo, hl) >= least;
           }
+          if (no_use) continue;
           a = lo;
         }
       }
@@ -805,8 +958,9 @@ struct StiffenedSearch {
   }
 
   // Stage 1: every combination of skin layup and stiffener plies that its
-  // lightest geometry and its lower bound do not rule out, with a loose
-  // COBYLA (1 % of a dimension, 25 evaluations); loose_best is the lightest found.
+  // lightest geometry and its lower bound do not rule out, optimised to
+  // scan_tolerance (the trust region's 0.1 %, COBYLA's loose 1 % of a
+  // dimension, at most 25 evaluations' worth); loose_best is the lightest found.
   std::vector<Candidate> scan() {
     std::vector<Candidate> candidates;
     for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
@@ -816,7 +970,7 @@ struct StiffenedSearch {
         double previous_mass = std::numeric_limits<double>::infinity();
         std::unique_ptr<StiffenedChoice> skin;  // this skin's part of every choice, once needed
         // Whether the combination of this skin with k2 stiffener plies may
-        // come within 5 % of the lightest: its lower bound is below. Checked
+        // come within the margin of the lightest: its lower bound is below. Checked
         // once per k2: loose_best only falls, so a "may" stays true. Where it
         // may not, bounds[k2] is the bound itself (lower_bound did not stop
         // early); where it may, only a value above it.
@@ -827,8 +981,8 @@ struct StiffenedSearch {
           if (may_matter[k2] < 0) {
             const StiffenedChoice c = combine(*skin, stiffener(k2), spec, o);
             if (skin_shear_ei < 0) skin_shear_ei = shear_ei(c);
-            bounds[k2] = lower_bound(c, needs(c, skin_shear_ei), 1.05 * loose_best);
-            may_matter[k2] = bounds[k2] < 1.05 * loose_best;
+            bounds[k2] = lower_bound(c, needs(c, skin_shear_ei), margin * loose_best);
+            may_matter[k2] = bounds[k2] < margin * loose_best;
           }
           return may_matter[k2] == 1;
         };
@@ -843,7 +997,7 @@ struct StiffenedSearch {
           lightest.flange_width_m = so.min_flange_width_m;
           if (stiffened_mass_per_area(spec, lightest) >= loose_best) break;
           best.design.layups_tried++;
-          if (!skin) skin = std::make_unique<StiffenedChoice>(skin_part(spec, g.skin_layup_deg));
+          if (!skin) skin = std::make_unique<StiffenedChoice>(cached_skin_part(spec, g.skin_layup_deg));
           const StiffenedChoice choice = combine(*skin, stiffener(k2), spec, o);
           // Start from the stiffest corner, which is feasible when anything is.
           const std::vector<double> x = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
@@ -851,13 +1005,14 @@ struct StiffenedSearch {
           if (start < 1) {
             if (start > best_infeasible_rf) {
               best_infeasible_rf = start;
-              best_infeasible = reserve_factors(spec, choice, with(g, x.data()), o);
+              best_infeasible_geometry = with(g, x.data());  // its report only if nothing is feasible
             }
             continue;
           }
-          // A combination whose lower bound is 5 % above the lightest found
-          // can be neither refined (stage 2 refines only those within 5 % of
-          // the lightest) nor the lightest. Left out, with the rest of this
+          // A combination whose lower bound is `margin` times the lightest
+          // found or more can be neither refined (stage 2 refines only those
+          // within the margin of the lightest) nor the lightest (the margin
+          // is 1 for the trust region's precise optima). Left out, with the rest of this
           // skin, when none of those may matter either, or when its optimum,
           // at least its bound, would be growing (see below); otherwise run,
           // so that the heuristic's chain is the same. Every design is the
@@ -868,7 +1023,7 @@ struct StiffenedSearch {
             if (!rest || bounds[k2] > previous_mass) break;
           }
           Found found;
-          if (!optimise(g, choice, x, 1e-2, 25, found)) continue;
+          if (!optimise(g, choice, x, scan_tolerance, 25, found)) continue;
           // Heuristic: for one skin, the optimum mass is unimodal in the
           // stiffener ply count; stop once it grows (docs/panel.md).
           const bool growing = found.mass > previous_mass;
@@ -883,14 +1038,25 @@ struct StiffenedSearch {
     return candidates;
   }
 
-  // Stage 2: the combinations within 5 % of the lightest refined from there
-  // (0.1 %, 60 evaluations): far below manufacturing tolerances, at a third
-  // of the cost of refining them all; but those whose lower bound is no
-  // lighter than the lightest refined before them.
+  // Stage 2 (COBYLA): the combinations within 5 % of the lightest refined
+  // from there (0.1 %, 60 evaluations): far below manufacturing tolerances,
+  // at a third of the cost of refining them all; but those whose lower
+  // bound is no lighter than the lightest refined before them. With the
+  // trust region, the lightest of stage 1 is picked.
   void refine(const std::vector<Candidate>& candidates) {
     const StiffenedChoice* picked = nullptr;  // the lightest's combination
     for (const auto& c : candidates) {
-      if (c.found.mass > 1.05 * loose_best) continue;
+      if (c.found.mass > margin * loose_best) continue;
+      if (precise) {
+        // The scan's optima are the designs: the lightest is picked.
+        if (c.found.mass < best.design.mass_per_area_kg_per_m2) {
+          best.design.status = SizingStatus::Feasible;
+          best.design.mass_per_area_kg_per_m2 = c.found.mass;
+          best.geometry = c.found.geometry;
+          picked = &c.choice;
+        }
+        continue;
+      }
       // No lighter than the lightest refined one: it cannot be picked.
       const double lightest = best.design.mass_per_area_kg_per_m2;
       if (so.bound_pruning && std::isfinite(lightest) && lower_bound(c.choice, needs(c.choice, c.shear_ei), lightest) >= lightest) {
@@ -928,9 +1094,20 @@ struct StiffenedSearch {
   const double max_spacing;
   std::map<int, std::unique_ptr<StiffenedChoice>> stiffeners;
   StiffenedDesign best;
-  std::vector<ReserveFactor> best_infeasible;
+  std::vector<ReserveFactor> best_infeasible;  ///< the report of best_infeasible_geometry, once asked
+  StiffenedGeometry best_infeasible_geometry;  ///< the stiffest corner of the combination nearest to feasible
   double best_infeasible_rf = -1;
   double loose_best = std::numeric_limits<double>::infinity();
+  /// The trust-region search ends within 0.1 % of a dimension of its
+  /// optimum: one stage, every combination to that, and a combination is
+  /// left out only when its bound is no lighter than the lightest found.
+  /// COBYLA runs loose (1 %, 25 evaluations) and refines the combinations
+  /// within 5 % of the lightest (refine).
+  const bool precise = so.inner == StiffenedOptions::Inner::TrustRegion;
+  const double scan_tolerance = precise ? 1e-3 : 1e-2;
+  const double margin = precise ? 1.0 : 1.05;
+  StiffenedGeometry scratch;      ///< the trust region's point being evaluated
+  TrustRegionProblem problem_;    ///< its problem, set per combination
 };
 
 }  // namespace
@@ -949,10 +1126,15 @@ double stiffened_mass_lower_bound(const PanelSpec& spec, const std::vector<doubl
 StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, const StiffenedOptions& so) {
   validate(spec);
   validate(o);
+  trim_skin_cache();
   StiffenedSearch search(spec, o, so);
   search.refine(search.scan());
   StiffenedDesign& best = search.best;
   PanelDesign& d = best.design;
+  if (d.status == SizingStatus::Infeasible && search.best_infeasible_rf >= 0) {
+    const StiffenedGeometry& g = search.best_infeasible_geometry;
+    search.best_infeasible = stiffened_reserve_factors(spec, g, o);
+  }
   if (!finish(d, spec, search.best_infeasible,
               std::to_string(so.max_skin_plies) + " skin plies, " + std::to_string(so.max_stiffener_plies) +
                   " stiffener plies, web up to " + format_value(so.max_web_height_m) + " m")) {
@@ -968,7 +1150,7 @@ StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& o, co
   Abd smeared = x.skin_abd;
   smeared.a(0, 0) += x.e_stiffener * x.t2 * (best.geometry.flange_width_m + best.geometry.web_height_m) / best.geometry.spacing_m;
   smeared.d(0, 0) = sp.ei_per_width;
-  const double skin_mass = x.skin.mass_per_area_kg_per_m2();
+  const double skin_mass = x.skin->mass_per_area_kg_per_m2();
   d.equivalent = equivalent_of(smeared, d.mass_per_area_kg_per_m2, skin_mass / d.mass_per_area_kg_per_m2,
                                std::max(d.height_m, 2.5 * o.equivalent_skin_thickness_m),
                                o.equivalent_skin_thickness_m, spec.core.g_Pa);

@@ -4,12 +4,16 @@
 #include "flexmdo/panel/buckling.hpp"
 #include "flexmdo/panel/laminate.hpp"
 #include "flexmdo/panel/sizing.hpp"
+#include "flexmdo/panel/trust_region.hpp"
 #include "flexmdo/util/errors.hpp"
 
 #include <gtest/gtest.h>
+#include <nlopt.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -465,8 +469,10 @@ TEST(StiffenedSizing, TheLeastReserveIsTheFullReportsBitForBit) {
 // than half the stiffener spacing: the design must still keep every bound.
 TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutside) {
   const PanelSpec p = section_loop_panel();
-  const StiffenedOptions so;
-  const StiffenedDesign d = size_stiffened(p);
+  for (const auto inner : {StiffenedOptions::Inner::Cobyla, StiffenedOptions::Inner::TrustRegion}) {
+  StiffenedOptions so;
+  so.inner = inner;
+  const StiffenedDesign d = size_stiffened(p, {}, so);
   ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
   const auto& g = d.geometry;
   EXPECT_LE(g.flange_width_m, 0.5 * g.spacing_m) << "flange " << g.flange_width_m << " m on spacing " << g.spacing_m << " m";
@@ -476,6 +482,164 @@ TEST(StiffenedSizing, TheDesignKeepsTheFlangeLimitAndBoundsWhereCobylaEndsOutsid
   EXPECT_GE(g.web_height_m, so.min_web_height_m);
   EXPECT_LE(g.web_height_m, so.max_web_height_m);
   EXPECT_GE(min_rf(stiffened_reserve_factors(p, g, {})), 1.0);
+  }
+}
+
+// solve_box_lp against every vertex: for random linear programmes in three
+// variables (random objective, box and 0 to 7 random half-spaces, some
+// through the box's inside, some beyond it), the least objective over every
+// point where three of the planes (the box's faces among them) meet and
+// that satisfies everything; none such exactly when solve_box_lp finds the
+// programme infeasible. It fails with the q = 2 candidates left out.
+TEST(TrustRegion, TheBoxLinearProgrammeIsItsLeastFeasibleVertex) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1), unit(0, 1);
+  int feasible = 0, infeasible = 0, binding = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Vector3 g{u(rng), u(rng), u(rng)};
+    Vector3 lo, hi;
+    for (int i = 0; i < 3; ++i) {
+      lo[i] = -unit(rng);
+      hi[i] = unit(rng);
+    }
+    std::vector<HalfSpace> hs;
+    const int k = trial % 8;
+    for (int j = 0; j < k; ++j) hs.push_back({{u(rng), u(rng), u(rng)}, 0.6 * u(rng) + (trial % 3 == 0 ? 0.5 : 0.0)});
+    // Every plane, the box's faces as half-spaces, and the brute force.
+    std::vector<HalfSpace> all = hs;
+    for (int i = 0; i < 3; ++i) {
+      HalfSpace a, b;
+      a.n[i] = 1;
+      a.b = lo[i];
+      b.n[i] = -1;
+      b.b = -hi[i];
+      all.push_back(a);
+      all.push_back(b);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t a = 0; a < all.size(); ++a) {
+      for (std::size_t b = a + 1; b < all.size(); ++b) {
+        for (std::size_t c = b + 1; c < all.size(); ++c) {
+          Eigen::Matrix3d m;
+          Eigen::Vector3d r;
+          for (int i = 0; i < 3; ++i) {
+            m(0, i) = all[a].n[i];
+            m(1, i) = all[b].n[i];
+            m(2, i) = all[c].n[i];
+          }
+          r << all[a].b, all[b].b, all[c].b;
+          if (std::abs(m.determinant()) < 1e-9) continue;
+          const Eigen::Vector3d x = m.partialPivLu().solve(r);
+          bool ok = true;
+          for (const auto& h : all) ok = ok && h.n[0] * x(0) + h.n[1] * x(1) + h.n[2] * x(2) >= h.b - 1e-9;
+          if (ok) best = std::min(best, g[0] * x(0) + g[1] * x(1) + g[2] * x(2));
+        }
+      }
+    }
+    Vector3 d;
+    const bool found = solve_box_lp(g, hs, lo, hi, d);
+    ASSERT_EQ(found, std::isfinite(best)) << "trial " << trial;
+    if (!found) {
+      ++infeasible;
+      continue;
+    }
+    ++feasible;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_GE(d[i], lo[i]);
+      EXPECT_LE(d[i], hi[i]);
+    }
+    bool any_binding = false;
+    for (const auto& h : hs) {
+      const double slack = h.n[0] * d[0] + h.n[1] * d[1] + h.n[2] * d[2] - h.b;
+      EXPECT_GE(slack, -1e-9) << "trial " << trial;
+      any_binding = any_binding || std::abs(slack) < 1e-9;
+    }
+    binding += any_binding;
+    EXPECT_NEAR(g[0] * d[0] + g[1] * d[1] + g[2] * d[2], best, 1e-9) << "trial " << trial;
+  }
+  EXPECT_GT(feasible, 1000);
+  EXPECT_GT(infeasible, 100);
+  EXPECT_GT(binding, 500) << "the half-spaces hardly ever limit";
+}
+
+// minimise_trust_region on problems whose optimum is known in closed form.
+// First min sum a_i x_i subject to prod x_i >= K (x_i = u_i + 0.1, the
+// constraint as its logarithm, curved in u), optimum x_i = (K prod
+// a_j)^(1/3) / a_i: one constraint active, where a linear method only
+// creeps along the curve (docs/panel.md): feasible and within 2 % of the
+// optimum in 100 evaluations from three starts, one of them infeasible.
+// Then with a linear constraint u_0 >= u_1 + 0.3 and a second product, the
+// optimum where both products and the plane are active, a vertex (solved
+// here by Newton on the three equations, and checked against a grid): to
+// 1e-4 of the variables.
+TEST(TrustRegion, FindsTheClosedFormOptimaOfSmoothProblems) {
+  const Vector3 a{1.0, 2.0, 3.0};
+  const double k = 0.05;
+  TrustRegionProblem p;
+  p.objective = [&](const double* u) { return a[0] * (u[0] + 0.1) + a[1] * (u[1] + 0.1) + a[2] * (u[2] + 0.1); };
+  p.constraints = [&](const double* u, bool, std::vector<double>& c) {
+    c.assign(1, std::log((u[0] + 0.1) * (u[1] + 0.1) * (u[2] + 0.1) / k));
+    return true;
+  };
+  const double scale = std::cbrt(k * a[0] * a[1] * a[2]);
+  TrustRegionOptions o;
+  o.tolerance = 1e-6;
+  for (const Vector3 start : {Vector3{1, 1, 1}, Vector3{0, 0, 0}, Vector3{0.9, 0.05, 0.5}}) {
+    const TrustRegionResult r = minimise_trust_region(p, start, o);
+    ASSERT_TRUE(r.feasible) << start[0];
+    std::vector<double> c;
+    p.constraints(r.u.data(), false, c);
+    EXPECT_GE(c[0], 0);
+    EXPECT_LT(p.objective(r.u.data()), 1.02 * 3 * scale) << start[0];
+    EXPECT_GE(p.objective(r.u.data()), 3 * scale * (1 - 1e-9));
+    EXPECT_LE(r.evaluations, o.max_evaluations);
+  }
+  // Three products, x0 x1 >= 0.12, x1 x2 >= 0.06, x0 x2 >= 0.08, all active
+  // at x = (0.4, 0.3, 0.2) with multipliers 0.2, 0.4, 0.2 (a_i x_i = the
+  // sum of the multipliers of the products x_i is in): a convex problem
+  // (each logarithm is concave), so that is its optimum; with a plane
+  // x0 - x2 >= 0.1 that does not limit there.
+  p.constraints = [&](const double* u, bool, std::vector<double>& c) {
+    const double x0 = u[0] + 0.1, x1 = u[1] + 0.1, x2 = u[2] + 0.1;
+    c = {std::log(x0 * x1 / 0.12), std::log(x1 * x2 / 0.06), std::log(x0 * x2 / 0.08)};
+    return true;
+  };
+  p.linear = {{{1, 0, -1}, 0.1}};
+  for (const Vector3 start : {Vector3{1, 1, 1}, Vector3{0.05, 0.05, 0.05}, Vector3{0.9, 0.05, 0.5}}) {
+    const TrustRegionResult r = minimise_trust_region(p, start, o);
+    ASSERT_TRUE(r.feasible) << start[0];
+    EXPECT_NEAR(r.u[0] + 0.1, 0.4, 1e-4) << start[0];
+    EXPECT_NEAR(r.u[1] + 0.1, 0.3, 1e-4) << start[0];
+    EXPECT_NEAR(r.u[2] + 0.1, 0.2, 1e-4) << start[0];
+    EXPECT_GE(r.u[0] - r.u[2], 0.1 - 1e-12);
+    EXPECT_LE(r.evaluations, o.max_evaluations);
+  }
+}
+
+// The trust region's designs against COBYLA's (the method before): on 40
+// random panels like a section loop's and the 11-case section-loop panel,
+// every design is feasible by the full report and none is heavier than
+// COBYLA's by more than 0.2 %; their sum is lighter.
+TEST(StiffenedSizing, TheTrustRegionsDesignsAreNoHeavierThanCobylas) {
+  std::vector<PanelSpec> panels = random_panels(41, 40);
+  panels.push_back(section_loop_panel());
+  StiffenedOptions cobyla;
+  cobyla.inner = StiffenedOptions::Inner::Cobyla;
+  double sum_tr = 0, sum_cobyla = 0;
+  int lighter = 0;
+  for (const PanelSpec& p : panels) {
+    const StiffenedDesign t = size_stiffened(p), c = size_stiffened(p, {}, cobyla);
+    ASSERT_EQ(t.design.status, c.design.status) << p.id;
+    if (t.design.status != SizingStatus::Feasible) continue;
+    EXPECT_GE(min_rf(stiffened_reserve_factors(p, t.geometry, {})), 1.0) << p.id;
+    EXPECT_LE(t.design.mass_per_area_kg_per_m2, 1.002 * c.design.mass_per_area_kg_per_m2) << p.id;
+    lighter += t.design.mass_per_area_kg_per_m2 < c.design.mass_per_area_kg_per_m2;
+    sum_tr += t.design.mass_per_area_kg_per_m2;
+    sum_cobyla += c.design.mass_per_area_kg_per_m2;
+  }
+  EXPECT_LT(sum_tr, sum_cobyla);
+  std::printf("trust region %.6f kg/m2 against COBYLA's %.6f (%+.3f %%), lighter on %d of %zu panels\n", sum_tr,
+              sum_cobyla, 100 * (sum_tr / sum_cobyla - 1), lighter, panels.size());
 }
 
 // The stiffened concept's mass lower bound against the full analysis: for
@@ -576,6 +740,105 @@ TEST(StiffenedSizing, BoundPruningLeavesEveryDesignTheSame) {
     }
   }
   EXPECT_LT(with, 0.8 * without) << "the bound leaves almost nothing out";
+}
+
+// The search (warm-started loose runs, the lightest refined) against an
+// independent reference: every combination of skin and stiffener plies the
+// search may take, each optimised from the stiffest corner by a tight
+// single-stage COBYLA of its own (1e-4, 400 evaluations) on the public least
+// reserve from four starts, its end point brought within the bounds and
+// rechecked. The search is within 2 % of the reference's lightest on every
+// panel and no heavier on their sum (it is 4.2 % lighter: the reference's
+// tight runs stall where the search's refined loose ones do not); it fails
+// with loose runs of 5 evaluations (a panel 12 % heavier).
+TEST(StiffenedSizing, TheSearchIsWithinTwoPercentOfATightOptimumOfEveryCombination) {
+  std::vector<PanelSpec> panels = random_panels(31, 8);
+  panels.push_back(section_loop_panel());
+  const SizingOptions o;
+  const StiffenedOptions so;
+  double searched_sum = 0, reference_sum = 0;
+  for (const PanelSpec& p : panels) {
+    const StiffenedDesign d = size_stiffened(p);
+    ASSERT_EQ(d.design.status, SizingStatus::Feasible) << d.design.message;
+    const double max_spacing = std::max(so.min_spacing_m * 1.0001, p.width_m);
+    double reference = std::numeric_limits<double>::infinity();
+    for (int k1 = 1; k1 <= so.max_skin_plies; ++k1) {
+      for (int n45 = 0; n45 <= k1; ++n45) {
+        for (int k2 = 1; k2 <= so.max_stiffener_plies; ++k2) {
+          StiffenedGeometry g;
+          for (int i = 0; i < k1; ++i) g.skin_layup_deg.push_back(0.0);
+          for (int i = 0; i < n45; ++i) g.skin_layup_deg[i % 2 == 0 ? i / 2 : k1 - 1 - i / 2] = 45.0;
+          g.stiffener_plies = k2;
+          struct Data {
+            const PanelSpec* p;
+            StiffenedGeometry* g;
+            const SizingOptions* o;
+          } data{&p, &g, &o};
+          auto at = [](const double* x, Data* dd) {
+            dd->g->web_height_m = x[0];
+            dd->g->spacing_m = x[1];
+            dd->g->flange_width_m = x[2];
+          };
+          nlopt::opt opt(nlopt::LN_COBYLA, 3);
+          opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
+          opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
+          opt.set_min_objective(
+              [](unsigned, const double* x, double*, void* v) {
+                auto* dd = static_cast<Data*>(v);
+                StiffenedGeometry at_x = *dd->g;
+                at_x.web_height_m = x[0], at_x.spacing_m = x[1], at_x.flange_width_m = x[2];
+                return stiffened_mass_per_area(*dd->p, at_x);
+              },
+              &data);
+          opt.add_inequality_constraint(
+              [](unsigned, const double* x, double*, void* v) {
+                auto* dd = static_cast<Data*>(v);
+                StiffenedGeometry at_x = *dd->g;
+                at_x.web_height_m = x[0], at_x.spacing_m = x[1], at_x.flange_width_m = x[2];
+                try {
+                  return 1.0 - stiffened_least_reserve(*dd->p, at_x, *dd->o);
+                } catch (const InvalidInput&) {
+                  return 1.0;
+                }
+              },
+              &data, 1e-9);
+          opt.add_inequality_constraint([](unsigned, const double* x, double*, void*) { return x[2] - 0.5 * x[1]; },
+                                        nullptr, 1e-12);
+          opt.set_xtol_rel(1e-4);
+          opt.set_maxeval(400);
+          opt.set_initial_step({0.1 * (so.max_web_height_m - so.min_web_height_m), 0.1 * (max_spacing - so.min_spacing_m),
+                                0.05 * max_spacing});
+          const std::vector<double> corner = {so.max_web_height_m, so.min_spacing_m, 0.5 * so.min_spacing_m};
+          at(corner.data(), &data);
+          if (stiffened_least_reserve(p, g, o) < 1) continue;  // nothing of this combination is feasible
+          // From the stiffest corner and from points across the web heights
+          // at the narrowest spacing: the lightest feasible end point.
+          for (const double h : {1.0, 0.75, 0.5, 0.25}) {
+            std::vector<double> x = {so.min_web_height_m + h * (so.max_web_height_m - so.min_web_height_m),
+                                     so.min_spacing_m, h == 1.0 ? 0.5 * so.min_spacing_m : so.min_flange_width_m};
+            double f = 0;
+            try {
+              opt.optimize(x, f);
+            } catch (const std::exception&) {
+            }
+            x[0] = std::clamp(x[0], so.min_web_height_m, so.max_web_height_m);
+            x[1] = std::clamp(x[1], so.min_spacing_m, max_spacing);
+            x[2] = std::clamp(x[2], so.min_flange_width_m, 0.5 * x[1]);  // COBYLA may end a hair outside
+            at(x.data(), &data);
+            if (stiffened_least_reserve(p, g, o) < 1) continue;
+            reference = std::min(reference, stiffened_mass_per_area(p, g));
+          }
+        }
+      }
+    }
+    ASSERT_TRUE(std::isfinite(reference)) << p.id;
+    EXPECT_LT(d.design.mass_per_area_kg_per_m2, 1.02 * reference) << p.id << " at pitch " << p.frame_pitch_m;
+    searched_sum += d.design.mass_per_area_kg_per_m2;
+    reference_sum += reference;
+  }
+  EXPECT_LE(searched_sum, reference_sum);
+  std::printf("searched %.6f kg/m2 against the reference's %.6f (%+.3f %%)\n", searched_sum, reference_sum,
+              100 * (searched_sum / reference_sum - 1));
 }
 
 // governing_cases against the full analysis: over clouds of cases (with

@@ -74,6 +74,13 @@ struct StiffenedOptions {
   /// lower bound rules them out (stiffened_mass_lower_bound). The designs
   /// are the same either way; false is for checking that.
   bool bound_pruning = true;
+  /// The optimiser of (h, w1, w2) for one combination (docs/panel.md, "The
+  /// inner optimiser"): a trust-region linear programming method on the
+  /// logarithms of the dimensions, each reserve factor a constraint of its
+  /// own (lighter designs, fewer evaluations); or NLopt's COBYLA on the
+  /// least reserve factor, the method before 2026-12-25, kept as the reference.
+  enum class Inner { TrustRegion, Cobyla };
+  Inner inner = Inner::TrustRegion;
 };
 
 std::vector<ReserveFactor> stiffened_reserve_factors(const PanelSpec& spec, const StiffenedGeometry& g,
@@ -99,7 +106,7 @@ struct StiffenedDesign {
 };
 
 /// Sizes the stiffened concept: enumerates skin layups and stiffener ply
-/// counts, and for each optimizes (h, w1, w2) with NLopt COBYLA.
+/// counts, and for each optimizes (h, w1, w2) (StiffenedOptions::inner).
 StiffenedDesign size_stiffened(const PanelSpec& spec, const SizingOptions& options = {},
                                const StiffenedOptions& stiffened = {});
 
