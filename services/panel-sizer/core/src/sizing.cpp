@@ -742,7 +742,7 @@ struct StiffenedSearch {
     Vector3 l0, range;
     for (int i = 0; i < 3; ++i) {
       l0[i] = std::log(lo[i]);
-      range[i] = std::log(hi[i]) - l0[i];
+      range[i] = std::max(std::log(hi[i]) - l0[i], 1e-12);  // a dimension held at its bound: a range of round-off
     }
     // What the problem's functions need, behind one pointer (no allocation
     // for the std::function).

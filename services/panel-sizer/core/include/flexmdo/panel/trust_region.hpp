@@ -20,12 +20,13 @@ struct HalfSpace {
 /// Solves min g . d over lo <= d <= hi and every half-space. An optimum of
 /// a linear programme in three variables lies at a vertex where three of
 /// its planes meet; with the box there, each vertex has q = 0..3 of the
-/// half-spaces' planes active and 3 - q of the box's: those are enumerated
-/// (for q = 1 the best point of each plane within the box, for q = 2 the
-/// best end of each pair's line within it). Returns true with the least
-/// such vertex satisfying every half-space to 1e-12; false when none does,
-/// with d the vertex of least total violation (the step towards
-/// feasibility). lo <= hi is required.
+/// half-spaces' planes active and 3 - q of the box's faces. Those vertices
+/// are enumerated for a growing set of the half-spaces (cutting planes:
+/// each round adds the one the set's optimum violates most, until it
+/// violates none). Returns true with the least vertex satisfying every
+/// half-space (to 1e-12 of its scale); false when none does, with d the
+/// vertex of least total violation, the step towards feasibility.
+/// lo <= hi is required.
 bool solve_box_lp(const Vector3& g, const std::vector<HalfSpace>& half_spaces, const Vector3& lo, const Vector3& hi,
                   Vector3& d);
 
@@ -66,6 +67,13 @@ struct TrustRegionProblem {
 /// (solve_box_lp), accepted when it lowers the merit objective + penalty x
 /// violation by at least a tenth of what the linear model predicted; the
 /// radius doubles after a good full step and halves after a rejected one.
+/// Each constraint's plane is moved by what its model over-predicted along
+/// the last step (its curvature), scaled to the radius, so that steps along
+/// a curved limit land on it. A vertex optimum (as many limits active as
+/// variables free) is reached at the rate of Newton's method; where fewer
+/// are active the steps creep along the curve (docs/panel.md).
+/// Not reentrant: the problem's functions must not call it (its work
+/// vectors are kept per thread).
 TrustRegionResult minimise_trust_region(const TrustRegionProblem& problem, const Vector3& u0,
                                         const TrustRegionOptions& options = {});
 
