@@ -614,9 +614,17 @@ void log_reserves(const PanelSpec& s, const StiffenedChoice& x, const StiffenedG
     put(std::numeric_limits<double>::infinity());
     return;
   }
-  const double bound = o.buckling_knockdown * shear_buckling_lower_bound(a.panel_d, a.panel_shear_span_m) / max_shear;
-  if (decide) search_shear = !(bound >= 1.25);
-  put(search_shear ? panel_shear_allowable(a, o) / max_shear : bound);
+  auto bound = [&] {
+    return o.buckling_knockdown * shear_buckling_lower_bound(a.panel_d, a.panel_shear_span_m) / max_shear;
+  };
+  double value = decide ? bound() : 0.0;
+  if (decide) search_shear = !(value >= 1.25);
+  if (search_shear) {
+    value = panel_shear_allowable(a, o) / max_shear;
+  } else if (!decide) {
+    value = bound();
+  }
+  put(value);
 }
 
 }  // namespace
@@ -715,6 +723,11 @@ struct StiffenedSearch {
     double shear_ei = 0;  ///< its skin's (shear_ei), for stage 2's bound
   };
 
+  // The bounds of (h, w1, w2): the flange at most half the largest spacing
+  // (the flange limit w2 <= w1 / 2 is a constraint of its own).
+  Vector3 lower() const { return {so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m}; }
+  Vector3 upper() const { return {so.max_web_height_m, max_spacing, 0.5 * max_spacing}; }
+
   // The inner optimiser (StiffenedOptions::inner) on (h, w1, w2) from x
   // for one combination; the end point is nudged until feasible (the
   // optimiser may stop a hair outside). Returns false when no feasible end
@@ -737,8 +750,7 @@ struct StiffenedSearch {
   // evaluations, 4 a step (a point and its 3 differences).
   void trust_region(const StiffenedGeometry& g0, const StiffenedChoice& choice, std::vector<double>& x, double xtol,
                     int maxeval) {
-    const Vector3 lo{so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m};
-    const Vector3 hi{so.max_web_height_m, max_spacing, 0.5 * max_spacing};
+    const Vector3 lo = lower(), hi = upper();
     Vector3 l0, range;
     for (int i = 0; i < 3; ++i) {
       l0[i] = std::log(lo[i]);
@@ -791,8 +803,9 @@ struct StiffenedSearch {
               int maxeval) {
     StiffenedData data{&governing, g, &o, &choice, 0, nullptr};
     nlopt::opt opt(nlopt::LN_COBYLA, 3);
-    opt.set_lower_bounds({so.min_web_height_m, so.min_spacing_m, so.min_flange_width_m});
-    opt.set_upper_bounds({so.max_web_height_m, max_spacing, 0.5 * max_spacing});
+    const Vector3 lo = lower(), hi = upper();
+    opt.set_lower_bounds(std::vector<double>(lo.begin(), lo.end()));
+    opt.set_upper_bounds(std::vector<double>(hi.begin(), hi.end()));
     opt.set_min_objective(stiffened_objective, &data);
     opt.add_inequality_constraint(stiffened_constraint, &data, 1e-9);
     opt.add_inequality_constraint(flange_limit, nullptr, 1e-12);
