@@ -75,10 +75,10 @@ TEST(PanelService, SizesBatchesOverTwoWorkersAndSurvivesBadOnes) {
 TEST(PanelService, AWorkerOfTwoThreadsSizesARequestsPanelsAtOnce) {
   const char* src = std::getenv("FLEXMDO_SOURCE_DIR");
   panel::PanelBatch batch = panel::read_panels_file(std::string(src ? src : ".") + "/examples/panels.yaml");
-  // 15 stiffened panels (a few ms each): the batch three times, loads scaled.
+  // 15 stiffened panels (1 to 3 ms each): the batch six times, loads scaled.
   panel::PanelBatch big;
   big.options = batch.options;
-  for (int copy = 0; copy < 3; ++copy) {
+  for (int copy = 0; copy < 6; ++copy) {
     for (const auto& p : batch.panels) {
       panel::PanelSpec q = p;
       q.id = p.id + "-" + std::to_string(copy);

@@ -1,13 +1,13 @@
 #include "flexmdo/panel/batch.hpp"
 
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/thread_pool.hpp"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <memory>
 #include <numeric>
-#include <thread>
 
 namespace flexmdo::panel {
 
@@ -66,11 +66,8 @@ BatchResult size_panels(const std::vector<PanelSpec>& specs, const std::vector<P
       r.solve_time_s[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     }
   };
-  const int threads = std::min<int>(options.threads, static_cast<int>(n));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& t : pool) t.join();
+  // On threads kept from batch to batch (flexmdo/util/thread_pool.hpp).
+  parallel_run(std::max(1, std::min<int>(options.threads, static_cast<int>(n))), work);
   for (std::size_t i = 0; i < n; ++i) {
     if (failures[i]) {
       r.failure = failures[i];

@@ -6,16 +6,20 @@
 #include "flexmdo/panel/sizing.hpp"
 #include "flexmdo/panel/trust_region.hpp"
 #include "flexmdo/util/errors.hpp"
+#include "flexmdo/util/thread_pool.hpp"
 
 #include <gtest/gtest.h>
 #include <nlopt.hpp>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
 #include <random>
+#include <thread>
 
 namespace flexmdo::panel {
 namespace {
@@ -993,6 +997,42 @@ TEST(EquivalentPanel, TheSkinIsTheFirstThinningStepWithDefiniteSkinAndCore) {
   int between = 0;
   for (const auto& [k, n] : steps_seen) between += (k > 0 && k < 20) ? n : 0;
   EXPECT_GE(between, 20) << "too few panels whose skin thinned by 1 to 19 steps";
+}
+
+// The threads kept from batch to batch: every item of a job done exactly
+// once whatever the thread count, the threads reused (not one more per
+// job), and a job never held behind another one running at the same time.
+TEST(ThreadPool, EveryItemOnceThreadsReusedAndNoJobWaitsForAnother) {
+  for (int threads = 1; threads <= 6; ++threads) {
+    for (int rep = 0; rep < 50; ++rep) {
+      const std::size_t n = static_cast<std::size_t>(rep % 9);  // 0 to 8 items, fewer than the threads too
+      std::vector<std::atomic<int>> done(n);
+      std::atomic<std::size_t> next{0};
+      parallel_run(threads, [&] {
+        for (std::size_t k = next++; k < n; k = next++) done[k]++;
+      });
+      for (std::size_t k = 0; k < n; ++k) ASSERT_EQ(done[k].load(), 1) << threads << " threads, item " << k;
+    }
+  }
+  EXPECT_LE(pool_threads(), 5u) << "the pool did not reuse its threads";
+  // A job of two calls that each hold for 1.5 s; a second job started
+  // while it runs returns, its own items done, before the first ends.
+  std::atomic<bool> long_done{false}, short_returned_first{false};
+  std::thread long_job([&] {
+    parallel_run(2, [] { std::this_thread::sleep_for(std::chrono::milliseconds(1500)); });
+    long_done = true;
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::atomic<int> items{0};
+  std::atomic<int> next{0};
+  parallel_run(2, [&] {
+    for (int k = next++; k < 1000; k = next++) items++;
+  });
+  short_returned_first = !long_done;
+  long_job.join();
+  EXPECT_EQ(items.load(), 1000);
+  EXPECT_TRUE(short_returned_first) << "a short job waited for a long one";
+  EXPECT_THROW(parallel_run(0, [] {}), InvalidInput);
 }
 
 // A batch on several threads, its costliest panels first (by what each id

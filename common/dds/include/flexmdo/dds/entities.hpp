@@ -8,10 +8,12 @@
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <thread>
@@ -99,7 +101,8 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
 };
 
-/// A typed DataReader that is polled (no listeners: nothing runs on DDS threads).
+/// A typed DataReader, polled (take) or, for the request/reply protocol,
+/// listened to (listen: a callback on the DDS receive thread).
 template <class PubSubType>
 class Reader {
  public:
@@ -115,8 +118,13 @@ class Reader {
     }
     subscriber_ = participant.subscriber();
   }
+  /// Deleting the DataReader detaches the listener and removes the reader
+  /// from the receive threads, so no callback runs after the destructor.
   ~Reader() {
-    if (reader_ != nullptr) subscriber_->delete_datareader(reader_);
+    if (reader_ != nullptr) {
+      reader_->set_listener(nullptr);
+      subscriber_->delete_datareader(reader_);
+    }
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
@@ -128,6 +136,22 @@ class Reader {
       return false;
     }
     return reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK;
+  }
+  /// Takes the next sample already received (valid or not); false when none.
+  bool take_now(T& sample, eprosima::fastdds::dds::SampleInfo& info) {
+    return reader_->take_next_sample(&sample, &info) == ReturnCode_t::RETCODE_OK;
+  }
+  /// Calls `on_data` on the DDS thread that received a sample, each time
+  /// samples come; it should take them all with take_now, briefly (that
+  /// thread also carries the participant's other traffic, acknowledgements
+  /// included), and write nothing itself. A reply then reaches the thread
+  /// that waits for it in one thread hop instead of two: a hop costs
+  /// 80-140 us on this VM (docs/dds-layer.md, "Listeners"). Set it once,
+  /// before samples can come; the owner declares the Reader after every
+  /// member the callback touches, so the Reader goes first.
+  void listen(std::function<void()> on_data) {
+    listener_.on_data = std::move(on_data);
+    reader_->set_listener(&listener_, eprosima::fastdds::dds::StatusMask::data_available());
   }
   /// Takes the next sample carrying data within timeout_s (skips disposals);
   /// with timeout_s = 0 only what has already arrived.
@@ -155,9 +179,17 @@ class Reader {
   const std::string& topic_name() const { return topic_name_; }
 
  private:
+  struct DataListener : eprosima::fastdds::dds::DataReaderListener {
+    std::function<void()> on_data;
+    void on_data_available(eprosima::fastdds::dds::DataReader*) override {
+      if (on_data) on_data();
+    }
+  };
+
   std::string topic_name_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  DataListener listener_;
 };
 
 }  // namespace flexmdo::dds

@@ -47,6 +47,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 #include <sstream>
@@ -115,10 +116,15 @@ class RequestClient {
     id_base_ = (static_cast<std::uint64_t>(rd()) << 32);
     thread_ = std::thread([this] { run(); });
     watch_ = tracker_.watch([this] { send_waiting(); });
+    reader_.listen([this] { take_replies(); });
   }
   ~RequestClient() {
     tracker_.unwatch(watch_);
-    stop_ = true;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    stop_changed_.notify_all();
     thread_.join();
     std::lock_guard<std::mutex> lock(mutex_);
     for (auto& [id, p] : pending_) {
@@ -397,15 +403,23 @@ class RequestClient {
     }
   }
 
-  void run() {
+  // On the DDS thread that received them: every reply that came, handed to
+  // its caller's future at once (the caller wakes in one thread hop).
+  void take_replies() {
     Rep reply;
     eprosima::fastdds::dds::SampleInfo info;
-    while (!stop_) {
-      const bool got = reader_.take(reply, info, 0.02);
+    while (reader_.take_now(reply, info)) {
+      if (!info.valid_data || reply.header().target_instance() != self_.instance_id) continue;
       std::lock_guard<std::mutex> lock(mutex_);
-      if (got && info.valid_data && reply.header().target_instance() == self_.instance_id) {
-        take_reply_locked(reply, info.sample_identity.writer_guid());
-      }
+      take_reply_locked(reply, info.sample_identity.writer_guid());
+    }
+  }
+
+  // The deadlines of every call: resends, polls, stalls and failures.
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    while (!stop_) {
+      stop_changed_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_.load(); });
       check_deadlines_locked();
     }
   }
@@ -414,9 +428,9 @@ class RequestClient {
   Identity self_;
   StatusTracker& tracker_;
   Writer<ReqPS> writer_;
-  Reader<RepPS> reader_;
   mutable std::mutex mutex_;
   mutable std::condition_variable settled_changed_;
+  std::condition_variable stop_changed_;
   std::uint64_t settled_ = 0;
   std::map<std::uint64_t, Pending> pending_;
   std::map<std::string, int> in_flight_;
@@ -428,6 +442,8 @@ class RequestClient {
   std::atomic<bool> stop_{false};
   std::thread thread_;
   std::uint64_t watch_ = 0;
+  // Last: destroyed first, so no reply callback runs into a member already gone.
+  Reader<RepPS> reader_;
 };
 
 struct ServerOptions {
@@ -461,9 +477,10 @@ struct ServerOptions {
 
 void validate(const ServerOptions& options);
 
-/// Serves requests of one service kind. An intake thread takes each request
-/// meant for this instance and queues it, and answers REPLY_ACCEPTED if it is
-/// still queued or running accept_delay_s later; the
+/// Serves requests of one service kind. The request reader's callback (on
+/// the DDS receive thread) queues each request meant for this instance; a
+/// timer thread answers REPLY_ACCEPTED if it is still queued or running
+/// accept_delay_s later, and sends the progress messages; the
 /// serving threads (the caller of serve and concurrent_requests - 1 more)
 /// take the queue in arrival order, each computing one reply at a time.
 /// Every request gets an answer, errors included, and serving goes on.
@@ -507,17 +524,18 @@ class ServiceServer {
       : topics_(std::move(topics)),
         status_(status),
         options_(options),
-        reader_(participant, topics_.request_topic, profile::kRequestReader),
-        writer_(participant, topics_.reply_topic, profile::kRequestWriter) {
+        writer_(participant, topics_.reply_topic, profile::kRequestWriter),
+        reader_(participant, topics_.request_topic, profile::kRequestReader) {
     validate(options_);
+    reader_.listen([this] { take_requests(); });
   }
 
   /// Serves until should_stop() returns true (checked every poll_s, by the
   /// calling thread only).
   void serve(const Handler& handler, const std::function<bool()>& should_stop) {
-    std::atomic<bool> stop_intake{false};
+    std::atomic<bool> stop_timer{false};
     std::atomic<bool> stopping{false};
-    std::thread intake([&] { intake_loop(stop_intake); });
+    std::thread timer([&] { timer_loop(stop_timer); });
     status_.set_state(flexmdo::SERVICE_IDLE);
     const std::function<bool()> stop_serving = [&] { return stopping.load(); };
     std::vector<std::thread> more;
@@ -529,8 +547,12 @@ class ServiceServer {
     while (!should_stop()) serve_one(handler, should_stop);
     stopping = true;
     for (auto& t : more) t.join();
-    stop_intake = true;
-    intake.join();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_timer = true;
+    }
+    timer_wake_.notify_all();
+    timer.join();
   }
 
   std::uint64_t served() const { return served_; }
@@ -544,6 +566,7 @@ class ServiceServer {
   void serve_one(const Handler& handler, const std::function<bool()>& stopping) {
     Req request;
     std::multiset<Clock::time_point>::iterator started;
+    std::optional<Rep> acceptance;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) return;
@@ -552,7 +575,19 @@ class ServiceServer {
       started = running_since_.insert(Clock::now());
       // A worker stalled by another of its handlers stays SERVICE_STALLED.
       if (!stalled_) status_.set_state(flexmdo::SERVICE_BUSY);
+      // An acceptance not yet written (accept_delay_s 0) goes out before the
+      // work starts, from here, so that it never follows the final reply.
+      const auto& h = request.header();
+      const auto own = std::find_if(outbox_.begin(), outbox_.end(), [&](const Rep& m) {
+        return m.status().code() == flexmdo::REPLY_ACCEPTED && m.header().request_id() == h.request_id() &&
+               m.header().target_instance() == h.sender_instance();
+      });
+      if (own != outbox_.end()) {
+        acceptance = std::move(*own);
+        outbox_.erase(own);
+      }
     }
+    if (acceptance) write_quietly(*acceptance);
     Rep reply = compute(handler, request);
     write_final(reply, stopping);
     served_++;
@@ -579,72 +614,87 @@ class ServiceServer {
     return !running_since_.empty() && now - *running_since_.begin() > seconds(options_.handler_deadline_s);
   }
 
-  void intake_loop(const std::atomic<bool>& stop) {
+  // On the DDS thread that received them: each request meant for this
+  // instance is queued (a serving thread wakes in one hop); a repeat is
+  // answered from the reply cache or accepted again. Nothing is written
+  // here: answers go out from the timer thread (timer_loop).
+  void take_requests() {
     Req request;
     eprosima::fastdds::dds::SampleInfo info;
     const std::string& me = status_.identity().instance_id;
-    auto last_progress = std::chrono::steady_clock::now();
-    while (!stop) {
-      double wait_s = options_.poll_s;
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (!accept_due_.empty()) {
-          const double due_s = std::chrono::duration<double>(accept_due_.front().first - Clock::now()).count();
-          wait_s = std::clamp(due_s, 0.0, wait_s);
-        }
-      }
-      const bool got = reader_.take(request, info, wait_s);
-      std::lock_guard<std::mutex> lock(mutex_);
-      const auto now = std::chrono::steady_clock::now();
-      // Acceptances due: of the requests still queued or running.
-      while (!accept_due_.empty() && accept_due_.front().first <= now) {
-        const auto at = in_progress_.find(accept_due_.front().second);
-        if (at != in_progress_.end()) write_acceptance(at->second);
-        accept_due_.pop_front();
-      }
-      if (!stalled_ && overdue_locked(now)) {
-        stalled_ = true;
-        status_.set_state(flexmdo::SERVICE_STALLED);
-        std::cerr << "[" << status_.identity().implementation << "] a request has run for longer than the "
-                  << "handler deadline of " << format_value(options_.handler_deadline_s)
-                  << " s: announcing SERVICE_STALLED, no more progress or new work until it ends" << std::endl;
-      }
-      if (!stalled_ && now - last_progress >= seconds(options_.progress_period_s)) {
-        last_progress = now;
-        for (const auto& [k, header] : in_progress_) {
-          Rep progress;
-          fill_header(header, progress);
-          progress.status().code(flexmdo::REPLY_PROGRESS);
-          write_quietly(progress);
-        }
-      }
-      if (!got || !info.valid_data) continue;
+    bool queued = false, outgoing = false;
+    while (reader_.take_now(request, info)) {
+      if (!info.valid_data) continue;
       const auto& h = request.header();
       if (!h.target_instance().empty() && h.target_instance() != me) continue;
+      std::lock_guard<std::mutex> lock(mutex_);
       const Key key{h.sender_instance(), h.request_id()};
       const Rep* cached = nullptr;
       for (const auto& [k, rep] : cache_) {
         if (k == key) cached = &rep;
       }
       if (cached != nullptr) {  // answered already: the reply was lost, send it again
-        write_quietly(*cached);
+        outbox_.push_back(*cached);
+        outgoing = true;
         continue;
       }
       const bool repeat = in_progress_.count(key) != 0;
       if (stalled_ && !repeat) continue;  // a stuck worker takes no new work
       if (repeat) {  // repeated while queued or running: accepted at once
-        write_acceptance(h);
+        outbox_.push_back(provisional(h, flexmdo::REPLY_ACCEPTED));
+        outgoing = true;
         continue;
       }
       if (options_.accept_delay_s > 0) {
-        accept_due_.emplace_back(now + seconds(options_.accept_delay_s), key);
+        accept_due_.emplace_back(Clock::now() + seconds(options_.accept_delay_s), key);
       } else {
-        write_acceptance(h);
+        outbox_.push_back(provisional(h, flexmdo::REPLY_ACCEPTED));
+        outgoing = true;
       }
       in_progress_.emplace(key, h);
       queue_.push_back(std::move(request));  // the next take fills a fresh one
       status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
-      queued_.notify_one();
+      queued = true;
+    }
+    if (queued) queued_.notify_one();
+    if (outgoing) timer_wake_.notify_one();
+  }
+
+  // Writes what the intake left to send, the acceptances as they fall due
+  // and the progress of every request queued or running; watches the
+  // handler deadline.
+  void timer_loop(const std::atomic<bool>& stop) {
+    auto last_progress = std::chrono::steady_clock::now();
+    std::vector<Rep> out;
+    while (!stop) {
+      out.clear();
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        auto wake_at = Clock::now() + seconds(options_.poll_s);
+        if (!accept_due_.empty()) wake_at = std::min(wake_at, accept_due_.front().first);
+        timer_wake_.wait_until(lock, wake_at, [&] { return !outbox_.empty() || stop; });
+        const auto now = Clock::now();
+        for (auto& m : outbox_) out.push_back(std::move(m));
+        outbox_.clear();
+        // Acceptances due: of the requests still queued or running.
+        while (!accept_due_.empty() && accept_due_.front().first <= now) {
+          const auto at = in_progress_.find(accept_due_.front().second);
+          if (at != in_progress_.end()) out.push_back(provisional(at->second, flexmdo::REPLY_ACCEPTED));
+          accept_due_.pop_front();
+        }
+        if (!stalled_ && overdue_locked(now)) {
+          stalled_ = true;
+          status_.set_state(flexmdo::SERVICE_STALLED);
+          std::cerr << "[" << status_.identity().implementation << "] a request has run for longer than the "
+                    << "handler deadline of " << format_value(options_.handler_deadline_s)
+                    << " s: announcing SERVICE_STALLED, no more progress or new work until it ends" << std::endl;
+        }
+        if (!stalled_ && now - last_progress >= seconds(options_.progress_period_s)) {
+          last_progress = now;
+          for (const auto& [k, header] : in_progress_) out.push_back(provisional(header, flexmdo::REPLY_PROGRESS));
+        }
+      }
+      for (const auto& m : out) write_quietly(m);
     }
   }
 
@@ -673,11 +723,12 @@ class ServiceServer {
     h.time_stamp_unix_ns(unix_time_ns());
   }
 
-  void write_acceptance(const flexmdo::Header& request) {
-    Rep accepted;
-    fill_header(request, accepted);
-    accepted.status().code(flexmdo::REPLY_ACCEPTED);
-    write_quietly(accepted);
+  // An acceptance or a progress message for a request.
+  Rep provisional(const flexmdo::Header& request, flexmdo::ReplyCode code) const {
+    Rep r;
+    fill_header(request, r);
+    r.status().code(code);
+    return r;
   }
 
   void write_quietly(const Rep& reply) {
@@ -705,10 +756,11 @@ class ServiceServer {
   ServiceTopics topics_;
   StatusPublisher& status_;
   ServerOptions options_;
-  Reader<ReqPS> reader_;
   Writer<RepPS> writer_;
   std::mutex mutex_;
   std::condition_variable queued_;
+  std::condition_variable timer_wake_;
+  std::vector<Rep> outbox_;  // answers the intake left for the timer thread to write
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
   std::deque<std::pair<Clock::time_point, Key>> accept_due_;  // when each new request's acceptance is due, in order
@@ -716,6 +768,8 @@ class ServiceServer {
   bool stalled_ = false;
   std::deque<std::pair<Key, Rep>> cache_;
   std::atomic<std::uint64_t> served_{0};
+  // Last: destroyed first, so no request callback runs into a member already gone.
+  Reader<ReqPS> reader_;
 };
 
 /// The client side of a command such as `flexmdo-loads request`: its own
