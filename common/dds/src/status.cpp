@@ -151,10 +151,15 @@ void StatusPublisher::run() {
 StatusTracker::StatusTracker(Participant& participant)
     : reader_(participant, kStatusTopic, profile::kStatusReader) {
   thread_ = std::thread([this] { run(); });
+  reader_.listen([this] { take_samples(); });
 }
 
 StatusTracker::~StatusTracker() {
-  stop_ = true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+  }
+  changed_.notify_all();
   thread_.join();
 }
 
@@ -167,23 +172,33 @@ bool StatusTracker::live_locked(const Entry& e, std::chrono::steady_clock::time_
   return now - e.last_heard <= seconds(lease);
 }
 
-void StatusTracker::run() {
+// On the DDS thread that received them: every status sample there is.
+void StatusTracker::take_samples() {
   flexmdo::ServiceStatus sample;
   fdds::SampleInfo info;
-  while (!stop_) {
-    if (!reader_.take(sample, info, 0.05)) continue;
-    take_and_notify(sample, info);
-  }
-}
-
-void StatusTracker::take_and_notify(const flexmdo::ServiceStatus& sample, const fdds::SampleInfo& info) {
-  {
+  bool taken = false;
+  while (reader_.take_now(sample, info)) {
     std::lock_guard<std::mutex> lock(mutex_);
     take_locked(sample, info);
-    changed_.notify_all();
+    ++samples_taken_;
+    taken = true;
   }
-  std::lock_guard<std::mutex> lock(watchers_mutex_);
-  for (auto& [id, notify] : watchers_) notify();
+  if (taken) changed_.notify_all();
+}
+
+// The watchers, on this tracker's thread, each time samples were taken.
+void StatusTracker::run() {
+  std::uint64_t seen = 0;
+  while (true) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [&] { return stop_ || samples_taken_ != seen; });
+      if (stop_) return;
+      seen = samples_taken_;
+    }
+    std::lock_guard<std::mutex> lock(watchers_mutex_);
+    for (auto& [id, notify] : watchers_) notify();
+  }
 }
 
 std::uint64_t StatusTracker::watch(std::function<void()> notify) {

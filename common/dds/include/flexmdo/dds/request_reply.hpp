@@ -154,6 +154,7 @@ class RequestClient {
     auto future = p.promise.get_future();
     ++stats_.sent;
     send_locked(p);
+    if (run_idle_) stop_changed_.notify_one();  // the deadlines' thread watches this call
     return future;
   }
 
@@ -415,11 +416,18 @@ class RequestClient {
     }
   }
 
-  // The deadlines of every call: resends, polls, stalls and failures.
+  // The deadlines of every call: resends, polls, stalls and failures, every
+  // 20 ms while calls are out; with none, asleep until one is made.
   void run() {
     std::unique_lock<std::mutex> lock(mutex_);
     while (!stop_) {
-      stop_changed_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_.load(); });
+      if (pending_.empty()) {
+        run_idle_ = true;
+        stop_changed_.wait(lock, [this] { return stop_ || !pending_.empty(); });
+        run_idle_ = false;
+      } else {
+        stop_changed_.wait_for(lock, std::chrono::milliseconds(20), [this] { return stop_.load(); });
+      }
       check_deadlines_locked();
     }
   }
@@ -431,6 +439,7 @@ class RequestClient {
   mutable std::mutex mutex_;
   mutable std::condition_variable settled_changed_;
   std::condition_variable stop_changed_;
+  bool run_idle_ = false;  // the deadlines' thread sleeps until a call is made
   std::uint64_t settled_ = 0;
   std::map<std::uint64_t, Pending> pending_;
   std::map<std::string, int> in_flight_;
@@ -541,11 +550,15 @@ class ServiceServer {
     std::vector<std::thread> more;
     for (int i = 1; i < options_.concurrent_requests; ++i) {
       more.emplace_back([&] {
-        while (!stopping) serve_one(handler, stop_serving);
+        while (!stopping) serve_one(handler, stop_serving, &stopping);
       });
     }
-    while (!should_stop()) serve_one(handler, should_stop);
-    stopping = true;
+    while (!should_stop()) serve_one(handler, should_stop, nullptr);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stopping = true;
+    }
+    queued_.notify_all();
     for (auto& t : more) t.join();
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -561,15 +574,22 @@ class ServiceServer {
   using Key = std::pair<std::string, std::uint64_t>;
   using Clock = std::chrono::steady_clock;
 
-  // Waits up to poll_s for a queued request and, when one comes, computes
-  // and answers it.
-  void serve_one(const Handler& handler, const std::function<bool()>& stopping) {
+  // Waits for a queued request and, when one comes, computes and answers
+  // it. The calling thread of serve polls should_stop (a signal's flag)
+  // every poll_s; the others (stop_flag) sleep until a request or the stop.
+  void serve_one(const Handler& handler, const std::function<bool()>& stopping,
+                 const std::atomic<bool>* stop_flag) {
     Req request;
     std::multiset<Clock::time_point>::iterator started;
     std::optional<Rep> acceptance;
     {
       std::unique_lock<std::mutex> lock(mutex_);
-      if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) return;
+      if (stop_flag != nullptr) {
+        queued_.wait(lock, [&] { return !queue_.empty() || stop_flag->load(); });
+        if (queue_.empty()) return;
+      } else if (!queued_.wait_for(lock, seconds(options_.poll_s), [&] { return !queue_.empty(); })) {
+        return;
+      }
       request = std::move(queue_.front());
       queue_.pop_front();
       started = running_since_.insert(Clock::now());
@@ -657,7 +677,12 @@ class ServiceServer {
       queued = true;
     }
     if (queued) queued_.notify_one();
-    if (outgoing) timer_wake_.notify_one();
+    bool wake_timer = outgoing;
+    if (queued) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      wake_timer = wake_timer || timer_idle_;
+    }
+    if (wake_timer) timer_wake_.notify_one();
   }
 
   // Writes what the intake left to send, the acceptances as they fall due
@@ -670,6 +695,12 @@ class ServiceServer {
       out.clear();
       {
         std::unique_lock<std::mutex> lock(mutex_);
+        if (in_progress_.empty() && accept_due_.empty() && outbox_.empty() && running_since_.empty()) {
+          // Nothing queued or running: asleep until a request comes.
+          timer_idle_ = true;
+          timer_wake_.wait(lock, [&] { return !in_progress_.empty() || !outbox_.empty() || stop; });
+          timer_idle_ = false;
+        }
         auto wake_at = Clock::now() + seconds(options_.poll_s);
         if (!accept_due_.empty()) wake_at = std::min(wake_at, accept_due_.front().first);
         timer_wake_.wait_until(lock, wake_at, [&] { return !outbox_.empty() || stop; });
@@ -760,6 +791,7 @@ class ServiceServer {
   std::mutex mutex_;
   std::condition_variable queued_;
   std::condition_variable timer_wake_;
+  bool timer_idle_ = false;  // the timer thread sleeps until a request comes
   std::vector<Rep> outbox_;  // answers the intake left for the timer thread to write
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header

@@ -115,7 +115,7 @@ class StatusTracker {
   /// Status writers matched with this tracker's reader (every announcing
   /// service's, once discovered).
   int matched_status_writers() const { return reader_.matched(); }
-  /// Calls `notify` on the tracker's thread after every status sample taken
+  /// Calls `notify` on the tracker's thread after status samples are taken
   /// (no tracker lock held; it may call live()), until unwatch(id). A
   /// RequestClient sends a call that waits for a worker as soon as one is heard.
   std::uint64_t watch(std::function<void()> notify);
@@ -131,10 +131,9 @@ class StatusTracker {
   };
   bool live_locked(const Entry& entry, std::chrono::steady_clock::time_point now) const;
   void run();
+  void take_samples();
   void take_locked(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
-  void take_and_notify(const flexmdo::ServiceStatus& sample, const eprosima::fastdds::dds::SampleInfo& info);
 
-  Reader<flexmdo::ServiceStatusPubSubType> reader_;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::map<std::string, Entry> entries_;
@@ -143,8 +142,14 @@ class StatusTracker {
   std::mutex watchers_mutex_;  // held while the watchers run
   std::map<std::uint64_t, std::function<void()>> watchers_;
   std::uint64_t next_watcher_ = 0;
-  std::atomic<bool> stop_{false};
+  std::uint64_t samples_taken_ = 0;  // under mutex_: the watchers' thread runs when it moves
+  bool stop_ = false;
   std::thread thread_;
+  // Last: destroyed first, so no status callback runs into a member already
+  // gone. Listened to: the samples are taken on the DDS thread that received
+  // them, and no thread wakes 20 times a second to poll (docs/dds-layer.md,
+  // "Idle wake-ups").
+  Reader<flexmdo::ServiceStatusPubSubType> reader_;
 };
 
 }  // namespace flexmdo::dds
