@@ -21,7 +21,8 @@ endforeach()
 foreach(case
     Workers.WorkerKilledMidRequestIsReplacedByAnother
     Restart.EveryReplacementOfAKilledWorkerIsHeardAndAnswers
-    Lifetime.AServiceStopsWhenTheProcessThatStartedItDies)
+    Lifetime.AServiceStopsWhenTheProcessThatStartedItDies
+    Lifetime.ClientsAndServersDestroyedWhileSamplesArriveEndCleanly)
   string(REPLACE "." "_" name ${case})
   flexmdo_add_test(NAME dds_${name} AREA dds KIND integration LABELS reliability TIMEOUT 90
     COMMAND $<TARGET_FILE:dds_integration_test> --gtest_filter=${case})

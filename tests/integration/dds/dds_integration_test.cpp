@@ -11,12 +11,14 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <future>
 #include <map>
+#include <memory>
 #include <set>
 #include <regex>
 #include <thread>
@@ -421,6 +423,88 @@ TEST(Lifetime, AServiceStopsWhenTheProcessThatStartedItDies) {
   for (long pid : {child, other}) {
     if (!ended(pid)) kill(static_cast<pid_t>(pid), SIGKILL);
   }
+}
+
+// The request, reply and status readers are listened to: Fast DDS calls
+// their callbacks on its receive threads (docs/dds-layer.md, "Listeners").
+// Clients and servers destroyed while samples still arrive for them must
+// neither crash nor hang, every call of a closed client must end, and the
+// worker must go on serving. Here, 12 times: a client fires 40 calls at an
+// echo process and is destroyed at once; a server in this process is
+// stopped and destroyed while another client's calls still come in.
+TEST(Lifetime, ClientsAndServersDestroyedWhileSamplesArriveEndCleanly) {
+  ChildProcess worker({bin("flexmdo-echo"), "serve"});
+  ASSERT_TRUE(worker.wait_for_output("serving as", 10)) << worker.output();
+  const std::string own_kind = "echo-in-test";
+  for (int round = 0; round < 12; ++round) {
+    std::vector<std::future<EchoReply>> calls;
+    {
+      Client client;
+      ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+      for (int i = 0; i < 40; ++i) {
+        EchoRequest req;
+        req.payload({static_cast<double>(i)});
+        calls.push_back(client.echo.call_async(req));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(round % 4));
+    }  // destroyed with replies on their way
+    int answered = 0, abandoned = 0;
+    for (auto& c : calls) {
+      ASSERT_EQ(c.wait_for(std::chrono::seconds(5)), std::future_status::ready) << "a call of a closed client never ended";
+      try {
+        const EchoReply rep = c.get();
+        EXPECT_EQ(rep.status().code(), REPLY_OK);
+        ++answered;
+      } catch (const dds::ServiceUnavailable&) {
+        ++abandoned;
+      }
+    }
+    EXPECT_EQ(answered + abandoned, 40);
+
+    // A server in this process, stopped and destroyed while requests come.
+    dds::Participant server_participant;
+    auto status = std::make_unique<dds::StatusPublisher>(server_participant, dds::make_identity(own_kind, "dds_integration_test"),
+                                                         dds::service_topics(own_kind).request_topic);
+    auto server = std::make_unique<dds::ServiceServer<EchoRequestPubSubType, EchoReplyPubSubType>>(
+        server_participant, dds::service_topics(own_kind), *status);
+    std::atomic<bool> stop{false};
+    std::thread serving([&] { server->serve(echo::handle, [&] { return stop.load(); }); });
+    {
+      Client client;
+      EchoClient own(client.participant, dds::service_topics(own_kind), dds::make_identity("test-client", "dds_integration_test"),
+                     client.tracker);
+      ASSERT_TRUE(client.tracker.wait_for(own_kind, 1, 10.0));
+      std::vector<std::future<EchoReply>> more;
+      dds::CallOptions quick;
+      quick.timeout_s = 2;
+      quick.accept_timeout_s = 0.3;
+      quick.discovery_timeout_s = 0.3;  // once the server has gone, its calls fail soon
+      for (int i = 0; i < 40; ++i) {
+        EchoRequest req;
+        req.payload({static_cast<double>(i)});
+        more.push_back(own.call_async(req, quick));
+        if (i == 20) stop = true;  // the server stops with requests still coming
+      }
+      serving.join();
+      server.reset();
+      status.reset();
+      for (auto& c : more) {
+        ASSERT_EQ(c.wait_for(std::chrono::seconds(10)), std::future_status::ready) << "a call to a stopped server never ended";
+        try {
+          c.get();
+        } catch (const dds::ServiceUnavailable&) {
+        }
+      }
+    }
+  }
+  Client client;
+  ASSERT_TRUE(client.tracker.wait_for("echo", 1, 10.0));
+  EchoRequest req;
+  req.payload({4.5});
+  const EchoReply rep = client.echo.call(req);
+  EXPECT_EQ(rep.status().code(), REPLY_OK) << rep.status().message();
+  EXPECT_EQ(rep.payload(), std::vector<double>{4.5});
+  EXPECT_EQ(worker.stop(), 0) << worker.output();
 }
 
 TEST(Absent, RequestToServiceNotRunningFailsWithinTimeoutNamingIt) {

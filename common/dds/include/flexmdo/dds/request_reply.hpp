@@ -132,6 +132,8 @@ class RequestClient {
           ServiceUnavailable("call to '" + topics_.service_kind + "' abandoned: client closed")));
       settled_locked();
     }
+    // A reply still coming (the reader goes last) finds no call to answer.
+    pending_.clear();
   }
   RequestClient(const RequestClient&) = delete;
   RequestClient& operator=(const RequestClient&) = delete;
