@@ -146,9 +146,10 @@ class Reader {
   /// thread also carries the participant's other traffic, acknowledgements
   /// included), and write nothing itself. A reply then reaches the thread
   /// that waits for it in one thread hop instead of two: a hop costs
-  /// 80-140 us on this VM (docs/dds-layer.md, "Listeners"). Set it once,
-  /// before samples can come; the owner declares the Reader after every
-  /// member the callback touches, so the Reader goes first.
+  /// 80-140 us on this VM (docs/dds-layer.md, "Listeners"). Set it once;
+  /// the owner then takes what came before (the callback fires for new
+  /// samples only) and declares the Reader after every member the callback
+  /// touches, so the Reader goes first.
   void listen(std::function<void()> on_data) {
     listener_.on_data = std::move(on_data);
     reader_->set_listener(&listener_, eprosima::fastdds::dds::StatusMask::data_available());

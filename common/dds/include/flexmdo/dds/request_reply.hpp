@@ -117,6 +117,7 @@ class RequestClient {
     thread_ = std::thread([this] { run(); });
     watch_ = tracker_.watch([this] { send_waiting(); });
     reader_.listen([this] { take_replies(); });
+    take_replies();  // anything that came before the listener was set
   }
   ~RequestClient() {
     tracker_.unwatch(watch_);
@@ -539,6 +540,7 @@ class ServiceServer {
         reader_(participant, topics_.request_topic, profile::kRequestReader) {
     validate(options_);
     reader_.listen([this] { take_requests(); });
+    take_requests();  // anything that came before the listener was set
   }
 
   /// Serves until should_stop() returns true (checked every poll_s, by the
@@ -644,7 +646,7 @@ class ServiceServer {
     Req request;
     eprosima::fastdds::dds::SampleInfo info;
     const std::string& me = status_.identity().instance_id;
-    bool queued = false, outgoing = false;
+    bool queued = false, outgoing = false;  // a serving thread to wake; the timer thread to wake
     while (reader_.take_now(request, info)) {
       if (!info.valid_data) continue;
       const auto& h = request.header();
@@ -677,17 +679,13 @@ class ServiceServer {
       queue_.push_back(std::move(request));  // the next take fills a fresh one
       status_.set_queue_length(static_cast<unsigned>(queue_.size() + running_since_.size()));
       queued = true;
+      outgoing = outgoing || timer_idle_;  // the timer then watches this request
     }
     if (queued) queued_.notify_one();
-    bool wake_timer = outgoing;
-    if (queued) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      wake_timer = wake_timer || timer_idle_;
-    }
-    if (wake_timer) timer_wake_.notify_one();
+    if (outgoing) timer_wake_.notify_one();
   }
 
-  // Writes what the intake left to send, the acceptances as they fall due
+  // Writes what the request callback left to send, the acceptances as they fall due
   // and the progress of every request queued or running; watches the
   // handler deadline.
   void timer_loop(const std::atomic<bool>& stop) {
@@ -794,7 +792,7 @@ class ServiceServer {
   std::condition_variable queued_;
   std::condition_variable timer_wake_;
   bool timer_idle_ = false;  // the timer thread sleeps until a request comes
-  std::vector<Rep> outbox_;  // answers the intake left for the timer thread to write
+  std::vector<Rep> outbox_;  // answers the request callback left for the timer thread to write
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
   std::deque<std::pair<Clock::time_point, Key>> accept_due_;  // when each new request's acceptance is due, in order
