@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <mutex>
 #include <set>
 #include <sstream>
 
@@ -20,6 +21,15 @@ namespace flexmdo::dds {
 namespace fdds = eprosima::fastdds::dds;
 
 namespace {
+
+// The participant ids this process holds, by domain. Fast DDS refuses a
+// second participant of one id in a process ("RTPSParticipant with the same
+// ID already exists"), and 2.9 does not always recover from that refusal: a
+// test that makes and destroys three participants at once, 24 times, then
+// crashed or made a participant nobody heard (2 runs in 17). So a process
+// never tries an id it holds, and two threads never choose at once.
+std::mutex held_ids_mutex;
+std::set<std::pair<int, int>> held_ids;
 
 std::string env_or(const char* name, const std::string& fallback) {
   const char* value = std::getenv(name);
@@ -185,9 +195,14 @@ Participant::Participant(const ParticipantOptions& options) : options_(resolve(o
   } else {
     ids = {qos.wire_protocol().participant_id};
   }
-  for (std::size_t attempt = 0; attempt < ids.size() && participant_ == nullptr; ++attempt) {
-    qos.wire_protocol().participant_id = ids[attempt];
-    participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+  {
+    std::lock_guard<std::mutex> lock(held_ids_mutex);
+    for (std::size_t attempt = 0; attempt < ids.size() && participant_ == nullptr; ++attempt) {
+      if (!profile_fixed_id && held_ids.count({options_.domain_id, ids[attempt]}) != 0) continue;
+      qos.wire_protocol().participant_id = ids[attempt];
+      participant_ = factory->create_participant(static_cast<fdds::DomainId_t>(options_.domain_id), qos);
+    }
+    if (participant_ != nullptr) held_ids.insert({options_.domain_id, qos.wire_protocol().participant_id});
   }
   if (participant_ == nullptr) {
     throw DdsError("could not create a DDS participant on domain " +
@@ -231,8 +246,11 @@ int Participant::participant_id() const {
 
 Participant::~Participant() {
   if (participant_ != nullptr) {
+    const int id = participant_id();
     participant_->delete_contained_entities();
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    std::lock_guard<std::mutex> lock(held_ids_mutex);
+    held_ids.erase({options_.domain_id, id});
   }
 }
 

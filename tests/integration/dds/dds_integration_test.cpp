@@ -473,18 +473,20 @@ TEST(Lifetime, ClientsAndServersDestroyedWhileSamplesArriveEndCleanly) {
       Client client;
       EchoClient own(client.participant, dds::service_topics(own_kind), dds::make_identity("test-client", "dds_integration_test"),
                      client.tracker);
-      ASSERT_TRUE(client.tracker.wait_for(own_kind, 1, 10.0));
+      const bool heard = client.tracker.wait_for(own_kind, 1, 10.0);
+      EXPECT_TRUE(heard) << "round " << round << ": the server in this process was not heard";
       std::vector<std::future<EchoReply>> more;
       dds::CallOptions quick;
       quick.timeout_s = 2;
       quick.accept_timeout_s = 0.3;
       quick.discovery_timeout_s = 0.3;  // once the server has gone, its calls fail soon
-      for (int i = 0; i < 40; ++i) {
+      for (int i = 0; i < 40 && heard; ++i) {
         EchoRequest req;
         req.payload({static_cast<double>(i)});
         more.push_back(own.call_async(req, quick));
         if (i == 20) stop = true;  // the server stops with requests still coming
       }
+      stop = true;
       serving.join();
       server.reset();
       status.reset();
@@ -495,6 +497,7 @@ TEST(Lifetime, ClientsAndServersDestroyedWhileSamplesArriveEndCleanly) {
         } catch (const dds::ServiceUnavailable&) {
         }
       }
+      if (!heard) return;
     }
   }
   Client client;

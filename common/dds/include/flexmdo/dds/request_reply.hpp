@@ -613,6 +613,12 @@ class ServiceServer {
     }
     if (acceptance) write_quietly(*acceptance);
     Rep reply = compute(handler, request);
+    {
+      // An acceptance the timer thread took to write goes out first.
+      std::unique_lock<std::mutex> lock(mutex_);
+      const Key key{request.header().sender_instance(), request.header().request_id()};
+      accepted_.wait(lock, [&] { return accepting_.count(key) == 0; });
+    }
     write_final(reply, stopping);
     served_++;
     status_.count_request(reply.status().code() != flexmdo::REPLY_OK);
@@ -705,7 +711,12 @@ class ServiceServer {
         if (!accept_due_.empty()) wake_at = std::min(wake_at, accept_due_.front().first);
         timer_wake_.wait_until(lock, wake_at, [&] { return !outbox_.empty() || stop; });
         const auto now = Clock::now();
-        for (auto& m : outbox_) out.push_back(std::move(m));
+        for (auto& m : outbox_) {
+          if (m.status().code() == flexmdo::REPLY_ACCEPTED) {
+            accepting_.insert({m.header().target_instance(), m.header().request_id()});
+          }
+          out.push_back(std::move(m));
+        }
         outbox_.clear();
         // Acceptances due: of the requests still queued or running.
         while (!accept_due_.empty() && accept_due_.front().first <= now) {
@@ -726,6 +737,11 @@ class ServiceServer {
         }
       }
       for (const auto& m : out) write_quietly(m);
+      if (!out.empty()) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& m : out) accepting_.erase({m.header().target_instance(), m.header().request_id()});
+        accepted_.notify_all();
+      }
     }
   }
 
@@ -793,6 +809,8 @@ class ServiceServer {
   std::condition_variable timer_wake_;
   bool timer_idle_ = false;  // the timer thread sleeps until a request comes
   std::vector<Rep> outbox_;  // answers the request callback left for the timer thread to write
+  std::set<Key> accepting_;  // requests whose acceptance the timer thread is writing
+  std::condition_variable accepted_;
   std::deque<Req> queue_;
   std::map<Key, flexmdo::Header> in_progress_;  // queued or running, with the request's header
   std::deque<std::pair<Clock::time_point, Key>> accept_due_;  // when each new request's acceptance is due, in order
