@@ -152,7 +152,6 @@ StatusTracker::StatusTracker(Participant& participant)
     : reader_(participant, kStatusTopic, profile::kStatusReader) {
   thread_ = std::thread([this] { run(); });
   reader_.listen([this] { take_samples(); });
-  take_samples();  // anything that came before the listener was set
 }
 
 StatusTracker::~StatusTracker() {

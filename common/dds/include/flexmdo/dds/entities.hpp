@@ -146,13 +146,15 @@ class Reader {
   /// thread also carries the participant's other traffic, acknowledgements
   /// included), and write nothing itself. A reply then reaches the thread
   /// that waits for it in one thread hop instead of two: a hop costs
-  /// 80-140 us on this VM (docs/dds-layer.md, "Listeners"). Set it once;
-  /// the owner then takes what came before (the callback fires for new
-  /// samples only) and declares the Reader after every member the callback
-  /// touches, so the Reader goes first.
+  /// 80-140 us on this VM (docs/dds-layer.md, "Listeners"). Set it once,
+  /// when every member the callback touches is ready: it is also called
+  /// once here, on the calling thread, for samples that came before (the
+  /// listener fires for new ones only). The owner declares the Reader after
+  /// those members, so the Reader goes first.
   void listen(std::function<void()> on_data) {
     listener_.on_data = std::move(on_data);
     reader_->set_listener(&listener_, eprosima::fastdds::dds::StatusMask::data_available());
+    listener_.on_data();
   }
   /// Takes the next sample carrying data within timeout_s (skips disposals);
   /// with timeout_s = 0 only what has already arrived.

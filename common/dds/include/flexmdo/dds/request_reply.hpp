@@ -117,7 +117,6 @@ class RequestClient {
     thread_ = std::thread([this] { run(); });
     watch_ = tracker_.watch([this] { send_waiting(); });
     reader_.listen([this] { take_replies(); });
-    take_replies();  // anything that came before the listener was set
   }
   ~RequestClient() {
     tracker_.unwatch(watch_);
@@ -540,7 +539,6 @@ class ServiceServer {
         reader_(participant, topics_.request_topic, profile::kRequestReader) {
     validate(options_);
     reader_.listen([this] { take_requests(); });
-    take_requests();  // anything that came before the listener was set
   }
 
   /// Serves until should_stop() returns true (checked every poll_s, by the
