@@ -32,6 +32,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -47,13 +48,33 @@ int main(int argc, char** argv) {
   std::string case_path = std::string(FLEXMDO_SOURCE_DIR) + "/examples/bizjet.yaml", concept;
   std::string rows = "in-process,dds1,dds2,dashboard,secure";
   int repeat = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--case")) case_path = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--concept")) concept = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--rows")) rows = argv[i + 1];
-    else if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
-    else {
-      std::fprintf(stderr, "flexmdo-bench-study: unknown option '%s' (--case, --concept, --rows, --repeat)\n", argv[i]);
+  bool keep = false;
+  const char* usage =
+      "usage: flexmdo-bench-study [--case FILE] [--concept sandwich|stiffened] [--rows LIST] [--repeat N] [--keep]\n"
+      "  --rows: comma-separated, of in-process, in-process-serial, dds1, dds2, dds2-serial, dashboard, secure\n"
+      "  --keep: leave each run's study directory (its study.sqlite: every step, its wall time, who served it)\n"
+      "          and print where\n";
+  for (int i = 1; i < argc; ++i) {
+    const bool valued = !std::strcmp(argv[i], "--case") || !std::strcmp(argv[i], "--concept") ||
+                        !std::strcmp(argv[i], "--rows") || !std::strcmp(argv[i], "--repeat");
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("%s", usage);
+      return 0;
+    } else if (!std::strcmp(argv[i], "--keep")) {
+      keep = true;
+    } else if (valued && i + 1 >= argc) {
+      std::fprintf(stderr, "flexmdo-bench-study: %s needs a value\n%s", argv[i], usage);
+      return 2;
+    } else if (!std::strcmp(argv[i], "--case")) {
+      case_path = argv[++i];
+    } else if (!std::strcmp(argv[i], "--concept")) {
+      concept = argv[++i];
+    } else if (!std::strcmp(argv[i], "--rows")) {
+      rows = argv[++i];
+    } else if (!std::strcmp(argv[i], "--repeat")) {
+      repeat = std::atoi(argv[++i]);
+    } else {
+      std::fprintf(stderr, "flexmdo-bench-study: unknown option '%s'\n%s", argv[i], usage);
       return 2;
     }
   }
@@ -77,6 +98,22 @@ int main(int argc, char** argv) {
     }
     text.replace(line, text.find('\n', line) - line, "concepts: [" + concept + "]");
   }
+  // Each row: (panel workers, DDS Security, a dashboard with one browser's
+  // event stream, the concepts one after the other).
+  std::vector<std::tuple<int, bool, bool, bool>> rows_plan;
+  if (wanted("in-process")) rows_plan.push_back({0, false, false, false});
+  if (wanted("in-process-serial")) rows_plan.push_back({0, false, false, true});
+  if (wanted("dds1")) rows_plan.push_back({1, false, false, false});
+  if (wanted("dds2")) rows_plan.push_back({2, false, false, false});
+  if (wanted("dds2-serial")) rows_plan.push_back({2, false, false, true});
+  if (wanted("dashboard")) rows_plan.push_back({1, false, true, false});
+  if (wanted("secure")) rows_plan.push_back({1, true, false, false});
+  if (rows_plan.empty()) {
+    std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, in-process-serial, dds1, dds2, "
+                 "dds2-serial, dashboard, secure\n",
+                 rows.c_str());
+    return 2;
+  }
   fs::create_directories(work);
   const std::string bench_case = work + "/case.yaml";
   std::ofstream(bench_case) << text;
@@ -88,24 +125,13 @@ int main(int argc, char** argv) {
   nlohmann::json runs = nlohmann::json::array();
   double local_s = 0;
   const std::string sec = work + "/security";
-  const bool have_security =
+  const bool have_security = wanted("secure") &&
       std::system((std::string(FLEXMDO_SOURCE_DIR) + "/deploy/security init " + sec + " >/dev/null").c_str()) == 0;
   const std::string secure_files = std::string(FLEXMDO_SOURCE_DIR) + "/deploy/profiles/qos.xml:" + sec + "/profiles.xml";
-  // (panel workers, DDS Security, a dashboard with one browser's event stream)
-  // (panel workers, DDS Security, a dashboard, the concepts one after the other)
-  std::vector<std::tuple<int, bool, bool, bool>> rows_plan;
-  if (wanted("in-process")) rows_plan.push_back({0, false, false, false});
-  if (wanted("in-process-serial")) rows_plan.push_back({0, false, false, true});
-  if (wanted("dds1")) rows_plan.push_back({1, false, false, false});
-  if (wanted("dds2")) rows_plan.push_back({2, false, false, false});
-  if (wanted("dds2-serial")) rows_plan.push_back({2, false, false, true});
-  if (wanted("dashboard")) rows_plan.push_back({1, false, true, false});
-  if (wanted("secure") && have_security) rows_plan.push_back({1, true, false, false});
-  if (rows_plan.empty()) {
-    std::fprintf(stderr, "flexmdo-bench-study: --rows '%s' names none of in-process, in-process-serial, dds1, dds2, "
-                 "dds2-serial, dashboard, secure\n",
-                 rows.c_str());
-    return 2;
+  if (!have_security && wanted("secure")) {
+    std::printf("the secure row is left out: '%s/deploy/security init %s' failed\n\n", FLEXMDO_SOURCE_DIR, sec.c_str());
+    rows_plan.erase(std::remove_if(rows_plan.begin(), rows_plan.end(), [](const auto& r) { return std::get<1>(r); }),
+                    rows_plan.end());
   }
   std::vector<std::tuple<int, bool, bool, bool>> plan;
   for (int k = 0; k < repeat; ++k) plan.insert(plan.end(), rows_plan.begin(), rows_plan.end());
@@ -242,7 +268,11 @@ int main(int argc, char** argv) {
                     {"ratio_to_in_process", local_s > 0 ? wall / local_s : 0.0}, {"verdict", verdict_name(r.verdict())},
                     {"iterations", iterations}});
   }
-  fs::remove_all(work);
+  if (keep) {
+    std::printf("\nthe study directories are under %s\n", work.c_str());
+  } else {
+    fs::remove_all(work);
+  }
   fs::create_directories(FLEXMDO_BENCH_DIR);
   std::ofstream(std::string(FLEXMDO_BENCH_DIR) + "/study.json")
       << nlohmann::json{{"case", case_path}, {"concept", concept.empty() ? "all" : concept},
