@@ -21,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 using namespace flexmdo;
 
@@ -30,8 +31,10 @@ int main(int argc, char** argv) {
   int repeat = 1;
   const char* usage =
       "usage: flexmdo-bench-sections [--concept sandwich|stiffened] [--frame none|shanley] [--layouts LIST] [--repeat N]\n"
-      "  --layouts: comma-separated, of local (in-process, 2 threads) and WxT (W DDS workers of T threads each);\n"
-      "             'vs local' is against the latest in-process run (the first run without one);\n"
+      "  --layouts: comma-separated, of local (in-process, 2 threads), localN (in-process, N threads)\n"
+      "             and WxT (W DDS workers of T threads each);\n"
+      "             'vs local' is against the latest in-process run on 2 threads (the first run without one);\n"
+      "             '+ms/batch' against the latest in-process run on as many threads as the layout has in all\n"
       "             default local,1x1,2x1,1x2\n"
       "  --repeat: the layouts N times in turn (alternated runs), 1 to 20\n";
   for (int i = 1; i < argc; ++i) {
@@ -63,6 +66,8 @@ int main(int argc, char** argv) {
     char tail = 0;
     if (l == "local") {
       plan.push_back({0, 2});
+    } else if (std::sscanf(l.c_str(), "local%d%c", &t, &tail) == 1 && t >= 1 && t <= 64) {
+      plan.push_back({0, t});
     } else if (std::sscanf(l.c_str(), "%dx%d%c", &w, &t, &tail) == 2 && w >= 1 && w <= 8 && t >= 1 && t <= 64) {
       plan.push_back({w, t});
     } else {
@@ -88,8 +93,8 @@ int main(int argc, char** argv) {
   for (section::SectionOptions o : c.runs) {
     if (!only.empty() && only != section::concept_name(o.concept)) continue;
     if (frame == "none") o.frame.model = section::FrameModel::None;
-    double local_wall = 0;
-    bool have_local = false;
+    double first_wall = 0;
+    std::map<int, double> local_wall_by_threads;  // the latest in-process run on each number of threads
     // (workers, threads of each), by default: in-process on 2 threads; 1 and
     // 2 workers of 1 thread (how the loop scales with workers); 1 worker of
     // 2 threads (deploy/run's default on 2 cores: the host's cores in one worker).
@@ -121,16 +126,21 @@ int main(int argc, char** argv) {
       const auto r = section::size_sections(c.outline, table, o, sizer);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const long trips = workers == 0 ? 0 : static_cast<long>(client->stats().replies);
-      // Against the latest in-process run (the first run when none is asked for).
-      if (workers == 0 || local_wall == 0) local_wall = wall;
-      have_local = have_local || workers == 0;
-      const std::string by = workers == 0 ? "in-process (2 thr)"
+      if (first_wall == 0) first_wall = wall;
+      if (workers == 0) local_wall_by_threads[worker_threads] = wall;
+      // 'vs local': against the latest in-process run on 2 threads (the
+      // first run when there is none).
+      const double local_wall = local_wall_by_threads.count(2) ? local_wall_by_threads[2] : first_wall;
+      const std::string by = workers == 0 ? "in-process (" + std::to_string(worker_threads) + " thr)"
                                           : std::to_string(workers) + " DDS worker" + (workers > 1 ? "s" : "") +
                                                 (worker_threads > 1 ? ", " + std::to_string(worker_threads) + " thr" : "");
-      // What each batch costs beyond the latest in-process run, for a layout
-      // on as many cores as that run (2): the DDS round trip and the split.
-      const bool comparable = workers > 0 && workers * worker_threads == 2 && have_local;
-      const double extra_ms = comparable && r.batches > 0 ? 1e3 * (wall - local_wall) / static_cast<double>(r.batches) : 0;
+      // What each batch costs beyond the latest in-process run on as many
+      // threads in all (the DDS round trip, and with several workers the split).
+      const int cores = workers * worker_threads;
+      const bool comparable = workers > 0 && local_wall_by_threads.count(cores) != 0;
+      const double extra_ms = comparable && r.batches > 0
+                                  ? 1e3 * (wall - local_wall_by_threads[cores]) / static_cast<double>(r.batches)
+                                  : 0;
       char extra[32] = "-";
       if (comparable) std::snprintf(extra, sizeof extra, "%.3f", extra_ms);
       std::printf("%-10s %-7s %-20s %8.2f %9zu %9ld %8ld %10ld %8.2fx %13s\n", section::concept_name(o.concept),
@@ -138,7 +148,7 @@ int main(int argc, char** argv) {
                   r.batches, trips, wall / local_wall, extra);
       std::fflush(stdout);
       results.push_back({{"concept", section::concept_name(o.concept)}, {"frames", section::frame_model_name(o.frame.model)},
-                         {"panel_sizers", workers == 0 ? "in-process, 2 threads" : std::to_string(workers) + " over DDS"},
+                         {"panel_sizers", workers == 0 ? "in-process, " + std::to_string(worker_threads) + " threads" : std::to_string(workers) + " over DDS"},
                          {"threads_per_worker", worker_threads},
                          {"wall_time_s", wall}, {"sections", r.sections.size()}, {"total_mass_kg", r.total_mass_kg},
                          {"panels_sized", r.panels_sized}, {"batches", r.batches}, {"dds_round_trips", trips},
