@@ -9,5 +9,5 @@ flexmdo_core_library(flexmdo_domain
   LINK PUBLIC Eigen3::Eigen flexmdo::util)
 target_include_directories(flexmdo_domain PUBLIC include)
 
-flexmdo_test_program(domain_test SOURCES tests/thin_walled_test.cpp LINK flexmdo::domain)
+flexmdo_test_program(domain_test SOURCES tests/thin_walled_test.cpp tests/work_split_test.cpp LINK flexmdo::domain)
 flexmdo_add_test(NAME domain_thin_walled AREA section KIND unit TIMEOUT 60 COMMAND $<TARGET_FILE:domain_test>)

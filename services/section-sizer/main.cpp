@@ -100,6 +100,7 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
   std::printf("flexmdo-section-sizer size %s with %s (panels %s)\n", case_path.c_str(), loads_path.c_str(),
               panel_sizers == "dds" ? "over DDS" : ("in-process, " + std::to_string(threads) + " threads").c_str());
   std::vector<nlohmann::json> runs;
+  const auto speeds = std::make_shared<domain::WorkerSpeeds>();  // what each run learns of the workers serves the next
   for (const auto& job0 : jobs) {
     const flexmdo::SectionRequest request = translate::to_idl(job0);
     const SectionJob job = translate::from_idl(request);  // the same path as serve
@@ -107,7 +108,7 @@ int run_size(const dds::ParticipantOptions& popts, const std::string& case_path,
                 job.options.max_frame_pitch_m > 0 ? (std::to_string(job.options.max_frame_pitch_m) + " m").c_str()
                                                   : "the length left",
                 frame_model_name(job.options.frame.model));
-    const PanelBatchSizer sizer = client ? dds_sizer(*client, *tracker, job.options.concept, job.safety_factor)
+    const PanelBatchSizer sizer = client ? dds_sizer(*client, *tracker, job.options.concept, job.safety_factor, {}, 1, speeds)
                                          : panel::batch_sizer(job.options.concept, job.safety_factor, threads);
     const SectionLoopResult result = size_sections(job.outline, job.loads, job.options, sizer, print_section);
     runs.push_back(to_json(request, translate::to_idl(result)));
@@ -131,7 +132,10 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
         // Within a study, one progress sample per section designed.
         auto progress = std::make_shared<dds::Writer<StudyProgressPubSubType>>(participant, dds::kStudyProgressTopic,
                                                                              dds::profile::kStateWriter);
-        return [tracker, client, call, progress](const SectionRequest& req, SectionDesign& rep) {
+        // How fast each panel sizer answers, learnt by every request's
+        // section loop for the next (dds_sizer): a slow worker gets its share.
+        auto speeds = std::make_shared<domain::WorkerSpeeds>();
+        return [tracker, client, call, progress, speeds](const SectionRequest& req, SectionDesign& rep) {
           const auto t0 = std::chrono::steady_clock::now();
           auto on_section = [&](const SectionResult& s) {
             if (req.header().study_id().empty()) return;
@@ -156,7 +160,7 @@ int run_serve(const dds::ParticipantOptions& popts, const dds::ServerOptions& so
           handle_request(
               req, rep,
               [&](PanelConcept concept, double safety_factor) {
-                return dds_sizer(*client, *tracker, concept, safety_factor, call);
+                return dds_sizer(*client, *tracker, concept, safety_factor, call, 1, speeds);
               },
               on_section);
         };

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace flexmdo::domain {
@@ -83,6 +84,107 @@ std::vector<std::size_t> PanelCosts::costliest_first(const std::vector<long>& pr
 void PanelCosts::remember(const std::vector<PanelSpec>& specs, const std::vector<SizedPanel>& sized) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (std::size_t i = 0; i < specs.size() && i < sized.size(); ++i) evaluations_[specs[i].id] = sized[i].design.evaluations;
+}
+
+WorkerSpeeds::WorkerSpeeds(double equal_within, double decay) : equal_within_(equal_within), decay_(decay) {
+  require_in_range("WorkerSpeeds", "equal_within", equal_within, 0.0, 0.999);
+  require_in_range("WorkerSpeeds", "decay", decay, 1e-3, 0.999);
+}
+
+void WorkerSpeeds::record(const std::string& worker, long predicted_cost, std::size_t panels, double wall_s) {
+  if (!(wall_s > 0) || predicted_cost <= 0 || !std::isfinite(wall_s)) return;  // nothing to learn from
+  std::lock_guard<std::mutex> lock(mutex_);
+  Estimate& e = by_worker_[worker];
+  e.cost = decay_ * e.cost + static_cast<double>(predicted_cost);
+  e.wall_s = decay_ * e.wall_s + wall_s;
+  e.total.units++;
+  e.total.panels += panels;
+  e.total.predicted_cost += predicted_cost;
+  e.total.wall_s += wall_s;
+}
+
+std::vector<double> WorkerSpeeds::relative(const std::vector<std::string>& workers) const {
+  std::vector<double> speed(workers.size(), -1);
+  double fastest = 0;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (std::size_t i = 0; i < workers.size(); ++i) {
+      const auto it = by_worker_.find(workers[i]);
+      if (it == by_worker_.end() || !(it->second.wall_s > 0)) continue;
+      speed[i] = it->second.cost / it->second.wall_s;
+      fastest = std::max(fastest, speed[i]);
+    }
+  }
+  bool alike = true;
+  for (double& v : speed) {
+    v = v < 0 || !(fastest > 0) ? 1.0 : v / fastest;  // not heard from yet: as the fastest
+    alike = alike && v >= 1 - equal_within_;
+  }
+  if (alike) std::fill(speed.begin(), speed.end(), 1.0);
+  return speed;
+}
+
+std::vector<std::vector<std::size_t>> WorkerSpeeds::split(const std::vector<long>& predicted,
+                                                          const std::vector<std::string>& workers, std::size_t units) {
+  if (units == 0) throw InvalidInput("WorkerSpeeds::split: no unit to split into");
+  std::vector<double> speed(units, 1.0);
+  const std::size_t own = std::min(units, workers.size());
+  const std::vector<double> rel = relative(workers);
+  for (std::size_t u = 0; u < own; ++u) speed[u] = rel[u];
+  std::vector<std::vector<std::size_t>> out = split_by_speed(predicted, speed);
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (std::size_t u = 0; u < own; ++u) {
+    Starved& st = starved_[workers[u]];
+    if (!out[u].empty()) {
+      st = Starved{};
+      continue;
+    }
+    if (++st.batches < st.interval) continue;
+    // The probe: the cheapest panel of the largest unit that keeps one.
+    std::size_t from = units;
+    for (std::size_t v = 0; v < units; ++v) {
+      if (out[v].size() >= 2 && (from == units || out[v].size() > out[from].size())) from = v;
+    }
+    if (from == units) continue;  // a batch too small to spare a panel
+    out[u].push_back(out[from].back());  // units are costliest first: the last is the cheapest
+    out[from].pop_back();
+    st.batches = 0;
+    st.interval = std::min(2 * st.interval, kLastProbe);
+  }
+  return out;
+}
+
+WorkerSpeeds::Tally WorkerSpeeds::tally(const std::string& worker) const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto it = by_worker_.find(worker);
+  return it == by_worker_.end() ? Tally{} : it->second.total;
+}
+
+std::vector<std::vector<std::size_t>> split_by_speed(const std::vector<long>& predicted, const std::vector<double>& speeds) {
+  if (speeds.empty()) throw InvalidInput("split_by_speed: no unit to split into");
+  for (std::size_t u = 0; u < speeds.size(); ++u) {
+    if (!(speeds[u] > 0) || !std::isfinite(speeds[u])) {
+      throw InvalidInput("split_by_speed: speed " + std::to_string(u) + " is " + std::to_string(speeds[u]) +
+                         "; it must be > 0");
+    }
+  }
+  std::vector<std::vector<std::size_t>> units(speeds.size());
+  std::vector<double> load(speeds.size(), 0.0);
+  for (std::size_t i : PanelCosts::costliest_first(predicted)) {
+    const double cost = static_cast<double>(std::max(1L, predicted[i]));
+    std::size_t pick = 0;
+    double soonest = std::numeric_limits<double>::infinity();
+    for (std::size_t u = 0; u < speeds.size(); ++u) {
+      const double done = (load[u] + cost) / speeds[u];
+      if (done < soonest) {
+        soonest = done;
+        pick = u;
+      }
+    }
+    units[pick].push_back(i);
+    load[pick] += cost;
+  }
+  return units;
 }
 
 }  // namespace flexmdo::domain

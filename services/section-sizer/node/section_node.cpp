@@ -7,6 +7,7 @@
 #include "flexmdo/translate/section.hpp"
 #include "panel_io.hpp"
 
+#include <chrono>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -197,38 +198,45 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source) 
 }
 
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
-                          dds::CallOptions call, int min_chunks) {
+                          dds::CallOptions call, int min_chunks, std::shared_ptr<domain::WorkerSpeeds> speeds) {
   // What each panel id took when last sized (domain::PanelCosts) balances
-  // the units of a batch. Only which worker sizes a panel changes, never a
-  // design.
+  // the units of a batch, and how fast each worker has answered so far
+  // (domain::WorkerSpeeds) weighs their shares. Only which worker sizes a
+  // panel changes, never a design.
   auto costs = std::make_shared<domain::PanelCosts>();
-  return [&client, &tracker, concept, safety_factor, call, min_chunks, costs](const std::vector<domain::PanelSpec>& specs) {
+  if (!speeds) speeds = std::make_shared<domain::WorkerSpeeds>();
+  return [&client, &tracker, concept, safety_factor, call, min_chunks, costs,
+          speeds](const std::vector<domain::PanelSpec>& specs) {
+    if (specs.empty()) return std::vector<SizedPanel>{};
+    std::vector<std::string> workers;  // the live ones, each the first choice of one unit
+    for (const auto& w : tracker.live("panel-sizer")) workers.push_back(w.instance_id());
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
-    // One unit per live worker (at least min_chunks), each a share of the
-    // batch's predicted cost: the costliest panel first to the unit with
-    // the least so far (longest processing time first); a panel not sized
-    // before counts as the costliest known. Every unit is one round trip,
-    // which costs the section sizer 0.3 ms of CPU on the cores the workers
-    // share (docs/section.md): four units a worker, the last ones handed
-    // out as workers freed up, took 7 to 9 % longer on two workers.
+    // One unit per live worker (at least min_chunks), worker u's a share of
+    // the batch's predicted cost by its speed (all alike: equal shares): the
+    // costliest panel first to the unit that would finish it soonest, and
+    // now and then a panel to a worker too slow for a share, to measure it
+    // again (domain::WorkerSpeeds::split); a panel not sized before counts
+    // as the costliest known. Every unit is one round trip, which costs the
+    // section sizer 0.3 ms of CPU on the cores the workers share
+    // (docs/section.md): four units a worker, the last ones handed out as
+    // workers freed up, took 7 to 9 % longer on two workers.
     const std::size_t units = std::min(
-        specs.size(), std::max<std::size_t>(kUnitsPerWorker * live_workers(), static_cast<std::size_t>(min_chunks)));
+        specs.size(), std::max<std::size_t>(kUnitsPerWorker * std::max<std::size_t>(1, workers.size()),
+                                            static_cast<std::size_t>(min_chunks)));
     std::vector<std::size_t> order(specs.size());  // the units' panels, unit by unit
     std::vector<std::pair<std::size_t, std::size_t>> ranges;  // each unit's positions in `order`
+    std::vector<long> unit_cost;                               // each unit's predicted cost
     {
       const std::vector<long> predicted = costs->predict(specs);
-      const std::vector<std::size_t> by_cost = domain::PanelCosts::costliest_first(predicted);
-      std::vector<std::vector<std::size_t>> members(units);
-      std::vector<long> load(units, 0);
-      for (std::size_t i : by_cost) {
-        const std::size_t u = static_cast<std::size_t>(std::min_element(load.begin(), load.end()) - load.begin());
-        members[u].push_back(i);
-        load[u] += predicted[i];
-      }
       std::size_t at = 0;
-      for (const auto& m : members) {
+      for (const auto& m : speeds->split(predicted, workers, units)) {
         ranges.emplace_back(at, at + m.size());
-        for (std::size_t i : m) order[at++] = i;
+        long c = 0;
+        for (std::size_t i : m) {
+          order[at++] = i;
+          c += std::max(1L, predicted[i]);
+        }
+        unit_cost.push_back(c);
       }
     }
     std::vector<SizedPanel> out(specs.size());
@@ -261,17 +269,27 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
     // computing, one queued behind it so no worker waits for a round trip);
     // the client gives each new unit to the worker with the fewest in flight.
     std::vector<std::pair<std::size_t, std::future<flexmdo::PanelBatchReply>>> pending;
+    std::vector<std::chrono::steady_clock::time_point> sent(units);
     std::size_t next = 0;
     while (next < units || !pending.empty()) {
       const std::size_t limit = kInFlightPerWorker * live_workers();
       while (next < units && pending.size() < limit) {
+        if (ranges[next].first == ranges[next].second) {  // a worker too slow to get any of this batch
+          ++next;
+          continue;
+        }
         flexmdo::PanelBatchRequest r;
         r.safety_factor(safety_factor);
         for (std::size_t j = ranges[next].first; j < ranges[next].second; ++j) {
           r.panels().push_back(translate::to_idl(specs[order[j]], concept));
         }
-        pending.emplace_back(next++, client.call_async(std::move(r), call));
+        dds::CallOptions o = call;
+        if (next < workers.size()) o.preferred_instance = workers[next];
+        sent[next] = std::chrono::steady_clock::now();
+        pending.emplace_back(next, client.call_async(std::move(r), o));
+        ++next;
       }
+      if (pending.empty()) continue;
       // The first unit to finish, whichever it is: woken when a call ends
       // (a poll every 200 us took a core's share from the two workers).
       auto done = pending.end();
@@ -286,6 +304,8 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       const flexmdo::PanelBatchReply rep = done->second.get();
       pending.erase(done);
       take(c, rep);
+      speeds->record(rep.header().sender_instance(), unit_cost[c], ranges[c].second - ranges[c].first,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - sent[c]).count());
     }
     costs->remember(specs, out);
     return out;

@@ -11,6 +11,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <memory>
+
 #include "flexmdo/dds/request_reply.hpp"
 
 #include "loadsPubSubTypes.h"
@@ -49,15 +51,20 @@ LoadTable load_table_of(const flexmdo::LoadSet& set, const std::string& source);
 using PanelClient = dds::RequestClient<flexmdo::PanelBatchRequestPubSubType, flexmdo::PanelBatchReplyPubSubType>;
 
 /// Sizes panel batches over DDS: splits each batch into units
-/// (kUnitsPerWorker per live panel-sizer worker, at least `min_chunks`) of
-/// equal predicted cost (what each panel id took when last sized) and hands
-/// them out as workers free up, at most kInFlightPerWorker per live worker
-/// at a time. Throws naming the worker's answer when a worker reports an
-/// error, and ServiceUnavailable when none answers within the call options.
+/// (kUnitsPerWorker per live panel-sizer worker, at least `min_chunks`),
+/// one for each live worker with a share of the batch's predicted cost
+/// (what each panel id took when last sized) by that worker's speed so far
+/// (`speeds`, domain::split_by_speed; equal while the workers are alike),
+/// and hands them out, at most kInFlightPerWorker per live worker at a
+/// time. `speeds` is shared by every sizer of a process so that what one
+/// section loop learnt serves the next; null: this sizer's own. Throws
+/// naming the worker's answer when a worker reports an error, and
+/// ServiceUnavailable when none answers within the call options.
 inline constexpr std::size_t kUnitsPerWorker = 1;
 inline constexpr std::size_t kInFlightPerWorker = 2;
 PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, PanelConcept concept, double safety_factor,
-                          dds::CallOptions call = {}, int min_chunks = 1);
+                          dds::CallOptions call = {}, int min_chunks = 1,
+                          std::shared_ptr<domain::WorkerSpeeds> speeds = nullptr);
 
 
 /// The one handler of a SectionRequest, for `flexmdo-section-sizer serve`

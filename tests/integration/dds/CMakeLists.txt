@@ -10,6 +10,7 @@ foreach(case
     LargeSample.EightMegabytesArriveIntactOverUdp
     LargeSample.EightMegabyteRequestAndReplyRoundTrip
     Workers.FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce
+    Workers.APreferredWorkerIsAskedWhileItIsLiveAndAnotherWhenItIsGone
     Workers.AWorkerOfConcurrentRequestsComputesThemAtOnce
     Absent.RequestToServiceNotRunningFailsWithinTimeoutNamingIt
     Malformed.BadRequestsAreAnsweredWithErrorsAndServingGoesOn)

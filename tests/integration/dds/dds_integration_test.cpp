@@ -309,6 +309,37 @@ TEST(Workers, FiveHundredRequestsOverTwoWorkersAreEachAnsweredOnce) {
   EXPECT_EQ(stats.failed_calls, 0u);
 }
 
+TEST(Workers, APreferredWorkerIsAskedWhileItIsLiveAndAnotherWhenItIsGone) {
+  TwoWorkers w;
+  ASSERT_TRUE(w.ready()) << w.a.output() << w.b.output();
+  const std::string a = instance_of(w.a), b = instance_of(w.b);
+  ASSERT_FALSE(a.empty());
+  ASSERT_FALSE(b.empty());
+  auto call = [&](const std::string& preferred) {
+    dds::CallOptions o;
+    o.timeout_s = 20;
+    o.preferred_instance = preferred;
+    EchoRequest req;
+    req.payload({1.0});
+    const EchoReply rep = w.client.echo.call(req, o);
+    EXPECT_EQ(rep.status().code(), REPLY_OK);
+    return rep.header().sender_instance();
+  };
+  // Each preferred worker answers every one of its calls, even with the
+  // other one idle (without a preference they take turns).
+  for (int i = 0; i < 20; ++i) {
+    ASSERT_EQ(call(i % 3 == 0 ? a : b), i % 3 == 0 ? a : b) << "call " << i;
+  }
+  // A worker nobody has heard of: the live ones as usual.
+  const std::string other = call("no-such-worker");
+  EXPECT_TRUE(other == a || other == b) << other;
+  // The preferred one gone: the other answers.
+  EXPECT_EQ(w.b.stop(), 0);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(call(b), a) << "call " << i << " after " << b << " stopped";
+  EXPECT_EQ(w.a.stop(), 0);
+  EXPECT_EQ(served_of(w.a), 20u / 3 + 1 + 5 + (other == a ? 1u : 0u)) << w.a.output();
+}
+
 TEST(Workers, WorkerKilledMidRequestIsReplacedByAnother) {
   ChildProcess a({bin("flexmdo-echo"), "serve", "--lease-s", "1"});
   ChildProcess b({bin("flexmdo-echo"), "serve", "--lease-s", "1"});

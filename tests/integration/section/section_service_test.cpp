@@ -3,7 +3,8 @@
 // requests are answered with an error naming the case and station, and the
 // service goes on; with no panel sizer the request fails in bounded time
 // naming the missing service; a short request sent beside a long one is
-// answered first (requests are sized at once). Then the paper's example through the
+// answered first (requests are sized at once); a slow panel worker beside
+// a fast one gets its share of each batch by its speed, not half. Then the paper's example through the
 // executables (flexmdo-loads analyze, flexmdo-section-sizer size), with the
 // trends of the paper's Table 3 checked and the numbers printed side by side.
 #include "flexmdo/panel/batch.hpp"
@@ -22,6 +23,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <map>
 
 namespace flexmdo {
 namespace {
@@ -190,6 +192,65 @@ void short_request_beside_a_long_one(const ShortAndLong& jobs, const std::string
               long_reply.wall_time_s(), long_reply.sections().size(), short_reply.wall_time_s());
   EXPECT_EQ(sizer.stop(), 0) << sizer.output();
   EXPECT_EQ(panels.stop(), 0);
+}
+
+/// Two panel sizers of unequal speed: one on a core of its own, one at nice
+/// 10 on a core shared with a busy process (about a tenth of that core).
+/// The section loop's DDS sizer learns their speeds from its round trips
+/// (domain::WorkerSpeeds) and gives the slow one its share of each batch,
+/// not half; the designs are the in-process ones exactly, whoever sized them.
+TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
+  ASSERT_GE(std::thread::hardware_concurrency(), 2u) << "the test pins the two workers to cores 0 and 1";
+  std::map<std::string, std::string> tool;  // name -> path (util-linux, coreutils, dash: in every Debian)
+  for (const std::string name : {"taskset", "nice", "sh"}) {
+    for (const std::string dir : {"/usr/bin/", "/bin/"}) {
+      if (tool[name].empty() && std::filesystem::exists(dir + name)) tool[name] = dir + name;
+    }
+    ASSERT_FALSE(tool[name].empty()) << name << " is missing (util-linux, coreutils and dash are in every Debian)";
+  }
+  testing::ChildProcess hog({tool["taskset"], "-c", "1", tool["sh"], "-c", "while :; do :; done"});
+  const std::string panel_sizer = std::filesystem::absolute(testing::bin("flexmdo-panel-sizer")).string();
+  testing::ChildProcess fast({tool["taskset"], "-c", "0", panel_sizer, "serve"});
+  testing::ChildProcess slow({tool["taskset"], "-c", "1", tool["nice"], "-n", "10", panel_sizer, "serve"});
+  ASSERT_TRUE(fast.wait_for_output("serving as", 30)) << fast.output();
+  ASSERT_TRUE(slow.wait_for_output("serving as", 60)) << slow.output();
+  dds::Participant participant;
+  dds::StatusTracker tracker(participant);
+  section::PanelClient client(participant, dds::service_topics("panel-sizer"),
+                              dds::make_identity("test", "section_service_test"), tracker);
+  ASSERT_TRUE(tracker.wait_for("panel-sizer", 2, 30));
+  std::string fast_id, slow_id;
+  for (const auto& s : tracker.live("panel-sizer")) {
+    if (s.pid() == fast.pid()) fast_id = s.instance_id();
+    if (s.pid() == slow.pid()) slow_id = s.instance_id();
+  }
+  ASSERT_FALSE(fast_id.empty());
+  ASSERT_FALSE(slow_id.empty());
+  const section::SectionJob job = example_job();
+  dds::CallOptions call;
+  call.timeout_s = 120;
+  auto speeds = std::make_shared<domain::WorkerSpeeds>();
+  const section::SectionLoopResult remote = section::size_sections(
+      job.outline, job.loads, job.options,
+      section::dds_sizer(client, tracker, job.options.concept, job.safety_factor, call, 1, speeds));
+  const section::SectionLoopResult local = section::size_sections(
+      job.outline, job.loads, job.options, panel::batch_sizer(job.options.concept, job.safety_factor, 1));
+  ASSERT_TRUE(remote.feasible) << remote.message;
+  ASSERT_EQ(remote.sections.size(), local.sections.size());
+  for (std::size_t i = 0; i < local.sections.size(); ++i) {
+    EXPECT_EQ(remote.sections[i].frame_pitch_m, local.sections[i].frame_pitch_m) << "section " << i + 1;
+    EXPECT_EQ(remote.sections[i].mass_kg, local.sections[i].mass_kg) << "section " << i + 1;
+  }
+  EXPECT_EQ(remote.total_mass_kg, local.total_mass_kg);
+  const auto f = speeds->tally(fast_id), s = speeds->tally(slow_id);
+  const std::vector<double> relative = speeds->relative({fast_id, slow_id});
+  std::printf("fast worker: %zu panels in %zu units, %.3f s; slow worker: %zu panels in %zu units, %.3f s; "
+              "speed of the slow one over the fast one %.3f\n",
+              f.panels, f.units, f.wall_s, s.panels, s.units, s.wall_s, relative[1]);
+  EXPECT_EQ(static_cast<long>(f.panels + s.panels), remote.panels_sized);
+  EXPECT_LT(relative[1], 0.85) << "the slow worker was not found slower";
+  EXPECT_LT(static_cast<double>(s.panels), 0.35 * static_cast<double>(remote.panels_sized))
+      << "an equal split would give it about half";
 }
 
 TEST(SectionService, ConcurrentRequestsDoNotQueueBehindEachOther) {

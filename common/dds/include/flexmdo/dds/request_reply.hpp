@@ -78,6 +78,10 @@ struct CallOptions {
   /// stalled, the request goes to another worker [s], > 0. Workers send
   /// progress every ServerOptions::progress_period_s (default 1 s).
   double stall_s = 10.0;
+  /// A worker instance to send to first, when it is live and has not
+  /// stalled this call (empty: the live worker with the fewest calls in
+  /// flight). Resends choose as usual.
+  std::string preferred_instance;
 };
 
 void validate(const CallOptions& options);
@@ -211,6 +215,13 @@ class RequestClient {
   // one not tried yet for this request. Empty when none is live.
   std::string pick_worker_locked(const Pending& p) {
     const auto live = tracker_.live(topics_.service_kind);
+    const std::string& preferred = p.options.preferred_instance;
+    if (!preferred.empty() && p.tried.count(preferred) == 0 && p.stalled.count(preferred) == 0 &&
+        suspects_.count(preferred) == 0) {
+      for (const auto& s : live) {
+        if (s.instance_id() == preferred) return preferred;
+      }
+    }
     std::string best;
     std::tuple<bool, bool, bool, int, unsigned, std::size_t> best_key{true, true, true, 0, 0, 0};
     for (std::size_t i = 0; i < live.size(); ++i) {

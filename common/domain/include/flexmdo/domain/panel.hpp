@@ -124,4 +124,66 @@ class PanelCosts {
   std::map<std::string, long> evaluations_;
 };
 
+/// How fast each worker has turned predicted panel cost (PanelCosts' units)
+/// into answers, from the units it answered: the sum of their predicted
+/// costs over the sum of their round trips, each older unit weighing
+/// `decay` times the one after it. Workers of unequal speed (cores, clock,
+/// load) then get shares of a batch by that speed (split_by_speed), so a
+/// slow one does not hold every batch up. Only who sizes a panel follows
+/// from it, never a design. Thread-safe.
+class WorkerSpeeds {
+ public:
+  /// `equal_within`: speeds this close to the fastest, relative, all count
+  /// as equal (a host's identical workers differ by noise), in [0, 1).
+  /// `decay` in (0, 1).
+  explicit WorkerSpeeds(double equal_within = 0.15, double decay = 0.9);
+  /// `worker` answered a unit of `panels` panels and `predicted_cost`
+  /// `wall_s` after it was sent.
+  void record(const std::string& worker, long predicted_cost, std::size_t panels, double wall_s);
+  /// Each worker's speed over the fastest one's (1 for the fastest); a
+  /// worker not heard from yet counts as the fastest; all 1 when every
+  /// speed is within equal_within of the fastest.
+  std::vector<double> relative(const std::vector<std::string>& workers) const;
+
+  /// The positions of a batch in `units` units (>= 1), unit u < workers.size()
+  /// worker u's: split_by_speed on the workers' relative speeds (1 for the
+  /// units beyond them). A worker left without a panel for a number of
+  /// batches in a row gets the cheapest panel of the batch's largest unit,
+  /// so that one found slow once (a cold start, a busy spell) is measured
+  /// again: after kFirstProbe batches, then twice as many after each probe
+  /// that finds it still too slow for a share, up to kLastProbe.
+  std::vector<std::vector<std::size_t>> split(const std::vector<long>& predicted, const std::vector<std::string>& workers,
+                                              std::size_t units);
+  static constexpr int kFirstProbe = 8, kLastProbe = 256;
+
+  /// What a worker has answered in all (not decayed), for tests and logs.
+  struct Tally {
+    std::size_t units = 0, panels = 0;
+    long predicted_cost = 0;
+    double wall_s = 0;
+  };
+  Tally tally(const std::string& worker) const;
+
+ private:
+  struct Estimate {
+    double cost = 0, wall_s = 0;  // decayed sums
+    Tally total;
+  };
+  struct Starved {
+    int batches = 0;                // in a row without a panel
+    int interval = kFirstProbe;     // batches until the next probe
+  };
+  double equal_within_, decay_;
+  mutable std::mutex mutex_;
+  std::map<std::string, Estimate> by_worker_;
+  std::map<std::string, Starved> starved_;
+};
+
+/// The positions of a batch in one unit per speed: the costliest first,
+/// each to the unit that would finish it soonest, (load + cost) / speed
+/// (ties to the lower unit). With equal speeds this is longest processing
+/// time first. A unit may be left empty (a worker so slow that the others
+/// finish its share sooner). `speeds` > 0.
+std::vector<std::vector<std::size_t>> split_by_speed(const std::vector<long>& predicted, const std::vector<double>& speeds);
+
 }  // namespace flexmdo::domain
