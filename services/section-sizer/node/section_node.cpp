@@ -267,7 +267,9 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
     };
     // At most kInFlightPerWorker units per live worker are out at once (one
     // computing, one queued behind it so no worker waits for a round trip);
-    // the client gives each new unit to the worker with the fewest in flight.
+    // each unit goes first to the worker whose share it is (the client
+    // resends one that worker does not take to the one with the fewest in
+    // flight).
     std::vector<std::pair<std::size_t, std::future<flexmdo::PanelBatchReply>>> pending;
     std::vector<std::chrono::steady_clock::time_point> sent(units);
     std::size_t next = 0;
@@ -304,8 +306,14 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       const flexmdo::PanelBatchReply rep = done->second.get();
       pending.erase(done);
       take(c, rep);
-      speeds->record(rep.header().sender_instance(), unit_cost[c], ranges[c].second - ranges[c].first,
-                     std::chrono::duration<double>(std::chrono::steady_clock::now() - sent[c]).count());
+      // A unit answered by another worker than its own (resent: its own was
+      // lost or stalled) took the resend's delay too: it says nothing of
+      // either worker's speed.
+      const std::string& by = rep.header().sender_instance();
+      if (c >= workers.size() || by == workers[c]) {
+        speeds->record(by, unit_cost[c], ranges[c].second - ranges[c].first,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - sent[c]).count());
+      }
     }
     costs->remember(specs, out);
     return out;
