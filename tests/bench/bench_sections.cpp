@@ -22,6 +22,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <sched.h>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -35,8 +36,8 @@ int main(int argc, char** argv) {
   const char* usage =
       "usage: flexmdo-bench-sections [--concept sandwich|stiffened] [--frame none|shanley] [--layouts LIST] [--repeat N]\n"
       "  --layouts: comma-separated, of local (in-process, 2 threads), localN (in-process, N threads)\n"
-      "             and WxT (W DDS workers of T threads each); WxTslow: the last worker on core 1 beside\n"
-      "             a busy process (half a core; the others on core 0), WxTslow-equal: the same with equal shares\n"
+      "             and WxT (W DDS workers of T threads each); WxTslow: the last worker on a core shared\n"
+      "             with a busy process (half a core; the others on a core of their own), WxTslow-equal: the same with equal shares\n"
       "             of each batch instead of shares by the workers' speeds;\n"
       "             'vs local' is against the latest in-process run on 2 threads (the first run without one);\n"
       "             '+ms/batch' against the latest in-process run on as many threads as the layout has in all\n"
@@ -125,17 +126,30 @@ int main(int argc, char** argv) {
       if (workers == 0) {
         sizer = panel::batch_sizer(o.concept, c.safety_factor, worker_threads);
       } else {
+        // The slow layouts' two cores: the first two this process may run on.
+        std::vector<std::string> core;
+        cpu_set_t allowed;
+        CPU_ZERO(&allowed);
+        if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) {
+          for (int k = 0; k < CPU_SETSIZE && core.size() < 2; ++k) {
+            if (CPU_ISSET(k, &allowed)) core.push_back(std::to_string(k));
+          }
+        }
+        if (layout.slow && core.size() < 2) {
+          std::fprintf(stderr, "flexmdo-bench-sections: the slow layouts need two cores to pin to\n");
+          return 1;
+        }
         if (layout.slow) {
           procs.push_back(std::make_unique<testing::ChildProcess>(
-              std::vector<std::string>{"/usr/bin/taskset", "-c", "1", "/bin/sh", "-c", "while :; do :; done"}));
+              std::vector<std::string>{"/usr/bin/taskset", "-c", core[1], "/bin/sh", "-c", "while :; do :; done"}));
         }
         const std::string panel_sizer = std::filesystem::absolute(testing::bin("flexmdo-panel-sizer")).string();
         for (int w = 0; w < workers; ++w) {
           std::vector<std::string> command{panel_sizer, "serve", "--threads", std::to_string(worker_threads)};
           if (layout.slow && w + 1 == workers) {
-            command.insert(command.begin(), {"/usr/bin/taskset", "-c", "1"});
+            command.insert(command.begin(), {"/usr/bin/taskset", "-c", core[1]});
           } else if (layout.slow) {
-            command.insert(command.begin(), {"/usr/bin/taskset", "-c", "0"});
+            command.insert(command.begin(), {"/usr/bin/taskset", "-c", core[0]});
           }
           procs.push_back(std::make_unique<testing::ChildProcess>(command));
           if (!procs.back()->wait_for_output("serving as", 60)) {

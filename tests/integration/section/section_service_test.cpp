@@ -16,6 +16,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
 #include <thread>
 
 #include <chrono>
@@ -195,12 +197,20 @@ void short_request_beside_a_long_one(const ShortAndLong& jobs, const std::string
 }
 
 /// Two panel sizers of unequal speed: one on a core of its own, one at nice
-/// 10 on a core shared with a busy process (about a tenth of that core).
+/// 10 on another core shared with a busy process (about a tenth of that core).
 /// The section loop's DDS sizer learns their speeds from its round trips
 /// (domain::WorkerSpeeds) and gives the slow one its share of each batch,
 /// not half; the designs are the in-process ones exactly, whoever sized them.
 TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
-  ASSERT_GE(std::thread::hardware_concurrency(), 2u) << "the test pins the two workers to cores 0 and 1";
+  // Two of the cores this process may run on (a container may allow others than 0 and 1).
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
+  std::vector<std::string> core;
+  for (int c = 0; c < CPU_SETSIZE && core.size() < 2; ++c) {
+    if (CPU_ISSET(c, &allowed)) core.push_back(std::to_string(c));
+  }
+  ASSERT_EQ(core.size(), 2u) << "the test pins the two workers to two cores of their own";
   std::map<std::string, std::string> tool;  // name -> path (util-linux, coreutils, dash: in every Debian)
   for (const std::string name : {"taskset", "nice", "sh"}) {
     for (const std::string dir : {"/usr/bin/", "/bin/"}) {
@@ -208,10 +218,10 @@ TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
     }
     ASSERT_FALSE(tool[name].empty()) << name << " is missing (util-linux, coreutils and dash are in every Debian)";
   }
-  testing::ChildProcess hog({tool["taskset"], "-c", "1", tool["sh"], "-c", "while :; do :; done"});
+  testing::ChildProcess hog({tool["taskset"], "-c", core[1], tool["sh"], "-c", "while :; do :; done"});
   const std::string panel_sizer = std::filesystem::absolute(testing::bin("flexmdo-panel-sizer")).string();
-  testing::ChildProcess fast({tool["taskset"], "-c", "0", panel_sizer, "serve"});
-  testing::ChildProcess slow({tool["taskset"], "-c", "1", tool["nice"], "-n", "10", panel_sizer, "serve"});
+  testing::ChildProcess fast({tool["taskset"], "-c", core[0], panel_sizer, "serve"});
+  testing::ChildProcess slow({tool["taskset"], "-c", core[1], tool["nice"], "-n", "10", panel_sizer, "serve"});
   ASSERT_TRUE(fast.wait_for_output("serving as", 30)) << fast.output();
   ASSERT_TRUE(slow.wait_for_output("serving as", 60)) << slow.output();
   dds::Participant participant;
