@@ -29,8 +29,9 @@
 
 using namespace flexmdo;
 
-int main(int argc, char** argv) {
-  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
+namespace {
+
+int run(int argc, char** argv) {
   std::string only, frame, layouts = "local,1x1,2x1,1x2";
   int repeat = 1;
   const char* usage =
@@ -141,7 +142,8 @@ int main(int argc, char** argv) {
         }
         if (layout.slow) {
           procs.push_back(std::make_unique<testing::ChildProcess>(
-              std::vector<std::string>{"/usr/bin/taskset", "-c", core[1], "/bin/sh", "-c", "while :; do :; done"}));
+              std::vector<std::string>{"/usr/bin/taskset", "-c", core[1], "/usr/bin/timeout", "900", "/bin/sh", "-c",
+                                       "while :; do :; done"}));  // ends by itself should this run not stop it
         }
         const std::string panel_sizer = std::filesystem::absolute(testing::bin("flexmdo-panel-sizer")).string();
         for (int w = 0; w < workers; ++w) {
@@ -243,4 +245,18 @@ int main(int argc, char** argv) {
   std::ofstream(std::string(FLEXMDO_BENCH_DIR) + "/sections.json") << nlohmann::json{{"runs", results}}.dump(1) << "\n";
   std::printf("\nwrote %s/sections.json\n", FLEXMDO_BENCH_DIR);
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  flexmdo::keep_freed_memory();  // as every service (flexmdo/util/memory.hpp)
+  // Caught here so that the workers and the busy process this run started
+  // are stopped (their owners destroyed) whatever went wrong.
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "flexmdo-bench-sections: %s\n", e.what());
+    return 1;
+  }
 }

@@ -124,6 +124,17 @@ std::vector<double> WorkerSpeeds::relative(const std::vector<std::string>& worke
   return speed;
 }
 
+std::vector<std::string> WorkerSpeeds::fastest_first(const std::vector<std::string>& workers) const {
+  const std::vector<double> speed = relative(workers);
+  std::vector<std::size_t> order(workers.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return speed[a] > speed[b]; });
+  std::vector<std::string> out;
+  out.reserve(workers.size());
+  for (std::size_t i : order) out.push_back(workers[i]);
+  return out;
+}
+
 std::vector<std::vector<std::size_t>> WorkerSpeeds::split(const std::vector<long>& predicted,
                                                           const std::vector<std::string>& workers, std::size_t units) {
   if (units == 0) throw InvalidInput("WorkerSpeeds::split: no unit to split into");

@@ -142,6 +142,14 @@ TEST(WorkerSpeedsMemory, LearnsEachWorkersSpeedAndTreatsAlikeOnesAsEqual) {
   EXPECT_EQ(t.predicted_cost, 6500);
   EXPECT_NEAR(t.wall_s, 5 * 0.010 + 60 * 0.080, 1e-12);
   EXPECT_EQ(speeds.tally("nobody").units, 0u);
+  // The fastest first; alike ones keep their order.
+  EXPECT_EQ(speeds.fastest_first({"b", "new", "a"}), (std::vector<std::string>{"b", "new", "a"}));
+  WorkerSpeeds three;
+  three.record("slow", 100, 4, 0.04);
+  three.record("fast", 100, 4, 0.01);
+  three.record("mid", 100, 4, 0.02);
+  EXPECT_EQ(three.fastest_first({"slow", "mid", "fast", "unheard"}),
+            (std::vector<std::string>{"fast", "unheard", "mid", "slow"}));
   EXPECT_THROW(WorkerSpeeds(1.0), InvalidInput);
   EXPECT_THROW(WorkerSpeeds(0.1, 1.0), InvalidInput);
 }

@@ -212,13 +212,14 @@ TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
   }
   ASSERT_EQ(core.size(), 2u) << "the test pins the two workers to two cores of their own";
   std::map<std::string, std::string> tool;  // name -> path (util-linux, coreutils, dash: in every Debian)
-  for (const std::string name : {"taskset", "nice", "sh"}) {
+  for (const std::string name : {"taskset", "nice", "sh", "timeout"}) {
     for (const std::string dir : {"/usr/bin/", "/bin/"}) {
       if (tool[name].empty() && std::filesystem::exists(dir + name)) tool[name] = dir + name;
     }
     ASSERT_FALSE(tool[name].empty()) << name << " is missing (util-linux, coreutils and dash are in every Debian)";
   }
-  testing::ChildProcess hog({tool["taskset"], "-c", core[1], tool["sh"], "-c", "while :; do :; done"});
+  // It ends by itself should this test not stop it.
+  testing::ChildProcess hog({tool["taskset"], "-c", core[1], tool["timeout"], "120", tool["sh"], "-c", "while :; do :; done"});
   const std::string panel_sizer = std::filesystem::absolute(testing::bin("flexmdo-panel-sizer")).string();
   testing::ChildProcess fast({tool["taskset"], "-c", core[0], panel_sizer, "serve"});
   testing::ChildProcess slow({tool["taskset"], "-c", core[1], tool["nice"], "-n", "10", panel_sizer, "serve"});

@@ -144,6 +144,9 @@ class WorkerSpeeds {
   /// worker not heard from yet counts as the fastest; all 1 when every
   /// speed is within equal_within of the fastest.
   std::vector<double> relative(const std::vector<std::string>& workers) const;
+  /// The same workers, the fastest first (relative; alike ones in their
+  /// given order): a batch of fewer panels than workers goes to the fastest.
+  std::vector<std::string> fastest_first(const std::vector<std::string>& workers) const;
 
   /// The positions of a batch in `units` units (>= 1), unit u < workers.size()
   /// worker u's: split_by_speed on the workers' relative speeds (1 for the
