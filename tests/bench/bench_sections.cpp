@@ -3,7 +3,7 @@
 // 2 flexmdo-panel-sizer workers of 1 thread and by 1 worker of 2 threads
 // over DDS (started here, loopback only).
 // Prints wall time, panels sized, DDS round trips, the DDS overhead ratio
-// and, for a layout on 2 cores, what each batch costs beyond in-process;
+// and what each batch costs beyond the in-process run on as many threads;
 // writes build/bench/sections.json. Not a test.
 //   flexmdo-bench-sections [--concept sandwich|stiffened] [--frame none|shanley]
 //                          [--layouts local,1x1,2x1,1x2] [--repeat N]
@@ -22,7 +22,6 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <sched.h>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -66,9 +65,9 @@ int run(int argc, char** argv) {
     return 2;
   }
   // A way to size the panels: in-process (no workers) or over DDS; with
-  // `slow`, the last worker on core 1 beside a busy process (half that
-  // core; the others on core 0), its batches' shares by the workers' speeds
-  // (the default) or, with `equal`, halves as before.
+  // `slow`, the last worker on a core shared with a busy process (half that
+  // core; the others on a core of their own), its batches' shares by the
+  // workers' speeds (the default) or, with `equal`, halves as before.
   struct Layout {
     int workers = 0, threads = 2;
     bool slow = false, equal = false;
@@ -128,14 +127,7 @@ int run(int argc, char** argv) {
         sizer = panel::batch_sizer(o.concept, c.safety_factor, worker_threads);
       } else {
         // The slow layouts' two cores: the first two this process may run on.
-        std::vector<std::string> core;
-        cpu_set_t allowed;
-        CPU_ZERO(&allowed);
-        if (sched_getaffinity(0, sizeof allowed, &allowed) == 0) {
-          for (int k = 0; k < CPU_SETSIZE && core.size() < 2; ++k) {
-            if (CPU_ISSET(k, &allowed)) core.push_back(std::to_string(k));
-          }
-        }
+        const std::vector<std::string> core = testing::allowed_cores();
         if (layout.slow && core.size() < 2) {
           std::fprintf(stderr, "flexmdo-bench-sections: the slow layouts need two cores to pin to\n");
           return 1;

@@ -61,6 +61,10 @@ class ChildProcess {
   std::thread reader_;
 };
 
+/// The CPUs this process may run on (sched_getaffinity), in increasing
+/// order, as taskset takes them; empty when unreadable.
+std::vector<std::string> allowed_cores();
+
 /// User + system CPU seconds a running process has used so far (/proc/PID/stat); -1 when unreadable.
 double cpu_seconds(pid_t pid);
 /// Peak resident memory of a running process so far (VmHWM of /proc/PID/status) [MiB]; -1 when unreadable.

@@ -103,6 +103,14 @@ void WorkerSpeeds::record(const std::string& worker, long predicted_cost, std::s
   e.total.wall_s += wall_s;
 }
 
+void WorkerSpeeds::record_resent(const std::string& worker, std::size_t panels) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Tally& t = by_worker_[worker].total;
+  t.units++;
+  t.resent_units++;
+  t.panels += panels;
+}
+
 std::vector<double> WorkerSpeeds::relative(const std::vector<std::string>& workers) const {
   std::vector<double> speed(workers.size(), -1);
   double fastest = 0;

@@ -142,6 +142,15 @@ TEST(WorkerSpeedsMemory, LearnsEachWorkersSpeedAndTreatsAlikeOnesAsEqual) {
   EXPECT_EQ(t.predicted_cost, 6500);
   EXPECT_NEAR(t.wall_s, 5 * 0.010 + 60 * 0.080, 1e-12);
   EXPECT_EQ(speeds.tally("nobody").units, 0u);
+  // A resent unit is counted, not timed: the speed stays as it was.
+  const std::vector<double> before = speeds.relative({"a", "b"});
+  speeds.record_resent("a", 3);
+  const auto r2 = speeds.tally("a");
+  EXPECT_EQ(r2.units, 66u);
+  EXPECT_EQ(r2.resent_units, 1u);
+  EXPECT_EQ(r2.panels, 263u);
+  EXPECT_EQ(r2.predicted_cost, 6500);
+  EXPECT_EQ(speeds.relative({"a", "b"}), before);
   // The fastest first; alike ones keep their order.
   EXPECT_EQ(speeds.fastest_first({"b", "new", "a"}), (std::vector<std::string>{"b", "new", "a"}));
   WorkerSpeeds three;

@@ -208,8 +208,9 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
   return [&client, &tracker, concept, safety_factor, call, min_chunks, costs,
           speeds](const std::vector<domain::PanelSpec>& specs) {
     if (specs.empty()) return std::vector<SizedPanel>{};
-    std::vector<std::string> workers;  // the live ones, each the first choice of one unit
+    std::vector<std::string> workers;  // the live ones, the fastest first, each the first choice of one unit
     for (const auto& w : tracker.live("panel-sizer")) workers.push_back(w.instance_id());
+    workers = speeds->fastest_first(workers);  // a batch of fewer panels than workers: the fastest ones
     auto live_workers = [&] { return std::max<std::size_t>(1, tracker.live("panel-sizer").size()); };
     // One unit per live worker (at least min_chunks), worker u's a share of
     // the batch's predicted cost by its speed (all alike: equal shares): the
@@ -310,9 +311,12 @@ PanelBatchSizer dds_sizer(PanelClient& client, dds::StatusTracker& tracker, Pane
       // lost or stalled) took the resend's delay too: it says nothing of
       // either worker's speed.
       const std::string& by = rep.header().sender_instance();
+      const std::size_t panels = ranges[c].second - ranges[c].first;
       if (c >= workers.size() || by == workers[c]) {
-        speeds->record(by, unit_cost[c], ranges[c].second - ranges[c].first,
+        speeds->record(by, unit_cost[c], panels,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - sent[c]).count());
+      } else {
+        speeds->record_resent(by, panels);
       }
     }
     costs->remember(specs, out);

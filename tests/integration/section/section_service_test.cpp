@@ -16,8 +16,6 @@
 
 #include <gtest/gtest.h>
 
-#include <sched.h>
-
 #include <thread>
 
 #include <chrono>
@@ -203,14 +201,8 @@ void short_request_beside_a_long_one(const ShortAndLong& jobs, const std::string
 /// not half; the designs are the in-process ones exactly, whoever sized them.
 TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
   // Two of the cores this process may run on (a container may allow others than 0 and 1).
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  ASSERT_EQ(sched_getaffinity(0, sizeof allowed, &allowed), 0);
-  std::vector<std::string> core;
-  for (int c = 0; c < CPU_SETSIZE && core.size() < 2; ++c) {
-    if (CPU_ISSET(c, &allowed)) core.push_back(std::to_string(c));
-  }
-  ASSERT_EQ(core.size(), 2u) << "the test pins the two workers to two cores of their own";
+  const std::vector<std::string> core = testing::allowed_cores();
+  ASSERT_GE(core.size(), 2u) << "the test pins the two workers to two cores of their own";
   std::map<std::string, std::string> tool;  // name -> path (util-linux, coreutils, dash: in every Debian)
   for (const std::string name : {"taskset", "nice", "sh", "timeout"}) {
     for (const std::string dir : {"/usr/bin/", "/bin/"}) {
@@ -255,9 +247,9 @@ TEST(SectionService, ASlowPanelWorkerGetsItsShareOfEachBatchNotHalf) {
   EXPECT_EQ(remote.total_mass_kg, local.total_mass_kg);
   const auto f = speeds->tally(fast_id), s = speeds->tally(slow_id);
   const std::vector<double> relative = speeds->relative({fast_id, slow_id});
-  std::printf("fast worker: %zu panels in %zu units, %.3f s; slow worker: %zu panels in %zu units, %.3f s; "
-              "speed of the slow one over the fast one %.3f\n",
-              f.panels, f.units, f.wall_s, s.panels, s.units, s.wall_s, relative[1]);
+  std::printf("fast worker: %zu panels in %zu units (%zu resent to it), %.3f s; slow worker: %zu panels in %zu units "
+              "(%zu resent to it), %.3f s; speed of the slow one over the fast one %.3f\n",
+              f.panels, f.units, f.resent_units, f.wall_s, s.panels, s.units, s.resent_units, s.wall_s, relative[1]);
   EXPECT_EQ(static_cast<long>(f.panels + s.panels), remote.panels_sized);
   EXPECT_LT(relative[1], 0.85) << "the slow worker was not found slower";
   EXPECT_LT(static_cast<double>(s.panels), 0.35 * static_cast<double>(remote.panels_sized))

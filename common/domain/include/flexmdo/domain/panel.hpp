@@ -140,6 +140,10 @@ class WorkerSpeeds {
   /// `worker` answered a unit of `panels` panels and `predicted_cost`
   /// `wall_s` after it was sent.
   void record(const std::string& worker, long predicted_cost, std::size_t panels, double wall_s);
+  /// `worker` answered a unit of `panels` panels that was first sent to
+  /// another (a resend): counted in its tally, but its round trip, which
+  /// took the resend's delay too, says nothing of its speed.
+  void record_resent(const std::string& worker, std::size_t panels);
   /// Each worker's speed over the fastest one's (1 for the fastest); a
   /// worker not heard from yet counts as the fastest; all 1 when every
   /// speed is within equal_within of the fastest.
@@ -161,9 +165,10 @@ class WorkerSpeeds {
 
   /// What a worker has answered in all (not decayed), for tests and logs.
   struct Tally {
-    std::size_t units = 0, panels = 0;
-    long predicted_cost = 0;
-    double wall_s = 0;
+    std::size_t units = 0, panels = 0;  ///< every unit answered, resent ones included
+    std::size_t resent_units = 0;       ///< of them, resent from another worker (not timed)
+    long predicted_cost = 0;            ///< of the timed units
+    double wall_s = 0;                  ///< of the timed units
   };
   Tally tally(const std::string& worker) const;
 
